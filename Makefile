@@ -1,0 +1,42 @@
+# dhrta: the two commands a user needs are `make demo` and `make test`; both do
+# `setup` and `build` first when needed.
+#
+#   make setup   Debian ROS 1 packages, .venv (from /usr/bin/python3,
+#                --system-site-packages) with the pinned pip packages; idempotent
+#   make build   catkin_make of the repository root into build/ and devel/
+#   make test    every test (gtest, rostest, pytest); last line "N passed, N failed"
+#   make demo    the default mission (see README)
+#
+# BUILD_DIR / DEVEL_DIR may be overridden to build out of tree.
+SHELL := /bin/bash
+ROOT := $(CURDIR)
+BUILD_DIR ?= $(ROOT)/build
+DEVEL_DIR ?= $(ROOT)/devel
+VENV_PY := $(ROOT)/.venv/bin/python3
+SETUP_STAMP := $(ROOT)/.venv/.setup-stamp
+JOBS ?= 2
+
+.PHONY: setup build test demo clean
+
+setup: $(SETUP_STAMP)
+
+$(SETUP_STAMP): tools/setup.sh tools/apt-packages.txt requirements.txt
+	bash tools/setup.sh
+	touch $@
+
+build: setup
+	@mkdir -p $(BUILD_DIR)
+	@touch $(BUILD_DIR)/CATKIN_IGNORE
+	catkin_make --source $(ROOT) --build $(BUILD_DIR) -DCATKIN_DEVEL_PREFIX=$(DEVEL_DIR) \
+	  -DPYTHON_EXECUTABLE=$(VENV_PY) -DCMAKE_BUILD_TYPE=Release -j$(JOBS)
+	@touch $(DEVEL_DIR)/CATKIN_IGNORE
+
+test: build
+	BUILD_DIR=$(BUILD_DIR) DEVEL_DIR=$(DEVEL_DIR) bash tools/run_tests.sh
+
+demo: build
+	source $(DEVEL_DIR)/setup.bash && ROS_IP=127.0.0.1 ROS_HOSTNAME=localhost \
+	  rosrun dhrta demo
+
+clean:
+	rm -rf $(BUILD_DIR) $(DEVEL_DIR)

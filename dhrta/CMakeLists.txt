@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.0.2)
+project(dhrta)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra)
+
+find_package(catkin REQUIRED COMPONENTS roscpp rospy std_msgs geometry_msgs dhrta_msgs)
+find_package(yaml-cpp REQUIRED)
+find_package(Eigen3 REQUIRED)
+
+catkin_python_setup()
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES dhrta_core
+  CATKIN_DEPENDS roscpp rospy std_msgs geometry_msgs dhrta_msgs
+)
+
+include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
+
+# The ROS-free allocation core, its CLI, benchmark and gtests.
+include(cmake/allocation_core.cmake)
+# Thin ROS service nodes over the core, and their rostests.
+include(cmake/allocation_nodes.cmake)
+
+# Python entry points: every file in scripts/ is a thin wrapper over a module in
+# src/dhrta (kept non-executable in git so rosrun finds only the devel relay).
+file(GLOB DHRTA_PY_SCRIPTS LIST_DIRECTORIES false CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scripts/*)
+if(DHRTA_PY_SCRIPTS)
+  catkin_install_python(PROGRAMS ${DHRTA_PY_SCRIPTS}
+    DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
+
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION} OPTIONAL)
+install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION} OPTIONAL)

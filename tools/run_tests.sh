@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Run every test of the workspace (gtest and rostest through catkin, pytest
+# directly) and end with one plain "N passed, N failed" line over all of them.
+set -uo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
+build_dir=${BUILD_DIR:-$root/build}
+results="$build_dir/test_results"
+rm -rf "$results"
+mkdir -p "$results"
+
+# Loopback only: rostest starts its own master on a free port.
+export ROS_IP=127.0.0.1 ROS_HOSTNAME=localhost
+export ROS_MASTER_URI=http://localhost:11311
+source "${DEVEL_DIR:-$root/devel}/setup.bash"
+export PATH="$root/.venv/bin:$PATH"
+
+status=0
+echo "== gtest + rostest (catkin run_tests)"
+catkin_make --source "$root" --build "$build_dir" run_tests -j2 >"$build_dir/run_tests.log" 2>&1 || status=1
+grep -E '^\[( +OK|  FAILED|  PASSED) |^\[ROSTEST\]|FAILURE|^SUMMARY|Ran [0-9]+ test' "$build_dir/run_tests.log" | tail -n 200
+
+echo "== pytest"
+mapfile -t pydirs < <(find "$root" -path "$root/build" -prune -o -path "$root/.venv" -prune -o \
+  -type d -name python -path '*/test/python' -print | sort)
+if [ ${#pydirs[@]} -gt 0 ]; then
+  "$root/.venv/bin/python" -m pytest -q -p no:cacheprovider --junitxml="$results/pytest/pytest.xml" "${pydirs[@]}" || status=1
+fi
+
+echo "== summary"
+python3 "$root/tools/test_summary.py" "$results" || status=1
+exit $status
