@@ -15,6 +15,8 @@ DEVEL_DIR ?= $(ROOT)/devel
 VENV_PY := $(ROOT)/.venv/bin/python3
 SETUP_STAMP := $(ROOT)/.venv/.setup-stamp
 JOBS ?= 2
+# PKGS: optional ';'-separated whitelist of packages to build (default: all).
+PKGS ?=
 
 .PHONY: setup build test demo clean
 
@@ -28,7 +30,8 @@ build: setup
 	@mkdir -p $(BUILD_DIR)
 	@touch $(BUILD_DIR)/CATKIN_IGNORE
 	catkin_make --source $(ROOT) --build $(BUILD_DIR) -DCATKIN_DEVEL_PREFIX=$(DEVEL_DIR) \
-	  -DPYTHON_EXECUTABLE=$(VENV_PY) -DCMAKE_BUILD_TYPE=Release -j$(JOBS)
+	  -DPYTHON_EXECUTABLE=$(VENV_PY) -DCMAKE_BUILD_TYPE=Release \
+	  -DCATKIN_WHITELIST_PACKAGES="$(PKGS)" -j$(JOBS)
 	@touch $(DEVEL_DIR)/CATKIN_IGNORE
 
 test: build
@@ -36,7 +39,7 @@ test: build
 
 demo: build
 	source $(DEVEL_DIR)/setup.bash && ROS_IP=127.0.0.1 ROS_HOSTNAME=localhost \
-	  rosrun dhrta demo
+	  rosrun dhrta dhrta_allocate --mission $(ROOT)/dhrta/config/experiment1.yaml --table
 
 clean:
 	rm -rf $(BUILD_DIR) $(DEVEL_DIR)
