@@ -100,9 +100,18 @@ struct Mission
 
   const Waypoint* findWaypoint(const std::string& name) const;
   const VehicleSpec* findVehicle(const std::string& name) const;
+  const Structure* findStructure(const std::string& name) const;
+  const Dock* findDock(const std::string& name) const;
+  const SurfacePoint* findSurfacePoint(const std::string& name) const;
 };
 
-/// Load and check a mission YAML file.
+/// True for a valid PDDL identifier: a letter, then letters, digits, '-' or '_'.
+bool isPddlIdentifier(const std::string& name);
+
+/// Load and check a mission YAML file.  Names (vehicles, waypoints, structures,
+/// valves, docks, surface points) are valid PDDL identifiers and unique across all
+/// of them (they become PDDL objects of one problem); dock and surface-point
+/// waypoints must exist; depths lie between seabed_z and the surface.
 /// \throws MissionError naming file, line and field on a missing or wrong field.
 Mission loadMission(const std::string& path);
 
