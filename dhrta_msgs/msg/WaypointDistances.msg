@@ -1,4 +1,5 @@
-# Travel distances between named waypoints, e.g. from the navigation service.
+# Travel distances between named waypoints, e.g. the names + lengths of the
+# navigation service DistanceMatrix.srv response (same layout, -1 = unreachable).
 # Empty names = no matrix (allocation uses Euclidean distance).
 # A leg whose end is a waypoint not named here (a robot start without a
 # start_waypoint) falls back to Euclidean distance; every goal waypoint must be named.
