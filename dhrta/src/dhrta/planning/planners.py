@@ -1,0 +1,494 @@
+"""Planner interface: Kairos, LPG-td, user command templates, and a portfolio.
+
+No ROS inside. Every planner run is a child process started from an argv list
+(never a shell) in its own session, with a hard deadline; on timeout the whole
+process group is killed (see :mod:`dhrta.planning.process`).
+
+Planner specs accepted by :func:`make_planner`:
+
+``portfolio`` (default)
+    ``kairos-fast`` first with a slice of the budget (never leaves a robot
+    without a plan when the fast strategy can find one), then the remaining
+    budget on improvers (Kairos anytime search, LPG-td quality runs); the plan
+    with the smallest makespan wins. If the fast strategy fails the others are
+    tried with what is left.
+``kairos``
+    ``kairos solve`` with its default search, anytime (plans FILE.1, FILE.2, ...).
+``kairos-fast``
+    ``kairos solve --search goals --no-anytime``.
+``lpg`` / ``lpg-quality``
+    LPG-td from the ``up-lpg`` package (``-n 1`` / ``-n 50``, a run of improving plans).
+a command template
+    e.g. ``"optic-clp -N {domain} {problem}"`` or ``"popf {domain} {problem}"``
+    or ``"myplanner --out {plan} {domain} {problem}"``: split into words with
+    :func:`shlex.split`, the placeholders substituted inside each word (a path
+    with spaces or ``;`` stays one argv word), run without a shell. The plan is
+    read from ``{plan}`` when the template names it, else the last plan block
+    printed on stdout.
+
+Determinism: Kairos runs with ``--threads 1 --seed 0`` by default (reproducible,
+and two robots planning at once on a 2-core machine should not each ask for
+every core); LPG-td with ``-seed 0``. ``make_planner("kairos", seed=None)``
+gives the planner's own defaults.
+
+What the Kairos ``goals`` search does with goal order (measured on
+``test/python/data/planning``, kairos-planner 1.0.6): it does NOT serialise the
+goals in the order they are listed in ``:goal``. With goals listed
+``w3 w1 w2`` on a line of waypoints ``w0-w1-w2-w3`` it visited ``w1 w2 w3``
+(the nearest open goal first); see ``test_planners.py::test_goals_search_order``
+and the report for the full measurement. A caller that wants the
+allocation's visiting order kept cannot rely on the order of ``:goal``.
+"""
+from __future__ import annotations
+
+import glob
+import importlib.util
+import os
+import re
+import shlex
+import shutil
+import time
+from abc import ABC, abstractmethod
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+from typing import Dict, List, Optional, Sequence, Tuple
+
+from .plan import PlanParseError, TimedAction, format_plan, parse_last_plan, parse_plan, plan_makespan
+from .process import ChildResult, run_child, tail
+from .validate import kairos_binary
+
+__all__ = [
+    "PlanResult",
+    "Planner",
+    "KairosPlanner",
+    "LpgPlanner",
+    "CommandPlanner",
+    "PortfolioPlanner",
+    "make_planner",
+    "PLANNER_NAMES",
+    "PlanJob",
+    "plan_many",
+    "lpg_binary",
+]
+
+SOLVED, TIMEOUT, UNSOLVABLE, ERROR = "solved", "timeout", "unsolvable", "error"
+PLANNER_NAMES = ("portfolio", "kairos", "kairos-fast", "lpg", "lpg-quality")
+#: seconds a planner's own time limit is set below our hard deadline, so it
+#: normally stops by itself and leaves only complete plan files
+_SELF_STOP_MARGIN_S = 0.3
+
+
+@dataclass
+class PlanResult:
+    """The outcome of one planner run (an expected failure is a status, not an exception)."""
+
+    status: str  # "solved" | "timeout" | "unsolvable" | "error"
+    actions: List[TimedAction] = field(default_factory=list)
+    plan_file: Optional[str] = None
+    makespan: float = 0.0
+    time_s: float = 0.0
+    planner: str = ""
+    message: str = ""
+
+    @property
+    def solved(self) -> bool:
+        return self.status == SOLVED
+
+
+class Planner(ABC):
+    """A temporal planner behind one small interface."""
+
+    name: str = "planner"
+
+    @abstractmethod
+    def solve(self, domain: str, problem: str, out_dir: str, timeout_s: float) -> PlanResult:
+        """Plan ``problem``; on success write ``out_dir/plan.txt`` (IPC).
+
+        Every temporary file stays inside ``out_dir``. Never raises for an
+        expected failure (timeout, unsolvable, crash, missing binary).
+        """
+
+
+def _write_atomic(path: str, text: str) -> None:
+    tmp = path + ".tmp"
+    with open(tmp, "w", encoding="utf-8") as f:
+        f.write(text)
+    os.replace(tmp, path)
+
+
+def _solved(actions: List[TimedAction], out_dir: str, elapsed: float, planner: str, message: str = "") -> PlanResult:
+    path = os.path.join(out_dir, "plan.txt")
+    _write_atomic(path, format_plan(actions))
+    return PlanResult(SOLVED, list(actions), path, plan_makespan(actions), elapsed, planner, message)
+
+
+def _inner_timeout(timeout_s: float) -> float:
+    return max(0.1, min(timeout_s - _SELF_STOP_MARGIN_S, timeout_s * 0.95))
+
+
+def _numbered(base: str, pattern: str, regex: str) -> List[Tuple[int, str]]:
+    found = []
+    for path in glob.glob(pattern):
+        m = re.search(regex, os.path.basename(path))
+        if m:
+            found.append((int(m.group(1)), path))
+    return sorted(found)
+
+
+_MAKESPAN_HEADER = re.compile(r"^\s*;\s*makespan\s*=\s*([-+0-9.eE]+)", re.M)
+
+
+def _read_plan_file(path: str) -> Optional[List[TimedAction]]:
+    try:
+        with open(path, "r", encoding="utf-8", errors="replace") as f:
+            text = f.read()
+        actions = parse_plan(text, path)
+    except (OSError, PlanParseError):
+        return None
+    return actions if actions else None
+
+
+def _complete(path: str, actions: List[TimedAction], is_last: bool, killed: bool, killed_at: float) -> bool:
+    """Whether a plan file is known to be completely written.
+
+    A planner that stopped by itself finished every file. After a kill, a file
+    followed by a higher-numbered one is complete; the last one only when it
+    states its makespan and the steps read reach it (Kairos), or it had not
+    been touched for a while before the kill.
+    """
+    if not killed or not is_last:
+        return True
+    try:
+        with open(path, "r", encoding="utf-8", errors="replace") as f:
+            text = f.read()
+        mtime = os.path.getmtime(path)
+    except OSError:
+        return False
+    if not text.endswith("\n"):
+        return False
+    m = _MAKESPAN_HEADER.search(text)
+    if m:
+        try:
+            return abs(float(m.group(1)) - plan_makespan(actions)) < 1e-2
+        except ValueError:
+            return False
+    return mtime < killed_at - 0.5
+
+
+def _best_plan(files: List[Tuple[int, str]], killed: bool, killed_at: float) -> Optional[List[TimedAction]]:
+    best = None
+    for i, (_, path) in enumerate(files):
+        actions = _read_plan_file(path)
+        if actions is None:
+            continue
+        if not _complete(path, actions, i == len(files) - 1, killed, killed_at):
+            continue
+        if best is None or plan_makespan(actions) <= plan_makespan(best) + 1e-9:
+            best = actions
+    return best
+
+
+def _failure(res: ChildResult, planner: str, timeout_s: float, what: str) -> PlanResult:
+    if res.error:
+        return PlanResult(ERROR, time_s=res.time_s, planner=planner, message=res.error)
+    if res.timed_out:
+        return PlanResult(TIMEOUT, time_s=res.time_s, planner=planner,
+                          message="%s: no plan within %.1f s (process group killed)" % (planner, timeout_s))
+    return PlanResult(ERROR, time_s=res.time_s, planner=planner,
+                      message="%s %s (exit %s): %s" % (planner, what, res.returncode, tail(res.stderr or res.stdout)))
+
+
+class KairosPlanner(Planner):
+    """``kairos solve`` (kairos-planner from PyPI)."""
+
+    def __init__(self, name: str = "kairos", search: Optional[str] = None, anytime: bool = True,
+                 threads: Optional[int] = 1, seed: Optional[int] = 0, no_improvement_s: Optional[float] = None,
+                 binary: Optional[str] = None, extra: Sequence[str] = ()):
+        self.name = name
+        self.search = search
+        self.anytime = anytime
+        self.threads = threads
+        self.seed = seed
+        self.no_improvement_s = no_improvement_s
+        self.binary = binary
+        self.extra = list(extra)
+
+    def argv(self, domain: str, problem: str, output: str, timeout_s: float) -> List[str]:
+        argv = [self.binary or kairos_binary(), "solve", os.path.abspath(domain), os.path.abspath(problem),
+                "--timeout", "%.3f" % _inner_timeout(timeout_s), "--output", output]
+        if self.search:
+            argv += ["--search", self.search]
+        argv.append("--anytime" if self.anytime else "--no-anytime")
+        if self.threads:
+            argv += ["--threads", str(self.threads)]
+        if self.seed is not None:
+            argv += ["--seed", str(self.seed)]
+        if self.anytime and self.no_improvement_s:
+            argv += ["--no-improvement", "%.3f" % self.no_improvement_s]
+        return argv + self.extra
+
+    def solve(self, domain: str, problem: str, out_dir: str, timeout_s: float) -> PlanResult:
+        os.makedirs(out_dir, exist_ok=True)
+        base = os.path.join(out_dir, self.name + ".plan")
+        for old in glob.glob(base + "*"):
+            os.remove(old)
+        res = run_child(self.argv(domain, problem, base, timeout_s), timeout_s, out_dir, label=self.name)
+        killed_at = time.time()
+        if res.error:
+            return _failure(res, self.name, timeout_s, "failed")
+        if self.anytime:
+            files = _numbered(base, base + ".*", r"\.plan\.(\d+)$")
+        else:
+            files = [(1, base)] if os.path.isfile(base) else []
+        best = _best_plan(files, res.timed_out, killed_at)
+        if best is not None:
+            return _solved(best, out_dir, res.time_s, self.name,
+                           "%d plan(s) found" % len(files) if self.anytime else "")
+        if res.timed_out or res.returncode == 11:
+            return PlanResult(TIMEOUT, time_s=res.time_s, planner=self.name,
+                              message="%s: no plan within %.1f s" % (self.name, timeout_s))
+        if res.returncode == 10:
+            return PlanResult(UNSOLVABLE, time_s=res.time_s, planner=self.name,
+                              message=tail(res.stderr, 8) or "unsolvable")
+        reasons = {12: "ran out of memory", 13: "does not support this PDDL", 14: "found no plan (not proved unsolvable)",
+                   2: "rejected the input", 0: "exited without writing a plan"}
+        return _failure(res, self.name, timeout_s, reasons.get(res.returncode, "failed"))
+
+
+def lpg_binary() -> Optional[str]:
+    """LPG-td shipped inside the ``up_lpg`` package (found without importing it), else ``lpg`` on PATH."""
+    try:
+        spec = importlib.util.find_spec("up_lpg")
+    except (ImportError, ValueError):
+        spec = None
+    for loc in (spec.submodule_search_locations or []) if spec else []:
+        path = os.path.join(loc, "lpg")
+        if os.path.isfile(path) and os.access(path, os.X_OK):
+            return path
+    return shutil.which("lpg")
+
+
+class LpgPlanner(Planner):
+    """LPG-td (``-n 1`` for a first plan, ``-n K`` for a run of improving plans)."""
+
+    def __init__(self, name: str = "lpg", quality: bool = False, seed: Optional[int] = 0,
+                 binary: Optional[str] = None, quality_plans: int = 50):
+        self.name = name
+        self.quality = quality
+        self.quality_plans = quality_plans
+        self.seed = seed
+        self.binary = binary
+
+    def solve(self, domain: str, problem: str, out_dir: str, timeout_s: float) -> PlanResult:
+        os.makedirs(out_dir, exist_ok=True)
+        binary = self.binary or lpg_binary()
+        if not binary:
+            return PlanResult(ERROR, planner=self.name, message="LPG-td binary not found (install up-lpg)")
+        base = os.path.join(out_dir, self.name + ".sol")
+        for old in glob.glob(base + "*"):
+            os.remove(old)
+        argv = [binary, "-o", os.path.abspath(domain), "-f", os.path.abspath(problem), "-out", base,
+                "-cputime", "%d" % max(1, int(_inner_timeout(timeout_s))), "-v", "off"]
+        # "-quality" alone keeps only one plan; "-n K" writes base_1.SOL,
+        # base_2.SOL, ... each better than the one before.
+        argv += ["-n", str(self.quality_plans)] if self.quality else ["-n", "1"]
+        if self.seed is not None:
+            argv += ["-seed", str(self.seed)]
+        res = run_child(argv, timeout_s, out_dir, label=self.name)
+        killed_at = time.time()
+        if res.error:
+            return _failure(res, self.name, timeout_s, "failed")
+        files = _numbered(base, base + "_*.SOL", r"_(\d+)\.SOL$")
+        best = _best_plan(files, res.timed_out, killed_at)
+        if best is not None:
+            return _solved(best, out_dir, res.time_s, self.name, "%d plan(s) found" % len(files))
+        if res.timed_out:
+            return PlanResult(TIMEOUT, time_s=res.time_s, planner=self.name,
+                              message="%s: no plan within %.1f s (process group killed)" % (self.name, timeout_s))
+        text = res.stdout + res.stderr
+        if re.search(r"unsolvable|no solution|goals? .*unreachable|not reachable", text, re.I) and res.returncode in (0, 1):
+            return PlanResult(UNSOLVABLE, time_s=res.time_s, planner=self.name, message=tail(text, 8))
+        return _failure(res, self.name, timeout_s, "found no plan")
+
+
+class CommandPlanner(Planner):
+    """Any external planner given as a command template with ``{domain} {problem}`` [``{plan}``]."""
+
+    def __init__(self, template: str, name: Optional[str] = None):
+        try:
+            words = shlex.split(template)
+        except ValueError as exc:
+            raise ValueError("planner template %r cannot be split into words: %s" % (template, exc))
+        if not words:
+            raise ValueError("empty planner template")
+        joined = " ".join(words)
+        missing = [p for p in ("{domain}", "{problem}") if p not in joined]
+        if missing:
+            raise ValueError("planner template %r lacks %s" % (template, " and ".join(missing)))
+        self.template = template
+        self.words = words
+        self.uses_plan_file = "{plan}" in joined
+        self.name = name or os.path.basename(words[0])
+
+    def argv(self, domain: str, problem: str, plan: str) -> List[str]:
+        values = {"{domain}": os.path.abspath(domain), "{problem}": os.path.abspath(problem), "{plan}": plan}
+        out = []
+        for word in self.words:
+            for key, value in values.items():
+                word = word.replace(key, value)
+            out.append(word)
+        return out
+
+    def solve(self, domain: str, problem: str, out_dir: str, timeout_s: float) -> PlanResult:
+        os.makedirs(out_dir, exist_ok=True)
+        plan_path = os.path.join(out_dir, "command.plan")
+        if os.path.exists(plan_path):
+            os.remove(plan_path)
+        res = run_child(self.argv(domain, problem, plan_path), timeout_s, out_dir, label="command")
+        if res.error:
+            return _failure(res, self.name, timeout_s, "failed")
+        if res.timed_out:
+            # Output of a killed planner may be half written: never used.
+            return _failure(res, self.name, timeout_s, "timed out")
+        actions: List[TimedAction] = []
+        try:
+            if self.uses_plan_file and os.path.isfile(plan_path):
+                with open(plan_path, "r", encoding="utf-8", errors="replace") as f:
+                    actions = parse_last_plan(f.read(), plan_path)
+            if not actions:
+                actions = parse_last_plan(res.stdout, "%s stdout" % self.name)
+        except PlanParseError as exc:
+            return PlanResult(ERROR, time_s=res.time_s, planner=self.name, message="unreadable plan: %s" % exc)
+        if actions:
+            return _solved(actions, out_dir, res.time_s, self.name)
+        text = res.stdout + "\n" + res.stderr
+        if res.returncode == 0 and re.search(r"unsolvable|no solution|no plan", text, re.I):
+            return PlanResult(UNSOLVABLE, time_s=res.time_s, planner=self.name, message=tail(text, 8))
+        return _failure(res, self.name, timeout_s, "printed no plan")
+
+
+class PortfolioPlanner(Planner):
+    """Fast first, then improve: never leaves a robot without a plan a fast strategy finds.
+
+    1. ``fast`` (default ``kairos-fast``) gets ``fast_share`` of the budget
+       (at least ``min_fast_s``).
+    2. If it solved, each improver (default Kairos anytime search, then LPG-td
+       quality) runs in turn with what is left, at most ``improve_cap_s`` in all
+       (None: the whole remaining budget); the plan with the smallest makespan
+       is kept.
+    3. If it failed, the improvers are tried as fallbacks with the rest of the budget.
+    Every candidate is a complete plan its planner wrote; each improver works
+    in its own sub-directory of ``out_dir``.
+    """
+
+    def __init__(self, fast: Optional[Planner] = None, improvers: Optional[Sequence[Planner]] = None,
+                 fast_share: float = 0.5, min_fast_s: float = 2.0, improve_cap_s: Optional[float] = None,
+                 name: str = "portfolio"):
+        self.name = name
+        self.fast = fast or KairosPlanner("kairos-fast", search="goals", anytime=False)
+        self.improvers = list(improvers) if improvers is not None else [
+            KairosPlanner("kairos", anytime=True, no_improvement_s=None),
+            LpgPlanner("lpg-quality", quality=True),
+        ]
+        self.fast_share = fast_share
+        self.min_fast_s = min_fast_s
+        self.improve_cap_s = improve_cap_s
+
+    def solve(self, domain: str, problem: str, out_dir: str, timeout_s: float) -> PlanResult:
+        os.makedirs(out_dir, exist_ok=True)
+        t0 = time.monotonic()
+        fast_budget = min(timeout_s, max(self.min_fast_s, self.fast_share * timeout_s))
+        first = self.fast.solve(domain, problem, os.path.join(out_dir, self.fast.name), fast_budget)
+        results = [first]
+        if first.status == UNSOLVABLE:  # proved: no other strategy can do better
+            return PlanResult(UNSOLVABLE, time_s=time.monotonic() - t0, planner=first.planner,
+                              message=first.message)
+        end = t0 + timeout_s
+        if first.solved and self.improve_cap_s is not None:
+            end = min(end, time.monotonic() + self.improve_cap_s)
+        for i, planner in enumerate(self.improvers):
+            remaining = end - time.monotonic()
+            if remaining < 0.5:
+                break
+            share = remaining / (len(self.improvers) - i)  # split what is left fairly
+            results.append(planner.solve(domain, problem, os.path.join(out_dir, planner.name), share))
+        elapsed = time.monotonic() - t0
+        solved = [r for r in results if r.solved]
+        trail = "; ".join("%s: %s%s" % (r.planner, r.status, " %.3f" % r.makespan if r.solved else "")
+                          for r in results)
+        if solved:
+            best = min(solved, key=lambda r: r.makespan)  # ties: the earlier (faster) one
+            res = _solved(best.actions, out_dir, elapsed, best.planner, trail)
+            return res
+        statuses = {r.status for r in results}
+        status = UNSOLVABLE if UNSOLVABLE in statuses else TIMEOUT if statuses == {TIMEOUT} else \
+            (TIMEOUT if TIMEOUT in statuses and ERROR not in statuses else ERROR)
+        return PlanResult(status, time_s=elapsed, planner=self.name,
+                          message=trail + "\n" + "\n".join(r.message for r in results if r.message))
+
+
+def make_planner(spec: str = "portfolio", seed: Optional[int] = 0) -> Planner:
+    """A planner from a name in :data:`PLANNER_NAMES` or a command template.
+
+    ``seed`` (default 0, with one Kairos thread) makes runs reproducible; None
+    leaves the planners' own defaults. An unknown name raises ValueError naming
+    it and listing the valid names.
+    """
+    spec = (spec or "portfolio").strip()
+    threads = 1 if seed is not None else None
+    if spec == "portfolio":
+        return PortfolioPlanner(
+            fast=KairosPlanner("kairos-fast", search="goals", anytime=False, threads=threads, seed=seed),
+            improvers=[KairosPlanner("kairos", anytime=True, threads=threads, seed=seed),
+                       LpgPlanner("lpg-quality", quality=True, seed=seed)])
+    if spec == "kairos":
+        return KairosPlanner("kairos", anytime=True, threads=threads, seed=seed)
+    if spec == "kairos-fast":
+        return KairosPlanner("kairos-fast", search="goals", anytime=False, threads=threads, seed=seed)
+    if spec == "lpg":
+        return LpgPlanner("lpg", quality=False, seed=seed)
+    if spec == "lpg-quality":
+        return LpgPlanner("lpg-quality", quality=True, seed=seed)
+    if "{domain}" in spec or "{problem}" in spec:
+        return CommandPlanner(spec)
+    raise ValueError("unknown planner %r: use one of %s, or a command template containing {domain} and "
+                     "{problem} (and optionally {plan})" % (spec, ", ".join(PLANNER_NAMES)))
+
+
+@dataclass
+class PlanJob:
+    name: str
+    domain: str
+    problem: str
+    out_dir: str
+
+
+def plan_many(jobs: Sequence[PlanJob], planner: Planner, timeout_s: float,
+              workers: Optional[int] = None) -> Dict[str, PlanResult]:
+    """Plan every job in a pool sized to the cores; each job in its own ``out_dir``.
+
+    Threads drive the child processes (the planning itself is in the children).
+    A planner that raises yields status "error" for that job only.
+    """
+    names = [j.name for j in jobs]
+    if len(set(names)) != len(names):
+        raise ValueError("plan_many: job names must be unique")
+    dirs = [os.path.abspath(j.out_dir) for j in jobs]
+    if len(set(dirs)) != len(dirs):
+        raise ValueError("plan_many: every job needs its own out_dir")
+    if not jobs:
+        return {}
+    workers = workers or os.cpu_count() or 1
+    workers = max(1, min(workers, len(jobs)))
+
+    def run(job: PlanJob) -> PlanResult:
+        t0 = time.monotonic()
+        try:
+            return planner.solve(job.domain, job.problem, job.out_dir, timeout_s)
+        except Exception as exc:  # a bug in one planner run must not lose the others
+            return PlanResult(ERROR, time_s=time.monotonic() - t0, planner=getattr(planner, "name", "?"),
+                              message="%s: %s" % (type(exc).__name__, exc))
+
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        futures = {job.name: pool.submit(run, job) for job in jobs}
+        return {name: fut.result() for name, fut in futures.items()}

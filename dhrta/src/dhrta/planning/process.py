@@ -1,0 +1,108 @@
+"""Run an external program as a child with a hard deadline (no ROS inside).
+
+The child is started from an argv list (never a shell) in a new session, so it
+leads its own process group; when the deadline passes the whole group gets
+SIGTERM, then SIGKILL after a grace period, and is reaped. Output goes to
+files (no pipe can fill up and stall the child).
+"""
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import time
+from dataclasses import dataclass
+from typing import Optional, Sequence
+
+__all__ = ["ChildResult", "run_child", "tail"]
+
+#: seconds between SIGTERM and SIGKILL of a timed-out process group
+KILL_GRACE_S = 1.0
+
+
+@dataclass
+class ChildResult:
+    """What a child run left behind."""
+
+    returncode: Optional[int]  # None when it could not start
+    timed_out: bool
+    stdout: str
+    stderr: str
+    time_s: float
+    error: str = ""  # why it could not start (missing binary, ...)
+    pid: int = 0
+
+
+def tail(text: str, lines: int = 20) -> str:
+    """The last ``lines`` lines of ``text``."""
+    return "\n".join(text.rstrip("\n").splitlines()[-lines:])
+
+
+def _kill_group(pgid: int, sig: int) -> bool:
+    try:
+        os.killpg(pgid, sig)
+        return True
+    except (ProcessLookupError, PermissionError):
+        return False
+
+
+def _group_alive(pgid: int) -> bool:
+    try:
+        os.killpg(pgid, 0)
+        return True
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+
+
+def run_child(argv: Sequence[str], timeout_s: float, out_dir: str, label: str = "child",
+              cwd: Optional[str] = None, grace_s: float = KILL_GRACE_S) -> ChildResult:
+    """Run ``argv`` with a hard deadline of ``timeout_s`` seconds.
+
+    stdout/stderr are kept in ``out_dir/<label>.stdout|.stderr``. On timeout the
+    child's whole process group is terminated, then killed, and reaped;
+    ``timed_out`` is then True. Processes the child left behind in its group
+    after a normal exit are killed too.
+    """
+    argv = [str(a) for a in argv]
+    os.makedirs(out_dir, exist_ok=True)
+    out_path = os.path.join(out_dir, label + ".stdout")
+    err_path = os.path.join(out_dir, label + ".stderr")
+    t0 = time.monotonic()
+    with open(out_path, "wb") as out_f, open(err_path, "wb") as err_f:
+        try:
+            proc = subprocess.Popen(argv, stdin=subprocess.DEVNULL, stdout=out_f, stderr=err_f,
+                                    cwd=cwd or out_dir, start_new_session=True, close_fds=True)
+        except OSError as exc:
+            what = "not found" if isinstance(exc, FileNotFoundError) else "cannot be run"
+            return ChildResult(None, False, "", "", time.monotonic() - t0,
+                               error="program %r %s: %s" % (argv[0] if argv else "", what, exc))
+        pgid = proc.pid  # start_new_session: the child leads its own group
+        timed_out = False
+        try:
+            proc.wait(timeout=max(0.0, timeout_s))
+        except subprocess.TimeoutExpired:
+            timed_out = True
+            _kill_group(pgid, signal.SIGTERM)
+            try:
+                proc.wait(timeout=grace_s)
+            except subprocess.TimeoutExpired:
+                pass
+        finally:
+            # Whatever is left in the group (the leader on timeout, or
+            # grandchildren the planner forgot) is killed and the leader reaped.
+            if _group_alive(pgid):
+                if not timed_out:
+                    _kill_group(pgid, signal.SIGTERM)
+                    deadline = time.monotonic() + grace_s
+                    while _group_alive(pgid) and time.monotonic() < deadline:
+                        time.sleep(0.02)
+                _kill_group(pgid, signal.SIGKILL)
+            proc.wait()
+    elapsed = time.monotonic() - t0
+    with open(out_path, "r", encoding="utf-8", errors="replace") as f:
+        stdout = f.read()
+    with open(err_path, "r", encoding="utf-8", errors="replace") as f:
+        stderr = f.read()
+    return ChildResult(proc.returncode, timed_out, stdout, stderr, elapsed, pid=proc.pid)

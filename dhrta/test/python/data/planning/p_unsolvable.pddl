@@ -1,0 +1,5 @@
+(define (problem tiny-unsolvable) (:domain tiny-auv)
+  (:objects r1 - robot w0 w1 - waypoint)
+  (:init (at r1 w0) (= (speed r1) 1)
+    (= (distance w0 w1) 10) (= (distance w1 w0) 10))
+  (:goal (and (imaged w1))))
