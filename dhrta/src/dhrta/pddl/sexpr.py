@@ -1,0 +1,108 @@
+"""S-expression lexer/reader for PDDL with line:column positions.
+
+Everything is lower-cased (PDDL is case-insensitive); ``;`` starts a comment
+that runs to the end of the line.  Atoms are :class:`Sym` (a ``str`` that
+remembers where it came from), lists are :class:`SList`.
+"""
+from __future__ import annotations
+
+from typing import List, Tuple, Union
+
+
+class PddlError(Exception):
+    """A PDDL syntax or semantic error; ``str()`` is ``FILE:LINE:COL: message``."""
+
+    def __init__(self, message: str, source: str = "<string>", line: int = 0, col: int = 0):
+        self.message = message
+        self.source = source
+        self.line = line
+        self.col = col
+        if line:
+            super().__init__(f"{source}:{line}:{col}: {message}")
+        else:
+            super().__init__(f"{source}: {message}")
+
+
+class Sym(str):
+    """An atom with its source position."""
+
+    line: int
+    col: int
+
+    def __new__(cls, text: str, line: int = 0, col: int = 0):
+        obj = super().__new__(cls, text)
+        obj.line = line
+        obj.col = col
+        return obj
+
+
+class SList(list):
+    """A parenthesised list with the position of its '('."""
+
+    def __init__(self, items=(), line: int = 0, col: int = 0):
+        super().__init__(items)
+        self.line = line
+        self.col = col
+
+
+SExpr = Union[Sym, SList]
+
+
+def tokenize(text: str, source: str = "<string>") -> List[Tuple[str, int, int]]:
+    """Split ``text`` into ``(token, line, col)``; tokens are '(' ')' or lower-cased atoms."""
+    tokens = []
+    line, col = 1, 1
+    i, n = 0, len(text)
+    while i < n:
+        c = text[i]
+        if c == "\n":
+            line += 1
+            col = 1
+            i += 1
+            continue
+        if c in " \t\r\f\v":
+            i += 1
+            col += 1
+            continue
+        if c == ";":
+            while i < n and text[i] != "\n":
+                i += 1
+            continue
+        if c in "()":
+            tokens.append((c, line, col))
+            i += 1
+            col += 1
+            continue
+        start, scol = i, col
+        while i < n and text[i] not in " \t\r\n\f\v();":
+            i += 1
+            col += 1
+        tokens.append((text[start:i].lower(), line, scol))
+    return tokens
+
+
+def parse_sexprs(text: str, source: str = "<string>") -> List[SExpr]:
+    """Read every top-level s-expression of ``text``."""
+    stack: List[SList] = []
+    top: List[SExpr] = []
+    for tok, line, col in tokenize(text, source):
+        if tok == "(":
+            stack.append(SList(line=line, col=col))
+        elif tok == ")":
+            if not stack:
+                raise PddlError("unbalanced ')'", source, line, col)
+            done = stack.pop()
+            (stack[-1] if stack else top).append(done)
+        else:
+            (stack[-1] if stack else top).append(Sym(tok, line, col))
+    if stack:
+        s = stack[-1]
+        raise PddlError("unclosed '(' (missing ')')", source, s.line, s.col)
+    return top
+
+
+def to_tree(e: SExpr):
+    """Plain nested tuples of plain strings (positions dropped)."""
+    if isinstance(e, list):
+        return tuple(to_tree(x) for x in e)
+    return str(e)
