@@ -1,0 +1,219 @@
+/// \file navigation_bench.cpp
+/// \brief `rosrun auv_sim navigation_bench --waypoints N --structures M [--seed S]`
+///
+/// Builds a seeded random world (structures placed apart, half of the waypoints at an
+/// inspection stand-off beside a structure and below its top, the rest in open water),
+/// computes the full N x N matrix with the navigation core (no ROS master), then again
+/// from the cache.  Baseline measured in the same run: the straight 3-D line between
+/// the points (how many of those lines cross a structure or are steeper than the climb
+/// limit, and the mean ratio matrix length / straight length).  Last line: JSON.
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <ompl/util/Console.h>
+
+#include "auv_sim/navigation.h"
+
+using namespace auv_sim::nav;
+
+namespace
+{
+struct Args
+{
+  int waypoints = 50, structures = 10;
+  unsigned seed = 1;
+  double area = 1000.0, seabed = -60.0, budget = 0.5;
+  double speed = 1.5, radius = 8.0, pitch = 0.35;
+};
+
+void usage()
+{
+  std::fprintf(stderr,
+               "usage: navigation_bench [--waypoints N] [--structures M] [--seed S] [--area M]\n"
+               "                        [--seabed Z] [--budget S] [--speed V] [--radius R] [--pitch RAD]\n");
+}
+
+bool parse(int argc, char** argv, Args* a)
+{
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string k = argv[i];
+    if (k == "-h" || k == "--help")
+      return false;
+    if (i + 1 >= argc)
+      return false;
+    const char* v = argv[++i];
+    char* end = nullptr;
+    const double d = std::strtod(v, &end);
+    if (end == v || *end != '\0')
+      return false;
+    if (k == "--waypoints") a->waypoints = static_cast<int>(d);
+    else if (k == "--structures") a->structures = static_cast<int>(d);
+    else if (k == "--seed") a->seed = static_cast<unsigned>(d);
+    else if (k == "--area") a->area = d;
+    else if (k == "--seabed") a->seabed = d;
+    else if (k == "--budget") a->budget = d;
+    else if (k == "--speed") a->speed = d;
+    else if (k == "--radius") a->radius = d;
+    else if (k == "--pitch") a->pitch = d;
+    else return false;
+  }
+  return a->waypoints >= 0 && a->structures >= 0 && a->area > 0 && a->seabed < -2 && a->budget > 0;
+}
+
+/// Whether the straight segment a-b passes through cylinder c inflated by margin m.
+bool segmentHits(const NavPoint& a, const NavPoint& b, const Cylinder& c, double m)
+{
+  const double top = c.z_top + m, rr = c.radius + m;
+  double t0 = 0.0, t1 = 1.0;  // part of the segment below the top
+  const double dz = b.z - a.z;
+  if (std::fabs(dz) < 1e-12)
+  {
+    if (a.z >= top)
+      return false;
+  }
+  else
+  {
+    const double tt = (top - a.z) / dz;
+    if (dz > 0) t1 = std::min(t1, tt);
+    else t0 = std::max(t0, tt);
+    if (t0 > t1)
+      return false;
+  }
+  const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
+  double t = l2 > 0 ? ((c.x - a.x) * dx + (c.y - a.y) * dy) / l2 : 0.0;
+  t = std::min(t1, std::max(t0, t));
+  const double px = a.x + t * dx - c.x, py = a.y + t * dy - c.y;
+  return px * px + py * py < rr * rr;
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  Args a;
+  if (!parse(argc, argv, &a))
+  {
+    usage();
+    return 2;
+  }
+  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  std::mt19937 rng(a.seed);
+  auto U = [&rng](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+
+  NavWorld world;
+  world.seabed_z = a.seabed;
+  world.safety_margin = 2.0;
+  world.seabed_clearance = 1.0;
+  world.surface_clearance = 0.0;
+  const double R = a.radius;
+  for (int k = 0, tries = 0; k < a.structures && tries < 100000; ++tries)
+  {
+    Cylinder c;
+    c.name = "bop" + std::to_string(k);
+    c.radius = U(3.0, 8.0);
+    c.x = U(0.0, a.area);
+    c.y = U(0.0, a.area);
+    c.z_top = a.seabed + U(10.0, std::min(40.0, -a.seabed - 2.0));
+    bool ok = true;
+    for (const Cylinder& o : world.cylinders)
+      ok = ok && std::hypot(c.x - o.x, c.y - o.y) > c.radius + o.radius + 2 * world.safety_margin + 4 * R;
+    if (!ok)
+      continue;
+    world.cylinders.push_back(c);
+    ++k;
+  }
+  // Horizontal clearance of a point from every inflated cylinder it is below the top of.
+  auto clearance = [&world](double x, double y, double z) {
+    double best = 1e300;
+    for (const Cylinder& c : world.cylinders)
+      if (z < c.z_top + world.safety_margin)
+        best = std::min(best, std::hypot(x - c.x, y - c.y) - c.radius - world.safety_margin);
+    return best;
+  };
+  std::vector<NavPoint> pts;
+  for (int k = 0, tries = 0; k < a.waypoints && tries < 100000; ++tries)
+  {
+    NavPoint p;
+    if (k % 2 == 0 && !world.cylinders.empty())
+    {
+      const Cylinder& c = world.cylinders[std::uniform_int_distribution<std::size_t>(0, world.cylinders.size() - 1)(rng)];
+      const double ang = U(-M_PI, M_PI), d = c.radius + world.safety_margin + U(R + 2.0, R + 30.0);
+      p = NavPoint{ c.x + d * std::cos(ang), c.y + d * std::sin(ang), U(a.seabed + 2.0, c.z_top - 1.0) };
+    }
+    else
+      p = NavPoint{ U(0.0, a.area), U(0.0, a.area), U(a.seabed + 2.0, -1.0) };
+    if (clearance(p.x, p.y, p.z) < R + 2.0)
+      continue;
+    pts.push_back(p);
+    ++k;
+  }
+
+  NavConfig cfg;
+  cfg.seed = a.seed;
+  cfg.time_budget = a.budget;
+  Navigator nav(world, cfg);
+  NavVehicle v{ "bench", a.speed, R, a.pitch };
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const MatrixResult m = nav.distanceMatrix(v, pts, a.budget);
+  const auto t1 = std::chrono::steady_clock::now();
+  const MatrixResult m2 = nav.distanceMatrix(v, pts, a.budget);
+  const auto t2 = std::chrono::steady_clock::now();
+  const double matrix_s = std::chrono::duration<double>(t1 - t0).count();
+  const double cached_s = std::chrono::duration<double>(t2 - t1).count();
+
+  // Baseline: the straight line.
+  const std::size_t n = pts.size();
+  int blocked = 0, steep = 0, reachable = 0, below_straight = 0;
+  double ratio_sum = 0.0, ratio_max = 0.0, len_sum = 0.0, straight_sum = 0.0;
+  bool same = true;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j)
+    {
+      if (i == j)
+        continue;
+      const NavPoint &p = pts[i], &q = pts[j];
+      const double h = std::hypot(q.x - p.x, q.y - p.y), dz = q.z - p.z;
+      const double straight = std::hypot(h, dz);
+      bool hit = false;
+      for (const Cylinder& c : world.cylinders)
+        hit = hit || segmentHits(p, q, c, world.safety_margin);
+      blocked += hit;
+      steep += std::fabs(dz) > std::tan(a.pitch) * h;
+      const double l = m.lengths[i * n + j];
+      same = same && l == m2.lengths[i * n + j];
+      if (l < 0)
+        continue;
+      ++reachable;
+      below_straight += l < straight - 1e-6;
+      ratio_sum += l / straight;
+      ratio_max = std::max(ratio_max, l / straight);
+      len_sum += l;
+      straight_sum += straight;
+    }
+  const long pairs = static_cast<long>(n) * (static_cast<long>(n) - 1);
+  const double mean_ratio = reachable ? ratio_sum / reachable : 0.0;
+  std::printf("navigation_bench: %zu waypoints, %zu structures, %ld ordered pairs, seed %u: matrix %.3f s "
+              "(%d direct, %d helix, %d sampled, %d unreachable); again from cache %.3f s (%d hits)\n",
+              n, world.cylinders.size(), pairs, a.seed, matrix_s, m.direct, m.helix, m.sampled, m.unreachable,
+              cached_s, m2.cache_hits);
+  std::printf("baseline straight line: %d of %ld pairs cross a structure, %d are steeper than the climb limit; "
+              "planned / straight length: mean %.4f, max %.3f, total %.4f\n",
+              blocked, pairs, steep, mean_ratio, ratio_max, straight_sum > 0 ? len_sum / straight_sum : 0.0);
+  std::printf("{\"waypoints\": %zu, \"structures\": %zu, \"pairs\": %ld, \"matrix_s\": %.4f, \"unreachable\": %d, "
+              "\"direct\": %d, \"helix\": %d, \"sampled\": %d, \"sampler_runs\": %ld, \"matrix_cached_s\": %.4f, "
+              "\"cache_hits\": %d, \"cached_identical\": %s, \"straight_blocked\": %d, \"straight_too_steep\": %d, "
+              "\"mean_length_ratio\": %.5f, \"max_length_ratio\": %.4f, \"below_straight\": %d, "
+              "\"seed\": %u, \"budget_s\": %.3g}\n",
+              n, world.cylinders.size(), pairs, matrix_s, m.unreachable, m.direct, m.helix, m.sampled,
+              nav.stats().sampler_runs, cached_s, m2.cache_hits, same ? "true" : "false", blocked, steep, mean_ratio,
+              ratio_max, below_straight, a.seed, a.budget);
+  return 0;
+}
