@@ -26,6 +26,7 @@ __all__ = [
     "parse_plan",
     "parse_last_plan",
     "format_plan",
+    "PLAN_DECIMALS",
     "merge_plans",
     "plan_makespan",
 ]
@@ -154,9 +155,22 @@ def parse_last_plan(text: str, source: str = "<plan>") -> List[TimedAction]:
     return blocks[-1] if blocks else []
 
 
-def format_plan(actions: Sequence[TimedAction]) -> str:
-    """IPC text, one ``%.3f: (name args) [%.3f]`` line per step."""
-    return "".join("%.3f: %s [%.3f]\n" % (a.start, a.pddl(), a.duration) for a in actions)
+#: decimals written by :func:`format_plan`. Three are not enough: Kairos
+#: separates dependent steps by 0.001 s, and rounding start and duration to
+#: 0.001 each makes a step start before the one it needs ends (measured on
+#: pddl/examples/experiment1.pddl: the rounded plan fails ``kairos validate``,
+#: the 6-decimal one passes).
+PLAN_DECIMALS = 6
+
+
+def format_plan(actions: Sequence[TimedAction], decimals: int = PLAN_DECIMALS) -> str:
+    """IPC text, one ``start: (name args) [duration]`` line per step.
+
+    Numbers carry ``decimals`` decimals (default 6, as Kairos prints them;
+    ``decimals=3`` gives the classic ``%.3f`` look).
+    """
+    fmt = "%%.%df: %%s [%%.%df]\n" % (decimals, decimals)
+    return "".join(fmt % (a.start, a.pddl(), a.duration) for a in actions)
 
 
 def merge_plans(plans: Mapping[str, Sequence[TimedAction]]) -> List[TimedAction]:

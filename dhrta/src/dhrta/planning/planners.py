@@ -7,11 +7,14 @@ process group is killed (see :mod:`dhrta.planning.process`).
 Planner specs accepted by :func:`make_planner`:
 
 ``portfolio`` (default)
-    ``kairos-fast`` first with a slice of the budget (never leaves a robot
-    without a plan when the fast strategy can find one), then the remaining
-    budget on improvers (Kairos anytime search, LPG-td quality runs); the plan
-    with the smallest makespan wins. If the fast strategy fails the others are
-    tried with what is left.
+    ``kairos-fast`` first with half the budget (never leaves a robot without
+    a plan when the fast strategy can find one), then improvers (Kairos
+    anytime search, stopping after 2 s without a better plan; LPG-td runs of
+    improving plans) for up to 4x the time the fast run took; the valid plan
+    with the smallest makespan wins. If the fast strategy fails the others
+    are tried with the whole rest of the budget.
+``portfolio-full``
+    the same, but the improvers get the whole remaining budget.
 ``kairos``
     ``kairos solve`` with its default search, anytime (plans FILE.1, FILE.2, ...).
 ``kairos-fast``
@@ -31,13 +34,27 @@ and two robots planning at once on a 2-core machine should not each ask for
 every core); LPG-td with ``-seed 0``. ``make_planner("kairos", seed=None)``
 gives the planner's own defaults.
 
-What the Kairos ``goals`` search does with goal order (measured on
-``test/python/data/planning``, kairos-planner 1.0.6): it does NOT serialise the
-goals in the order they are listed in ``:goal``. With goals listed
-``w3 w1 w2`` on a line of waypoints ``w0-w1-w2-w3`` it visited ``w1 w2 w3``
-(the nearest open goal first); see ``test_planners.py::test_goals_search_order``
-and the report for the full measurement. A caller that wants the
-allocation's visiting order kept cannot rely on the order of ``:goal``.
+What the Kairos ``goals`` search does with goal order (measured with
+kairos-planner 1.0.6 on ``test/python/data/planning/p_order.pddl``, one robot
+on a line, wb at -11, start at 0, wa at +10, wc at +30): it does NOT serialise
+the goals in the order they are listed in ``:goal``. For each of the listings
+``wb wa wc``, ``wc wa wb`` and ``wa wc wb`` it produced the same plan,
+``w0 -> wa -> wc -> wb`` (travel 71): greedily the goal that is cheapest to
+reach next from where the robot is, whatever the listing (the listed
+``wb wa wc`` would travel 52). So writing a robot's goals in the allocation's
+visiting order does not keep that order; the plan follows nearest-next instead
+(``test_planners.py::test_goals_search_ignores_listed_order`` pins this).
+
+Why the default portfolio improves only briefly (measured, 2-core machine,
+``pddl/examples``): on experiment1.pddl (17 goals, 4 AUVs) ``kairos-fast``
+found makespan 2117 in 0.06 s; Kairos' default anytime search reached only
+3514 in 20 s (4107 when stopped after 1 s without improvement, 7 s), ``goals``
+anytime found nothing better in 8 s, ``ff``/``ehc``/``lama-novelty`` 3775 /
+3990 / 4107, ``lama``/``eager-lama``/``novelty`` nothing in 8 s, and LPG-td
+nothing in 10 s; on small.pddl LPG-td's plan failed ``kairos validate``. An
+improvement phase that always takes the whole budget would mostly buy time,
+so ``portfolio`` bounds it by 4x the fast run's time and ``portfolio-full``
+is there for who wants the whole budget spent.
 """
 from __future__ import annotations
 
@@ -72,7 +89,7 @@ __all__ = [
 ]
 
 SOLVED, TIMEOUT, UNSOLVABLE, ERROR = "solved", "timeout", "unsolvable", "error"
-PLANNER_NAMES = ("portfolio", "kairos", "kairos-fast", "lpg", "lpg-quality")
+PLANNER_NAMES = ("portfolio", "portfolio-full", "kairos", "kairos-fast", "lpg", "lpg-quality")
 #: seconds a planner's own time limit is set below our hard deadline, so it
 #: normally stops by itself and leaves only complete plan files
 _SELF_STOP_MARGIN_S = 0.3
@@ -371,60 +388,86 @@ class PortfolioPlanner(Planner):
     """Fast first, then improve: never leaves a robot without a plan a fast strategy finds.
 
     1. ``fast`` (default ``kairos-fast``) gets ``fast_share`` of the budget
-       (at least ``min_fast_s``).
-    2. If it solved, each improver (default Kairos anytime search, then LPG-td
-       quality) runs in turn with what is left, at most ``improve_cap_s`` in all
-       (None: the whole remaining budget); the plan with the smallest makespan
-       is kept.
-    3. If it failed, the improvers are tried as fallbacks with the rest of the budget.
-    Every candidate is a complete plan its planner wrote; each improver works
-    in its own sub-directory of ``out_dir``.
+       (at least ``min_fast_s``). A proof of unsolvability ends the run.
+    2. Then each improver (default Kairos anytime search, then LPG-td runs of
+       improving plans) runs in turn with a fair share of the improvement
+       window. After a solved fast run that window is
+       ``min(remaining budget, improve_factor * fast run time, improve_cap_s)``
+       (``improve_factor=None``: the whole remaining budget, the
+       ``portfolio-full`` spec), and it is skipped when under ``min_improve_s``.
+       If the fast strategy failed the improvers are the fallbacks and share
+       the whole remaining budget.
+    3. Every candidate is a complete plan its planner wrote, checked with
+       ``kairos validate`` when ``validate`` is on (LPG-td prints plans that
+       fail it on our domain: measured on pddl/examples/small.pddl); the valid
+       plan with the smallest makespan wins, the earlier one on ties. Without
+       any valid candidate the best unvalidated plan is returned (the caller
+       validates the final plan anyway) and the message says so.
+    Each planner works in its own sub-directory of ``out_dir``.
     """
 
     def __init__(self, fast: Optional[Planner] = None, improvers: Optional[Sequence[Planner]] = None,
-                 fast_share: float = 0.5, min_fast_s: float = 2.0, improve_cap_s: Optional[float] = None,
+                 fast_share: float = 0.5, min_fast_s: float = 2.0, improve_factor: Optional[float] = 4.0,
+                 improve_cap_s: Optional[float] = None, min_improve_s: float = 0.5, validate: bool = True,
                  name: str = "portfolio"):
         self.name = name
         self.fast = fast or KairosPlanner("kairos-fast", search="goals", anytime=False)
         self.improvers = list(improvers) if improvers is not None else [
-            KairosPlanner("kairos", anytime=True, no_improvement_s=None),
+            KairosPlanner("kairos", anytime=True),
             LpgPlanner("lpg-quality", quality=True),
         ]
         self.fast_share = fast_share
         self.min_fast_s = min_fast_s
+        self.improve_factor = improve_factor
         self.improve_cap_s = improve_cap_s
+        self.min_improve_s = min_improve_s
+        self.validate = validate
+
+    def _check(self, domain: str, problem: str, res: PlanResult, end: float) -> Optional[bool]:
+        if not (self.validate and res.solved and res.plan_file):
+            return None
+        from .validate import validate_plan  # local: keeps the import graph flat
+        return validate_plan(domain, problem, res.plan_file, timeout_s=max(2.0, min(10.0, end - time.monotonic()))).valid
 
     def solve(self, domain: str, problem: str, out_dir: str, timeout_s: float) -> PlanResult:
         os.makedirs(out_dir, exist_ok=True)
         t0 = time.monotonic()
+        end = t0 + timeout_s
         fast_budget = min(timeout_s, max(self.min_fast_s, self.fast_share * timeout_s))
         first = self.fast.solve(domain, problem, os.path.join(out_dir, self.fast.name), fast_budget)
-        results = [first]
         if first.status == UNSOLVABLE:  # proved: no other strategy can do better
             return PlanResult(UNSOLVABLE, time_s=time.monotonic() - t0, planner=first.planner,
                               message=first.message)
-        end = t0 + timeout_s
-        if first.solved and self.improve_cap_s is not None:
-            end = min(end, time.monotonic() + self.improve_cap_s)
+        results = [(first, self._check(domain, problem, first, end))]
+        if first.solved:
+            window = end - time.monotonic()
+            if self.improve_factor is not None:
+                window = min(window, self.improve_factor * first.time_s)
+            if self.improve_cap_s is not None:
+                window = min(window, self.improve_cap_s)
+            end = time.monotonic() + (window if window >= self.min_improve_s else 0.0)
         for i, planner in enumerate(self.improvers):
             remaining = end - time.monotonic()
-            if remaining < 0.5:
+            if remaining < self.min_improve_s:
                 break
             share = remaining / (len(self.improvers) - i)  # split what is left fairly
-            results.append(planner.solve(domain, problem, os.path.join(out_dir, planner.name), share))
+            res = planner.solve(domain, problem, os.path.join(out_dir, planner.name), share)
+            results.append((res, self._check(domain, problem, res, t0 + timeout_s)))
         elapsed = time.monotonic() - t0
-        solved = [r for r in results if r.solved]
-        trail = "; ".join("%s: %s%s" % (r.planner, r.status, " %.3f" % r.makespan if r.solved else "")
-                          for r in results)
+        trail = "; ".join(
+            "%s: %s%s%s" % (r.planner, r.status, " %.3f" % r.makespan if r.solved else "",
+                            {True: " valid", False: " INVALID", None: ""}[v]) for r, v in results)
+        solved = [(r, v) for r, v in results if r.solved]
         if solved:
-            best = min(solved, key=lambda r: r.makespan)  # ties: the earlier (faster) one
-            res = _solved(best.actions, out_dir, elapsed, best.planner, trail)
-            return res
-        statuses = {r.status for r in results}
-        status = UNSOLVABLE if UNSOLVABLE in statuses else TIMEOUT if statuses == {TIMEOUT} else \
-            (TIMEOUT if TIMEOUT in statuses and ERROR not in statuses else ERROR)
+            valid = [r for r, v in solved if v is not False]
+            pool = valid or [r for r, _ in solved]
+            best = min(pool, key=lambda r: r.makespan)  # min keeps the earlier one on ties
+            note = "" if valid else " (no candidate passed kairos validate)"
+            return _solved(best.actions, out_dir, elapsed, best.planner, trail + note)
+        statuses = {r.status for r, _ in results}
+        status = TIMEOUT if statuses == {TIMEOUT} or (TIMEOUT in statuses and ERROR not in statuses) else ERROR
         return PlanResult(status, time_s=elapsed, planner=self.name,
-                          message=trail + "\n" + "\n".join(r.message for r in results if r.message))
+                          message=trail + "\n" + "\n".join(r.message for r, _ in results if r.message))
 
 
 def make_planner(spec: str = "portfolio", seed: Optional[int] = 0) -> Planner:
@@ -436,11 +479,12 @@ def make_planner(spec: str = "portfolio", seed: Optional[int] = 0) -> Planner:
     """
     spec = (spec or "portfolio").strip()
     threads = 1 if seed is not None else None
-    if spec == "portfolio":
+    if spec in ("portfolio", "portfolio-full"):
         return PortfolioPlanner(
             fast=KairosPlanner("kairos-fast", search="goals", anytime=False, threads=threads, seed=seed),
-            improvers=[KairosPlanner("kairos", anytime=True, threads=threads, seed=seed),
-                       LpgPlanner("lpg-quality", quality=True, seed=seed)])
+            improvers=[KairosPlanner("kairos", anytime=True, threads=threads, seed=seed, no_improvement_s=2.0),
+                       LpgPlanner("lpg-quality", quality=True, seed=seed)],
+            improve_factor=4.0 if spec == "portfolio" else None, name=spec)
     if spec == "kairos":
         return KairosPlanner("kairos", anytime=True, threads=threads, seed=seed)
     if spec == "kairos-fast":
