@@ -4,7 +4,9 @@
 ;; Capabilities are static predicates over the robot and one of its sensor or
 ;; actuator objects (equipped_for_* ?auv ?device); the six task actions carry
 ;; the durations of Table 1 of the paper.  Navigation takes distance/speed and
-;; uses distance*energy_per_metre of energy; refuel at a dock fills the battery;
+;; uses distance*energy_per_metre of energy, and may start only if the robot
+;; keeps enough energy to reach a dock from its destination (dock_distance, a
+;; return-to-dock reserve); refuel at a dock fills the battery;
 ;; every sensing action records one unit of data, bounded by data_capacity, and
 ;; broadcast_data at a surface point empties the buffer.  A valve can be turned
 ;; only after it was inspected.  poi_available lets problems give a point a time
@@ -48,15 +50,18 @@
     (energy_per_metre ?auv - auv)
     (recharge_rate ?auv - auv)                   ; energy units per second
     (data ?auv - auv)                            ; recorded data sets
-    (data_capacity ?auv - auv))
+    (data_capacity ?auv - auv)
+    (dock_distance ?wp - waypoint))              ; metres to the nearest recharge point
 
   (:durative-action navigation
     :parameters (?auv - auv ?from - waypoint ?to - waypoint)
     :duration (= ?duration (/ (distance ?from ?to) (speed ?auv)))
     :condition (and (at start (at ?auv ?from))
                     (at start (available ?auv))
+                    ;; keep the reserve to reach a dock from ?to: no dead ends
                     (at start (>= (energy ?auv)
-                                  (* (distance ?from ?to) (energy_per_metre ?auv)))))
+                                  (* (+ (distance ?from ?to) (dock_distance ?to))
+                                     (energy_per_metre ?auv)))))
     :effect (and (at start (not (at ?auv ?from)))
                  (at start (not (available ?auv)))
                  (at start (decrease (energy ?auv)
