@@ -323,8 +323,12 @@ class LpgPlanner(Planner):
             return PlanResult(TIMEOUT, time_s=res.time_s, planner=self.name,
                               message="%s: no plan within %.1f s (process group killed)" % (self.name, timeout_s))
         text = res.stdout + res.stderr
-        if re.search(r"unsolvable|no solution|goals? .*unreachable|not reachable", text, re.I) and res.returncode in (0, 1):
+        if re.search(r"unsolvable|no solution|can not be reached|not reachable", text, re.I) and res.returncode in (0, 1):
             return PlanResult(UNSOLVABLE, time_s=res.time_s, planner=self.name, message=tail(text, 8))
+        if res.returncode == 0 and not res.stderr.strip():
+            # LPG-td ends quietly with exit 0 when its -cputime runs out.
+            return PlanResult(TIMEOUT, time_s=res.time_s, planner=self.name,
+                              message="%s: no plan within %.1f s" % (self.name, timeout_s))
         return _failure(res, self.name, timeout_s, "found no plan")
 
 

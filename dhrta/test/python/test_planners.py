@@ -1,0 +1,262 @@
+"""Planner interface: spec parsing, hard deadlines, crashes, templates, kairos, plan_many."""
+import json
+import os
+import shlex
+import sys
+import time
+
+import pytest
+
+from dhrta.planning import planners
+from dhrta.planning.plan import TimedAction, parse_plan
+from dhrta.planning.planners import (CommandPlanner, KairosPlanner, LpgPlanner, Planner, PlanJob, PlanResult,
+                                     PortfolioPlanner, make_planner, plan_many)
+from dhrta.planning.process import run_child
+from dhrta.planning.validate import validate_plan
+
+DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "planning")
+DOMAIN = os.path.join(DATA, "domain.pddl")
+ONE = os.path.join(DATA, "p_one.pddl")
+PY = shlex.quote(sys.executable)
+
+
+def pid_alive(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    # A zombie still answers kill 0; it is gone as a process once it is a zombie.
+    try:
+        with open("/proc/%d/stat" % pid) as f:
+            return f.read().split(")")[-1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+def wait_gone(pid, seconds=5.0):
+    end = time.monotonic() + seconds
+    while pid_alive(pid) and time.monotonic() < end:
+        time.sleep(0.05)
+    return not pid_alive(pid)
+
+
+@pytest.mark.parametrize("spec,cls", [("portfolio", PortfolioPlanner), ("", PortfolioPlanner),
+                                      ("portfolio-full", PortfolioPlanner), ("kairos", KairosPlanner),
+                                      ("kairos-fast", KairosPlanner), ("lpg", LpgPlanner),
+                                      ("lpg-quality", LpgPlanner),
+                                      ("optic-clp -N {domain} {problem}", CommandPlanner)])
+def test_make_planner_names(spec, cls):
+    planner = make_planner(spec)
+    assert isinstance(planner, cls) and isinstance(planner, Planner)
+
+
+def test_make_planner_kairos_fast_argv_is_goals_no_anytime_and_deterministic():
+    argv = make_planner("kairos-fast").argv(DOMAIN, ONE, "/tmp/x.plan", 10.0)
+    assert argv[1] == "solve"
+    assert argv[argv.index("--search") + 1] == "goals" and "--no-anytime" in argv
+    assert argv[argv.index("--threads") + 1] == "1" and argv[argv.index("--seed") + 1] == "0"
+    assert float(argv[argv.index("--timeout") + 1]) < 10.0  # stops itself before our hard deadline
+    assert "--seed" not in make_planner("kairos", seed=None).argv(DOMAIN, ONE, "/tmp/x.plan", 10.0)
+
+
+def test_make_planner_unknown_name_lists_valid_ones():
+    with pytest.raises(ValueError) as err:
+        make_planner("fastdownward")
+    msg = str(err.value)
+    assert "'fastdownward'" in msg
+    for name in ("portfolio", "kairos", "kairos-fast", "lpg"):
+        assert name in msg
+
+
+@pytest.mark.parametrize("template", ["popf {domain}", "{domain} {problem} 'unclosed", "{problem}"])
+def test_bad_templates(template):
+    with pytest.raises(ValueError):
+        make_planner(template)
+
+
+def test_timeout_kills_the_whole_process_group(tmp_path):
+    pidfile = tmp_path / "grandchild.pid"
+    planner = make_planner("%s %s %s {domain} {problem}" % (PY, shlex.quote(os.path.join(DATA, "fake_sleeper.py")),
+                                                            shlex.quote(str(pidfile))))
+    res = planner.solve(DOMAIN, ONE, str(tmp_path / "out"), 2.0)
+    assert res.status == "timeout"
+    assert res.actions == [] and res.plan_file is None
+    assert pidfile.exists(), "the fake planner did not start its grandchild"
+    grandchild = int(pidfile.read_text())
+    assert wait_gone(grandchild), "grandchild %d survived the timeout" % grandchild
+
+
+def test_timeout_escalates_to_sigkill(tmp_path):
+    marker = tmp_path / "started"
+    res = run_child([sys.executable, os.path.join(DATA, "fake_stubborn.py"), str(marker)], 1.5, str(tmp_path),
+                    grace_s=0.5)
+    assert res.timed_out and marker.exists()
+    assert res.returncode == -9  # SIGTERM was ignored, SIGKILL ended it
+    assert not pid_alive(res.pid)
+
+
+def test_crashing_planner_reports_error_with_stderr_tail(tmp_path):
+    planner = make_planner("%s %s {domain} {problem}" % (PY, shlex.quote(os.path.join(DATA, "fake_crash.py"))))
+    res = planner.solve(DOMAIN, ONE, str(tmp_path), 10.0)
+    assert res.status == "error"
+    assert "exit 3" in res.message
+    assert "fatal: planner exploded" in res.message
+    assert "diagnostic line 39" in res.message
+    assert "diagnostic line 5\n" not in res.message  # only the tail
+    assert res.plan_file is None
+
+
+def test_missing_binary_is_a_clear_error(tmp_path):
+    res = make_planner("/nonexistent/planner-xyz {domain} {problem}").solve(DOMAIN, ONE, str(tmp_path), 5.0)
+    assert res.status == "error"
+    assert "/nonexistent/planner-xyz" in res.message and "not found" in res.message
+    res = KairosPlanner(binary="/nonexistent/kairos").solve(DOMAIN, ONE, str(tmp_path), 5.0)
+    assert res.status == "error" and "not found" in res.message
+    res = LpgPlanner(binary="/nonexistent/lpg").solve(DOMAIN, ONE, str(tmp_path), 5.0)
+    assert res.status == "error" and "not found" in res.message
+
+
+def test_template_words_are_argv_not_shell(tmp_path):
+    """Paths with spaces and ';' stay one argv word; nothing goes through a shell."""
+    weird = tmp_path / "dir with space; touch PWNED"
+    weird.mkdir()
+    domain = weird / "d; rm -rf x.pddl"
+    problem = weird / "p $(echo hi).pddl"
+    domain.write_text(open(DOMAIN).read())
+    problem.write_text(open(ONE).read())
+    record = tmp_path / "argv.json"
+    out = weird / "out"
+    planner = make_planner("%s %s %s {domain} {problem} {plan}" % (
+        PY, shlex.quote(os.path.join(DATA, "fake_plan.py")), shlex.quote(str(record))))
+    res = planner.solve(str(domain), str(problem), str(out), 10.0)
+    argv = json.loads(record.read_text())
+    assert argv[1:] == [str(domain), str(problem), str(out / "command.plan")]
+    assert not (tmp_path / "PWNED").exists() and not os.path.exists("PWNED")
+    assert res.status == "solved"
+    assert [a.name for a in res.actions] == ["navigate", "take-image"]
+    assert res.plan_file == str(out / "plan.txt")
+    assert parse_plan(open(res.plan_file).read()) == res.actions
+
+
+def test_template_plan_from_stdout_takes_the_last_plan(tmp_path):
+    record = tmp_path / "argv.json"
+    planner = make_planner("%s %s %s {domain} {problem}" % (
+        PY, shlex.quote(os.path.join(DATA, "fake_plan.py")), shlex.quote(str(record))))
+    res = planner.solve(DOMAIN, ONE, str(tmp_path / "o"), 10.0)
+    assert res.status == "solved"
+    assert res.actions[0] == TimedAction(0.0, "navigate", ("r1", "w0", "w1"), 10.0)  # the better, later plan
+    assert res.makespan == 20.0
+
+
+def test_kairos_fast_solves_and_plan_validates(tmp_path):
+    res = make_planner("kairos-fast").solve(DOMAIN, ONE, str(tmp_path), 20.0)
+    assert res.status == "solved", res.message
+    assert res.plan_file == str(tmp_path / "plan.txt")
+    assert res.makespan == pytest.approx(60.0, abs=0.01)
+    assert validate_plan(DOMAIN, ONE, res.plan_file).valid
+    # every file the run made is inside out_dir
+    assert all(os.path.dirname(os.path.join(str(tmp_path), f)) == str(tmp_path) for f in os.listdir(tmp_path))
+
+
+def test_kairos_unsolvable(tmp_path):
+    res = make_planner("portfolio").solve(DOMAIN, os.path.join(DATA, "p_unsolvable.pddl"), str(tmp_path), 10.0)
+    assert res.status == "unsolvable"
+    assert "imaged w1" in res.message
+    assert not (tmp_path / "plan.txt").exists()
+
+
+def test_goals_search_ignores_listed_order(tmp_path):
+    """Pins what planners.py documents: Kairos' goals search visits nearest-next."""
+    res = make_planner("kairos-fast").solve(DOMAIN, os.path.join(DATA, "p_order.pddl"), str(tmp_path), 20.0)
+    assert res.status == "solved", res.message
+    visits = [a.args[2] for a in res.actions if a.name == "navigate"]
+    assert visits == ["wa", "wc", "wb"]  # listed order was wb, wa, wc
+
+
+class _Fake(Planner):
+    def __init__(self, name, result_makespan=None, status="solved"):
+        self.name = name
+        self.makespan = result_makespan
+        self.status = status
+        self.calls = []
+
+    def solve(self, domain, problem, out_dir, timeout_s):
+        self.calls.append(timeout_s)
+        os.makedirs(out_dir, exist_ok=True)
+        if self.status != "solved":
+            return PlanResult(self.status, planner=self.name, message="%s failed" % self.name, time_s=0.01)
+        actions = [TimedAction(0.0, "navigate", ("r1", "w0", "w1"), self.makespan)]
+        path = os.path.join(out_dir, "plan.txt")
+        with open(path, "w") as f:
+            f.write("0: (navigate r1 w0 w1) [%f]\n" % self.makespan)
+        return PlanResult("solved", actions, path, self.makespan, 0.01, self.name, "")
+
+
+def test_portfolio_falls_back_when_fast_fails(tmp_path):
+    fast = _Fake("fast", status="timeout")
+    slow = _Fake("slow", 42.0)
+    res = PortfolioPlanner(fast=fast, improvers=[slow], validate=False).solve(DOMAIN, ONE, str(tmp_path), 4.0)
+    assert res.status == "solved" and res.planner == "slow" and res.makespan == 42.0
+    assert slow.calls and slow.calls[0] > 1.0  # the fallback gets the rest of the budget
+    assert (tmp_path / "plan.txt").exists()
+
+
+def test_portfolio_keeps_best_valid_plan(tmp_path):
+    fast = _Fake("fast", 30.0)
+    better = _Fake("better", 20.0)
+    worse = _Fake("worse", 50.0)
+    p = PortfolioPlanner(fast=fast, improvers=[worse, better], improve_factor=None, validate=False)
+    res = p.solve(DOMAIN, ONE, str(tmp_path), 4.0)
+    assert res.status == "solved" and res.planner == "better" and res.makespan == 20.0
+    # the improvers' candidates are invalid for the real problem: validation keeps the fast one out too,
+    # so with validation the least-bad unvalidated plan is returned and the message says so
+    res = PortfolioPlanner(fast=_Fake("fast", 30.0), improvers=[_Fake("better", 20.0)], improve_factor=None) \
+        .solve(DOMAIN, ONE, str(tmp_path / "v"), 4.0)
+    assert res.status == "solved" and "no candidate passed kairos validate" in res.message
+
+
+def test_portfolio_real_planners_validate(tmp_path):
+    res = make_planner("portfolio").solve(DOMAIN, ONE, str(tmp_path), 10.0)
+    assert res.status == "solved", res.message
+    assert res.planner == "kairos-fast" and "valid" in res.message
+    assert validate_plan(DOMAIN, ONE, res.plan_file).valid
+
+
+def test_plan_many_separate_dirs_all_results(tmp_path):
+    jobs = [PlanJob("r%d" % i, DOMAIN, ONE if i != 2 else os.path.join(DATA, "p_unsolvable.pddl"),
+                    str(tmp_path / ("r%d" % i))) for i in range(4)]
+    results = plan_many(jobs, make_planner("kairos-fast"), 20.0)
+    assert sorted(results) == ["r0", "r1", "r2", "r3"]
+    for i in (0, 1, 3):
+        r = results["r%d" % i]
+        assert r.status == "solved" and r.plan_file == str(tmp_path / ("r%d" % i) / "plan.txt")
+        assert validate_plan(DOMAIN, ONE, r.plan_file).valid
+    assert results["r2"].status == "unsolvable"
+
+
+def test_plan_many_rejects_shared_out_dir(tmp_path):
+    with pytest.raises(ValueError):
+        plan_many([PlanJob("a", DOMAIN, ONE, str(tmp_path)), PlanJob("b", DOMAIN, ONE, str(tmp_path))],
+                  make_planner("kairos-fast"), 5.0)
+    assert plan_many([], make_planner("kairos-fast"), 5.0) == {}
+
+
+def test_plan_many_contains_a_raising_planner(tmp_path):
+    class Boom(Planner):
+        name = "boom"
+
+        def solve(self, domain, problem, out_dir, timeout_s):
+            raise RuntimeError("bug")
+
+    res = plan_many([PlanJob("a", DOMAIN, ONE, str(tmp_path / "a"))], Boom(), 1.0, workers=1)
+    assert res["a"].status == "error" and "bug" in res["a"].message
+
+
+def test_plan_many_timeouts_in_parallel_leave_no_grandchildren(tmp_path):
+    jobs = [PlanJob("r%d" % i, DOMAIN, ONE, str(tmp_path / ("r%d" % i))) for i in range(2)]
+    planner = make_planner("%s %s {plan} {domain} {problem}" % (PY, shlex.quote(os.path.join(DATA, "fake_sleeper.py"))))
+    results = plan_many(jobs, planner, 1.5)
+    assert {r.status for r in results.values()} == {"timeout"}
+    for i in range(2):
+        pid = int((tmp_path / ("r%d" % i) / "command.plan").read_text())
+        assert wait_gone(pid)
