@@ -76,7 +76,7 @@ struct NavConfig
   double time_budget = 1.0;        ///< default sampling budget per query, s
   std::uint32_t seed = 1;          ///< base seed; each query derives its own from it
   std::size_t cache_size = 200000; ///< max cached queries (LRU); 0 disables the cache
-  double check_resolution = 0.25;  ///< collision-check step along a path, m
+  double check_resolution = 0.25;  ///< state-check step of the sampler's motion validator, m
   double cache_rounding = 0.01;    ///< cache keys: positions rounded to this (m), yaw to 1e-4 rad
   double local_margin = 60.0;      ///< sampling box = bbox(start, goal) + this + 6 R, m
   int max_shortcut_checks = 400;   ///< edge checks the greedy shortcut may spend
@@ -208,8 +208,9 @@ public:
   /// Whether a position is valid; on false `why` (if given) gets the reason.
   bool isValid(double x, double y, double z, std::string* why = nullptr) const;
 
-  /// Whether every state of `path`, checked every config().check_resolution m, is
-  /// valid and every primitive within max_pitch (turning radius holds by construction).
+  /// Whether `path` is valid: every primitive within max_pitch (the turning radius holds
+  /// by construction), depth bounds, and the exact (analytic, not sampled) minimum
+  /// distance of every line/arc to every cylinder it passes below the top of.
   bool isPathValid(const NavPath& path, double max_pitch) const;
 
   /// Dense poses along `path` every `resolution` m of 3-D length (plus the end pose).

@@ -32,9 +32,6 @@ namespace nav
 namespace
 {
 constexpr double kEps = 1e-9;
-/// Interior path samples are checked against cylinders inflated by this much more, so
-/// that states between two check samples cannot cut into the margin.
-constexpr double kInteriorInflation = 0.01;
 
 double wrapAngle(double a)
 {
@@ -70,6 +67,50 @@ std::uint32_t fnv1a(const std::string& s)
     h *= 16777619u;
   }
   return h;
+}
+
+/// Exact minimum horizontal distance from (cx, cy) to the part of primitive `prim`
+/// (leaving `from`, radius r) that lies below z_limit; +inf when no part is below.
+double minClearance(const NavPose& from, const Primitive& prim, double r, double cx, double cy, double z_limit)
+{
+  const double lh = prim.length_h;
+  double lo = 0.0, hi = lh;
+  if (std::fabs(prim.dz) < 1e-12 || lh <= kEps)
+  {
+    if (std::min(from.z, from.z + prim.dz) >= z_limit)
+      return std::numeric_limits<double>::infinity();
+  }
+  else
+  {
+    const double cross = (z_limit - from.z) * lh / prim.dz;  // where z(s) == z_limit
+    if (prim.dz > 0)
+      hi = std::min(hi, cross);
+    else
+      lo = std::max(lo, cross);
+    if (lo > hi)
+      return std::numeric_limits<double>::infinity();
+  }
+  const NavPose a = advance(from, prim, r, lo);
+  const NavPose b = advance(from, prim, r, hi);
+  const double ends = std::min(std::hypot(a.x - cx, a.y - cy), std::hypot(b.x - cx, b.y - cy));
+  if (prim.type == 'S')
+  {
+    const double ux = std::cos(from.yaw), uy = std::sin(from.yaw);
+    const double t = std::min(hi, std::max(lo, (cx - from.x) * ux + (cy - from.y) * uy));
+    return std::hypot(from.x + t * ux - cx, from.y + t * uy - cy);
+  }
+  // Arc: centre of the turning circle and the polar angle of the arc's points on it.
+  const double sgn = prim.type == 'L' ? 1.0 : -1.0;
+  const double ax = from.x - sgn * r * std::sin(from.yaw), ay = from.y + sgn * r * std::cos(from.yaw);
+  const double phi_lo = std::atan2(a.y - ay, a.x - ax);
+  const double phi_q = std::atan2(cy - ay, cx - ax);
+  double delta = sgn * (phi_q - phi_lo);  // angle travelled from `lo` to the closest point
+  delta = std::fmod(delta, 2.0 * M_PI);
+  if (delta < 0)
+    delta += 2.0 * M_PI;
+  if (delta * r <= hi - lo)
+    return std::fabs(std::hypot(cx - ax, cy - ay) - r);
+  return ends;
 }
 
 // ---------- OMPL plumbing -----------------------------------------------------------
@@ -409,47 +450,23 @@ bool Navigator::isPathValid(const NavPath& path, double max_pitch) const
   const double zhi = -world_.surface_clearance;
   if (!isValid(path.start.x, path.start.y, path.start.z))
     return false;
-  std::vector<const Cylinder*> near;
   NavPose cur = path.start;
-  const std::size_t n_prims = path.primitives.size();
-  for (std::size_t k = 0; k < n_prims; ++k)
+  for (const Primitive& prim : path.primitives)
   {
-    const Primitive& prim = path.primitives[k];
     if (!climbOk(prim, tan_pitch))
       return false;
     const NavPose end = advance(cur, prim, path.turning_radius, prim.length_h);
+    // Depth is linear along a primitive: its end points bound it.
     if (std::min(cur.z, end.z) < zlo - kEps || std::max(cur.z, end.z) > zhi + kEps)
       return false;
-    // Prune: the primitive stays within horizontal distance length_h of its start.
-    near.clear();
-    const double zmin = std::min(cur.z, end.z);
     for (const Cylinder& c : world_.cylinders)
     {
-      const double r = c.radius + world_.safety_margin + kInteriorInflation;
-      if (zmin >= c.z_top + world_.safety_margin + kInteriorInflation)
+      const double rr = c.radius + world_.safety_margin;
+      // Quick prune: a primitive stays within horizontal distance length_h of its start.
+      if (std::hypot(c.x - cur.x, c.y - cur.y) - rr > prim.length_h)
         continue;
-      if (std::hypot(c.x - cur.x, c.y - cur.y) - r > prim.length_h)
-        continue;
-      near.push_back(&c);
-    }
-    if (!near.empty())
-    {
-      const double l3 = std::hypot(prim.length_h, prim.dz);
-      const int n = std::max(1, static_cast<int>(std::ceil(l3 / config_.check_resolution)));
-      const bool last_prim = k + 1 == n_prims;
-      for (int i = 1; i <= n; ++i)
-      {
-        const NavPose p = advance(cur, prim, path.turning_radius, prim.length_h * i / n);
-        // The goal itself is checked exactly (no extra inflation), like the start.
-        const double infl = (last_prim && i == n) ? 0.0 : kInteriorInflation;
-        for (const Cylinder* c : near)
-        {
-          const double r = c->radius + world_.safety_margin + infl;
-          if (p.z < c->z_top + world_.safety_margin + infl &&
-              (p.x - c->x) * (p.x - c->x) + (p.y - c->y) * (p.y - c->y) < r * r)
-            return false;
-        }
-      }
+      if (minClearance(cur, prim, path.turning_radius, c.x, c.y, c.z_top + world_.safety_margin) < rr - kEps)
+        return false;
     }
     cur = end;
   }
