@@ -630,3 +630,29 @@ def _label(caps: Capabilities) -> None:
                 caps.robot_capabilities[r].append(label)
     for r in caps.robot_capabilities:
         caps.robot_capabilities[r].sort()
+
+
+def robot_speeds(domain: Domain, problem: Problem, caps: Capabilities,
+                 distances: Dict[Tuple[str, str], float]) -> Dict[str, float]:
+    """Speed of every robot (metres per second) read off the mover action's
+    duration: ``distance(a, b) / duration(move r a b)`` for a pair with a known
+    distance.  1.0 where it cannot be told (no mover, constant duration)."""
+    out = {r: 1.0 for r in caps.robots}
+    a = domain.action(caps.mover_action) if caps.mover_action else None
+    if a is None or not distances:
+        return out
+    an = Analyzer(domain, problem, caps.robot_type)
+    add = next((l for p, l in effect_literals(a.effect) if p and l[0] == caps.at_predicate), None)
+    dele = next((l for p, l in effect_literals(a.effect) if not p and l[0] == caps.at_predicate), None)
+    if add is None or dele is None:
+        return out
+    ri, li = caps.at_positions
+    rp, to_v, from_v = add[1 + ri], add[1 + li], dele[1 + li]
+    (wa, wb), dist = max(distances.items(), key=lambda kv: kv[1])
+    if dist <= 0:
+        return out
+    for r in caps.robots:
+        d = an.duration(a, {rp: r, from_v: wa, to_v: wb})
+        if d and d > 0:
+            out[r] = dist / d
+    return out

@@ -1,0 +1,173 @@
+"""Python side of the DHRTA allocation: builds the mission the C++ core takes from
+a PDDL problem's analysis, runs ``dhrta_allocate`` as a child process with a
+hard deadline, and reads its result.  No ROS inside.
+
+The binary is found through ``$DHRTA_ALLOCATE``, else ``lib/dhrta/dhrta_allocate``
+beside each entry of ``$CMAKE_PREFIX_PATH`` (a sourced devel space), else the
+workspace's ``devel/lib/dhrta``.
+"""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import tempfile
+from dataclasses import dataclass, field
+from typing import Dict, List, Mapping, Optional, Sequence
+
+from .capabilities import Capabilities
+
+_WORKSPACE = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
+
+
+class AllocationError(RuntimeError):
+    """dhrta_allocate is missing, failed, or rejected its input."""
+
+
+def find_allocator(env: Optional[Mapping[str, str]] = None) -> Optional[str]:
+    """Path of the dhrta_allocate binary, or None when it is not built."""
+    env = os.environ if env is None else env
+    cand: List[str] = []
+    if env.get("DHRTA_ALLOCATE"):
+        cand.append(env["DHRTA_ALLOCATE"])
+    for prefix in (env.get("CMAKE_PREFIX_PATH") or "").split(os.pathsep):
+        if prefix:
+            cand.append(os.path.join(prefix, "lib", "dhrta", "dhrta_allocate"))
+            cand.append(os.path.join(prefix, "..", "lib", "dhrta", "dhrta_allocate"))
+    cand.append(os.path.join(_WORKSPACE, "devel", "lib", "dhrta", "dhrta_allocate"))
+    for c in cand:
+        if os.path.isfile(c) and os.access(c, os.X_OK):
+            return os.path.abspath(c)
+    return None
+
+
+@dataclass
+class RobotAllocation:
+    name: str
+    goals: List[str]                 # allocation goal names, in visiting order
+    makespan: float = 0.0
+    travel: float = 0.0
+    region: Optional[int] = None
+
+
+@dataclass
+class Allocation:
+    robots: Dict[str, RobotAllocation]
+    unallocated: List[Dict[str, str]] = field(default_factory=list)  # {"goal", "reason"}
+    estimated_makespan: float = 0.0
+    estimated_makespan_before_improvement: float = 0.0
+    allocation_s: float = 0.0
+    raw: dict = field(default_factory=dict)
+
+    def goal_robot(self) -> Dict[str, str]:
+        return {g: r.name for r in self.robots.values() for g in r.goals}
+
+
+def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
+                  starts: Mapping[str, Optional[str]], speeds: Mapping[str, float],
+                  travel_names: Optional[Sequence[str]] = None,
+                  travel_distance: Optional[Sequence[Sequence[Optional[float]]]] = None,
+                  gamma: float = 0.45, improve: bool = True):
+    """The dhrta_allocate input for the goals of ``caps`` (dependent goals grouped
+    into one allocation goal, named after its last member).
+
+    Returns ``(mission, groups, skipped)``: ``groups`` maps each allocation goal
+    name to its member goal names (dependency order); ``skipped`` lists
+    ``{"goal", "reason"}`` for goals that cannot be sent (no capable robot, no position).
+    """
+    skipped: List[Dict[str, str]] = []
+    goals = []
+    groups: Dict[str, List[str]] = {}
+    for members in caps.groups():
+        infos = [caps.goal(n) for n in members]
+        bad = next((g for g in infos if not g.robots), None)
+        if bad is not None:
+            for g in infos:
+                skipped.append({"goal": g.name, "reason": bad.reason if g is bad else
+                                f"depends on {bad.name}: {bad.reason}"})
+            continue
+        wp = next((g.waypoint for g in infos if g.waypoint), None)
+        if wp is None or wp not in positions:
+            for g in infos:
+                skipped.append({"goal": g.name, "reason": "cannot locate the goal: no waypoint "
+                                "argument and no (at robot waypoint) precondition with a known position"})
+            continue
+        last = infos[-1]
+        common = set(last.robots)
+        duration = sum(min(g.durations[r] for r in common) for g in infos)
+        goals.append({"name": last.name, "type": last.predicate, "waypoint": wp,
+                      "position": [float(v) for v in positions[wp]],
+                      "capability": last.capability, "duration": float(duration)})
+        groups[last.name] = list(members)
+    robots = []
+    for r in caps.robots:
+        entry = {"name": r, "capabilities": list(caps.robot_capabilities.get(r, [])),
+                 "speed": float(speeds.get(r, 1.0) or 1.0)}
+        s = starts.get(r)
+        if s is not None and s in positions:
+            entry["start"] = [float(v) for v in positions[s]]
+            if travel_names is not None and s in travel_names:
+                entry["start_waypoint"] = s
+        else:
+            entry["start"] = [0.0, 0.0, 0.0]
+        robots.append(entry)
+    mission = {"robots": robots, "goals": goals,
+               "waypoints": {n: [float(v) for v in p] for n, p in positions.items()},
+               "settings": {"gamma": float(gamma), "improve": bool(improve)}}
+    if travel_names is not None and travel_distance is not None:
+        mission["travel"] = {"waypoints": list(travel_names),
+                             "distance": [[-1.0 if v is None else float(v) for v in row]
+                                          for row in travel_distance]}
+    return mission, groups, skipped
+
+
+def run_allocator(mission: dict, binary: Optional[str] = None, timeout_s: float = 60.0,
+                  gamma: Optional[float] = None, seed: Optional[int] = None,
+                  improve: bool = True, workdir: Optional[str] = None) -> Allocation:
+    """Run dhrta_allocate on ``mission``; AllocationError on any failure."""
+    binary = binary or find_allocator()
+    if binary is None:
+        raise AllocationError("dhrta_allocate is not built: run `make build` (or set "
+                              "DHRTA_ALLOCATE to the binary, or source a devel space)")
+    if not mission.get("goals"):
+        return Allocation(robots={r["name"]: RobotAllocation(r["name"], []) for r in mission["robots"]})
+    with tempfile.TemporaryDirectory(prefix="dhrta_alloc_", dir=workdir) as tmp:
+        inp = os.path.join(tmp, "mission.json")
+        out = os.path.join(tmp, "allocation.json")
+        with open(inp, "w", encoding="utf-8") as fh:
+            json.dump(mission, fh)
+        argv = [binary, "--mission", inp, "--json", "--out", out]
+        if gamma is not None:
+            argv += ["--gamma", repr(float(gamma))]
+        if seed is not None:
+            argv += ["--seed", str(int(seed))]
+        if not improve:
+            argv.append("--no-improve")
+        try:
+            proc = subprocess.run(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                  timeout=timeout_s, text=True)
+        except subprocess.TimeoutExpired:
+            raise AllocationError(f"dhrta_allocate did not finish in {timeout_s:g} s") from None
+        except OSError as exc:
+            raise AllocationError(f"cannot run {binary}: {exc}") from exc
+        if proc.returncode != 0:
+            tail = "\n".join(proc.stderr.strip().splitlines()[-10:])
+            raise AllocationError(f"dhrta_allocate failed (exit {proc.returncode}): {tail}")
+        try:
+            with open(out, encoding="utf-8") as fh:
+                raw = json.load(fh)
+        except (OSError, ValueError) as exc:
+            raise AllocationError(f"dhrta_allocate wrote no readable result: {exc}") from exc
+    robots = {}
+    for r in raw.get("robots", []):
+        robots[r["name"]] = RobotAllocation(name=r["name"], goals=list(r.get("goals") or []),
+                                            makespan=float(r.get("makespan") or 0.0),
+                                            travel=float(r.get("travel") or 0.0),
+                                            region=r.get("region"))
+    for r in mission["robots"]:
+        robots.setdefault(r["name"], RobotAllocation(r["name"], []))
+    return Allocation(robots=robots, unallocated=list(raw.get("unallocated") or []),
+                      estimated_makespan=float(raw.get("estimated_makespan") or 0.0),
+                      estimated_makespan_before_improvement=float(
+                          raw.get("estimated_makespan_before_improvement") or 0.0),
+                      allocation_s=float(raw.get("allocation_s") or 0.0), raw=raw)

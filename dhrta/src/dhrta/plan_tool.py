@@ -1,0 +1,391 @@
+"""dhrta_plan: plan a multi-robot PDDL 2.1 problem the DHRTA way (allocate the
+goals, then every robot plans its own goals, in parallel) or centralised.
+
+Usage (also ``python -m dhrta.plan_tool``)::
+
+  dhrta_plan --domain D --problem P --out DIR [--waypoints W.csv]
+             [--mode dhrta|centralised] [--planner NAME|TEMPLATE] [--timeout S]
+             [--gamma G] [--robot-type T] [--capabilities YAML]
+             [--strategy sequenced|whole] [--batch N] [--json]
+
+No ROS inside; the script ``dhrta/scripts/dhrta_plan`` calls :func:`main`.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+from typing import Dict, List, Optional, Sequence, TextIO, Tuple
+
+from .allocation import AllocationError, build_mission, find_allocator, run_allocator
+from .capabilities import CapabilityError, infer_capabilities, robot_speeds
+from .pddl import PddlError, read_domain, read_problem, write_problem
+from .pddl.model import Domain, Problem, check_name
+from .pddl.writer import atomic_write
+from .positions import (PositionError, distance_function, distance_matrix,
+                        positions_from_distances, read_waypoints_csv)
+from .split import robot_problem
+
+EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT, EXIT_PARTIAL = 0, 1, 2, 3
+
+EPILOG = """\
+outputs (DIR):
+  allocation.yaml         the goals of every robot, in visiting order, and the unallocated ones
+  <robot>/problem.pddl    that robot's problem (dhrta mode)
+  <robot>/plan.txt        that robot's plan, written as soon as it is found
+  plan.txt                the merged plan, IPC format "t: (action args) [d]"
+  summary.json            mode, planner, solved, valid, makespan, goals, unallocated,
+                          robots {goals, makespan, plan_time, status, valid}, time_s
+  With --json the summary is also printed as the last line of stdout.
+
+exit status:
+  0  every robot with goals has a plan, each valid, and the merged plan is valid
+     for the input problem
+  1  a tool failed (dhrta_allocate missing or crashed; no plan in centralised mode)
+  2  bad input: PDDL syntax error (FILE:LINE:COL), undefined predicate/object/type
+     in :init or :goal, arity mismatch, bad waypoints CSV or capabilities YAML,
+     unwritable output directory (checked before any planning)
+  3  partial: some goals unallocated, or a robot unsolved or its plan invalid, or
+     the merged plan invalid; everything that was planned is still written
+"""
+
+
+class InputError(Exception):
+    """Bad input: exit status 2."""
+
+
+class ToolError(Exception):
+    """A tool failed: exit status 1."""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="dhrta_plan", formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Plan a multi-robot PDDL 2.1 problem: DHRTA allocation, per-robot "
+                    "problems planned in parallel, merged and validated plan "
+                    "(Carreno et al., ICAPS 2020, DHRTA+TP); or the centralised baseline.",
+        epilog=EPILOG)
+    p.add_argument("--domain", required=True, help="PDDL domain file")
+    p.add_argument("--problem", required=True, help="PDDL problem file (all robots, all goals)")
+    p.add_argument("--out", required=True, help="output directory (created)")
+    p.add_argument("--waypoints", help="CSV name,x,y,z of the waypoints (default: recovered "
+                                       "from the problem's distance function by MDS)")
+    p.add_argument("--mode", choices=("dhrta", "centralised", "centralized"), default="dhrta")
+    p.add_argument("--planner", default="portfolio",
+                   help="portfolio (default), portfolio-full, kairos, kairos-fast, lpg, lpg-quality, "
+                        "or a command template with {domain} {problem} [{plan}]")
+    p.add_argument("--timeout", type=float, default=60.0,
+                   help="planning budget in seconds, per robot (dhrta) or for the whole problem")
+    p.add_argument("--gamma", type=float, default=0.45, help="DHRTA weight of makespan vs distance")
+    p.add_argument("--seed", type=int, default=1, help="allocation (k-means) seed")
+    p.add_argument("--no-improve", action="store_true", help="skip the allocation improvement phase")
+    p.add_argument("--robot-type", help="the type of the robots (default: inferred)")
+    p.add_argument("--capabilities", help="YAML overriding capabilities/durations per goal predicate")
+    p.add_argument("--strategy", choices=("sequenced", "whole"), default="sequenced",
+                   help="per-robot planning: 'sequenced' plans the goals in the allocation's "
+                        "order in batches, chaining the end state (falls back to 'whole' when a "
+                        "batch fails); 'whole' plans all the robot's goals in one call")
+    p.add_argument("--batch", type=int, default=1, help="goals per batch of the sequenced strategy")
+    p.add_argument("--json", action="store_true", help="print the summary as the last stdout line")
+    return p
+
+
+def check_writable(out: str) -> str:
+    """Create ``out`` and check a file can be written in it (before any planning)."""
+    out = os.path.abspath(out)
+    try:
+        os.makedirs(out, exist_ok=True)
+        probe = os.path.join(out, ".dhrta_write_probe")
+        with open(probe, "w") as fh:
+            fh.write("ok")
+        os.unlink(probe)
+    except OSError as exc:
+        raise InputError(f"output directory {out} is not writable: {exc.strerror or exc}") from exc
+    return out
+
+
+def _lit(lit) -> str:
+    return "(" + " ".join(lit) + ")"
+
+
+def _yaml_dump(data) -> str:
+    import yaml
+    return yaml.safe_dump(data, sort_keys=False, default_flow_style=False)
+
+
+def _load_yaml(path: str):
+    import yaml
+    try:
+        with open(path, encoding="utf-8") as fh:
+            return yaml.safe_load(fh) or {}
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read: {exc.strerror}") from exc
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"{path}:{mark.line + 1}:{mark.column + 1}" if mark else path
+        raise InputError(f"{where}: bad YAML: {getattr(exc, 'problem', exc)}") from exc
+
+
+class Run:
+    """One dhrta_plan invocation (inputs passed in; no globals)."""
+
+    def __init__(self, args, stdout: TextIO, stderr: TextIO, env=None):
+        self.args = args
+        self.stdout = stdout
+        self.stderr = stderr
+        self.env = os.environ if env is None else env
+        self.t0 = time.monotonic()
+        self.summary: Dict = {}
+
+    def log(self, msg: str) -> None:
+        print("dhrta_plan: " + msg, file=self.stderr, flush=True)
+
+    # ------------------------------------------------------------------
+    def load(self):
+        a = self.args
+        self.out = check_writable(a.out)
+        self.domain_path = os.path.abspath(a.domain)
+        self.problem_path = os.path.abspath(a.problem)
+        try:
+            self.domain = read_domain(a.domain)
+            self.problem = read_problem(a.problem, self.domain)
+        except PddlError as exc:
+            raise InputError(str(exc)) from exc
+        if a.timeout <= 0:
+            raise InputError("--timeout must be > 0")
+        if not 0.0 <= a.gamma <= 1.0:
+            raise InputError("--gamma must be in [0, 1]")
+        from .planning import make_planner
+        try:
+            self.planner = make_planner(a.planner)
+        except ValueError as exc:
+            raise InputError(str(exc)) from exc
+        overrides = _load_yaml(a.capabilities) if a.capabilities else None
+        try:
+            self.caps = infer_capabilities(self.domain, self.problem,
+                                           robot_type=a.robot_type.lower() if a.robot_type else None,
+                                           overrides=overrides)
+        except CapabilityError as exc:
+            raise InputError(str(exc)) from exc
+
+    def write_summary(self) -> None:
+        atomic_write(os.path.join(self.out, "summary.json"), json.dumps(self.summary, indent=2) + "\n")
+
+    # ------------------------------------------------------------------
+    def centralised(self) -> int:
+        from .planning import validate_plan
+        caps = self.caps
+        t_plan = time.monotonic()
+        work = os.path.join(self.out, "centralised")
+        os.makedirs(work, exist_ok=True)
+        res = self.planner.solve(self.domain_path, self.problem_path, work, self.args.timeout)
+        planning = time.monotonic() - t_plan
+        valid, vmsg = False, ""
+        if res.solved:
+            from .planning import format_plan
+            atomic_write(os.path.join(self.out, "plan.txt"), format_plan(res.actions))
+            v = validate_plan(self.domain_path, self.problem_path, os.path.join(self.out, "plan.txt"))
+            valid, vmsg = v.valid, v.message
+        else:
+            self.log(f"centralised planning {res.status}: {res.message}")
+        robots = {}
+        for r in caps.robots:
+            acts = [x for x in res.actions if r in x.args]
+            robots[r] = {"goals": [], "actions": len(acts),
+                         "makespan": round(max((x.end for x in acts), default=0.0), 6),
+                         "plan_time": round(res.time_s, 6),
+                         "status": res.status if acts or not res.solved else "idle", "valid": valid}
+        self.summary = {
+            "mode": "centralised", "planner": self.args.planner, "solved": res.solved, "valid": valid,
+            "makespan": round(res.makespan, 6) if res.solved else None,
+            "goals": len(caps.goals) + len(caps.other_goals), "unallocated": [],
+            "robots": robots, "status": res.status, "message": res.message or vmsg,
+            "validation": vmsg,
+            "time_s": {"allocation": 0.0, "planning": round(planning, 6),
+                       "total": round(time.monotonic() - self.t0, 6)},
+        }
+        self.write_summary()
+        if not res.solved:
+            return EXIT_FAILURE
+        return EXIT_OK if valid else EXIT_PARTIAL
+
+    # ------------------------------------------------------------------
+    def positions(self):
+        caps, prob, dom = self.caps, self.problem, self.domain
+        loc_type = caps.location_type
+        names = prob.objects_of_type(dom, loc_type) if loc_type else []
+        dfun = distance_function(dom, loc_type)
+        needed = {g.waypoint for g in caps.goals if g.waypoint}
+        needed |= {w for w in caps.robot_start(prob).values() if w}
+        matrix = distance_matrix(prob, names, dfun) if dfun and names else None
+        if matrix is not None and not any(v for row in matrix for v in row if v):
+            matrix = None
+        if self.args.waypoints:
+            try:
+                pos = read_waypoints_csv(self.args.waypoints)
+            except PositionError as exc:
+                raise InputError(str(exc)) from exc
+            missing = sorted(needed - set(pos))
+            if missing:
+                raise InputError(f"{self.args.waypoints}: no position for waypoint(s) "
+                                 f"{', '.join(missing)} of the problem")
+            source = "csv"
+        elif names and dfun:
+            try:
+                pos = positions_from_distances(prob, names, dfun)
+            except PositionError as exc:
+                raise InputError(str(exc)) from exc
+            source = "mds"
+        else:
+            raise InputError("no waypoint positions: give --waypoints W.csv (the problem has no "
+                             "distance function to recover them from)")
+        return pos, names, matrix, source, dfun
+
+    def dhrta(self) -> int:
+        from .planning import PlanJob, format_plan, merge_plans, plan_makespan, plan_many, validate_plan
+        caps, prob, dom, args = self.caps, self.problem, self.domain, self.args
+        t_alloc = time.monotonic()
+        pos, names, matrix, pos_source, dfun = self.positions()
+        dists = {}
+        if dfun:
+            dists = {(k[1], k[2]): v for k, v in prob.fluents().items()
+                     if k[0] == dfun and len(k) == 3}
+        speeds = robot_speeds(dom, prob, caps, dists)
+        starts = caps.robot_start(prob)
+        mission, groups, skipped = build_mission(caps, pos, starts, speeds,
+                                                 names if matrix is not None else None, matrix,
+                                                 gamma=args.gamma, improve=not args.no_improve)
+        binary = find_allocator(self.env)
+        if binary is None:
+            raise ToolError("dhrta_allocate is not built: run `make build` (or set DHRTA_ALLOCATE, "
+                            "or source a devel space)")
+        try:
+            alloc = run_allocator(mission, binary, gamma=args.gamma, seed=args.seed,
+                                  improve=not args.no_improve, workdir=self.out)
+        except AllocationError as exc:
+            raise ToolError(str(exc)) from exc
+        allocation_s = time.monotonic() - t_alloc
+        unallocated = [dict(u, literal=_lit(caps.goal(u["goal"]).literal)) for u in skipped]
+        for u in alloc.unallocated:
+            for m in groups.get(u["goal"], [u["goal"]]):
+                unallocated.append({"goal": m, "literal": _lit(caps.goal(m).literal),
+                                    "reason": u.get("reason", "")})
+        for lit, reason in caps.other_goals:
+            unallocated.append({"goal": None, "literal": str(lit), "reason": reason})
+        # per-robot goal lists, groups expanded in dependency order
+        robot_goals: Dict[str, List[str]] = {}
+        for r in caps.robots:
+            ra = alloc.robots.get(r)
+            lst = []
+            for gname in (ra.goals if ra else []):
+                lst.extend(groups.get(gname, [gname]))
+            robot_goals[r] = lst
+        alloc_yaml = {
+            "mode": "dhrta", "domain": self.domain_path, "problem": self.problem_path,
+            "robot_type": caps.robot_type, "positions": pos_source, "gamma": args.gamma,
+            "estimated_makespan": round(alloc.estimated_makespan, 3),
+            "estimated_makespan_before_improvement": round(alloc.estimated_makespan_before_improvement, 3),
+            "robots": {r: {"capabilities": caps.robot_capabilities.get(r, []),
+                           "start": starts.get(r), "speed": round(speeds.get(r, 1.0), 6),
+                           "goals": [_lit(caps.goal(g).literal) for g in robot_goals[r]]}
+                       for r in caps.robots},
+            "unallocated": [{"goal": u["literal"], "reason": u["reason"]} for u in unallocated],
+        }
+        atomic_write(os.path.join(self.out, "allocation.yaml"), _yaml_dump(alloc_yaml))
+        # per-robot problems
+        jobs, problems = [], {}
+        for r in caps.robots:
+            if not robot_goals[r]:
+                continue
+            check_name(r, "robot")
+            rdir = os.path.join(self.out, r)
+            os.makedirs(rdir, exist_ok=True)
+            rp = robot_problem(dom, prob, r, caps.robots, [caps.goal(g).literal for g in robot_goals[r]])
+            path = os.path.join(rdir, "problem.pddl")
+            atomic_write(path, write_problem(rp))
+            problems[r] = (rp, path)
+            jobs.append(PlanJob(r, self.domain_path, path, rdir))
+        t_plan = time.monotonic()
+        if args.strategy == "sequenced" and jobs:
+            from .sequenced import plan_sequenced_many
+            results = plan_sequenced_many(jobs, {r: problems[r][0] for r in problems}, dom,
+                                          self.planner, args.timeout, batch=max(1, args.batch),
+                                          log=self.log)
+        else:
+            results = plan_many(jobs, self.planner, args.timeout)
+        planning = time.monotonic() - t_plan
+        robots, plans = {}, {}
+        all_ok = True
+        for r in caps.robots:
+            entry = {"goals": [_lit(caps.goal(g).literal) for g in robot_goals[r]],
+                     "makespan": 0.0, "plan_time": 0.0, "status": "idle", "valid": True}
+            res = results.get(r)
+            if res is not None:
+                entry.update(status=res.status, plan_time=round(res.time_s, 6),
+                             planner=res.planner)
+                if res.solved:
+                    plan_file = os.path.join(self.out, r, "plan.txt")
+                    if not os.path.isfile(plan_file) or res.plan_file != plan_file:
+                        atomic_write(plan_file, format_plan(res.actions))
+                    v = validate_plan(self.domain_path, problems[r][1], plan_file)
+                    entry.update(makespan=round(res.makespan, 6), valid=v.valid)
+                    if not v.valid:
+                        entry["message"] = v.message
+                        all_ok = False
+                    plans[r] = res.actions
+                else:
+                    entry.update(valid=False, message=res.message)
+                    self.log(f"{r}: planning {res.status}: {res.message}")
+                    all_ok = False
+            robots[r] = entry
+        merged = merge_plans(plans)
+        merged_file = os.path.join(self.out, "plan.txt")
+        atomic_write(merged_file, format_plan(merged))
+        solved = all(robots[r]["status"] in ("solved", "idle") for r in robots)
+        v = validate_plan(self.domain_path, self.problem_path, merged_file)
+        self.summary = {
+            "mode": "dhrta", "planner": args.planner, "strategy": args.strategy,
+            "solved": solved, "valid": v.valid,
+            "makespan": round(plan_makespan(merged), 6) if plans else None,
+            "goals": len(caps.goals) + len(caps.other_goals), "unallocated": unallocated,
+            "robots": robots, "validation": v.message,
+            "estimated_makespan": round(alloc.estimated_makespan, 6),
+            "positions": pos_source,
+            "time_s": {"allocation": round(allocation_s, 6), "planning": round(planning, 6),
+                       "total": round(time.monotonic() - self.t0, 6)},
+        }
+        self.write_summary()
+        if solved and all_ok and v.valid and not unallocated:
+            return EXIT_OK
+        return EXIT_PARTIAL
+
+
+def main(argv: Optional[Sequence[str]] = None, stdout: Optional[TextIO] = None,
+         stderr: Optional[TextIO] = None, env=None) -> int:
+    """Entry point; returns the exit status (see ``--help``)."""
+    stdout = stdout or sys.stdout
+    stderr = stderr or sys.stderr
+    args = build_parser().parse_args(None if argv is None else list(argv))
+    run = Run(args, stdout, stderr, env)
+    try:
+        run.load()
+        code = run.centralised() if args.mode.startswith("centrali") else run.dhrta()
+    except InputError as exc:
+        print(f"dhrta_plan: error: {exc}", file=stderr)
+        code = EXIT_BAD_INPUT
+    except ToolError as exc:
+        print(f"dhrta_plan: error: {exc}", file=stderr)
+        code = EXIT_FAILURE
+    if args.json:
+        if not run.summary:
+            run.summary = {"mode": args.mode, "planner": args.planner, "solved": False,
+                           "valid": False, "error": True}
+        run.summary["exit_status"] = code
+        print(json.dumps(run.summary, separators=(",", ":")), file=stdout, flush=True)
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())
