@@ -1,0 +1,571 @@
+"""Seeded PDDL2.1 problems for the dhrta_auv domain (pddl/dhrta_auv.pddl).
+
+Plain Python, no rospy.  Two uses:
+
+* ``write_problem(problem)`` turns a :class:`Problem` (robots, waypoints, goals,
+  docks, surface points, valves, time windows) into PDDL text; the examples in
+  ``pddl/examples`` are built this way (``make_examples``).
+* ``generate_suite(out_dir, seed)`` writes a benchmark in the spirit of
+  Experiment 2 of Carreno et al. (ICAPS 2020): 12 problems for the five
+  heterogeneous AUVs of Table 1, 2..10 regions of BOP structures, about 15..90
+  goals, docks, surface points, and energy levels that in some problems make a
+  recharge necessary.
+
+Every random choice comes from ``random.Random`` seeded from the suite seed and
+the problem index, and every number is written with a fixed format, so the same
+seed gives byte-identical files.
+"""
+
+import argparse
+import csv
+import io
+import json
+import math
+import os
+import random
+import shutil
+import sys
+from dataclasses import dataclass, field
+
+# ---------------------------------------------------------------------------
+# Table 1 of the paper: task types, durations, robot capability sets.
+
+#: task type -> (goal predicate, capability predicate, device type, device prefix, duration)
+TASKS = {
+    "take-image": ("image_taken", "equipped_for_imaging", "robot_sensor", "camera", 10),
+    "take-rock-sample": ("rock_sampled", "equipped_for_rock_sampling", "robot_sensor", "s_rock", 30),
+    "take-soil-sample": ("soil_sampled", "equipped_for_soil_sampling", "robot_sensor", "s_soil", 30),
+    "identify-structure": ("structure_identified", "equipped_for_structure_id", "robot_sensor", "sonar", 20),
+    "inspect-valve": ("valve_inspected", "equipped_for_valve_inspection", "robot_sensor", "cad_model", 25),
+    "manipulate-valve": ("valve_turned", "equipped_for_valve_turning", "robot_actuator", "arm", 30),
+}
+TASK_ORDER = list(TASKS)
+GOAL_TO_TASK = {v[0]: k for k, v in TASKS.items()}
+
+#: robot class -> capabilities (Table 1)
+ROBOT_CLASSES = {
+    "R1": tuple(TASK_ORDER),
+    "R2": ("take-image", "identify-structure", "inspect-valve", "manipulate-valve"),
+    "R3": ("take-image", "take-soil-sample", "inspect-valve", "manipulate-valve"),
+    "R4": ("take-rock-sample", "take-soil-sample", "inspect-valve"),
+    "R5": ("take-rock-sample", "take-soil-sample", "identify-structure"),
+}
+
+DOMAIN_NAME = "dhrta_auv"
+VALVE_STATES = ("valve_open", "valve_closed")
+
+
+def domain_path():
+    """Path of pddl/dhrta_auv.pddl in the source tree (or $DHRTA_DOMAIN)."""
+    env = os.environ.get("DHRTA_DOMAIN")
+    if env:
+        return env
+    here = os.path.dirname(os.path.abspath(__file__))
+    return os.path.normpath(os.path.join(here, "..", "..", "..", "pddl", "dhrta_auv.pddl"))
+
+
+# ---------------------------------------------------------------------------
+# Problem model
+
+
+@dataclass
+class Robot:
+    name: str
+    klass: str                    # R1..R5
+    start: str                    # waypoint name
+    speed: float = 1.5            # m/s
+    energy: float = 100.0
+    energy_capacity: float = 100.0
+    energy_per_metre: float = 0.01
+    recharge_rate: float = 1.0
+    data: int = 0
+    data_capacity: int = 10
+
+    @property
+    def capabilities(self):
+        return ROBOT_CLASSES[self.klass]
+
+    def device(self, task):
+        return "%s_%s" % (TASKS[task][3], self.name)
+
+
+@dataclass
+class Problem:
+    name: str
+    robots: list                                   # [Robot]
+    waypoints: dict                                # name -> (x, y, z), insertion ordered
+    goals: list                                    # [(goal predicate, poi)]
+    docks: list = field(default_factory=list)      # recharge points
+    surface: list = field(default_factory=list)    # surface (broadcast) points
+    valves: dict = field(default_factory=dict)     # poi -> initial valve_state
+    windows: dict = field(default_factory=dict)    # poi -> (t_open, t_close)
+    regions: dict = field(default_factory=dict)    # poi -> region index (not written to PDDL)
+    comment: str = ""
+
+    @property
+    def pois(self):
+        seen = []
+        for _, p in self.goals:
+            if p not in seen:
+                seen.append(p)
+        return seen
+
+
+def fmt(x):
+    """Fixed number format: integers without a point, others with one decimal."""
+    x = round(float(x), 1)
+    if x == int(x):
+        return "%d" % int(x)
+    return "%.1f" % x
+
+
+def distance(a, b):
+    """Euclidean 3-D distance, rounded to 0.1 m."""
+    return round(math.sqrt(sum((p - q) ** 2 for p, q in zip(a, b))), 1)
+
+
+def dock_distance(pb, wp):
+    """Distance from ``wp`` to the nearest dock (0 when the problem has no dock:
+    the return-to-dock reserve of the domain is then void)."""
+    if not pb.docks:
+        return 0.0
+    return min(distance(pb.waypoints[wp], pb.waypoints[d]) for d in pb.docks)
+
+
+def check_identifier(name):
+    ok = bool(name) and name[0].isalpha() and all(c.isalnum() or c in "_-" for c in name)
+    if not ok:
+        raise ValueError("not a valid PDDL identifier: %r" % (name,))
+    return name
+
+
+def write_problem(pb):
+    """PDDL text of the problem ``pb`` for the dhrta_auv domain."""
+    for n in [pb.name] + [r.name for r in pb.robots] + list(pb.waypoints):
+        check_identifier(n)
+    for pred, poi in pb.goals:
+        if pred not in GOAL_TO_TASK:
+            raise ValueError("unknown goal predicate %r" % pred)
+        if poi not in pb.waypoints:
+            raise ValueError("goal %s at unknown waypoint %r" % (pred, poi))
+    out = io.StringIO()
+    w = out.write
+    if pb.comment:
+        for line in pb.comment.splitlines():
+            w(";; %s\n" % line)
+    w("(define (problem %s)\n  (:domain %s)\n" % (pb.name, DOMAIN_NAME))
+    # objects
+    w("  (:objects\n")
+    w("    %s - auv\n" % " ".join(r.name for r in pb.robots))
+    names = list(pb.waypoints)
+    for i in range(0, len(names), 10):
+        w("    %s - waypoint\n" % " ".join(names[i:i + 10]))
+    sensors = [r.device(t) for r in pb.robots for t in r.capabilities
+               if TASKS[t][2] == "robot_sensor"]
+    arms = [r.device(t) for r in pb.robots for t in r.capabilities
+            if TASKS[t][2] == "robot_actuator"]
+    if sensors:
+        w("    %s - robot_sensor\n" % " ".join(sensors))
+    if arms:
+        w("    %s - robot_actuator\n" % " ".join(arms))
+    w("    %s - valve_state)\n" % " ".join(VALVE_STATES))
+    # init
+    w("  (:init\n")
+    for r in pb.robots:
+        w("    ;; %s: class %s (%s)\n" % (r.name, r.klass, ", ".join(r.capabilities)))
+        w("    (at %s %s) (available %s)\n" % (r.name, r.start, r.name))
+        for t in r.capabilities:
+            w("    (%s %s %s)\n" % (TASKS[t][1], r.name, r.device(t)))
+        for fn, val in (("speed", r.speed), ("energy", r.energy),
+                        ("energy_capacity", r.energy_capacity),
+                        ("energy_per_metre", r.energy_per_metre),
+                        ("recharge_rate", r.recharge_rate), ("data", r.data),
+                        ("data_capacity", r.data_capacity)):
+            w("    (= (%s %s) %s)\n" % (fn, r.name, fmt_precise(val)))
+    w("    (valve_transition %s %s) (valve_transition %s %s)\n"
+      % (VALVE_STATES[0], VALVE_STATES[1], VALVE_STATES[1], VALVE_STATES[0]))
+    for d in pb.docks:
+        w("    (recharge_at %s)\n" % d)
+    for s in pb.surface:
+        w("    (surface_at %s)\n" % s)
+    for p in pb.pois:
+        if p in pb.windows:
+            t0, t1 = pb.windows[p]
+            if t0 > 0:
+                w("    (at %s (poi_available %s))\n" % (fmt(t0), p))
+            else:
+                w("    (poi_available %s)\n" % p)
+            w("    (at %s (not (poi_available %s)))\n" % (fmt(t1), p))
+        else:
+            w("    (poi_available %s)\n" % p)
+    for p, s in pb.valves.items():
+        w("    (valve_at %s) (valve_in_state %s %s)\n" % (p, p, s))
+    for a in names:
+        w("    (= (dock_distance %s) %s)\n" % (a, fmt(dock_distance(pb, a))))
+    for a in names:
+        for b in names:
+            if a != b:
+                w("    (= (distance %s %s) %s)\n"
+                  % (a, b, fmt(distance(pb.waypoints[a], pb.waypoints[b]))))
+    w("  )\n")
+    # goal
+    w("  (:goal (and\n")
+    for pred, poi in pb.goals:
+        w("    (%s %s)\n" % (pred, poi))
+    w("  ))\n")
+    w("  (:metric minimize (total-time))\n)\n")
+    return out.getvalue()
+
+
+def fmt_precise(x):
+    """Numbers of robot parameters (e.g. 0.012 J/m) keep up to 4 decimals."""
+    if isinstance(x, int):
+        return "%d" % x
+    s = "%.4f" % x
+    s = s.rstrip("0").rstrip(".")
+    return s if s not in ("", "-0") else "0"
+
+
+def waypoints_csv(pb):
+    out = io.StringIO()
+    wr = csv.writer(out, lineterminator="\n")
+    wr.writerow(["name", "x", "y", "z"])
+    for n, (x, y, z) in pb.waypoints.items():
+        wr.writerow([n, fmt(x), fmt(y), fmt(z)])
+    return out.getvalue()
+
+
+def capable_robots(pb, pred):
+    task = GOAL_TO_TASK[pred]
+    return [r.name for r in pb.robots if task in r.capabilities]
+
+
+def _write(path, text):
+    tmp = path + ".tmp"
+    with open(tmp, "w", encoding="utf-8", newline="\n") as f:
+        f.write(text)
+    os.replace(tmp, path)
+
+
+def save_problem(pb, out_dir, stem=None):
+    """Write ``<stem>.pddl`` and ``<stem>_waypoints.csv``; returns the two paths."""
+    stem = stem or pb.name
+    p = os.path.join(out_dir, stem + ".pddl")
+    c = os.path.join(out_dir, stem + "_waypoints.csv")
+    _write(p, write_problem(pb))
+    _write(c, waypoints_csv(pb))
+    return p, c
+
+
+# ---------------------------------------------------------------------------
+# Scenario building blocks
+
+#: POI kinds and the goals each can carry, most likely first
+POI_KINDS = {
+    "valve": (("inspect-valve", "manipulate-valve"), ("inspect-valve",)),
+    "structure": (("identify-structure",), ("identify-structure", "take-image")),
+    "seabed": (("take-rock-sample",), ("take-soil-sample",),
+               ("take-rock-sample", "take-soil-sample")),
+    "pipeline": (("take-image",), ("take-image", "take-soil-sample")),
+}
+
+
+def _region_pois(rng, centre, n_goals, first_index, seabed_z):
+    """POIs of one BOP cluster around ``centre``: returns [(name, xyz, kind, tasks)]."""
+    pois = []
+    left = n_goals
+    k = first_index
+    while left > 0:
+        kind = rng.choice(("valve", "structure", "seabed", "pipeline", "valve"))
+        options = [o for o in POI_KINDS[kind] if len(o) <= left]
+        tasks = rng.choice(options) if options else POI_KINDS["pipeline"][0]
+        ang = rng.uniform(0, 2 * math.pi)
+        rad = rng.uniform(10.0, 120.0)
+        x = round(centre[0] + rad * math.cos(ang), 1)
+        y = round(centre[1] + rad * math.sin(ang), 1)
+        z = round(seabed_z + (rng.uniform(2.0, 15.0) if kind in ("valve", "structure")
+                              else rng.uniform(0.0, 2.0)), 1)
+        pois.append(("poi%d" % k, (x, y, z), kind, tasks))
+        left -= len(tasks)
+        k += 1
+    return pois
+
+
+def _goals_from_pois(pois):
+    goals, valves = [], {}
+    for name, _, kind, tasks in pois:
+        for t in tasks:
+            goals.append((TASKS[t][0], name))
+        if kind == "valve":
+            valves[name] = VALVE_STATES[1]
+    return goals, valves
+
+
+def _region_centres(rng, n, half_side, min_sep):
+    centres = []
+    tries = 0
+    while len(centres) < n:
+        c = (round(rng.uniform(-half_side, half_side), 1), round(rng.uniform(-half_side, half_side), 1))
+        tries += 1
+        if all(math.hypot(c[0] - d[0], c[1] - d[1]) >= min_sep for d in centres) or tries > 5000:
+            centres.append(c)
+    return centres
+
+
+# ---------------------------------------------------------------------------
+# Experiment-2-style suite
+
+SUITE_SIZE = 12
+FLEET = (("auv1", "R1"), ("auv2", "R2"), ("auv3", "R3"), ("auv4", "R4"), ("auv5", "R5"))
+
+
+def suite_params(i):
+    """Size of problem i (0-based): regions 2..10, goals ~15..90."""
+    frac = i / float(SUITE_SIZE - 1)
+    regions = int(round(2 + 8 * frac))
+    goals = int(round(15 + 75 * frac))
+    low_energy = (i % 3 == 2)           # p03 p06 p09 p12: a recharge is necessary
+    small_data = (i % 4 == 1)           # p02 p06 p10: broadcasts are necessary
+    return regions, goals, low_energy, small_data
+
+
+def make_suite_problem(seed, i):
+    """Problem ``p{i+1:02d}`` of the suite with ``seed``."""
+    rng = random.Random(seed * 1009 + i)
+    n_regions, n_goals, low_energy, small_data = suite_params(i)
+    half = 600.0 * math.sqrt(n_regions)            # area grows with the regions
+    seabed = -100.0
+    centres = _region_centres(rng, n_regions, half, min_sep=350.0)
+    # goals per region: at least 3, the rest at random
+    per = [3] * n_regions
+    for _ in range(n_goals - 3 * n_regions):
+        per[rng.randrange(n_regions)] += 1
+    waypoints, regions, all_pois = {}, {}, []
+    # the support ship: robots are deployed from it, at the centre, near the surface
+    waypoints["deploy"] = (0.0, 0.0, -5.0)
+    k = 1
+    for ri, (c, ng) in enumerate(zip(centres, per)):
+        pois = _region_pois(rng, c, ng, k, round(seabed + rng.uniform(-20, 20), 1))
+        k += len(pois)
+        for name, xyz, _, _ in pois:
+            waypoints[name] = xyz
+            regions[name] = ri + 1
+        all_pois.extend(pois)
+    goals, valves = _goals_from_pois(all_pois)
+    # docks: one per ~3 regions, placed at region centres on the seabed; surface
+    # points: one per ~3 regions, above a region centre
+    n_docks = max(1, int(math.ceil(n_regions / 3.0)))
+    docks, surface = [], []
+    order = list(range(n_regions))
+    rng.shuffle(order)
+    for j in range(n_docks):
+        c = centres[order[j % n_regions]]
+        waypoints["dock%d" % (j + 1)] = (round(c[0] + 30.0, 1), round(c[1] - 30.0, 1), seabed)
+        docks.append("dock%d" % (j + 1))
+    for j in range(n_docks):
+        c = centres[order[(j + n_docks) % n_regions]]
+        waypoints["surface%d" % (j + 1)] = (round(c[0] - 20.0, 1), round(c[1] + 20.0, 1), 0.0)
+        surface.append("surface%d" % (j + 1))
+    # energy: a robot goes ~ range_m metres on a full battery
+    robots = []
+    for name, klass in FLEET:
+        speed = round(rng.uniform(1.2, 2.0), 1)
+        epm = round(rng.uniform(0.008, 0.012), 4)
+        cap = 100.0
+        r = Robot(name, klass, "deploy", speed=speed, energy=cap, energy_capacity=cap,
+                  energy_per_metre=epm, recharge_rate=1.0, data=0,
+                  data_capacity=(max(2, n_goals // 8 - rng.randint(0, 1)) if small_data
+                                 else 20))
+        robots.append(r)
+    pb = Problem("p%02d" % (i + 1), robots, waypoints, goals, docks, surface, valves,
+                 regions=regions)
+    _set_energy(pb, low_energy, rng)
+    pb.comment = ("dhrta make_problems seed %d problem %s: %d goals, %d regions, %d robots,"
+                  " %d docks, %d surface points%s%s"
+                  % (seed, pb.name, len(goals), n_regions, len(robots), len(docks),
+                     len(surface), ", low energy (recharge needed)" if low_energy else "",
+                     ", small data capacity" if small_data else ""))
+    return pb
+
+
+def _set_energy(pb, low_energy, rng):
+    """Battery capacity that makes every problem solvable, and in ``low_energy``
+    problems an initial charge that makes it infeasible without a refuel.
+
+    Solvable: the range on a full battery covers the trip from the nearest dock
+    to any POI or surface point and back, and every dock-to-dock hop, so a
+    robot at a dock can reach any target, work there, and come back, one target
+    at a time (the domain's return-to-dock reserve never blocks this); the
+    initial charge reaches the nearest dock from the start.
+    Infeasible without refuel (low energy): for the POI farthest from the start,
+    every robot's initial charge is less than the straight-line trip there
+    (distances are Euclidean, so no route is shorter).
+    """
+    wp = pb.waypoints
+    need = 0.0
+    for t in pb.pois + pb.surface:
+        need = max(need, 2 * dock_distance(pb, t))
+    for d in pb.docks:
+        for e in pb.docks:
+            need = max(need, distance(wp[d], wp[e]))
+    for r in pb.robots:
+        range_m = max(need * 1.2, rng.uniform(5000.0, 8000.0))
+        r.energy_capacity = round(range_m * r.energy_per_metre, 1)
+        lo = dock_distance(pb, r.start) * r.energy_per_metre * 1.05 + 0.1
+        if low_energy:
+            far = max(distance(wp[r.start], wp[p]) for p in pb.pois)
+            hi = far * r.energy_per_metre * 0.95
+            r.energy = math.ceil(max(lo, hi * rng.uniform(0.6, 1.0)) * 10.0) / 10.0
+            assert lo <= r.energy < far * r.energy_per_metre, "low-energy bounds"
+        else:
+            r.energy = r.energy_capacity
+        r.recharge_rate = 1.0
+
+
+def generate_suite(out_dir, seed):
+    """Write the 12-problem suite to ``out_dir``; returns the suite summary dict."""
+    os.makedirs(out_dir, exist_ok=True)
+    shutil.copyfile(domain_path(), os.path.join(out_dir, "domain.pddl"))
+    entries = []
+    for i in range(SUITE_SIZE):
+        pb = make_suite_problem(seed, i)
+        save_problem(pb, out_dir)
+        regions, _, low_energy, small_data = suite_params(i)
+        entries.append({
+            "name": pb.name,
+            "problem": pb.name + ".pddl",
+            "waypoints": pb.name + "_waypoints.csv",
+            "goals": len(pb.goals),
+            "regions": regions,
+            "robots": len(pb.robots),
+            "pois": len(pb.pois),
+            "docks": len(pb.docks),
+            "surface_points": len(pb.surface),
+            "valves": len(pb.valves),
+            "low_energy": low_energy,
+            "small_data_capacity": small_data,
+        })
+    suite = {"seed": seed, "domain": "domain.pddl", "problems": entries}
+    _write(os.path.join(out_dir, "suite.json"), json.dumps(suite, indent=2, sort_keys=True) + "\n")
+    return suite
+
+
+# ---------------------------------------------------------------------------
+# The examples in pddl/examples
+
+
+def make_small():
+    """Two robots (R2, R4), six goals at four POIs of one BOP, one dock, one surface point."""
+    wp = {
+        "start": (0.0, 0.0, -5.0),
+        "poi1": (120.0, 40.0, -90.0),
+        "poi2": (150.0, 80.0, -92.0),
+        "poi3": (90.0, 110.0, -100.0),
+        "poi4": (200.0, 20.0, -100.0),
+        "dock1": (60.0, -30.0, -100.0),
+        "surface1": (100.0, 60.0, 0.0),
+    }
+    goals = [("valve_inspected", "poi1"), ("valve_turned", "poi1"),
+             ("structure_identified", "poi2"), ("image_taken", "poi2"),
+             ("rock_sampled", "poi3"), ("soil_sampled", "poi4")]
+    robots = [Robot("auv1", "R2", "start", speed=1.5, energy=20.0, energy_capacity=20.0,
+                    energy_per_metre=0.01, data_capacity=10),
+              Robot("auv2", "R4", "start", speed=1.2, energy=20.0, energy_capacity=20.0,
+                    energy_per_metre=0.01, data_capacity=10)]
+    return Problem("small", robots, wp, goals, ["dock1"], ["surface1"],
+                   {"poi1": VALVE_STATES[1]},
+                   comment="dhrta example: 2 AUVs (classes R2, R4), 6 goals at 4 POIs of one BOP")
+
+
+def make_time_window():
+    """The small example plus a POI that can be imaged only during [600, 1400] s."""
+    pb = make_small()
+    pb.name = "time_window"
+    pb.waypoints = dict(pb.waypoints)
+    pb.waypoints["poi5"] = (300.0, 150.0, -95.0)
+    pb.goals = pb.goals + [("image_taken", "poi5")]
+    pb.windows = {"poi5": (600.0, 1400.0)}
+    pb.comment = ("dhrta example: the small problem plus poi5, available only during"
+                  " [600, 1400] s (timed initial literals)")
+    return pb
+
+
+def make_experiment1(seed=1):
+    """Experiment 1 of the paper: AUVs R1..R4 at the centre, 17 goals in 5
+    regions within ~5 km^2, needing 4 capability types (image, rock sample,
+    structure id, valve inspection)."""
+    rng = random.Random(seed)
+    side = math.sqrt(5.0e6)                  # 5 km^2 square, centred at the origin
+    half = side / 2.0 - 150.0
+    centres = _region_centres(rng, 5, half, min_sep=700.0)
+    needed = ["take-image", "take-rock-sample", "identify-structure", "inspect-valve"]
+    per = [4, 3, 4, 3, 3]
+    wp = {"centre": (0.0, 0.0, -5.0)}
+    goals, regions, valves = [], {}, {}
+    k = 1
+    for ri, (c, n) in enumerate(zip(centres, per)):
+        for j in range(n):
+            task = needed[(ri + j) % 4]
+            ang = rng.uniform(0, 2 * math.pi)
+            rad = rng.uniform(20.0, 150.0)
+            name = "poi%d" % k
+            wp[name] = (round(c[0] + rad * math.cos(ang), 1),
+                        round(c[1] + rad * math.sin(ang), 1),
+                        round(-100.0 + rng.uniform(0.0, 10.0), 1))
+            goals.append((TASKS[task][0], name))
+            regions[name] = ri + 1
+            if task == "inspect-valve":
+                valves[name] = VALVE_STATES[1]
+            k += 1
+    wp["dock1"] = (round(centres[0][0] + 40.0, 1), round(centres[0][1], 1), -100.0)
+    wp["dock2"] = (round(centres[3][0] + 40.0, 1), round(centres[3][1], 1), -100.0)
+    wp["surface1"] = (50.0, 50.0, 0.0)
+    robots = [Robot("auv%d" % (n + 1), "R%d" % (n + 1), "centre", speed=1.5,
+                    energy=60.0, energy_capacity=60.0, energy_per_metre=0.01,
+                    data_capacity=8) for n in range(4)]
+    return Problem("experiment1", robots, wp, goals, ["dock1", "dock2"], ["surface1"], valves,
+                   regions=regions,
+                   comment=("dhrta example, Experiment 1 of Carreno et al. 2020: 4 AUVs (R1-R4)"
+                            " at the centre, 17 goals in 5 regions, 4 capability types, ~5 km^2"))
+
+
+def make_examples(out_dir):
+    """(Re)write pddl/examples: small, time_window, experiment1."""
+    os.makedirs(out_dir, exist_ok=True)
+    paths = []
+    for pb in (make_small(), make_time_window(), make_experiment1()):
+        paths.extend(save_problem(pb, out_dir))
+    return paths
+
+
+# ---------------------------------------------------------------------------
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(
+        prog="make_problems",
+        description="Write a seeded suite of 12 dhrta_auv problems (Experiment 2 style): "
+                    "DIR/domain.pddl, DIR/pNN.pddl, DIR/pNN_waypoints.csv, DIR/suite.json.")
+    ap.add_argument("--out", required=True, help="output directory")
+    ap.add_argument("--seed", type=int, default=1, help="suite seed (default 1)")
+    ap.add_argument("--examples", action="store_true",
+                    help="write the pddl/examples problems to --out instead of the suite")
+    # rosrun/roslaunch may append __name:= style remappings
+    args = ap.parse_args([a for a in (sys.argv[1:] if argv is None else argv)
+                          if not a.startswith("__")])
+    try:
+        if args.examples:
+            for p in make_examples(args.out):
+                print(p)
+            return 0
+        suite = generate_suite(args.out, args.seed)
+    except OSError as e:
+        print("make_problems: error: %s" % e, file=sys.stderr)
+        sys.exit(2)
+    for e in suite["problems"]:
+        print("%s: %3d goals, %2d regions, %d robots%s%s"
+              % (e["name"], e["goals"], e["regions"], e["robots"],
+                 ", low energy" if e["low_energy"] else "",
+                 ", small data capacity" if e["small_data_capacity"] else ""))
+    print("wrote %d problems to %s" % (len(suite["problems"]), args.out))
+    return 0
