@@ -8,10 +8,27 @@
 add_library(auv_mission src/mission.cpp)
 target_link_libraries(auv_mission ${YAML_CPP_LIBRARIES} yaml-cpp)
 
+add_library(auv_sim_core
+  src/sim/kinematics.cpp
+  src/sim/controller.cpp
+  src/sim/energy.cpp
+  src/sim/world.cpp
+  src/sim/simulator.cpp)
+target_link_libraries(auv_sim_core auv_mission)
+
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(test_mission_loader test/gtest/test_mission_loader.cpp)
-  if(TARGET test_mission_loader)
-    target_link_libraries(test_mission_loader auv_mission gtest_main)
-    target_compile_definitions(test_mission_loader PRIVATE AUV_SIM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
-  endif()
+  foreach(t test_mission_loader test_sim_kinematics test_sim_energy test_sim_controller test_sim_world)
+    if(EXISTS ${PROJECT_SOURCE_DIR}/test/gtest/${t}.cpp)
+      catkin_add_gtest(${t} test/gtest/${t}.cpp)
+      if(TARGET ${t})
+        target_link_libraries(${t} auv_sim_core gtest_main)
+        target_compile_definitions(${t} PRIVATE AUV_SIM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+      endif()
+    endif()
+  endforeach()
 endif()
+
+install(TARGETS auv_mission auv_sim_core
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})

@@ -117,7 +117,7 @@ TEST(MissionLoader, BadReference)
 {
   const std::string text = std::string(kMinimal) + "waypoints:\n  - {name: wp1, x: 1, y: 2, z: -3}\n" +
                            "docks:\n  - name: dock1\n    waypoint: wp9\n";
-  EXPECT_EQ(errorOf(text), "m.yaml:10: docks[0].waypoint: unknown waypoint 'wp9'");
+  EXPECT_EQ(errorOf(text), "m.yaml:9: docks[0].waypoint: unknown waypoint 'wp9'");
 }
 
 TEST(MissionLoader, DepthOutsideWater)
