@@ -309,7 +309,6 @@ class Run:
             jobs.append(PlanJob(r, self.domain_path, path, rdir))
         t_plan = time.monotonic()
         if args.strategy == "sequenced" and jobs:
-            from .sequenced import plan_sequenced_many
             results = plan_sequenced_many(jobs, {r: problems[r][0] for r in problems}, dom,
                                           self.planner, args.timeout, batch=max(1, args.batch),
                                           log=self.log)
@@ -360,6 +359,111 @@ class Run:
         if solved and all_ok and v.valid and not unallocated:
             return EXIT_OK
         return EXIT_PARTIAL
+
+
+SEQ_GAP_S = 0.01  # seconds between the end of one batch's plan and the next one's start
+
+
+def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: float,
+                   batch: int = 1, log=None):
+    """Plan a robot's goals in the order listed in ``rproblem`` (the allocation's
+    visiting order), ``batch`` goals at a time: each batch is planned from the end
+    state of the previous ones (simulated, timed initial literals shifted), and
+    the plans are concatenated.  When a batch fails it is retried together with
+    the previous batch; when that fails too, all the goals are planned at once
+    from the initial state.  Returns a PlanResult (plan in ``job.out_dir/plan.txt``)."""
+    from .pddl.model import conjuncts
+    from .planning import format_plan, plan_makespan
+    from .planning.planners import PlanResult
+    from .planning.plan import TimedAction
+    from .split import simulate, with_init_state
+
+    t0 = time.monotonic()
+    deadline = t0 + timeout_s
+    goals = [tuple(g) for g in conjuncts(rproblem.goal)]
+    chunks = [goals[i:i + batch] for i in range(0, len(goals), batch)]
+    seq_dir = os.path.join(job.out_dir, "sequenced")
+    os.makedirs(seq_dir, exist_ok=True)
+    history = []  # per done chunk: (actions so far, offset) before it
+    actions: List = []
+    offset = 0.0
+    calls = 0
+    i = 0
+    merged_retry = False
+    name = getattr(planner, "name", "?")
+
+    def step(goal_list, acts, off, tag):
+        nonlocal calls
+        calls += 1
+        facts, fluents = simulate(domain, rproblem, acts, until=off) if acts else (
+            set(rproblem.facts()), rproblem.fluents())
+        p = with_init_state(rproblem, sorted(facts), fluents, off, goal_list)
+        sdir = os.path.join(seq_dir, tag)
+        os.makedirs(sdir, exist_ok=True)
+        path = os.path.join(sdir, "problem.pddl")
+        atomic_write(path, write_problem(p))
+        left = deadline - time.monotonic()
+        if left <= 0.05:
+            return None
+        return planner.solve(job.domain, path, sdir, left)
+
+    while i < len(chunks):
+        res = step(chunks[i], actions, offset, "b%02d" % i)
+        if res is not None and res.solved:
+            history.append((list(actions), offset))
+            shifted = [TimedAction(a.start + offset, a.name, a.args, a.duration) for a in res.actions]
+            actions = actions + shifted
+            offset = (plan_makespan(actions) + SEQ_GAP_S) if actions else offset
+            i += 1
+            merged_retry = False
+            continue
+        if history and not merged_retry:
+            # retry the previous batch and this one together from the earlier state
+            actions, offset = history.pop()
+            i -= 1
+            chunks[i] = chunks[i] + chunks[i + 1]
+            del chunks[i + 1]
+            merged_retry = True
+            if log:
+                log(f"{job.name}: batch failed ({res.status if res else 'no time'}); "
+                    "retrying it with the previous batch")
+            continue
+        if log:
+            log(f"{job.name}: sequenced planning failed at batch {i} "
+                f"({res.message if res else 'no time left'}); planning all goals at once")
+        left = deadline - time.monotonic()
+        if left <= 0.05:
+            return PlanResult("timeout", time_s=time.monotonic() - t0, planner=name,
+                              message="no time left for the fallback")
+        out = planner.solve(job.domain, job.problem, job.out_dir, left)
+        out.time_s = time.monotonic() - t0
+        out.message = (out.message + "; " if out.message else "") + "sequenced failed, planned whole"
+        return out
+    plan_file = os.path.join(job.out_dir, "plan.txt")
+    atomic_write(plan_file, format_plan(actions))
+    return PlanResult("solved", actions=actions, plan_file=plan_file, makespan=plan_makespan(actions),
+                      time_s=time.monotonic() - t0, planner=name,
+                      message=f"sequenced: {calls} planner calls")
+
+
+def plan_sequenced_many(jobs, problems: Dict[str, Problem], domain: Domain, planner,
+                        timeout_s: float, batch: int = 1, log=None, workers: Optional[int] = None):
+    """:func:`plan_sequenced` for every job, in a pool sized to the cores."""
+    from concurrent.futures import ThreadPoolExecutor
+    from .planning.planners import PlanResult
+
+    def run(job):
+        t0 = time.monotonic()
+        try:
+            return plan_sequenced(job, problems[job.name], domain, planner, timeout_s, batch, log)
+        except Exception as exc:  # one robot's failure must not lose the others
+            return PlanResult("error", time_s=time.monotonic() - t0, planner=getattr(planner, "name", "?"),
+                              message=f"{type(exc).__name__}: {exc}")
+
+    workers = max(1, min(workers or os.cpu_count() or 1, len(jobs) or 1))
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        futs = {j.name: pool.submit(run, j) for j in jobs}
+        return {n: f.result() for n, f in futs.items()}
 
 
 def main(argv: Optional[Sequence[str]] = None, stdout: Optional[TextIO] = None,

@@ -92,3 +92,152 @@ def _num(v: float) -> str:
     if v == int(v) and abs(v) < 1e15:
         return str(int(v))
     return repr(round(v, 6))
+
+
+def simulate(domain: Domain, problem: Problem, actions, until: Optional[float] = None):
+    """The state after executing ``actions`` (objects with ``start``, ``name``,
+    ``args``, ``duration``, such as TimedAction) from ``problem``'s initial state,
+    with the timed initial literals up to ``until`` (default: the plan's end).
+
+    Returns ``(facts, fluents)``.  Effects: add/delete, assign/increase/decrease/
+    scale-up/scale-down (``?duration`` allowed), ``forall`` and ``when`` (the
+    condition evaluated on the current state).  No check of preconditions: the
+    plans come from a planner and are validated independently.
+    """
+    from .pddl.model import is_number, substitute
+
+    facts = set(tuple(f) for f in problem.facts())
+    fluents = dict(problem.fluents())
+    events = []  # (time, order, kind, payload)
+    for i, a in enumerate(actions):
+        act = domain.action(a.name)
+        if act is None:
+            raise ValueError(f"plan action {a.name!r} is not in domain {domain.name!r}")
+        b = dict(zip(act.param_names, a.args))
+        b["?duration"] = repr(float(a.duration))
+        if act.durative:
+            events.append((a.start, 1, i, "start", act, b))
+            events.append((a.start + a.duration, 0, i, "end", act, b))
+        else:
+            events.append((a.start, 1, i, "inst", act, b))
+    end = max([e[0] for e in events], default=0.0)
+    horizon = end if until is None else until
+    for t, lit in problem.tils():
+        if t <= horizon + 1e-9:
+            events.append((t, -1, -1, "til", lit, {}))
+    events.sort(key=lambda e: (e[0], e[1], e[2]))
+
+    def num(e, b):
+        if isinstance(e, tuple):
+            h = e[0]
+            if h in ("+", "-", "*", "/"):
+                v = [num(x, b) for x in e[1:]]
+                if h == "+":
+                    return sum(v)
+                if h == "-":
+                    return -v[0] if len(v) == 1 else v[0] - sum(v[1:])
+                if h == "*":
+                    out = 1.0
+                    for x in v:
+                        out *= x
+                    return out
+                out = v[0]
+                for x in v[1:]:
+                    out /= x
+                return out
+            key = tuple(b.get(x, x) for x in e)
+            if key not in fluents:
+                raise ValueError(f"undefined function value ({' '.join(key)})")
+            return fluents[key]
+        if is_number(b.get(e, e)):
+            return float(b.get(e, e))
+        if (e,) in fluents:
+            return fluents[(e,)]
+        raise ValueError(f"cannot evaluate {e!r}")
+
+    def holds(c, b):
+        if c is None or c == ():
+            return True
+        h = c[0]
+        if h == "and":
+            return all(holds(x, b) for x in c[1:])
+        if h == "or":
+            return any(holds(x, b) for x in c[1:])
+        if h == "not":
+            return not holds(c[1], b)
+        if h == "imply":
+            return (not holds(c[1], b)) or holds(c[2], b)
+        if h in ("<", "<=", ">", ">=") or (h == "=" and isinstance(c[1], tuple)):
+            x, y = num(c[1], b), num(c[2], b)
+            return {"<": x < y, "<=": x <= y, ">": x > y, ">=": x >= y, "=": abs(x - y) < 1e-9}[h]
+        if h == "=":
+            return b.get(c[1], c[1]) == b.get(c[2], c[2])
+        return substitute(c, b) in facts
+
+    def apply(eff, b, when: str):
+        if not isinstance(eff, tuple) or not eff:
+            return
+        h = eff[0]
+        if h == "and":
+            for x in eff[1:]:
+                apply(x, b, when)
+        elif h == "at" and len(eff) == 3 and eff[1] in ("start", "end"):
+            if eff[1] == when or when == "inst":
+                apply(eff[2], b, "now")
+        elif h == "forall":
+            names = [x for x in eff[1] if x.startswith("?")]
+            typed = _typed_vars(eff[1])
+            pools = [problem.objects_of_type(domain, typed[v]) for v in names]
+            import itertools
+            for combo in itertools.product(*pools):
+                nb = dict(b)
+                nb.update(zip(names, combo))
+                apply(eff[2], nb, when)
+        elif h == "when":
+            if holds(eff[1], b):
+                apply(eff[2], b, when)
+        elif when not in ("now", "inst"):
+            return  # an untimed effect inside a durative action: not PDDL 2.1
+        elif h == "not":
+            facts.discard(substitute(eff[1], b))
+        elif h in ("assign", "increase", "decrease", "scale-up", "scale-down"):
+            key = tuple(b.get(x, x) for x in (eff[1] if isinstance(eff[1], tuple) else (eff[1],)))
+            v = num(eff[2], b)
+            cur = fluents.get(key, 0.0)
+            fluents[key] = {"assign": v, "increase": cur + v, "decrease": cur - v,
+                            "scale-up": cur * v, "scale-down": cur / v if v else cur}[h]
+        else:
+            facts.add(substitute(eff, b))
+
+    for ev in events:
+        kind = ev[3]
+        if kind == "til":
+            lit = ev[4]
+            if lit[0] == "not":
+                facts.discard(tuple(lit[1]))
+            elif lit[0] == "=":
+                fluents[tuple(lit[1])] = float(lit[2])
+            else:
+                facts.add(tuple(lit))
+            continue
+        act, b = ev[4], ev[5]
+        # start effects at start, end effects at end; deletes before adds at one instant
+        apply(act.effect, b, kind if kind != "inst" else "inst")
+    return facts, fluents
+
+
+def _typed_vars(items) -> Dict[str, str]:
+    out, pending = {}, []
+    i = 0
+    while i < len(items):
+        if items[i] == "-":
+            for p in pending:
+                out[p] = items[i + 1]
+            pending = []
+            i += 2
+            continue
+        pending.append(items[i])
+        i += 1
+    for p in pending:
+        out[p] = "object"
+    return out
