@@ -12,7 +12,7 @@ import signal
 import subprocess
 import time
 from dataclasses import dataclass
-from typing import Optional, Sequence
+from typing import Mapping, Optional, Sequence
 
 __all__ = ["ChildResult", "run_child", "tail"]
 
@@ -57,7 +57,8 @@ def _group_alive(pgid: int) -> bool:
 
 
 def run_child(argv: Sequence[str], timeout_s: float, out_dir: str, label: str = "child",
-              cwd: Optional[str] = None, grace_s: float = KILL_GRACE_S) -> ChildResult:
+              cwd: Optional[str] = None, grace_s: float = KILL_GRACE_S,
+              env: Optional[Mapping[str, str]] = None) -> ChildResult:
     """Run ``argv`` with a hard deadline of ``timeout_s`` seconds.
 
     stdout/stderr are kept in ``out_dir/<label>.stdout|.stderr``. On timeout the
@@ -73,7 +74,8 @@ def run_child(argv: Sequence[str], timeout_s: float, out_dir: str, label: str = 
     with open(out_path, "wb") as out_f, open(err_path, "wb") as err_f:
         try:
             proc = subprocess.Popen(argv, stdin=subprocess.DEVNULL, stdout=out_f, stderr=err_f,
-                                    cwd=cwd or out_dir, start_new_session=True, close_fds=True)
+                                    cwd=cwd or out_dir, start_new_session=True, close_fds=True,
+                                    env=dict(env) if env is not None else None)
         except OSError as exc:
             what = "not found" if isinstance(exc, FileNotFoundError) else "cannot be run"
             return ChildResult(None, False, "", "", time.monotonic() - t0,

@@ -1,0 +1,340 @@
+"""plan_bench: DHRTA+TP against centralised temporal planning on a problem suite.
+
+``rosrun dhrta plan_bench DIR [--planner P] [--timeout S] [--out RESULTS.json]``
+
+DIR holds ``domain.pddl``, ``pNN.pddl`` and ``pNN_waypoints.csv`` (as written
+by ``make_problems``). For every problem both modes run, one after the other
+(never at the same time, so neither steals the other's cores), through the
+``dhrta_plan`` tool as a child process::
+
+    <python> -m dhrta.plan_tool --domain D --problem P --out OUT --waypoints W
+             --mode dhrta|centralised --planner P --timeout S --json
+
+whose last stdout line is its JSON summary. A run counts as *solved* only
+when the tool says so and its merged plan ``OUT/plan.txt`` exists and parses;
+*valid* only when, in addition, the tool says it is valid and an independent
+``kairos validate`` of ``OUT/plan.txt`` against the input problem agrees. The
+makespan is read from that plan file and reported only for valid runs (an
+invalid or missing plan counts as unsolved, never as a number).
+
+The time of a run is the tool's own end-to-end ``time_s.total``; the wall time
+of the child (interpreter start-up included) is reported next to it.
+
+Output: a table, then as the LAST stdout line one JSON object::
+
+    {"planner", "timeout_s", "problems", "modes": {mode: {"solved", "valid"}},
+     "both_valid", "geomean_makespan_ratio", "geomean_time_ratio",
+     "geomean_wall_ratio", "per_problem": [...]}
+
+ratios being dhrta / centralised, geometric means over the problems that both
+modes solved validly (null when there is none). Exit status: 0 when the
+benchmark ran (whatever the planners did), 2 for bad input.
+
+No rospy here: the script in ``scripts/`` only calls :func:`main`.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import re
+import sys
+import tempfile
+import time
+from typing import Callable, Dict, List, Optional, Sequence
+
+from .planning.plan import PlanParseError, parse_plan, plan_makespan
+from .planning.process import run_child, tail
+from .planning.validate import validate_plan
+
+MODES = ("dhrta", "centralised")
+_PROBLEM = re.compile(r"^p(\d+)\.pddl$")
+
+#: runner(domain, problem, waypoints_or_None, mode, planner, timeout_s, out_dir) -> dict
+Runner = Callable[[str, str, Optional[str], str, str, float, str], dict]
+#: validator(domain, problem, plan_file) -> (valid, message)
+Validator = Callable[[str, str, str], "tuple"]
+
+
+def _package_root() -> str:
+    """Directory that contains the ``dhrta`` package (for the child's PYTHONPATH)."""
+    return os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def tool_deadline(timeout_s: float) -> float:
+    """Hard deadline for one ``dhrta_plan`` run with planner budget ``timeout_s``.
+
+    The tool plans robots in a pool sized to the cores, so several budgets may
+    pass one after the other; the deadline only guards against a hung tool.
+    """
+    return 6.0 * timeout_s + 60.0
+
+
+def run_plan_tool(domain: str, problem: str, waypoints: Optional[str], mode: str, planner: str,
+                  timeout_s: float, out_dir: str) -> dict:
+    """The default runner: ``dhrta_plan`` as a child process with a hard deadline.
+
+    Returns the tool's JSON summary plus ``_wall_s``, ``_exit`` and, when the
+    summary is missing, ``_error`` (with the stderr tail).
+    """
+    argv = [sys.executable, "-m", "dhrta.plan_tool", "--domain", domain, "--problem", problem,
+            "--out", out_dir, "--mode", mode, "--planner", planner, "--timeout", repr(float(timeout_s)), "--json"]
+    if waypoints:
+        argv[argv.index("--mode"):argv.index("--mode")] = ["--waypoints", waypoints]
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([_package_root()] + [p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p])
+    log_dir = out_dir + ".log"
+    res = run_child(argv, tool_deadline(timeout_s), log_dir, label="dhrta_plan", env=env)
+    summary: dict = {}
+    lines = [l for l in res.stdout.splitlines() if l.strip()]
+    if lines:
+        try:
+            parsed = json.loads(lines[-1])
+            if isinstance(parsed, dict):
+                summary = parsed
+        except ValueError:
+            pass
+    if not summary:
+        why = res.error or ("timed out after %.0f s" % tool_deadline(timeout_s) if res.timed_out else
+                            "no JSON summary on the last stdout line (exit %s)" % res.returncode)
+        summary["_error"] = why + (": " + tail(res.stderr, 10) if res.stderr.strip() else "")
+    summary["_wall_s"] = res.time_s
+    summary["_exit"] = res.returncode
+    return summary
+
+
+def _default_validator(domain: str, problem: str, plan_file: str):
+    v = validate_plan(domain, problem, plan_file, timeout_s=120.0)
+    return v.valid, v.message
+
+
+def find_problems(suite_dir: str) -> List[dict]:
+    """The suite's problems (``pNN.pddl`` in numeric order) with waypoints and goal counts."""
+    goals: Dict[str, int] = {}
+    meta = os.path.join(suite_dir, "suite.json")
+    if os.path.isfile(meta):
+        try:
+            with open(meta) as f:
+                for entry in json.load(f).get("problems", []):
+                    goals[entry["problem"]] = int(entry["goals"])
+        except (OSError, ValueError, KeyError, TypeError):
+            pass
+    found = []
+    for name in os.listdir(suite_dir):
+        m = _PROBLEM.match(name)
+        if m:
+            stem = name[:-5]
+            wp = os.path.join(suite_dir, stem + "_waypoints.csv")
+            found.append({"name": stem, "index": int(m.group(1)), "problem": os.path.join(suite_dir, name),
+                          "waypoints": wp if os.path.isfile(wp) else None, "goals": goals.get(name)})
+    return sorted(found, key=lambda p: (p["index"], p["name"]))
+
+
+def _goal_count(summary: dict) -> Optional[int]:
+    g = summary.get("goals")
+    if isinstance(g, bool):
+        return None
+    if isinstance(g, int):
+        return g
+    if isinstance(g, (list, dict)):
+        return len(g)
+    return None
+
+
+def _number(x) -> Optional[float]:
+    if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
+        return None
+    return float(x)
+
+
+def evaluate_run(domain: str, problem: str, summary: dict, out_dir: str, validator: Validator) -> dict:
+    """One mode's row: solved/valid/makespan/time, checked against the plan file itself."""
+    row = {"solved": False, "valid": False, "makespan": None, "time_s": None, "wall_s": _number(summary.get("_wall_s")),
+           "tool_makespan": _number(summary.get("makespan")), "exit": summary.get("_exit"), "message": ""}
+    times = summary.get("time_s")
+    if isinstance(times, dict):
+        row["time_s"] = _number(times.get("total"))
+    elif _number(times) is not None:
+        row["time_s"] = _number(times)
+    if "_error" in summary:
+        row["message"] = summary["_error"]
+        return row
+    plan_file = os.path.join(out_dir, "plan.txt")
+    actions = None
+    if summary.get("solved") is True and os.path.isfile(plan_file):
+        try:
+            with open(plan_file, encoding="utf-8", errors="replace") as f:
+                actions = parse_plan(f.read(), plan_file)
+        except (OSError, PlanParseError) as exc:
+            row["message"] = "unreadable merged plan: %s" % exc
+    elif summary.get("solved") is True:
+        row["message"] = "tool says solved but wrote no %s" % plan_file
+    else:
+        row["message"] = "not solved" + (": %s" % summary["unallocated"] if summary.get("unallocated") else "")
+    if not actions:
+        if actions == []:
+            row["message"] = "empty merged plan"
+        return row
+    row["solved"] = True
+    if summary.get("valid") is not True:
+        row["message"] = "the tool did not validate its merged plan"
+        return row
+    ok, message = validator(domain, problem, plan_file)
+    if not ok:
+        row["message"] = "kairos validate rejects the merged plan: %s" % tail(message, 3)
+        return row
+    row["valid"] = True
+    row["makespan"] = plan_makespan(actions)
+    return row
+
+
+def _geomean(values: Sequence[float]) -> Optional[float]:
+    vals = [v for v in values if v is not None and v > 0 and math.isfinite(v)]
+    if not vals or len(vals) != len(values):
+        return None
+    return math.exp(sum(math.log(v) for v in vals) / len(vals))
+
+
+def _ratio(a: Optional[float], b: Optional[float]) -> Optional[float]:
+    if a is None or b is None or b <= 0 or a <= 0:
+        return None
+    return a / b
+
+
+def summarise(rows: List[dict], planner: str, timeout_s: float) -> dict:
+    """The final JSON object from the per-problem rows."""
+    both = [r for r in rows if all(r[m]["valid"] for m in MODES)]
+    for r in rows:
+        ok = r in both
+        r["makespan_ratio"] = _ratio(r["dhrta"]["makespan"], r["centralised"]["makespan"]) if ok else None
+        r["time_ratio"] = _ratio(r["dhrta"]["time_s"], r["centralised"]["time_s"]) if ok else None
+        r["wall_ratio"] = _ratio(r["dhrta"]["wall_s"], r["centralised"]["wall_s"]) if ok else None
+    return {
+        "planner": planner,
+        "timeout_s": timeout_s,
+        "problems": len(rows),
+        "modes": {m: {"solved": sum(1 for r in rows if r[m]["solved"]),
+                      "valid": sum(1 for r in rows if r[m]["valid"])} for m in MODES},
+        "both_valid": len(both),
+        "geomean_makespan_ratio": _geomean([r["makespan_ratio"] for r in both]),
+        "geomean_time_ratio": _geomean([r["time_ratio"] for r in both]),
+        "geomean_wall_ratio": _geomean([r["wall_ratio"] for r in both]),
+        "per_problem": rows,
+    }
+
+
+def _fmt(x, spec="%.1f") -> str:
+    return "-" if x is None else spec % x
+
+
+def format_table(rows: List[dict]) -> str:
+    head = ("%-8s %5s | %-10s %8s %6s %5s | %-10s %8s %6s %5s | %6s %6s" %
+            ("problem", "goals", "dhrta ms", "time", "solved", "valid", "central ms", "time", "solved", "valid",
+             "ms x", "time x"))
+    out = [head, "-" * len(head)]
+    for r in rows:
+        cells = []
+        for m in MODES:
+            c = r[m]
+            cells += [_fmt(c["makespan"]), _fmt(c["time_s"], "%.2f"), "yes" if c["solved"] else "no",
+                      "yes" if c["valid"] else "no"]
+        out.append("%-8s %5s | %-10s %8s %6s %5s | %-10s %8s %6s %5s | %6s %6s" % tuple(
+            [r["problem"], _fmt(r.get("goals"), "%d")] + cells +
+            [_fmt(r.get("makespan_ratio"), "%.3f"), _fmt(r.get("time_ratio"), "%.3f")]))
+    return "\n".join(out)
+
+
+def run_bench(suite_dir: str, planner: str = "portfolio", timeout_s: float = 60.0, work_dir: Optional[str] = None,
+              runner: Runner = run_plan_tool, validator: Validator = _default_validator,
+              problems: Optional[Sequence[str]] = None, log=None) -> dict:
+    """Run both modes on every problem of ``suite_dir``; returns the summary object."""
+    domain = os.path.join(suite_dir, "domain.pddl")
+    found = find_problems(suite_dir)
+    if problems:
+        found = [p for p in found if p["name"] in set(problems)]
+    work_dir = work_dir or tempfile.mkdtemp(prefix="plan_bench-")
+    rows = []
+    for p in found:
+        row = {"problem": p["name"], "goals": p["goals"]}
+        for mode in MODES:
+            out_dir = os.path.join(work_dir, p["name"], mode)
+            t0 = time.monotonic()
+            try:
+                summary = runner(domain, p["problem"], p["waypoints"], mode, planner, timeout_s, out_dir)
+            except Exception as exc:  # one broken run must not lose the benchmark
+                summary = {"_error": "%s: %s" % (type(exc).__name__, exc)}
+            if not isinstance(summary, dict):
+                summary = {"_error": "runner returned %r" % (summary,)}
+            summary.setdefault("_wall_s", time.monotonic() - t0)
+            row[mode] = evaluate_run(domain, p["problem"], summary, out_dir, validator)
+            if row.get("goals") is None:
+                row["goals"] = _goal_count(summary)
+            if log:
+                c = row[mode]
+                log("%s %-11s solved=%s valid=%s makespan=%s time=%s %s" % (
+                    p["name"], mode, c["solved"], c["valid"], _fmt(c["makespan"]), _fmt(c["time_s"], "%.2f"),
+                    c["message"]))
+        rows.append(row)
+    result = summarise(rows, planner, timeout_s)
+    result["work_dir"] = work_dir
+    return result
+
+
+def _write_atomic(path: str, text: str) -> None:
+    tmp = path + ".tmp"
+    with open(tmp, "w", encoding="utf-8") as f:
+        f.write(text)
+    os.replace(tmp, path)
+
+
+def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool,
+         validator: Validator = _default_validator, stdout=None, stderr=None) -> int:
+    stdout = stdout or sys.stdout
+    stderr = stderr or sys.stderr
+    ap = argparse.ArgumentParser(prog="plan_bench", description=__doc__.split("\n\n")[0])
+    ap.add_argument("dir", help="suite directory: domain.pddl, pNN.pddl, pNN_waypoints.csv")
+    ap.add_argument("--planner", default="portfolio", help="planner name or template, same for both modes")
+    ap.add_argument("--timeout", type=float, default=60.0, help="planner budget in seconds (default 60)")
+    ap.add_argument("--out", help="write the final JSON object to this file too")
+    ap.add_argument("--work", help="directory for the tool outputs (default: a new temporary directory)")
+    ap.add_argument("--problems", nargs="*", help="only these problems (e.g. p01 p02)")
+    args = ap.parse_args(argv)
+    if not os.path.isfile(os.path.join(args.dir, "domain.pddl")):
+        stderr.write("plan_bench: %s has no domain.pddl\n" % args.dir)
+        return 2
+    if not find_problems(args.dir):
+        stderr.write("plan_bench: %s has no pNN.pddl problems\n" % args.dir)
+        return 2
+    if not (args.timeout > 0):
+        stderr.write("plan_bench: --timeout must be positive\n")
+        return 2
+    if args.out:
+        out_parent = os.path.dirname(os.path.abspath(args.out))
+        if not os.path.isdir(out_parent) or not os.access(out_parent, os.W_OK):
+            stderr.write("plan_bench: cannot write %s\n" % args.out)
+            return 2
+
+    def log(line):
+        stderr.write(line + "\n")
+        stderr.flush()
+
+    result = run_bench(args.dir, args.planner, args.timeout, work_dir=args.work, runner=runner,
+                       validator=validator, problems=args.problems, log=log)
+    stdout.write(format_table(result["per_problem"]) + "\n")
+    m = result["modes"]
+    stdout.write("dhrta: %d/%d solved, %d valid; centralised: %d/%d solved, %d valid; "
+                 "geomean makespan ratio %s, time ratio %s (over %d problems both solved validly)\n" % (
+                     m["dhrta"]["solved"], result["problems"], m["dhrta"]["valid"], m["centralised"]["solved"],
+                     result["problems"], m["centralised"]["valid"], _fmt(result["geomean_makespan_ratio"], "%.3f"),
+                     _fmt(result["geomean_time_ratio"], "%.3f"), result["both_valid"]))
+    text = json.dumps(result, sort_keys=True)
+    if args.out:
+        _write_atomic(args.out, json.dumps(result, indent=2, sort_keys=True) + "\n")
+    stdout.write(text + "\n")
+    stdout.flush()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
