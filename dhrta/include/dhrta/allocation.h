@@ -81,6 +81,10 @@ struct AllocationConfig
   int kmeans_max_iterations = 100;
   bool improve = true;             ///< run the improvement phase after GA
   double improve_time_budget_s = 0.05;  ///< wall-clock budget of the improvement phase
+  /// Cap on accepted improvement moves: the phase stops at a local optimum or
+  /// after this many moves, so (budget permitting) the result does not depend
+  /// on machine speed.  The time budget is only a safety net.
+  int improve_max_iterations = 1000;
 };
 
 /// Outcome of a call: ok, or an error message naming the offending item.
@@ -118,6 +122,20 @@ struct RobotAllocation
   double travel = 0.0;             ///< accumulated travel time, s
 };
 
+/// What the improvement phase did.
+struct ImprovementStats
+{
+  double makespan_before = 0.0;  ///< estimated mission makespan before
+  double makespan_after = 0.0;   ///< ... and after (never larger)
+  int iterations = 0;            ///< accepted moves
+  int relocations = 0;           ///< goal moved to another robot / position
+  int swaps = 0;                 ///< goals exchanged between two robots
+  int reversals = 0;             ///< 2-opt segment reversals within a robot
+  bool local_optimum = false;    ///< stopped because no move improves
+  bool budget_exhausted = false; ///< stopped by the wall-clock budget
+  double seconds = 0.0;          ///< wall-clock time spent
+};
+
 /// The whole allocation.
 struct Allocation
 {
@@ -126,6 +144,8 @@ struct Allocation
   std::vector<Unallocated> unallocated;
   double makespan_before_improvement = 0.0;  ///< max robot makespan after GA
   double makespan = 0.0;                     ///< max robot makespan of the result
+  bool improvement_ran = false;              ///< config.improve was on
+  ImprovementStats improvement;              ///< filled when improvement_ran
 };
 
 /// Check a mission and config; the message names the offending robot, goal or field.
@@ -139,10 +159,75 @@ bool capable(const Robot& robot, const Goal& goal);
 Status robotsDistribution(const Mission& mission, const AllocationConfig& config, const TravelTimeFn& travel,
                           Distribution* out);
 
+/// The GA starting state RD leaves: every robot at its start, makespan 0,
+/// then (when it has one) at its first goal with makespan = travel + duration.
+std::vector<RobotAllocation> initialState(const Mission& mission, const TravelTimeFn& travel,
+                                          const Distribution& distribution);
+
 /// Goal Allocation (Eqs. 4-5) of every goal not yet in `state`, starting from
-/// each robot's `state` (position, makespan, goals).  Incremental: O(G^2 + G*R).
+/// each robot's `state` (position, makespan, goals).  Each round gives the
+/// cheapest (goal, robot) pair by goalCost() (ties: lowest goal index, then
+/// lowest robot index) to that robot, which moves there and adds travel +
+/// duration to its makespan.  `*unallocated` is replaced by the goals no robot
+/// is capable of and the goals unreachable for every capable robot.
+/// Incremental: only the assigned robot's costs are recomputed, so the travel
+/// function is called O(G^2 + G*R) times; a goal whose best robot was the one
+/// just assigned rescans its R cached costs (O(G R) comparisons per round in
+/// the worst case, cheap and rare).  Result identical to goalAllocationNaive().
 Status goalAllocation(const Mission& mission, const AllocationConfig& config, const TravelTimeFn& travel,
                       std::vector<RobotAllocation>* state, std::vector<Unallocated>* unallocated);
+
+/// Same contract and result as goalAllocation(), computed the straightforward
+/// way: every round recomputes every (goal, robot) cost, O(G^2 R).  Kept as
+/// the reference the incremental version is tested and benchmarked against.
+Status goalAllocationNaive(const Mission& mission, const AllocationConfig& config, const TravelTimeFn& travel,
+                           std::vector<RobotAllocation>* state, std::vector<Unallocated>* unallocated);
+
+/// Eq. 5 as fixed by the paper's Fig. 3 example:
+/// cost_r(g) = gamma (M_r + duration(g)) + (1 - gamma) travel_r(pos_r, g);
+/// +infinity when the travel time is infinite or NaN.  Capability is checked
+/// by the caller (an incapable robot's cost is +infinity).
+double goalCost(double gamma, double robot_makespan, double goal_duration, double travel_time);
+
+/// Result of k-means.
+struct KMeansResult
+{
+  std::vector<Point> centroids;  ///< k entries (a region with no goal keeps its seed position)
+  std::vector<int> labels;       ///< per point: index of its centroid
+  int iterations = 0;            ///< Lloyd iterations run
+};
+
+/// k-means (Lloyd, as used by RD, paper Eq. 1) with k-means++ seeding from a
+/// std::mt19937 seeded with `seed`.  Deterministic for a given input and seed.
+/// Ties go to the lowest centroid index.  An empty cluster is re-seeded with
+/// the point farthest from its centroid (taken from a cluster with more than
+/// one point); when there are fewer distinct points than k, the surplus
+/// centroids duplicate the first centroid and stay empty (RD gives them
+/// weight 0).  \pre k >= 1, points not empty.
+KMeansResult kmeans(const std::vector<Point>& points, int k, unsigned seed, int max_iterations = 100);
+
+/// Optimal assignment (Hungarian / Kuhn-Munkres, O(n^2 m)) on a rectangular
+/// weight matrix rows x cols, maximising the sum of the chosen weights
+/// (paper Eq. 2).  Returns per row the chosen column, or -1 when there are
+/// more rows than columns and the row got none.  Every column is used at most once.
+std::vector<int> maxWeightAssignment(const std::vector<std::vector<double>>& weights);
+
+/// Estimated makespan of one robot doing `goals` in order from its start:
+/// sum of travel times plus execution times (no return).  Sets *travel_out
+/// (when not null) to the travel part.
+double routeMakespan(const Mission& mission, const TravelTimeFn& travel, std::size_t robot,
+                     const std::vector<std::size_t>& goals, double* travel_out = nullptr);
+
+/// Improvement phase (ours, beyond the paper): deterministic local search over
+/// relocate (a goal to another capable robot or another position), swap (two
+/// goals between two robots) and 2-opt (reverse a segment of one robot's
+/// order).  A move is accepted only if it lowers the estimated mission
+/// makespan (max over robots of travel + execution), or keeps it and lowers
+/// the sum over robots.  Stops at a local optimum, after
+/// config.improve_max_iterations moves, or at config.improve_time_budget_s.
+/// Never makes the estimate worse; every goal stays with a capable robot.
+Status improveAllocation(const Mission& mission, const AllocationConfig& config, const TravelTimeFn& travel,
+                         std::vector<RobotAllocation>* state, ImprovementStats* stats);
 
 /// RD, then GA, then (config.improve) the improvement phase.
 Status allocate(const Mission& mission, const AllocationConfig& config, const TravelTimeFn& travel,

@@ -1,0 +1,480 @@
+/// \file allocation.cpp
+/// \brief Capability analysis, Robot Distribution (Eqs. 1-3) and Goal
+/// Allocation (Eqs. 4-5) of Carreno, Pairet, Petillot, Petrick, ICAPS 2020.
+
+#include "dhrta/allocation.h"
+#include "allocation_internal.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <unordered_map>
+
+namespace dhrta
+{
+namespace
+{
+const double kInf = std::numeric_limits<double>::infinity();
+
+std::string num(double v)
+{
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+/// "" when finite, else "<field> is NaN" / "<field> is infinite".
+std::string badNumber(double v, const std::string& field)
+{
+  if (std::isnan(v))
+    return field + " is NaN";
+  if (std::isinf(v))
+    return field + " is infinite";
+  return "";
+}
+
+std::string badPoint(const Point& p, const std::string& field)
+{
+  std::string m = badNumber(p.x, field + ".x");
+  if (m.empty())
+    m = badNumber(p.y, field + ".y");
+  if (m.empty())
+    m = badNumber(p.z, field + ".z");
+  return m;
+}
+
+std::string robotId(const Mission& m, std::size_t i)
+{
+  return "robot '" + m.robots[i].name + "' (robots[" + std::to_string(i) + "])";
+}
+
+std::string goalId(const Mission& m, std::size_t i)
+{
+  return "goal '" + m.goals[i].name + "' (goals[" + std::to_string(i) + "])";
+}
+
+void applyGoal(RobotAllocation* ra, std::size_t goal, double travel_time, double duration)
+{
+  ra->goals.push_back(goal);
+  ra->makespan += travel_time + duration;
+  ra->travel += travel_time;
+  ra->position = Location{Location::Kind::kGoal, goal};
+}
+
+/// Common set-up of both GA versions: checks `state`, lists the goals still
+/// to allocate (ascending), and reports those no robot is capable of.
+Status prepareGa(const Mission& mission, const std::vector<RobotAllocation>& state, const CapabilityMatrix& cap,
+                 std::vector<std::size_t>* todo, std::vector<Unallocated>* unallocated)
+{
+  const std::size_t nr = mission.robots.size(), ng = mission.goals.size();
+  if (state.size() != nr)
+    return Status::error("goal allocation: state has " + std::to_string(state.size()) + " robots, mission has " +
+                         std::to_string(nr));
+  std::vector<char> taken(ng, 0);
+  for (std::size_t r = 0; r < nr; ++r)
+    for (std::size_t g : state[r].goals)
+    {
+      if (g >= ng)
+        return Status::error("goal allocation: " + robotId(mission, r) + " holds goal index " + std::to_string(g) +
+                             " out of range");
+      if (taken[g])
+        return Status::error("goal allocation: " + goalId(mission, g) + " is allocated twice");
+      taken[g] = 1;
+    }
+  for (std::size_t g = 0; g < ng; ++g)
+  {
+    if (taken[g])
+      continue;
+    bool any = false;
+    for (std::size_t r = 0; r < nr && !any; ++r)
+      any = cap.can(g, r);
+    if (any)
+      todo->push_back(g);
+    else
+      unallocated->push_back({g, "no robot has capability '" + mission.goals[g].capability + "'"});
+  }
+  return Status::success();
+}
+
+void finishGa(const std::vector<std::size_t>& left, std::vector<Unallocated>* unallocated)
+{
+  for (std::size_t g : left)
+    unallocated->push_back({g, "unreachable for every capable robot"});
+  std::sort(unallocated->begin(), unallocated->end(),
+            [](const Unallocated& a, const Unallocated& b) { return a.goal < b.goal; });
+}
+
+Status distributionImpl(const Mission& mission, const AllocationConfig& config, const TravelTimeFn& travel,
+                        const CapabilityMatrix& cap, Distribution* out)
+{
+  const std::size_t nr = mission.robots.size(), ng = mission.goals.size();
+  const int k = config.k > 0 ? config.k : static_cast<int>(nr);
+  std::vector<Point> points(ng);
+  for (std::size_t g = 0; g < ng; ++g)
+    points[g] = mission.goals[g].position;
+  KMeansResult km = kmeans(points, k, config.seed, config.kmeans_max_iterations);
+
+  Distribution d;
+  d.centroids = km.centroids;
+  d.goal_region = km.labels;
+  d.weights.assign(nr, std::vector<int>(k, 0));
+  for (std::size_t g = 0; g < ng; ++g)
+    for (std::size_t r = 0; r < nr; ++r)
+      if (cap.can(g, r))
+        ++d.weights[r][d.goal_region[g]];
+  std::vector<std::vector<double>> w(nr, std::vector<double>(k));
+  for (std::size_t r = 0; r < nr; ++r)
+    for (int s = 0; s < k; ++s)
+      w[r][s] = d.weights[r][s];
+  d.robot_region = maxWeightAssignment(w);
+
+  // Each robot takes the closest (travel time) goal of its region it can do.
+  d.first_goal.assign(nr, -1);
+  for (std::size_t r = 0; r < nr; ++r)
+  {
+    if (d.robot_region[r] < 0)
+      continue;
+    double best = kInf;
+    const Location start{Location::Kind::kStart, r};
+    for (std::size_t g = 0; g < ng; ++g)
+    {
+      if (d.goal_region[g] != d.robot_region[r] || !cap.can(g, r))
+        continue;
+      const double t = sanitizeTravel(travel(r, start, Location{Location::Kind::kGoal, g}));
+      if (t < best)
+      {
+        best = t;
+        d.first_goal[r] = static_cast<int>(g);
+      }
+    }
+  }
+  *out = std::move(d);
+  return Status::success();
+}
+
+Status gaIncrementalImpl(const Mission& mission, const AllocationConfig& config, const TravelTimeFn& travel,
+                         const CapabilityMatrix& cap, std::vector<RobotAllocation>* state,
+                         std::vector<Unallocated>* unallocated)
+{
+  unallocated->clear();
+  std::vector<std::size_t> rem;
+  Status st = prepareGa(mission, *state, cap, &rem, unallocated);
+  if (!st.ok)
+    return st;
+  const std::size_t nr = mission.robots.size(), ng = mission.goals.size();
+  const double gamma = config.gamma;
+  std::vector<RobotAllocation>& robots = *state;
+
+  // Cached per (goal, robot) cost and travel time, goal-major so that a rescan
+  // over the robots of one goal is contiguous.
+  std::vector<double> cost(ng * nr, kInf), trav(ng * nr, kInf);
+  std::vector<double> best_c(ng, kInf);
+  std::vector<int> best_r(ng, -1);
+  auto refresh = [&](std::size_t g, std::size_t r) {
+    double& c = cost[g * nr + r];
+    if (!cap.can(g, r))
+    {
+      c = kInf;
+      return;
+    }
+    const double t = sanitizeTravel(travel(r, robots[r].position, Location{Location::Kind::kGoal, g}));
+    trav[g * nr + r] = t;
+    c = goalCost(gamma, robots[r].makespan, mission.goals[g].duration, t);
+  };
+  auto rescan = [&](std::size_t g) {
+    best_c[g] = kInf;
+    best_r[g] = -1;
+    const double* row = &cost[g * nr];
+    for (std::size_t r = 0; r < nr; ++r)
+      if (row[r] < best_c[g])
+      {
+        best_c[g] = row[r];
+        best_r[g] = static_cast<int>(r);
+      }
+  };
+  for (std::size_t g : rem)
+  {
+    for (std::size_t r = 0; r < nr; ++r)
+      refresh(g, r);
+    rescan(g);
+  }
+
+  while (!rem.empty())
+  {
+    // Eq. 4: the cheapest (goal, robot) pair; ties: lowest goal, then robot.
+    std::size_t pick = rem.size();
+    for (std::size_t i = 0; i < rem.size(); ++i)
+    {
+      const std::size_t g = rem[i];
+      if (best_c[g] == kInf)
+        continue;
+      if (pick == rem.size() || best_c[g] < best_c[rem[pick]] ||
+          (best_c[g] == best_c[rem[pick]] && g < rem[pick]))
+        pick = i;
+    }
+    if (pick == rem.size())
+      break;  // everything left is unreachable
+    const std::size_t g = rem[pick];
+    const std::size_t r = static_cast<std::size_t>(best_r[g]);
+    applyGoal(&robots[r], g, trav[g * nr + r], mission.goals[g].duration);
+    rem[pick] = rem.back();
+    rem.pop_back();
+
+    // Only robot r changed: refresh its cost for every remaining goal.
+    for (std::size_t h : rem)
+    {
+      if (!cap.can(h, r))
+        continue;
+      refresh(h, r);
+      const double c = cost[h * nr + r];
+      if (best_r[h] == static_cast<int>(r))
+        rescan(h);  // r was the best: its cost changed either way
+      else if (c < best_c[h] || (c == best_c[h] && c < kInf && static_cast<int>(r) < best_r[h]))
+      {
+        best_c[h] = c;
+        best_r[h] = static_cast<int>(r);
+      }
+    }
+  }
+  std::sort(rem.begin(), rem.end());
+  finishGa(rem, unallocated);
+  return Status::success();
+}
+
+}  // namespace
+
+double sanitizeTravel(double t)
+{
+  return (t >= 0.0) ? t : kInf;  // NaN and negative: unreachable
+}
+
+CapabilityMatrix::CapabilityMatrix(const Mission& mission)
+  : robots_(mission.robots.size()), bits_(mission.goals.size() * mission.robots.size(), 0)
+{
+  for (std::size_t g = 0; g < mission.goals.size(); ++g)
+    for (std::size_t r = 0; r < robots_; ++r)
+      bits_[g * robots_ + r] = capable(mission.robots[r], mission.goals[g]) ? 1 : 0;
+}
+
+double goalCost(double gamma, double robot_makespan, double goal_duration, double travel_time)
+{
+  if (!(travel_time < kInf))
+    return kInf;
+  return gamma * (robot_makespan + goal_duration) + (1.0 - gamma) * travel_time;
+}
+
+bool capable(const Robot& robot, const Goal& goal)
+{
+  if (goal.capability.empty())
+    return true;
+  return std::find(robot.capabilities.begin(), robot.capabilities.end(), goal.capability) !=
+         robot.capabilities.end();
+}
+
+TravelTimeFn euclideanTravelTime(const Mission& mission)
+{
+  std::vector<Point> starts, goals;
+  std::vector<double> speed;
+  for (const Robot& r : mission.robots)
+  {
+    starts.push_back(r.start);
+    speed.push_back(r.speed);
+  }
+  for (const Goal& g : mission.goals)
+    goals.push_back(g.position);
+  return [starts, goals, speed](std::size_t robot, const Location& from, const Location& to) {
+    const Point& a = from.kind == Location::Kind::kStart ? starts[from.index] : goals[from.index];
+    const Point& b = to.kind == Location::Kind::kStart ? starts[to.index] : goals[to.index];
+    const double dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;
+    return std::sqrt(dx * dx + dy * dy + dz * dz) / speed[robot];
+  };
+}
+
+double routeMakespan(const Mission& mission, const TravelTimeFn& travel, std::size_t robot,
+                     const std::vector<std::size_t>& goals, double* travel_out)
+{
+  double makespan = 0.0, tr = 0.0;
+  Location at{Location::Kind::kStart, robot};
+  for (std::size_t g : goals)
+  {
+    const Location next{Location::Kind::kGoal, g};
+    const double t = sanitizeTravel(travel(robot, at, next));
+    makespan += t + mission.goals[g].duration;
+    tr += t;
+    at = next;
+  }
+  if (travel_out)
+    *travel_out = tr;
+  return makespan;
+}
+
+Status validate(const Mission& mission, const AllocationConfig& config)
+{
+  if (!(config.gamma >= 0.0 && config.gamma <= 1.0))
+    return Status::error("config: gamma must be in [0, 1] (got " + num(config.gamma) + ")");
+  if (config.k < 0)
+    return Status::error("config: k must be >= 0 (0 = number of robots), got " + std::to_string(config.k));
+  if (config.kmeans_max_iterations < 1)
+    return Status::error("config: kmeans_max_iterations must be >= 1");
+  if (!(config.improve_time_budget_s >= 0.0))
+    return Status::error("config: improve_time_budget_s must be >= 0 (got " + num(config.improve_time_budget_s) + ")");
+  if (config.improve_max_iterations < 0)
+    return Status::error("config: improve_max_iterations must be >= 0");
+  if (mission.robots.empty())
+    return Status::error("mission has no robots");
+  if (mission.goals.empty())
+    return Status::error("mission has no goals (empty goal set)");
+
+  std::unordered_map<std::string, std::size_t> seen;
+  for (std::size_t i = 0; i < mission.robots.size(); ++i)
+  {
+    const Robot& r = mission.robots[i];
+    if (r.name.empty())
+      return Status::error("robots[" + std::to_string(i) + "]: name is empty");
+    auto ins = seen.emplace(r.name, i);
+    if (!ins.second)
+      return Status::error(robotId(mission, i) + ": duplicate robot name (also robots[" +
+                           std::to_string(ins.first->second) + "])");
+    if (r.capabilities.empty())
+      return Status::error(robotId(mission, i) + ": has no capabilities");
+    for (std::size_t c = 0; c < r.capabilities.size(); ++c)
+      if (r.capabilities[c].empty())
+        return Status::error(robotId(mission, i) + ": capabilities[" + std::to_string(c) + "] is empty");
+    const std::string bad = badPoint(r.start, "start");
+    if (!bad.empty())
+      return Status::error(robotId(mission, i) + ": " + bad);
+    if (!(r.speed > 0.0) || std::isinf(r.speed))
+      return Status::error(robotId(mission, i) + ": speed must be > 0 and finite (got " + num(r.speed) + ")");
+  }
+  seen.clear();
+  for (std::size_t i = 0; i < mission.goals.size(); ++i)
+  {
+    const Goal& g = mission.goals[i];
+    if (g.name.empty())
+      return Status::error("goals[" + std::to_string(i) + "]: name is empty");
+    auto ins = seen.emplace(g.name, i);
+    if (!ins.second)
+      return Status::error(goalId(mission, i) + ": duplicate goal name (also goals[" +
+                           std::to_string(ins.first->second) + "])");
+    const std::string bad = badPoint(g.position, "position");
+    if (!bad.empty())
+      return Status::error(goalId(mission, i) + ": " + bad);
+    if (!(g.duration >= 0.0) || std::isinf(g.duration))
+      return Status::error(goalId(mission, i) + ": duration must be >= 0 and finite (got " + num(g.duration) + ")");
+  }
+  return Status::success();
+}
+
+Status robotsDistribution(const Mission& mission, const AllocationConfig& config, const TravelTimeFn& travel,
+                          Distribution* out)
+{
+  Status st = validate(mission, config);
+  if (!st.ok)
+    return st;
+  return distributionImpl(mission, config, travel, CapabilityMatrix(mission), out);
+}
+
+Status goalAllocation(const Mission& mission, const AllocationConfig& config, const TravelTimeFn& travel,
+                      std::vector<RobotAllocation>* state, std::vector<Unallocated>* unallocated)
+{
+  Status st = validate(mission, config);
+  if (!st.ok)
+    return st;
+  return gaIncrementalImpl(mission, config, travel, CapabilityMatrix(mission), state, unallocated);
+}
+
+Status goalAllocationNaive(const Mission& mission, const AllocationConfig& config, const TravelTimeFn& travel,
+                           std::vector<RobotAllocation>* state, std::vector<Unallocated>* unallocated)
+{
+  Status st = validate(mission, config);
+  if (!st.ok)
+    return st;
+  const CapabilityMatrix cap(mission);
+  unallocated->clear();
+  std::vector<std::size_t> rem;  // ascending goal index
+  st = prepareGa(mission, *state, cap, &rem, unallocated);
+  if (!st.ok)
+    return st;
+  const std::size_t nr = mission.robots.size();
+  std::vector<RobotAllocation>& robots = *state;
+  while (!rem.empty())
+  {
+    double best = kInf, best_t = kInf;
+    std::size_t best_i = rem.size(), best_r = 0;
+    for (std::size_t i = 0; i < rem.size(); ++i)
+    {
+      const std::size_t g = rem[i];
+      for (std::size_t r = 0; r < nr; ++r)
+      {
+        if (!cap.can(g, r))
+          continue;
+        const double t = sanitizeTravel(travel(r, robots[r].position, Location{Location::Kind::kGoal, g}));
+        const double c = goalCost(config.gamma, robots[r].makespan, mission.goals[g].duration, t);
+        if (c < best)
+        {
+          best = c;
+          best_t = t;
+          best_i = i;
+          best_r = r;
+        }
+      }
+    }
+    if (best_i == rem.size())
+      break;
+    const std::size_t g = rem[best_i];
+    applyGoal(&robots[best_r], g, best_t, mission.goals[g].duration);
+    rem.erase(rem.begin() + static_cast<std::ptrdiff_t>(best_i));
+  }
+  finishGa(rem, unallocated);
+  return Status::success();
+}
+
+Status allocate(const Mission& mission, const AllocationConfig& config, const TravelTimeFn& travel, Allocation* out)
+{
+  Status st = validate(mission, config);
+  if (!st.ok)
+    return st;
+  const CapabilityMatrix cap(mission);
+  Allocation a;
+  st = distributionImpl(mission, config, travel, cap, &a.distribution);
+  if (!st.ok)
+    return st;
+  a.robots = initialState(mission, travel, a.distribution);
+  st = gaIncrementalImpl(mission, config, travel, cap, &a.robots, &a.unallocated);
+  if (!st.ok)
+    return st;
+  a.makespan_before_improvement = 0.0;
+  for (const RobotAllocation& r : a.robots)
+    a.makespan_before_improvement = std::max(a.makespan_before_improvement, r.makespan);
+  a.makespan = a.makespan_before_improvement;
+  if (config.improve)
+  {
+    a.improvement_ran = true;
+    st = improveAllocation(mission, config, travel, &a.robots, &a.improvement);
+    if (!st.ok)
+      return st;
+    a.makespan = a.improvement.makespan_after;
+  }
+  *out = std::move(a);
+  return Status::success();
+}
+
+std::vector<RobotAllocation> initialState(const Mission& mission, const TravelTimeFn& travel,
+                                          const Distribution& distribution)
+{
+  std::vector<RobotAllocation> state(mission.robots.size());
+  for (std::size_t r = 0; r < state.size(); ++r)
+  {
+    state[r].position = Location{Location::Kind::kStart, r};
+    const int g = r < distribution.first_goal.size() ? distribution.first_goal[r] : -1;
+    if (g < 0)
+      continue;
+    const Location to{Location::Kind::kGoal, static_cast<std::size_t>(g)};
+    const double t = sanitizeTravel(travel(r, state[r].position, to));
+    applyGoal(&state[r], static_cast<std::size_t>(g), t, mission.goals[g].duration);
+  }
+  return state;
+}
+
+}  // namespace dhrta

@@ -1,0 +1,27 @@
+#pragma once
+/// \file allocation_internal.h
+/// \brief Helpers shared by the allocation core's translation units (not installed).
+
+#include "dhrta/allocation.h"
+
+#include <vector>
+
+namespace dhrta
+{
+
+/// Travel time as used by the core: NaN or negative means unreachable (+inf).
+double sanitizeTravel(double t);
+
+/// capable(robot, goal) for every pair, precomputed (goal-major).
+class CapabilityMatrix
+{
+public:
+  explicit CapabilityMatrix(const Mission& mission);
+  bool can(std::size_t goal, std::size_t robot) const { return bits_[goal * robots_ + robot] != 0; }
+
+private:
+  std::size_t robots_;
+  std::vector<char> bits_;
+};
+
+}  // namespace dhrta

@@ -1,0 +1,318 @@
+/// \file improve.cpp
+/// \brief Improvement phase (ours, beyond Carreno et al., ICAPS 2020): a
+/// deterministic local search over the GA result against the estimated
+/// mission makespan (max over robots of travel + execution time).
+
+#include "dhrta/allocation.h"
+#include "allocation_internal.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+
+namespace dhrta
+{
+namespace
+{
+const double kInf = std::numeric_limits<double>::infinity();
+constexpr long kStartNode = -1;
+
+class Improver
+{
+public:
+  Improver(const Mission& mission, const AllocationConfig& config, const TravelTimeFn& travel,
+           std::vector<std::vector<std::size_t>> routes)
+    : mission_(mission)
+    , config_(config)
+    , travel_(travel)
+    , cap_(mission)
+    , routes_(std::move(routes))
+    , mk_(routes_.size())
+    , deadline_(std::chrono::steady_clock::now() +
+                std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                    std::chrono::duration<double>(config.improve_time_budget_s)))
+  {
+    for (std::size_t r = 0; r < routes_.size(); ++r)
+      mk_[r] = routeMakespan(mission_, travel_, r, routes_[r]);
+  }
+
+  double maxMakespan() const { return mk_.empty() ? 0.0 : *std::max_element(mk_.begin(), mk_.end()); }
+  double sumMakespan() const { return std::accumulate(mk_.begin(), mk_.end(), 0.0); }
+  const std::vector<std::vector<std::size_t>>& routes() const { return routes_; }
+
+  void run(ImprovementStats* stats)
+  {
+    while (stats->iterations < config_.improve_max_iterations)
+    {
+      prepareScan();
+      int kind = 0;
+      if (relocateBetween())
+        kind = 1;
+      else if (!out_of_time_ && swapBetween())
+        kind = 2;
+      else if (!out_of_time_ && moveWithin())
+        kind = 1;
+      else if (!out_of_time_ && reverseWithin())
+        kind = 3;
+      if (kind == 0)
+      {
+        stats->local_optimum = !out_of_time_;
+        break;
+      }
+      ++stats->iterations;
+      if (kind == 1)
+        ++stats->relocations;
+      else if (kind == 2)
+        ++stats->swaps;
+      else
+        ++stats->reversals;
+      if (out_of_time_)
+        break;
+    }
+    stats->budget_exhausted = out_of_time_;
+  }
+
+private:
+  double T(std::size_t r, long from, std::size_t to) const
+  {
+    const Location a = from == kStartNode ? Location{Location::Kind::kStart, r}
+                                          : Location{Location::Kind::kGoal, static_cast<std::size_t>(from)};
+    return sanitizeTravel(travel_(r, a, Location{Location::Kind::kGoal, to}));
+  }
+  double dur(std::size_t g) const { return mission_.goals[g].duration; }
+
+  /// Time check every 256 candidate evaluations: the budget is a safety net.
+  bool tick()
+  {
+    if ((++evaluations_ & 255u) == 0 && std::chrono::steady_clock::now() >= deadline_)
+      out_of_time_ = true;
+    return !out_of_time_;
+  }
+
+  void prepareScan()
+  {
+    order_.resize(mk_.size());
+    std::iota(order_.begin(), order_.end(), 0);
+    // Critical (largest makespan) robots first; ties by index: deterministic.
+    std::stable_sort(order_.begin(), order_.end(), [this](std::size_t a, std::size_t b) { return mk_[a] > mk_[b]; });
+    cur_max_ = maxMakespan();
+    cur_sum_ = sumMakespan();
+    eps_ = 1e-9 * (1.0 + cur_max_);
+  }
+
+  /// Largest makespan of the robots other than a and b.
+  double maxExcluding(std::size_t a, std::size_t b) const
+  {
+    for (std::size_t r : order_)
+      if (r != a && r != b)
+        return mk_[r];
+    return 0.0;
+  }
+
+  bool better(double new_max, double new_sum) const
+  {
+    return new_max < cur_max_ - eps_ || (new_max <= cur_max_ && new_sum < cur_sum_ - eps_);
+  }
+
+  /// Replace the routes of robots a and b (a may equal b) if the exact
+  /// re-evaluation confirms the estimate; returns whether it did.
+  bool commit(std::size_t a, std::vector<std::size_t> ra, std::size_t b, std::vector<std::size_t> rb)
+  {
+    const double ma = routeMakespan(mission_, travel_, a, ra);
+    const double mb = a == b ? ma : routeMakespan(mission_, travel_, b, rb);
+    double new_max = std::max({maxExcluding(a, b), ma, mb});
+    double new_sum = cur_sum_ - mk_[a] + ma;
+    if (a != b)
+      new_sum += mb - mk_[b];
+    if (!better(new_max, new_sum))
+      return false;
+    routes_[a] = std::move(ra);
+    mk_[a] = ma;
+    if (a != b)
+    {
+      routes_[b] = std::move(rb);
+      mk_[b] = mb;
+    }
+    return true;
+  }
+
+  /// Move one goal from robot a to a capable robot b (any position).
+  bool relocateBetween()
+  {
+    for (std::size_t a : order_)
+    {
+      const std::vector<std::size_t>& ra = routes_[a];
+      for (std::size_t i = 0; i < ra.size(); ++i)
+      {
+        const std::size_t g = ra[i];
+        const long prev = i == 0 ? kStartNode : static_cast<long>(ra[i - 1]);
+        double rem = -T(a, prev, g) - dur(g);
+        if (i + 1 < ra.size())
+          rem += T(a, prev, ra[i + 1]) - T(a, static_cast<long>(g), ra[i + 1]);
+        if (!(rem < kInf))
+          continue;
+        for (std::size_t b = 0; b < routes_.size(); ++b)
+        {
+          if (b == a || !cap_.can(g, b))
+            continue;
+          const std::vector<std::size_t>& rb = routes_[b];
+          for (std::size_t j = 0; j <= rb.size(); ++j)
+          {
+            if (!tick())
+              return false;
+            const long bprev = j == 0 ? kStartNode : static_cast<long>(rb[j - 1]);
+            double ins = T(b, bprev, g) + dur(g);
+            if (j < rb.size())
+              ins += T(b, static_cast<long>(g), rb[j]) - T(b, bprev, rb[j]);
+            const double new_max = std::max({maxExcluding(a, b), mk_[a] + rem, mk_[b] + ins});
+            if (!better(new_max, cur_sum_ + rem + ins))
+              continue;
+            std::vector<std::size_t> na = ra, nb = rb;
+            na.erase(na.begin() + static_cast<std::ptrdiff_t>(i));
+            nb.insert(nb.begin() + static_cast<std::ptrdiff_t>(j), g);
+            if (commit(a, std::move(na), b, std::move(nb)))
+              return true;
+          }
+        }
+      }
+    }
+    return false;
+  }
+
+  /// Delta of robot r's makespan when the goal at position i becomes h.
+  double replaceDelta(std::size_t r, std::size_t i, std::size_t h) const
+  {
+    const std::vector<std::size_t>& route = routes_[r];
+    const std::size_t g = route[i];
+    const long prev = i == 0 ? kStartNode : static_cast<long>(route[i - 1]);
+    double d = T(r, prev, h) + dur(h) - T(r, prev, g) - dur(g);
+    if (i + 1 < route.size())
+      d += T(r, static_cast<long>(h), route[i + 1]) - T(r, static_cast<long>(g), route[i + 1]);
+    return d;
+  }
+
+  /// Exchange two goals between robots a and b (each capable of the other's).
+  bool swapBetween()
+  {
+    for (std::size_t a : order_)
+      for (std::size_t b = 0; b < routes_.size(); ++b)
+      {
+        if (b == a)
+          continue;
+        for (std::size_t i = 0; i < routes_[a].size(); ++i)
+          for (std::size_t j = 0; j < routes_[b].size(); ++j)
+          {
+            const std::size_t ga = routes_[a][i], gb = routes_[b][j];
+            if (!cap_.can(gb, a) || !cap_.can(ga, b))
+              continue;
+            if (!tick())
+              return false;
+            const double da = replaceDelta(a, i, gb), db = replaceDelta(b, j, ga);
+            const double new_max = std::max({maxExcluding(a, b), mk_[a] + da, mk_[b] + db});
+            if (!(new_max < kInf) || !better(new_max, cur_sum_ + da + db))
+              continue;
+            std::vector<std::size_t> na = routes_[a], nb = routes_[b];
+            na[i] = gb;
+            nb[j] = ga;
+            if (commit(a, std::move(na), b, std::move(nb)))
+              return true;
+          }
+      }
+    return false;
+  }
+
+  /// Or-opt: move one goal to another position of the same robot.
+  bool moveWithin()
+  {
+    for (std::size_t a : order_)
+    {
+      const std::size_t n = routes_[a].size();
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = 0; j < n; ++j)
+        {
+          if (j == i || j + 1 == i)  // same order as now
+            continue;
+          if (!tick())
+            return false;
+          std::vector<std::size_t> na = routes_[a];
+          const std::size_t g = na[i];
+          na.erase(na.begin() + static_cast<std::ptrdiff_t>(i));
+          na.insert(na.begin() + static_cast<std::ptrdiff_t>(j), g);
+          if (commit(a, std::move(na), a, {}))
+            return true;
+        }
+    }
+    return false;
+  }
+
+  /// 2-opt: reverse the segment [i, j] of one robot's order.
+  bool reverseWithin()
+  {
+    for (std::size_t a : order_)
+    {
+      const std::size_t n = routes_[a].size();
+      for (std::size_t i = 0; i + 2 < n + 1; ++i)
+        for (std::size_t j = i + 2; j < n; ++j)  // length >= 3 (length 2 is an or-opt move)
+        {
+          if (!tick())
+            return false;
+          std::vector<std::size_t> na = routes_[a];
+          std::reverse(na.begin() + static_cast<std::ptrdiff_t>(i), na.begin() + static_cast<std::ptrdiff_t>(j) + 1);
+          if (commit(a, std::move(na), a, {}))
+            return true;
+        }
+    }
+    return false;
+  }
+
+  const Mission& mission_;
+  const AllocationConfig& config_;
+  const TravelTimeFn& travel_;
+  CapabilityMatrix cap_;
+  std::vector<std::vector<std::size_t>> routes_;
+  std::vector<double> mk_;
+  std::vector<std::size_t> order_;
+  double cur_max_ = 0.0, cur_sum_ = 0.0, eps_ = 0.0;
+  std::chrono::steady_clock::time_point deadline_;
+  unsigned long evaluations_ = 0;
+  bool out_of_time_ = false;
+};
+
+}  // namespace
+
+Status improveAllocation(const Mission& mission, const AllocationConfig& config, const TravelTimeFn& travel,
+                         std::vector<RobotAllocation>* state, ImprovementStats* stats)
+{
+  const auto t0 = std::chrono::steady_clock::now();
+  if (state->size() != mission.robots.size())
+    return Status::error("improvement: state has " + std::to_string(state->size()) + " robots, mission has " +
+                         std::to_string(mission.robots.size()));
+  std::vector<std::vector<std::size_t>> routes;
+  for (std::size_t r = 0; r < state->size(); ++r)
+  {
+    for (std::size_t g : (*state)[r].goals)
+      if (g >= mission.goals.size())
+        return Status::error("improvement: robot '" + mission.robots[r].name + "' holds goal index " +
+                             std::to_string(g) + " out of range");
+    routes.push_back((*state)[r].goals);
+  }
+  ImprovementStats st;
+  Improver imp(mission, config, travel, std::move(routes));
+  st.makespan_before = imp.maxMakespan();
+  imp.run(&st);
+  st.makespan_after = imp.maxMakespan();
+  for (std::size_t r = 0; r < state->size(); ++r)
+  {
+    RobotAllocation& ra = (*state)[r];
+    ra.goals = imp.routes()[r];
+    ra.makespan = routeMakespan(mission, travel, r, ra.goals, &ra.travel);
+    ra.position = ra.goals.empty() ? Location{Location::Kind::kStart, r}
+                                   : Location{Location::Kind::kGoal, ra.goals.back()};
+  }
+  st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  *stats = st;
+  return Status::success();
+}
+
+}  // namespace dhrta
