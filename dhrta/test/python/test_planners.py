@@ -216,9 +216,17 @@ def test_portfolio_keeps_best_valid_plan(tmp_path):
 
 
 def test_portfolio_real_planners_validate(tmp_path):
-    res = make_planner("portfolio").solve(DOMAIN, ONE, str(tmp_path), 10.0)
+    # a fast solve leaves no time worth improving with (4x a few ms): the fast plan, unchecked
+    res = make_planner("portfolio").solve(DOMAIN, ONE, str(tmp_path / "p"), 10.0)
     assert res.status == "solved", res.message
-    assert res.planner == "kairos-fast" and "valid" in res.message
+    assert res.planner == "kairos-fast" and res.message == "kairos-fast: solved 60.000"
+    assert validate_plan(DOMAIN, ONE, res.plan_file).valid
+    # portfolio-full runs the improvers too; every candidate is validated to choose
+    res = make_planner("portfolio-full").solve(DOMAIN, ONE, str(tmp_path / "f"), 4.0)
+    assert res.status == "solved", res.message
+    assert res.makespan == pytest.approx(60.0, abs=0.01)
+    assert "kairos-fast: solved 60.000 valid" in res.message
+    assert "kairos:" in res.message and "lpg-quality:" in res.message
     assert validate_plan(DOMAIN, ONE, res.plan_file).valid
 
 

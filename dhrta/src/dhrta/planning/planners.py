@@ -402,11 +402,12 @@ class PortfolioPlanner(Planner):
        If the fast strategy failed the improvers are the fallbacks and share
        the whole remaining budget.
     3. Every candidate is a complete plan its planner wrote, checked with
-       ``kairos validate`` when ``validate`` is on (LPG-td prints plans that
-       fail it on our domain: measured on pddl/examples/small.pddl); the valid
-       plan with the smallest makespan wins, the earlier one on ties. Without
-       any valid candidate the best unvalidated plan is returned (the caller
-       validates the final plan anyway) and the message says so.
+       ``kairos validate`` when ``validate`` is on and there is more than one
+       (LPG-td prints plans that fail it on our domain: measured on
+       pddl/examples/small.pddl); the valid plan with the smallest makespan
+       wins, the earlier one on ties. A lone candidate is returned unchecked,
+       and without any valid candidate the best unvalidated plan is returned
+       and the message says so (the caller validates the final plan anyway).
     Each planner works in its own sub-directory of ``out_dir``.
     """
 
@@ -431,7 +432,8 @@ class PortfolioPlanner(Planner):
         if not (self.validate and res.solved and res.plan_file):
             return None
         from .validate import validate_plan  # local: keeps the import graph flat
-        return validate_plan(domain, problem, res.plan_file, timeout_s=max(2.0, min(10.0, end - time.monotonic()))).valid
+        return validate_plan(domain, problem, res.plan_file,
+                             timeout_s=max(2.0, min(10.0, end - time.monotonic()))).valid
 
     def solve(self, domain: str, problem: str, out_dir: str, timeout_s: float) -> PlanResult:
         os.makedirs(out_dir, exist_ok=True)
@@ -442,7 +444,7 @@ class PortfolioPlanner(Planner):
         if first.status == UNSOLVABLE:  # proved: no other strategy can do better
             return PlanResult(UNSOLVABLE, time_s=time.monotonic() - t0, planner=first.planner,
                               message=first.message)
-        results = [(first, self._check(domain, problem, first, end))]
+        results = [(first, None)]
         if first.solved:
             window = end - time.monotonic()
             if self.improve_factor is not None:
@@ -456,7 +458,11 @@ class PortfolioPlanner(Planner):
                 break
             share = remaining / (len(self.improvers) - i)  # split what is left fairly
             res = planner.solve(domain, problem, os.path.join(out_dir, planner.name), share)
-            results.append((res, self._check(domain, problem, res, t0 + timeout_s)))
+            results.append((res, None))
+        if sum(1 for r, _ in results if r.solved) > 1:
+            # Validation only decides between candidates: a lone plan is returned
+            # as it is (the caller validates the final plan anyway).
+            results = [(r, self._check(domain, problem, r, t0 + timeout_s + 10.0)) for r, _ in results]
         elapsed = time.monotonic() - t0
         trail = "; ".join(
             "%s: %s%s%s" % (r.planner, r.status, " %.3f" % r.makespan if r.solved else "",
@@ -466,7 +472,7 @@ class PortfolioPlanner(Planner):
             valid = [r for r, v in solved if v is not False]
             pool = valid or [r for r, _ in solved]
             best = min(pool, key=lambda r: r.makespan)  # min keeps the earlier one on ties
-            note = "" if valid else " (no candidate passed kairos validate)"
+            note = "" if valid or len(solved) == 1 else " (no candidate passed kairos validate)"
             return _solved(best.actions, out_dir, elapsed, best.planner, trail + note)
         statuses = {r.status for r, _ in results}
         status = TIMEOUT if statuses == {TIMEOUT} or (TIMEOUT in statuses and ERROR not in statuses) else ERROR
