@@ -17,6 +17,8 @@ namespace
 {
 const double kInf = std::numeric_limits<double>::infinity();
 constexpr long kStartNode = -1;
+constexpr std::size_t kMaxCache = std::size_t(1) << 21;  // 16 MB of memoised travel times
+constexpr std::size_t kMaxSegment = 3;                   // goals moved together between robots
 
 class Improver
 {
@@ -33,6 +35,9 @@ public:
                 std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                     std::chrono::duration<double>(config.improve_time_budget_s)))
   {
+    const std::size_t ng = mission_.goals.size(), entries = routes_.size() * (ng + 1) * ng;
+    if (entries <= kMaxCache)
+      cache_.assign(entries, std::numeric_limits<double>::quiet_NaN());
     for (std::size_t r = 0; r < routes_.size(); ++r)
       mk_[r] = routeMakespan(mission_, travel_, r, routes_[r]);
   }
@@ -74,12 +79,26 @@ public:
   }
 
 private:
+  /// Travel time of robot r from node `from` (kStartNode or a goal) to goal
+  /// `to`, memoised in a dense table when it fits (kMaxCache entries).
   double T(std::size_t r, long from, std::size_t to) const
   {
+    const std::size_t ng = mission_.goals.size();
+    double* slot = nullptr;
+    if (!cache_.empty())
+    {
+      slot = &cache_[(r * (ng + 1) + (from == kStartNode ? ng : static_cast<std::size_t>(from))) * ng + to];
+      if (!std::isnan(*slot))
+        return *slot;
+    }
     const Location a = from == kStartNode ? Location{Location::Kind::kStart, r}
                                           : Location{Location::Kind::kGoal, static_cast<std::size_t>(from)};
-    return sanitizeTravel(travel_(r, a, Location{Location::Kind::kGoal, to}));
+    const double t = sanitizeTravel(travel_(r, a, Location{Location::Kind::kGoal, to}));
+    if (slot)
+      *slot = t;
+    return t;
   }
+  double T(std::size_t r, std::size_t from, std::size_t to) const { return T(r, static_cast<long>(from), to); }
   double dur(std::size_t g) const { return mission_.goals[g].duration; }
 
   /// Time check every 256 candidate evaluations: the budget is a safety net.
@@ -137,45 +156,66 @@ private:
     return true;
   }
 
-  /// Move one goal from robot a to a capable robot b (any position).
+  /// Travel inside route[i, i+len) for robot r (consecutive goals).
+  double inner(std::size_t r, const std::vector<std::size_t>& route, std::size_t i, std::size_t len) const
+  {
+    double t = 0.0;
+    for (std::size_t k = i + 1; k < i + len; ++k)
+      t += T(r, route[k - 1], route[k]);
+    return t;
+  }
+
+  /// Move a segment of 1..kMaxSegment consecutive goals from robot a to a
+  /// robot b capable of all of them (any position, order kept).
   bool relocateBetween()
   {
     for (std::size_t a : order_)
     {
       const std::vector<std::size_t>& ra = routes_[a];
       for (std::size_t i = 0; i < ra.size(); ++i)
-      {
-        const std::size_t g = ra[i];
-        const long prev = i == 0 ? kStartNode : static_cast<long>(ra[i - 1]);
-        double rem = -T(a, prev, g) - dur(g);
-        if (i + 1 < ra.size())
-          rem += T(a, prev, ra[i + 1]) - T(a, static_cast<long>(g), ra[i + 1]);
-        if (!(rem < kInf))
-          continue;
-        for (std::size_t b = 0; b < routes_.size(); ++b)
+        for (std::size_t len = 1; len <= kMaxSegment && i + len <= ra.size(); ++len)
         {
-          if (b == a || !cap_.can(g, b))
+          const std::size_t first = ra[i], last = ra[i + len - 1];
+          const long prev = i == 0 ? kStartNode : static_cast<long>(ra[i - 1]);
+          double durs = 0.0;
+          for (std::size_t k = i; k < i + len; ++k)
+            durs += dur(ra[k]);
+          double rem = -T(a, prev, first) - inner(a, ra, i, len) - durs;
+          if (i + len < ra.size())
+            rem += T(a, prev, ra[i + len]) - T(a, last, ra[i + len]);
+          if (!(rem < kInf))
             continue;
-          const std::vector<std::size_t>& rb = routes_[b];
-          for (std::size_t j = 0; j <= rb.size(); ++j)
+          for (std::size_t b = 0; b < routes_.size(); ++b)
           {
-            if (!tick())
-              return false;
-            const long bprev = j == 0 ? kStartNode : static_cast<long>(rb[j - 1]);
-            double ins = T(b, bprev, g) + dur(g);
-            if (j < rb.size())
-              ins += T(b, static_cast<long>(g), rb[j]) - T(b, bprev, rb[j]);
-            const double new_max = std::max({maxExcluding(a, b), mk_[a] + rem, mk_[b] + ins});
-            if (!better(new_max, cur_sum_ + rem + ins))
+            if (b == a)
               continue;
-            std::vector<std::size_t> na = ra, nb = rb;
-            na.erase(na.begin() + static_cast<std::ptrdiff_t>(i));
-            nb.insert(nb.begin() + static_cast<std::ptrdiff_t>(j), g);
-            if (commit(a, std::move(na), b, std::move(nb)))
-              return true;
+            bool ok = true;
+            for (std::size_t k = i; k < i + len && ok; ++k)
+              ok = cap_.can(ra[k], b);
+            if (!ok)
+              continue;
+            const double in_b = inner(b, ra, i, len);
+            const std::vector<std::size_t>& rb = routes_[b];
+            for (std::size_t j = 0; j <= rb.size(); ++j)
+            {
+              if (!tick())
+                return false;
+              const long bprev = j == 0 ? kStartNode : static_cast<long>(rb[j - 1]);
+              double ins = T(b, bprev, first) + in_b + durs;
+              if (j < rb.size())
+                ins += T(b, last, rb[j]) - T(b, bprev, rb[j]);
+              const double new_max = std::max({maxExcluding(a, b), mk_[a] + rem, mk_[b] + ins});
+              if (!(new_max < kInf) || !better(new_max, cur_sum_ + rem + ins))
+                continue;
+              std::vector<std::size_t> na = ra, nb = rb;
+              na.erase(na.begin() + static_cast<std::ptrdiff_t>(i), na.begin() + static_cast<std::ptrdiff_t>(i + len));
+              nb.insert(nb.begin() + static_cast<std::ptrdiff_t>(j), ra.begin() + static_cast<std::ptrdiff_t>(i),
+                        ra.begin() + static_cast<std::ptrdiff_t>(i + len));
+              if (commit(a, std::move(na), b, std::move(nb)))
+                return true;
+            }
           }
         }
-      }
     }
     return false;
   }
@@ -227,45 +267,75 @@ private:
   {
     for (std::size_t a : order_)
     {
-      const std::size_t n = routes_[a].size();
+      const std::vector<std::size_t>& ra = routes_[a];
+      const std::size_t n = ra.size();
       for (std::size_t i = 0; i < n; ++i)
+      {
+        const std::size_t g = ra[i];
+        const long prev = i == 0 ? kStartNode : static_cast<long>(ra[i - 1]);
+        double rem = -T(a, prev, g);
+        if (i + 1 < n)
+          rem += T(a, prev, ra[i + 1]) - T(a, g, ra[i + 1]);
+        // Positions j in the route without goal i (n - 1 goals).
+        auto at = [&](std::size_t k) { return ra[k < i ? k : k + 1]; };
         for (std::size_t j = 0; j < n; ++j)
         {
-          if (j == i || j + 1 == i)  // same order as now
+          if (j == i)  // same order as now
             continue;
           if (!tick())
             return false;
-          std::vector<std::size_t> na = routes_[a];
-          const std::size_t g = na[i];
+          const long p = j == 0 ? kStartNode : static_cast<long>(at(j - 1));
+          double ins = T(a, p, g);
+          if (j < n - 1)
+            ins += T(a, g, at(j)) - T(a, p, at(j));
+          const double d = rem + ins;
+          if (!(d < kInf) || !better(std::max(maxExcluding(a, a), mk_[a] + d), cur_sum_ + d))
+            continue;
+          std::vector<std::size_t> na = ra;
           na.erase(na.begin() + static_cast<std::ptrdiff_t>(i));
           na.insert(na.begin() + static_cast<std::ptrdiff_t>(j), g);
           if (commit(a, std::move(na), a, {}))
             return true;
         }
+      }
     }
     return false;
   }
 
-  /// 2-opt: reverse the segment [i, j] of one robot's order.
+  /// 2-opt: reverse the segment [i, j] (>= 3 goals) of one robot's order;
+  /// travel may be asymmetric, so both directions of the inner edges are summed.
   bool reverseWithin()
   {
     for (std::size_t a : order_)
     {
-      const std::size_t n = routes_[a].size();
-      for (std::size_t i = 0; i + 2 < n + 1; ++i)
-        for (std::size_t j = i + 2; j < n; ++j)  // length >= 3 (length 2 is an or-opt move)
+      const std::vector<std::size_t>& ra = routes_[a];
+      const std::size_t n = ra.size();
+      for (std::size_t i = 0; i + 2 < n; ++i)
+      {
+        const long prev = i == 0 ? kStartNode : static_cast<long>(ra[i - 1]);
+        double fwd = T(a, ra[i], ra[i + 1]), bwd = T(a, ra[i + 1], ra[i]);
+        for (std::size_t j = i + 2; j < n; ++j)
         {
+          fwd += T(a, ra[j - 1], ra[j]);
+          bwd += T(a, ra[j], ra[j - 1]);
           if (!tick())
             return false;
-          std::vector<std::size_t> na = routes_[a];
+          double d = T(a, prev, ra[j]) - T(a, prev, ra[i]) + bwd - fwd;
+          if (j + 1 < n)
+            d += T(a, ra[i], ra[j + 1]) - T(a, ra[j], ra[j + 1]);
+          if (!(d < kInf) || !better(std::max(maxExcluding(a, a), mk_[a] + d), cur_sum_ + d))
+            continue;
+          std::vector<std::size_t> na = ra;
           std::reverse(na.begin() + static_cast<std::ptrdiff_t>(i), na.begin() + static_cast<std::ptrdiff_t>(j) + 1);
           if (commit(a, std::move(na), a, {}))
             return true;
         }
+      }
     }
     return false;
   }
 
+  mutable std::vector<double> cache_;
   const Mission& mission_;
   const AllocationConfig& config_;
   const TravelTimeFn& travel_;

@@ -379,13 +379,6 @@ std::string fixed1(double v)
   return os.str();
 }
 
-std::string join(const std::vector<std::string>& v, const std::string& sep)
-{
-  std::string out;
-  for (std::size_t i = 0; i < v.size(); ++i)
-    out += (i ? sep : "") + v[i];
-  return out;
-}
 }  // namespace
 
 Status parseMissionYaml(const std::string& text, const std::string& source, MissionFile* out)
@@ -573,8 +566,30 @@ std::string allocationToJson(const Mission& mission, const Allocation& a, double
 std::string allocationTable(const Mission& mission, const Allocation& a)
 {
   const Distribution& d = a.distribution;
-  std::vector<std::vector<std::string>> rows;
-  rows.push_back({"robot", "capabilities", "region", "first goal", "goals in order", "est. makespan (s)"});
+  // Cells are lists of lines: long capability and goal lists wrap.
+  using Cell = std::vector<std::string>;
+  auto wrap = [](const std::vector<std::string>& words, const std::string& sep, std::size_t width) {
+    Cell lines;
+    std::string cur;
+    for (std::size_t i = 0; i < words.size(); ++i)
+    {
+      const std::string w = words[i] + (i + 1 < words.size() ? sep : "");
+      if (!cur.empty() && cur.size() + w.size() > width)
+      {
+        lines.push_back(cur);
+        cur.clear();
+      }
+      cur += w;
+    }
+    if (!cur.empty() || lines.empty())
+      lines.push_back(cur.empty() ? "-" : cur);
+    for (std::string& l : lines)
+      while (!l.empty() && l.back() == ' ')
+        l.pop_back();
+    return lines;
+  };
+  std::vector<std::vector<Cell>> rows;
+  rows.push_back({{"robot"}, {"capabilities"}, {"region"}, {"first goal"}, {"goals in order"}, {"est. makespan (s)"}});
   for (std::size_t r = 0; r < mission.robots.size(); ++r)
   {
     const RobotAllocation& ra = a.robots[r];
@@ -583,28 +598,38 @@ std::string allocationTable(const Mission& mission, const Allocation& a)
     std::vector<std::string> names;
     for (std::size_t g : ra.goals)
       names.push_back(mission.goals[g].name);
-    rows.push_back({mission.robots[r].name, join(mission.robots[r].capabilities, ","),
-                    region < 0 ? "-" : std::to_string(region), first < 0 ? "-" : mission.goals[first].name,
-                    names.empty() ? "-" : join(names, " "), fixed1(ra.makespan)});
+    rows.push_back({{mission.robots[r].name}, wrap(mission.robots[r].capabilities, ", ", 40),
+                    {region < 0 ? "-" : std::to_string(region)}, {first < 0 ? "-" : mission.goals[first].name},
+                    wrap(names, " ", 60), {fixed1(ra.makespan)}});
   }
   std::vector<std::size_t> width(rows[0].size(), 0);
   for (const auto& row : rows)
     for (std::size_t c = 0; c < row.size(); ++c)
-      width[c] = std::max(width[c], row[c].size());
+      for (const std::string& l : row[c])
+        width[c] = std::max(width[c], l.size());
   std::ostringstream os;
+  std::string rule;
+  for (std::size_t c = 0; c < width.size(); ++c)
+    rule += (c ? "-+-" : "") + std::string(width[c], '-');
   for (std::size_t i = 0; i < rows.size(); ++i)
   {
-    std::string line;
-    for (std::size_t c = 0; c < rows[i].size(); ++c)
-      line += (c ? " | " : "") + (c + 1 == rows[i].size() ? rows[i][c] : pad(rows[i][c], width[c]));
-    os << line << "\n";
-    if (i == 0)
+    std::size_t height = 0;
+    for (const Cell& cell : rows[i])
+      height = std::max(height, cell.size());
+    for (std::size_t h = 0; h < height; ++h)
     {
-      std::string rule;
-      for (std::size_t c = 0; c < width.size(); ++c)
-        rule += (c ? "-+-" : "") + std::string(width[c], '-');
-      os << rule << "\n";
+      std::string line;
+      for (std::size_t c = 0; c < rows[i].size(); ++c)
+      {
+        const std::string text = h < rows[i][c].size() ? rows[i][c][h] : "";
+        line += (c ? " | " : "") + (c + 1 == rows[i].size() ? text : pad(text, width[c]));
+      }
+      while (!line.empty() && line.back() == ' ')
+        line.pop_back();
+      os << line << "\n";
     }
+    if (i + 1 < rows.size())
+      os << rule << "\n";
   }
   os << "\nregions (k-means centroids, goals per region):\n";
   std::vector<int> per_region(d.centroids.size(), 0);
