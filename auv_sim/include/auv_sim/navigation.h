@@ -5,10 +5,11 @@
 ///
 /// Stands in for the sampling-based motion planner of Pairet et al. 2018 used by
 /// Carreno et al., ICAPS 2020 ("Motion Planner Strategy").  The kinematic model is a
-/// Dubins car in the horizontal plane (minimum turning radius R; Dubins 1957,
-/// computed with OMPL's DubinsStateSpace) composed with depth, where depth changes
-/// linearly with horizontal arc length along every edge, so the climb/dive angle of an
-/// edge is atan(|dz| / horizontal length) and must not exceed max_pitch.
+/// Dubins car in the horizontal plane (minimum turning radius R; Dubins 1957)
+/// composed with depth, where depth changes linearly with horizontal arc length along every edge, so the climb/dive angle of an
+/// edge is atan(|dz| / horizontal length) and must not exceed max_pitch.  Dubins curves
+/// are computed here (dubinsPath), not by OMPL's DubinsStateSpace, whose Debian build
+/// aborts on an internal assertion for some near-degenerate inputs.
 ///
 /// A query is answered, in this order, by
 ///  1. trivial:  start == goal;
@@ -19,9 +20,12 @@
 ///               the fewest that make the climb feasible, if collision-free;
 ///  4. sampled:  OMPL RRT-Connect (Kuffner & LaValle 2000) over the compound space
 ///               Dubins(R) x R(z), with a motion validator that rejects edges steeper
-///               than max_pitch and checks states densely (DiscreteMotionValidator),
+///               than max_pitch and then checks the edge against the cylinders
+///               analytically (or, optionally, states every check_resolution as
+///               OMPL's DiscreteMotionValidator does),
 ///               inside a local box around start and goal, under a time budget; the
-///               result is shortcut greedily (deterministic) and re-verified.
+///               result is shortened deterministically (greedy farthest-reachable
+///               shortcuts over its vertices, then over poses along it) and re-verified.
 /// Expected failures (invalid start or goal, no path within the budget) are returned
 /// as a status with a reason; a straight line is never substituted.
 ///
@@ -76,10 +80,11 @@ struct NavConfig
   double time_budget = 1.0;        ///< default sampling budget per query, s
   std::uint32_t seed = 1;          ///< base seed; each query derives its own from it
   std::size_t cache_size = 200000; ///< max cached queries (LRU); 0 disables the cache
-  double check_resolution = 0.25;  ///< state-check step of the sampler's motion validator, m
+  double check_resolution = 0.25;  ///< state-check step of the discrete motion validator, m
+  bool exact_motion_check = true;  ///< sampler edges checked analytically (else states every check_resolution)
   double cache_rounding = 0.01;    ///< cache keys: positions rounded to this (m), yaw to 1e-4 rad
   double local_margin = 60.0;      ///< sampling box = bbox(start, goal) + this + 6 R, m
-  int max_shortcut_checks = 400;   ///< edge checks the greedy shortcut may spend
+  int max_shortcut_checks = 3000;  ///< exact edge checks the deterministic shortening may spend
 };
 
 /// A pose: position and heading (yaw, rad, ENU: 0 = east, counter-clockwise).

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 
@@ -15,7 +16,7 @@
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateSampler.h>
-#include <ompl/base/spaces/DubinsStateSpace.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/datastructures/NearestNeighborsLinear.h>
 #include <ompl/geometric/PathGeometric.h>
@@ -132,6 +133,47 @@ double& depthOf(ob::State* s)
   return s->as<ob::CompoundState>()->as<ob::RealVectorStateSpace::StateType>(1)->values[0];
 }
 
+NavPose toPose(const ob::SE2StateSpace::StateType* h, double z)
+{
+  return NavPose{ h->getX(), h->getY(), z, h->getYaw() };
+}
+
+/// SE(2) with the Dubins metric and Dubins interpolation of radius r (asymmetric, not
+/// a metric space), computed with auv_sim::nav::dubinsPath.
+class DubinsSpace : public ob::SE2StateSpace
+{
+public:
+  explicit DubinsSpace(double r) : r_(r) { setName("AuvDubins" + getName()); }
+  bool isMetricSpace() const override { return false; }
+  bool hasSymmetricDistance() const override { return false; }
+  bool hasSymmetricInterpolate() const override { return false; }
+  double distance(const ob::State* a, const ob::State* b) const override
+  {
+    return dubinsPath(toPose(a->as<StateType>(), 0.0), toPose(b->as<StateType>(), 0.0), r_).horizontalLength();
+  }
+  void interpolate(const ob::State* from, const ob::State* to, double t, ob::State* state) const override
+  {
+    const NavPose a = toPose(from->as<StateType>(), 0.0);
+    const NavPath p = dubinsPath(a, toPose(to->as<StateType>(), 0.0), r_);
+    double s = std::min(1.0, std::max(0.0, t)) * p.horizontalLength();
+    NavPose cur = a;
+    for (const Primitive& prim : p.primitives)
+    {
+      const double step = std::min(s, prim.length_h);
+      cur = advance(cur, prim, r_, step);
+      s -= step;
+      if (s <= 0.0)
+        break;
+    }
+    auto* out = state->as<StateType>();
+    out->setXY(cur.x, cur.y);
+    out->setYaw(cur.yaw);
+  }
+
+private:
+  double r_;
+};
+
 /// Uniform sampler over the compound Dubins x R(z) box with its own seeded RNG, so a
 /// query is reproducible whatever was planned before it in the process.
 class SeededSampler : public ob::StateSampler
@@ -180,17 +222,31 @@ private:
 };
 
 /// DiscreteMotionValidator plus the climb limit: an edge whose depth change exceeds
-/// tan(max_pitch) times its horizontal Dubins length is invalid.
+/// tan(max_pitch) times its horizontal Dubins length is invalid.  When `exact` is given,
+/// checkMotion(s1, s2) uses it (the analytic line/arc-cylinder test of the very same
+/// Dubins + linear-depth edge) instead of checking interpolated states; the last-valid
+/// variant (not used by RRT-Connect) always checks states every check_resolution.
 class ClimbMotionValidator : public ob::DiscreteMotionValidator
 {
 public:
-  ClimbMotionValidator(ob::SpaceInformation* si, const ob::DubinsStateSpace* dubins, double tan_pitch)
-    : ob::DiscreteMotionValidator(si), dubins_(dubins), tan_pitch_(tan_pitch)
+  using ExactCheck = std::function<bool(const ob::State*, const ob::State*)>;
+  ClimbMotionValidator(ob::SpaceInformation* si, const DubinsSpace* dubins, double tan_pitch,
+                       ExactCheck exact)
+    : ob::DiscreteMotionValidator(si), dubins_(dubins), tan_pitch_(tan_pitch), exact_(std::move(exact))
   {
   }
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override
   {
-    return climbOk(s1, s2) && ob::DiscreteMotionValidator::checkMotion(s1, s2);
+    if (!climbOk(s1, s2))
+    {
+      ++invalid_;
+      return false;
+    }
+    if (!exact_)
+      return ob::DiscreteMotionValidator::checkMotion(s1, s2);
+    const bool ok = si_->isValid(s2) && exact_(s1, s2);
+    ok ? ++valid_ : ++invalid_;
+    return ok;
   }
   bool checkMotion(const ob::State* s1, const ob::State* s2,
                    std::pair<ob::State*, double>& lastValid) const override
@@ -200,6 +256,7 @@ public:
       if (lastValid.first != nullptr)
         si_->copyState(lastValid.first, s1);
       lastValid.second = 0.0;
+      ++invalid_;
       return false;
     }
     return ob::DiscreteMotionValidator::checkMotion(s1, s2, lastValid);
@@ -211,8 +268,9 @@ private:
     const double lh = dubins_->distance(horiz(s1), horiz(s2));
     return std::fabs(depthOf(s2) - depthOf(s1)) <= tan_pitch_ * lh + kEps;
   }
-  const ob::DubinsStateSpace* dubins_;
+  const DubinsSpace* dubins_;
   double tan_pitch_;
+  ExactCheck exact_;
 };
 
 /// RRT-Connect with a seeded RNG and a deterministic (linear) nearest-neighbour search.
@@ -280,41 +338,107 @@ NavPose NavPath::end() const
   return p;
 }
 
+namespace
+{
+double mod2pi(double v)
+{
+  v = std::fmod(v, 2.0 * M_PI);
+  if (v < 0)
+    v += 2.0 * M_PI;
+  if (v > 2.0 * M_PI - 1e-10)  // a full turn from rounding is no turn
+    v = 0.0;
+  return v;
+}
+}  // namespace
+
 NavPath dubinsPath(const NavPose& a, const NavPose& b, double r)
 {
-  // One space per radius and thread: constructing an OMPL space per call is costly.
-  thread_local std::unique_ptr<ob::DubinsStateSpace> space;
-  thread_local double space_r = -1.0;
-  if (!space || space_r != r)
+  // The six Dubins words (Dubins 1957) in the normalised form of Shkel & Lumelsky 2001
+  // (as in A. Walker's dubins.c).  Every candidate is integrated and kept only if it
+  // really ends at b, so no numerical corner case can return a wrong curve.  (OMPL
+  // 1.5.2's DubinsStateSpace is not used: Debian builds it with assertions that abort
+  // on some near-degenerate inputs.)
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  const double d = std::hypot(dx, dy) / r;
+  const double th = d > 1e-12 ? mod2pi(std::atan2(dy, dx)) : 0.0;
+  const double al = mod2pi(a.yaw - th), be = mod2pi(b.yaw - th);
+  const double sa = std::sin(al), sb = std::sin(be), ca = std::cos(al), cb = std::cos(be);
+  const double cab = std::cos(al - be), d2 = d * d;
+  struct Cand
   {
-    space = std::make_unique<ob::DubinsStateSpace>(r);
-    space_r = r;
+    const char* word;
+    double t, p, q;
+    bool ok;
+  };
+  Cand c[6];
+  {
+    const double p2 = 2 + d2 - 2 * cab + 2 * d * (sa - sb);
+    const double t1 = std::atan2(cb - ca, d + sa - sb);
+    c[0] = { "LSL", mod2pi(t1 - al), std::sqrt(std::max(0.0, p2)), mod2pi(be - t1), p2 >= -1e-12 };
   }
-  ob::State* sa = space->allocState();
-  ob::State* sb = space->allocState();
-  sa->as<ob::SE2StateSpace::StateType>()->setXY(a.x, a.y);
-  sa->as<ob::SE2StateSpace::StateType>()->setYaw(a.yaw);
-  sb->as<ob::SE2StateSpace::StateType>()->setXY(b.x, b.y);
-  sb->as<ob::SE2StateSpace::StateType>()->setYaw(b.yaw);
-  const ob::DubinsStateSpace::DubinsPath dp = space->dubins(sa, sb);
-  space->freeState(sa);
-  space->freeState(sb);
+  {
+    const double p2 = 2 + d2 - 2 * cab + 2 * d * (sb - sa);
+    const double t1 = std::atan2(ca - cb, d - sa + sb);
+    c[1] = { "RSR", mod2pi(al - t1), std::sqrt(std::max(0.0, p2)), mod2pi(t1 - be), p2 >= -1e-12 };
+  }
+  {
+    const double p2 = -2 + d2 + 2 * cab + 2 * d * (sa + sb);
+    const double p = std::sqrt(std::max(0.0, p2));
+    const double t0 = std::atan2(-ca - cb, d + sa + sb) - std::atan2(-2.0, p);
+    c[2] = { "LSR", mod2pi(t0 - al), p, mod2pi(t0 - be), p2 >= -1e-12 };
+  }
+  {
+    const double p2 = -2 + d2 + 2 * cab - 2 * d * (sa + sb);
+    const double p = std::sqrt(std::max(0.0, p2));
+    const double t0 = std::atan2(ca + cb, d - sa - sb) - std::atan2(2.0, p);
+    c[3] = { "RSL", mod2pi(al - t0), p, mod2pi(be - t0), p2 >= -1e-12 };
+  }
+  {
+    const double t0 = (6. - d2 + 2 * cab + 2 * d * (sa - sb)) / 8.;
+    const double phi = std::atan2(ca - cb, d - sa + sb);
+    const bool ok = std::fabs(t0) <= 1.0;
+    const double p = ok ? mod2pi(2 * M_PI - std::acos(t0)) : 0.0;
+    const double t = mod2pi(al - phi + mod2pi(p / 2.));
+    c[4] = { "RLR", t, p, mod2pi(al - be - t + p), ok };
+  }
+  {
+    const double t0 = (6. - d2 + 2 * cab + 2 * d * (sb - sa)) / 8.;
+    const double phi = std::atan2(ca - cb, d + sa - sb);
+    const bool ok = std::fabs(t0) <= 1.0;
+    const double p = ok ? mod2pi(2 * M_PI - std::acos(t0)) : 0.0;
+    const double t = mod2pi(-al - phi + p / 2.);
+    c[5] = { "LRL", t, p, mod2pi(be - al - t + p), ok };
+  }
 
-  NavPath path;
-  path.start = a;
-  path.turning_radius = r;
-  for (int k = 0; k < 3; ++k)
+  NavPath best;
+  best.start = a;
+  best.turning_radius = r;
+  double best_len = std::numeric_limits<double>::infinity();
+  const double tol = 1e-6 * std::max(1.0, r + std::hypot(dx, dy));
+  for (const Cand& k : c)
   {
-    const double len = dp.length_[k] * r;
-    if (len <= 1e-12)
+    if (!k.ok)
       continue;
-    const char type = dp.type_[k] == ob::DubinsStateSpace::DUBINS_LEFT ?
-                          'L' :
-                          (dp.type_[k] == ob::DubinsStateSpace::DUBINS_RIGHT ? 'R' : 'S');
-    path.primitives.push_back(Primitive{ type, len, 0.0 });
+    const double len = (k.t + k.p + k.q) * r;
+    if (len >= best_len)
+      continue;
+    NavPath cand;
+    cand.start = a;
+    cand.turning_radius = r;
+    const double ls[3] = { k.t, k.p, k.q };
+    for (int i = 0; i < 3; ++i)
+      if (ls[i] * r > 1e-12)
+        cand.primitives.push_back(Primitive{ k.word[i], ls[i] * r, 0.0 });
+    const NavPose e = cand.end();
+    if (std::hypot(e.x - b.x, e.y - b.y) > tol || std::fabs(wrapAngle(e.yaw - b.yaw)) > 1e-6)
+      continue;
+    best = cand;
+    best_len = len;
   }
-  spreadDz(&path.primitives, b.z - a.z);
-  return path;
+  if (!std::isfinite(best_len))
+    throw std::logic_error("dubinsPath: no Dubins word reaches the goal (bug)");
+  spreadDz(&best.primitives, b.z - a.z);
+  return best;
 }
 
 std::vector<PathPose> Navigator::interpolate(const NavPath& path, double resolution)
@@ -624,7 +748,7 @@ PlanResult Navigator::planUncached(const NavVehicle& v, const NavPose& start, co
   ++stats_.sampler_runs;
   const double pad = config_.local_margin + 6.0 * r;
   auto space = std::make_shared<ob::CompoundStateSpace>();
-  auto dub = std::make_shared<ob::DubinsStateSpace>(r);
+  auto dub = std::make_shared<DubinsSpace>(r);
   ob::RealVectorBounds bxy(2);
   bxy.setLow(0, std::min(start.x, goal.x) - pad);
   bxy.setHigh(0, std::max(start.x, goal.x) + pad);
@@ -642,7 +766,15 @@ PlanResult Navigator::planUncached(const NavVehicle& v, const NavPose& start, co
     const auto* h = horiz(s);
     return si->satisfiesBounds(s) && isValid(h->getX(), h->getY(), depthOf(s));
   });
-  si->setMotionValidator(std::make_shared<ClimbMotionValidator>(si.get(), dub.get(), tan_pitch));
+  ClimbMotionValidator::ExactCheck exact;
+  if (config_.exact_motion_check)
+    exact = [this, r, &v](const ob::State* a, const ob::State* b) {
+      const auto *ha = horiz(a), *hb = horiz(b);
+      return isPathValid(dubinsPath(NavPose{ ha->getX(), ha->getY(), depthOf(a), ha->getYaw() },
+                                    NavPose{ hb->getX(), hb->getY(), depthOf(b), hb->getYaw() }, r),
+                         v.max_pitch);
+    };
+  si->setMotionValidator(std::make_shared<ClimbMotionValidator>(si.get(), dub.get(), tan_pitch, exact));
   si->setStateValidityCheckingResolution(config_.check_resolution / space->getMaximumExtent());
   si->setup();
 
@@ -674,33 +806,53 @@ PlanResult Navigator::planUncached(const NavVehicle& v, const NavPose& start, co
   verts.front() = start;
   verts.back() = goal;
 
-  // Greedy deterministic shortcut: from each vertex jump to the farthest vertex the
-  // direct Dubins + depth edge reaches validly; every kept edge is re-verified here.
-  NavPath out;
-  out.start = start;
-  out.turning_radius = r;
+  // Deterministic shortening with a budget of edge checks: greedy "farthest reachable"
+  // shortcuts over the tree's vertices, then over poses taken every turning radius
+  // along the result (so corners can be cut), while the path gets shorter.  Every
+  // kept edge is checked exactly, so the result is valid by construction.
   int checks = 0;
-  std::size_t i = 0;
-  while (i + 1 < verts.size())
-  {
-    std::size_t chosen = 0;
-    for (std::size_t j = verts.size() - 1; j > i; --j)
+  auto greedy = [&](const std::vector<NavPose>& vs, NavPath* out) {
+    out->start = start;
+    out->turning_radius = r;
+    out->primitives.clear();
+    std::size_t i = 0;
+    while (i + 1 < vs.size())
     {
-      if (j != i + 1 && checks >= config_.max_shortcut_checks)
-        continue;
-      ++checks;
-      const NavPath e = dubinsPath(verts[i], verts[j], r);
-      if (isPathValid(e, v.max_pitch))
+      std::size_t chosen = 0;
+      for (std::size_t j = vs.size() - 1; j > i; --j)
       {
-        chosen = j;
-        for (const Primitive& p : e.primitives)
-          out.primitives.push_back(p);
-        break;
+        if (j != i + 1 && checks >= config_.max_shortcut_checks)
+          continue;
+        ++checks;
+        const NavPath e = dubinsPath(vs[i], vs[j], r);
+        if (isPathValid(e, v.max_pitch))
+        {
+          chosen = j;
+          out->primitives.insert(out->primitives.end(), e.primitives.begin(), e.primitives.end());
+          break;
+        }
       }
+      if (chosen == 0)
+        return false;
+      i = chosen;
     }
-    if (chosen == 0)
-      return fail(NavStatus::NO_PATH, "sampled path failed re-verification");
-    i = chosen;
+    return true;
+  };
+  NavPath out;
+  if (!greedy(verts, &out))
+    return fail(NavStatus::NO_PATH, "sampled path failed re-verification");
+  for (int pass = 0; pass < 4 && checks < config_.max_shortcut_checks; ++pass)
+  {
+    const double step = std::max(r, out.length() / 60.0);
+    std::vector<NavPose> dense;
+    for (const PathPose& p : interpolate(out, step))
+      dense.push_back(NavPose{ p.x, p.y, p.z, p.yaw });
+    dense.front() = start;
+    dense.back() = goal;
+    NavPath shorter;
+    if (!greedy(dense, &shorter) || shorter.length() >= out.length() - 1e-6)
+      break;
+    out = shorter;
   }
   if (!isPathValid(out, v.max_pitch))
     return fail(NavStatus::NO_PATH, "sampled path failed re-verification");

@@ -31,13 +31,15 @@ struct Args
   unsigned seed = 1;
   double area = 1000.0, seabed = -60.0, budget = 0.5;
   double speed = 1.5, radius = 8.0, pitch = 0.35;
+  double check_resolution = 0.25;
 };
 
 void usage()
 {
   std::fprintf(stderr,
                "usage: navigation_bench [--waypoints N] [--structures M] [--seed S] [--area M]\n"
-               "                        [--seabed Z] [--budget S] [--speed V] [--radius R] [--pitch RAD]\n");
+               "                        [--seabed Z] [--budget S] [--speed V] [--radius R] [--pitch RAD]\n"
+               "                        [--check-resolution M]\n");
 }
 
 bool parse(int argc, char** argv, Args* a)
@@ -63,9 +65,10 @@ bool parse(int argc, char** argv, Args* a)
     else if (k == "--speed") a->speed = d;
     else if (k == "--radius") a->radius = d;
     else if (k == "--pitch") a->pitch = d;
+    else if (k == "--check-resolution") a->check_resolution = d;
     else return false;
   }
-  return a->waypoints >= 0 && a->structures >= 0 && a->area > 0 && a->seabed < -2 && a->budget > 0;
+  return a->waypoints >= 0 && a->structures >= 0 && a->area > 0 && a->seabed < -2 && a->budget > 0 && a->check_resolution > 0;
 }
 
 /// Whether the straight segment a-b passes through cylinder c inflated by margin m.
@@ -158,6 +161,7 @@ int main(int argc, char** argv)
   NavConfig cfg;
   cfg.seed = a.seed;
   cfg.time_budget = a.budget;
+  cfg.check_resolution = a.check_resolution;
   Navigator nav(world, cfg);
   NavVehicle v{ "bench", a.speed, R, a.pitch };
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <ompl/base/spaces/DubinsStateSpace.h>
 #include <ompl/util/Console.h>
 
 #include "auv_sim/mission.h"
@@ -140,6 +141,31 @@ TEST_F(NavCore, PrimitivesAndDubinsEndWhereTheySay)
   }
 }
 
+TEST_F(NavCore, DubinsLengthsMatchOmplOnGenericInputs)
+{
+  ompl::base::DubinsStateSpace space(8.0);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-80, 80), ang(-M_PI, M_PI);
+  auto* s1 = space.allocState()->as<ompl::base::SE2StateSpace::StateType>();
+  auto* s2 = space.allocState()->as<ompl::base::SE2StateSpace::StateType>();
+  for (int k = 0; k < 300; ++k)
+  {
+    const NavPose p{ u(rng), u(rng), 0, ang(rng) }, q{ u(rng), u(rng), 0, ang(rng) };
+    s1->setXY(p.x, p.y);
+    s1->setYaw(p.yaw);
+    s2->setXY(q.x, q.y);
+    s2->setYaw(q.yaw);
+    EXPECT_NEAR(dubinsPath(p, q, 8.0).horizontalLength(), space.distance(s1, s2), 1e-6) << k;
+  }
+  space.freeState(s1);
+  space.freeState(s2);
+  // Degenerate inputs our implementation must handle: straight ahead, same point.
+  EXPECT_NEAR(dubinsPath(NavPose{ 0, 0, 0, 0 }, NavPose{ 10, 0, 0, 0 }, 8.0).horizontalLength(), 10.0, 1e-9);
+  EXPECT_NEAR(dubinsPath(NavPose{ 0, 0, 0, 1 }, NavPose{ 0, 0, 0, 1 }, 8.0).horizontalLength(), 0.0, 1e-9);
+  EXPECT_NEAR(dubinsPath(NavPose{ 0, 0, 0, 0 }, NavPose{ 0, 0, 0, M_PI }, 8.0).horizontalLength(),
+              8.0 * 7.0 * M_PI / 3.0, 1e-6) << "a U-turn on the spot is a CCC loop of 7 pi R / 3";
+}
+
 TEST_F(NavCore, DirectCaseUsesNoSampling)
 {
   Navigator nav(openWorld(), NavConfig{});
@@ -167,10 +193,11 @@ TEST_F(NavCore, StraightLineBlockedByAStructureFindsADetourOverSeveralSeeds)
   w.cylinders.push_back(cyl("bop", 50, 0, 5, -10));  // tall: reaches 8 m below the surface with margin
   const NavVehicle v = auv();
   const NavPose s{ 0, 0, -30, 0 }, g{ 100, 0, -30, 0 };
-  for (std::uint32_t seed = 1; seed <= 6; ++seed)
+  for (std::uint32_t seed = 1; seed <= 8; ++seed)
   {
     NavConfig cfg;
     cfg.seed = seed;
+    cfg.exact_motion_check = seed % 2 == 0;  // half with OMPL-style discrete state checks
     Navigator nav(w, cfg);
     const PlanResult r = nav.plan(v, s, g, 2.0);
     ASSERT_TRUE(r.ok()) << "seed " << seed << ": " << r.message;
