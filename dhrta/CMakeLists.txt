@@ -23,6 +23,8 @@ include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 include(cmake/allocation_core.cmake)
 # Thin ROS service nodes over the core, and their rostests.
 include(cmake/allocation_nodes.cmake)
+# The per-AUV ROSPlan-style stack (knowledge base, problem/planner/parsing interfaces, dispatcher).
+include(cmake/rosplan_stack.cmake OPTIONAL)
 
 # Python entry points: every file in scripts/ is a thin wrapper over a module in
 # src/dhrta (kept non-executable in git so rosrun finds only the devel relay).
