@@ -16,6 +16,13 @@ add_library(auv_sim_core
   src/sim/simulator.cpp)
 target_link_libraries(auv_sim_core auv_mission)
 
+# actionlib is not among the package-wide catkin components; found here.
+find_package(actionlib REQUIRED)
+add_executable(auv_sim_node src/sim/sim_node.cpp src/sim/sim_ros.cpp)
+add_dependencies(auv_sim_node ${catkin_EXPORTED_TARGETS})
+target_include_directories(auv_sim_node PRIVATE ${actionlib_INCLUDE_DIRS})
+target_link_libraries(auv_sim_node auv_sim_core ${catkin_LIBRARIES} ${actionlib_LIBRARIES})
+
 if(CATKIN_ENABLE_TESTING)
   foreach(t test_mission_loader test_sim_kinematics test_sim_energy test_sim_controller test_sim_world)
     if(EXISTS ${PROJECT_SOURCE_DIR}/test/gtest/${t}.cpp)
@@ -32,3 +39,4 @@ install(TARGETS auv_mission auv_sim_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(TARGETS auv_sim_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
