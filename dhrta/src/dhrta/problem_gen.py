@@ -425,7 +425,10 @@ def _set_energy(pb, low_energy, rng):
 def generate_suite(out_dir, seed):
     """Write the 12-problem suite to ``out_dir``; returns the suite summary dict."""
     os.makedirs(out_dir, exist_ok=True)
-    shutil.copyfile(domain_path(), os.path.join(out_dir, "domain.pddl"))
+    src = domain_path()
+    if not os.path.isfile(src):
+        raise OSError("domain not found at %s (set DHRTA_DOMAIN)" % src)
+    shutil.copyfile(src, os.path.join(out_dir, "domain.pddl"))
     entries = []
     for i in range(SUITE_SIZE):
         pb = make_suite_problem(seed, i)
