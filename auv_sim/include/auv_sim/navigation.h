@@ -15,9 +15,10 @@
 ///  1. trivial:  start == goal;
 ///  2. direct:   the Dubins curve start -> goal with a linear depth change, when it is
 ///               within the climb limit and collision-free (no sampling at all);
-///  3. helix:    when the depth change is too steep for the Dubins length, whole
-///               turning circles (radius R) are added at the start or at the goal,
-///               the fewest that make the climb feasible, if collision-free;
+///  3. helix:    when the depth change is too steep for the Dubins length, the
+///               shortest collision-free lengthened manoeuvre among: whole turning
+///               circles (radius R) at the start or at the goal (a helix), and two
+///               Dubins curves through a via pose near the midpoint (an extended loop);
 ///  4. sampled:  OMPL RRT-Connect (Kuffner & LaValle 2000) over the compound space
 ///               Dubins(R) x R(z), with a motion validator that rejects edges steeper
 ///               than max_pitch and then checks the edge against the cylinders
@@ -144,7 +145,7 @@ enum class PlanMethod
   NONE,
   TRIVIAL,
   DIRECT,
-  HELIX,
+  HELIX,    ///< helix or extended loop, for a depth change too steep for the Dubins curve
   SAMPLED
 };
 

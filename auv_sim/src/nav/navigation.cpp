@@ -599,6 +599,12 @@ bool Navigator::isPathValid(const NavPath& path, double max_pitch) const
 
 bool Navigator::tryHelix(const NavVehicle& v, const NavPose& start, const NavPose& goal, NavPath* out) const
 {
+  // The depth change needs a horizontal length of at least |dz| / tan(max_pitch).
+  // Candidates that are that long: (a) whole turning circles at the start or at the
+  // goal followed/preceded by the Dubins curve (a helix), (b) two Dubins curves through
+  // a via pose around the midpoint (an extended loop).  The depth change is spread
+  // uniformly (constant climb angle), so the 3-D length grows with the horizontal
+  // length: the shortest collision-free candidate is taken.
   const double r = v.turning_radius;
   const double tan_pitch = std::tan(v.max_pitch);
   const NavPath d = dubinsPath(start, goal, r);
@@ -607,19 +613,49 @@ bool Navigator::tryHelix(const NavVehicle& v, const NavPose& start, const NavPos
   const double lh = d.horizontalLength();
   const double circle = 2.0 * M_PI * r;
   const int loops = std::max(1, static_cast<int>(std::ceil((needed - lh) / circle - 1e-9)));
-  // Deterministic order: loops at the start (left, right), then at the goal (left, right).
+  std::vector<std::pair<double, std::vector<Primitive>>> cands;
   for (int variant = 0; variant < 4; ++variant)
+  {
+    std::vector<Primitive> prims;
+    const Primitive loop{ (variant % 2 == 0) ? 'L' : 'R', loops * circle, 0.0 };
+    if (variant < 2)
+      prims.push_back(loop);
+    prims.insert(prims.end(), d.primitives.begin(), d.primitives.end());
+    if (variant >= 2)
+      prims.push_back(loop);
+    cands.emplace_back(lh + loops * circle, prims);
+  }
+  const double mx = 0.5 * (start.x + goal.x), my = 0.5 * (start.y + goal.y);
+  for (double f : { 0.2, 0.3, 0.4, 0.5 })
+    for (int k = 0; k < 12; ++k)
+    {
+      const double phi = 2.0 * M_PI * k / 12;
+      NavPose via{ mx + f * needed * std::cos(phi), my + f * needed * std::sin(phi), 0.0, 0.0 };
+      for (int h = 0; h < 8; ++h)
+      {
+        via.yaw = wrapAngle(2.0 * M_PI * h / 8);
+        NavPose s0 = start, g0 = goal;
+        s0.z = g0.z = via.z = 0.0;
+        const NavPath p1 = dubinsPath(s0, via, r);
+        const NavPath p2 = dubinsPath(via, g0, r);
+        const double l = p1.horizontalLength() + p2.horizontalLength();
+        if (l < needed - 1e-9)
+          continue;
+        std::vector<Primitive> prims = p1.primitives;
+        prims.insert(prims.end(), p2.primitives.begin(), p2.primitives.end());
+        cands.emplace_back(l, prims);
+      }
+    }
+  std::stable_sort(cands.begin(), cands.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  for (auto& c : cands)
   {
     NavPath h;
     h.start = start;
     h.turning_radius = r;
-    const Primitive loop{ (variant % 2 == 0) ? 'L' : 'R', loops * circle, 0.0 };
-    if (variant < 2)
-      h.primitives.push_back(loop);
-    for (const Primitive& p : d.primitives)
-      h.primitives.push_back(Primitive{ p.type, p.length_h, 0.0 });
-    if (variant >= 2)
-      h.primitives.push_back(loop);
+    h.primitives = c.second;
+    for (Primitive& p : h.primitives)
+      p.dz = 0.0;
     spreadDz(&h.primitives, dz);
     if (isPathValid(h, v.max_pitch))
     {

@@ -178,6 +178,7 @@ int main(int argc, char** argv)
   int blocked = 0, steep = 0, reachable = 0, below_straight = 0;
   double ratio_sum = 0.0, ratio_max = 0.0, len_sum = 0.0, straight_sum = 0.0;
   bool same = true;
+  std::string max_ratio_pair = "-";
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = 0; j < n; ++j)
     {
@@ -198,7 +199,14 @@ int main(int argc, char** argv)
       ++reachable;
       below_straight += l < straight - 1e-6;
       ratio_sum += l / straight;
-      ratio_max = std::max(ratio_max, l / straight);
+      if (l / straight > ratio_max)
+      {
+        ratio_max = l / straight;
+        char buf[160];
+        std::snprintf(buf, sizeof(buf), "%zu->%zu %s, straight %.1f m (dz %.1f m), planned %.1f m", i, j,
+                      toString(m.methods[i * n + j]), straight, dz, l);
+        max_ratio_pair = buf;
+      }
       len_sum += l;
       straight_sum += straight;
     }
@@ -211,6 +219,7 @@ int main(int argc, char** argv)
   std::printf("baseline straight line: %d of %ld pairs cross a structure, %d are steeper than the climb limit; "
               "planned / straight length: mean %.4f, max %.3f, total %.4f\n",
               blocked, pairs, steep, mean_ratio, ratio_max, straight_sum > 0 ? len_sum / straight_sum : 0.0);
+  std::printf("largest ratio: %s\n", max_ratio_pair.c_str());
   std::printf("{\"waypoints\": %zu, \"structures\": %zu, \"pairs\": %ld, \"matrix_s\": %.4f, \"unreachable\": %d, "
               "\"direct\": %d, \"helix\": %d, \"sampled\": %d, \"sampler_runs\": %ld, \"matrix_cached_s\": %.4f, "
               "\"cache_hits\": %d, \"cached_identical\": %s, \"straight_blocked\": %d, \"straight_too_steep\": %d, "

@@ -89,7 +89,7 @@ std::string checkPath(const NavWorld& w, const NavVehicle& v, const PlanResult& 
     const double step3 = std::hypot(chord, p.z - q.z);
     if (step3 > kRes + 1e-6)
       return "gap between poses " + std::to_string(i - 1) + " and " + std::to_string(i);
-    if (std::fabs(p.z - q.z) > tan_p * chord * (1 + 1e-6) + 1e-9)
+    if (std::fabs(p.z - q.z) > tan_p * chord * 1.001 + 1e-9)  // chord < arc on turns
       return "steeper than max_pitch between poses " + std::to_string(i - 1) + " and " + std::to_string(i);
     // Curvature: heading change over a chord of an arc of radius >= R is <= chord / R (+ tiny chord/arc slack).
     if (std::fabs(wrap(p.yaw - q.yaw)) > chord / v.turning_radius * 1.001 + 1e-9)
