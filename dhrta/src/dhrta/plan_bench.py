@@ -39,7 +39,9 @@ import json
 import math
 import os
 import re
+import signal
 import sys
+import threading
 import tempfile
 import time
 from typing import Callable, Dict, List, Optional, Sequence
@@ -318,6 +320,11 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool,
     def log(line):
         stderr.write(line + "\n")
         stderr.flush()
+
+    if threading.current_thread() is threading.main_thread():
+        # SIGTERM becomes SystemExit, so the running dhrta_plan child (its own
+        # session) is killed by run_child instead of being orphaned.
+        signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))
 
     result = run_bench(args.dir, args.planner, args.timeout, work_dir=args.work, runner=runner,
                        validator=validator, problems=args.problems, log=log)

@@ -268,3 +268,31 @@ def test_plan_many_timeouts_in_parallel_leave_no_grandchildren(tmp_path):
     for i in range(2):
         pid = int((tmp_path / ("r%d" % i) / "command.plan").read_text())
         assert wait_gone(pid)
+
+
+def test_interrupted_caller_kills_its_child_group(tmp_path):
+    """If the process driving a planner is terminated, the planner's group goes too."""
+    import signal
+    import subprocess
+
+    pidfile = tmp_path / "grandchild.pid"
+    src = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "src")
+    code = ("import signal, sys; sys.path.insert(0, %r)\n"
+            "signal.signal(signal.SIGTERM, lambda s, f: sys.exit(143))\n"
+            "from dhrta.planning.process import run_child\n"
+            "run_child([sys.executable, %r, %r], 60.0, %r)\n" % (
+                src, os.path.join(DATA, "fake_sleeper.py"), str(pidfile), str(tmp_path)))
+    driver = subprocess.Popen([sys.executable, "-c", code])
+    try:
+        end = time.monotonic() + 20
+        while not pidfile.exists() and time.monotonic() < end:
+            time.sleep(0.05)
+        assert pidfile.exists()
+        grandchild = int(pidfile.read_text())
+        driver.send_signal(signal.SIGTERM)
+        assert driver.wait(timeout=20) == 143
+        assert wait_gone(grandchild)
+    finally:
+        if driver.poll() is None:
+            driver.kill()
+            driver.wait()

@@ -413,7 +413,7 @@ class PortfolioPlanner(Planner):
 
     def __init__(self, fast: Optional[Planner] = None, improvers: Optional[Sequence[Planner]] = None,
                  fast_share: float = 0.5, min_fast_s: float = 2.0, improve_factor: Optional[float] = 4.0,
-                 improve_cap_s: Optional[float] = None, min_improve_s: float = 0.5, validate: bool = True,
+                 improve_cap_s: Optional[float] = None, min_improve_s: float = 2.0, validate: bool = True,
                  name: str = "portfolio"):
         self.name = name
         self.fast = fast or KairosPlanner("kairos-fast", search="goals", anytime=False)

@@ -84,7 +84,12 @@ def run_child(argv: Sequence[str], timeout_s: float, out_dir: str, label: str = 
         timed_out = False
         try:
             proc.wait(timeout=max(0.0, timeout_s))
-        except subprocess.TimeoutExpired:
+        except BaseException as exc:  # timeout, or we are interrupted ourselves
+            if not isinstance(exc, subprocess.TimeoutExpired):
+                # KeyboardInterrupt/SystemExit: our own child's group must not outlive us.
+                _kill_group(pgid, signal.SIGKILL)
+                proc.wait()
+                raise
             timed_out = True
             _kill_group(pgid, signal.SIGTERM)
             try:
