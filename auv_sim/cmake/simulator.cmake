@@ -33,6 +33,13 @@ if(CATKIN_ENABLE_TESTING)
       endif()
     endif()
   endforeach()
+
+  find_package(rostest REQUIRED)
+  set(_sim_rostest_deps auv_sim_node)
+  if(TARGET navigation_node)
+    list(APPEND _sim_rostest_deps navigation_node)
+  endif()
+  add_rostest(test/sim_two_vehicles.test DEPENDENCIES ${_sim_rostest_deps})
 endif()
 
 install(TARGETS auv_mission auv_sim_core
