@@ -26,7 +26,7 @@ from .pddl.model import Domain, Problem, check_name
 from .pddl.writer import atomic_write
 from .positions import (PositionError, distance_function, distance_matrix,
                         positions_from_distances, read_waypoints_csv)
-from .split import robot_problem
+from .split import location_pruning, prune_locations, robot_problem
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT, EXIT_PARTIAL = 0, 1, 2, 3
 
@@ -88,6 +88,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "order in batches, chaining the end state (falls back to 'whole' when a "
                         "batch fails); 'whole' plans all the robot's goals in one call")
     p.add_argument("--batch", type=int, default=1, help="goals per batch of the sequenced strategy")
+    p.add_argument("--no-prune", action="store_true",
+                   help="keep every location in the per-robot problems (default: drop those "
+                        "that cannot matter to the robot, when movement is free between any two)")
     p.add_argument("--json", action="store_true", help="print the summary as the last stdout line")
     return p
 
@@ -296,6 +299,7 @@ class Run:
         atomic_write(os.path.join(self.out, "allocation.yaml"), _yaml_dump(alloc_yaml))
         # per-robot problems
         jobs, problems = [], {}
+        pruning = None if args.no_prune else location_pruning(dom, caps)
         for r in caps.robots:
             if not robot_goals[r]:
                 continue
@@ -303,6 +307,7 @@ class Run:
             rdir = os.path.join(self.out, r)
             os.makedirs(rdir, exist_ok=True)
             rp = robot_problem(dom, prob, r, caps.robots, [caps.goal(g).literal for g in robot_goals[r]])
+            rp = prune_locations(dom, rp, r, pruning)
             path = os.path.join(rdir, "problem.pddl")
             atomic_write(path, write_problem(rp))
             problems[r] = (rp, path)
@@ -311,7 +316,7 @@ class Run:
         if args.strategy == "sequenced" and jobs:
             results = plan_sequenced_many(jobs, {r: problems[r][0] for r in problems}, dom,
                                           self.planner, args.timeout, batch=max(1, args.batch),
-                                          log=self.log)
+                                          log=self.log, pruning=pruning)
         else:
             results = plan_many(jobs, self.planner, args.timeout)
         planning = time.monotonic() - t_plan
@@ -365,7 +370,7 @@ SEQ_GAP_S = 0.01  # seconds between the end of one batch's plan and the next one
 
 
 def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: float,
-                   batch: int = 1, log=None):
+                   batch: int = 1, log=None, pruning=None):
     """Plan a robot's goals in the order listed in ``rproblem`` (the allocation's
     visiting order), ``batch`` goals at a time: each batch is planned from the end
     state of the previous ones (simulated, timed initial literals shifted), and
@@ -376,7 +381,7 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
     from .planning import format_plan, plan_makespan
     from .planning.planners import PlanResult
     from .planning.plan import TimedAction
-    from .split import simulate, with_init_state
+    from .split import prune_locations, simulate, with_init_state
 
     t0 = time.monotonic()
     deadline = t0 + timeout_s
@@ -398,6 +403,7 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
         facts, fluents = simulate(domain, rproblem, acts, until=off) if acts else (
             set(rproblem.facts()), rproblem.fluents())
         p = with_init_state(rproblem, sorted(facts), fluents, off, goal_list)
+        p = prune_locations(domain, p, job.name, pruning)
         sdir = os.path.join(seq_dir, tag)
         os.makedirs(sdir, exist_ok=True)
         path = os.path.join(sdir, "problem.pddl")
@@ -447,7 +453,8 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
 
 
 def plan_sequenced_many(jobs, problems: Dict[str, Problem], domain: Domain, planner,
-                        timeout_s: float, batch: int = 1, log=None, workers: Optional[int] = None):
+                        timeout_s: float, batch: int = 1, log=None, workers: Optional[int] = None,
+                        pruning=None):
     """:func:`plan_sequenced` for every job, in a pool sized to the cores."""
     from concurrent.futures import ThreadPoolExecutor
     from .planning.planners import PlanResult
@@ -455,7 +462,7 @@ def plan_sequenced_many(jobs, problems: Dict[str, Problem], domain: Domain, plan
     def run(job):
         t0 = time.monotonic()
         try:
-            return plan_sequenced(job, problems[job.name], domain, planner, timeout_s, batch, log)
+            return plan_sequenced(job, problems[job.name], domain, planner, timeout_s, batch, log, pruning)
         except Exception as exc:  # one robot's failure must not lose the others
             return PlanResult("error", time_s=time.monotonic() - t0, planner=getattr(planner, "name", "?"),
                               message=f"{type(exc).__name__}: {exc}")

@@ -14,6 +14,7 @@ windows of the world) passes through unchanged.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Dict, Iterable, List, Optional, Sequence, Set, Tuple
 
 from .pddl.model import Domain, Problem, check_name, symbols_in
@@ -241,3 +242,70 @@ def _typed_vars(items) -> Dict[str, str]:
     for p in pending:
         out[p] = "object"
     return out
+
+
+@dataclass
+class LocationPruning:
+    """What :func:`prune_locations` needs to know about the domain."""
+    location_type: str
+    support_predicates: Set[str]     # static predicates of the non-goal actions (docks, surface points)
+    distance_function: Optional[str]
+
+
+def location_pruning(domain: Domain, caps) -> Optional[LocationPruning]:
+    """How locations of a robot's problem may be pruned, or None when it is not safe:
+    the mover action must need no static relation between locations (free movement
+    between any two, as with a distance function; a ``(connected a b)`` graph would
+    lose its paths)."""
+    from .pddl.model import atoms_in, effect_literals
+    from .positions import distance_function
+
+    if not caps.mover_action or not caps.location_type:
+        return None
+    mover = domain.action(caps.mover_action)
+    static = set(domain.predicates) - domain.effect_predicates()
+    for atom in atoms_in(mover.condition):
+        if atom[0] in static:
+            return None
+    goal_preds = {g.predicate for g in caps.goals}
+    support: Set[str] = set()
+    for a in domain.actions:
+        if a.name == mover.name:
+            continue
+        if any(pos and lit[0] in goal_preds for pos, lit in effect_literals(a.effect)):
+            continue
+        support |= {atom[0] for atom in atoms_in(a.condition) if atom[0] in static}
+    return LocationPruning(caps.location_type, support, distance_function(domain, caps.location_type))
+
+
+def prune_locations(domain: Domain, problem: Problem, robot: str, info: Optional[LocationPruning]) -> Problem:
+    """Drop the locations that cannot matter to ``robot`` reaching its goals: kept
+    are the goals' arguments, locations that share a fact with a goal argument or
+    with the robot (its position, a point a target is visible from), and those of
+    the support predicates (docks, surface points).  Nothing is pruned unless the
+    distance function is known between every two kept locations."""
+    from .pddl.model import conjuncts
+
+    if info is None:
+        return problem
+    locs = set(problem.objects_of_type(domain, info.location_type))
+    goal_syms = {s for g in conjuncts(problem.goal) if isinstance(g, tuple) for s in symbols_in(g)}
+    keep = locs & goal_syms
+    anchors = goal_syms | {robot}
+    for f in problem.facts():
+        syms = set(f[1:])
+        if f[0] in info.support_predicates or syms & anchors:
+            keep |= syms & locs
+    drop = locs - keep
+    if not drop:
+        return problem
+    if info.distance_function:
+        known = {(k[1], k[2]) for k in problem.fluents() if k[0] == info.distance_function and len(k) == 3}
+        for a in keep:
+            for b in keep:
+                if a != b and (a, b) not in known and (b, a) not in known:
+                    return problem
+    objects = {o: t for o, t in problem.objects.items() if o not in drop}
+    init = tuple(e for e in problem.init if not (set(symbols_in(e)) & drop))
+    return Problem(name=problem.name, domain_name=problem.domain_name, requirements=problem.requirements,
+                   objects=objects, init=init, goal=problem.goal, metric=problem.metric)

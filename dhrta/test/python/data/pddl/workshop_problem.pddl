@@ -1,0 +1,5 @@
+(define (problem shop1) (:domain workshop)
+  (:objects w1 w2 w3 - robot j1 j2 - joint)
+  (:init (can_weld w1) (can_weld w2) (strong w1) (heavy j2)
+         (can_paint w2) (can_paint w3) (can_weld w3) (broken w3))
+  (:goal (and (welded j1) (welded j2) (painted j1))))
