@@ -159,3 +159,17 @@ def test_script_is_a_thin_wrapper():
     lines = [l for l in open(script).read().splitlines() if l.strip()]
     assert lines[0] == "#!/usr/bin/env python3"
     assert "from dhrta.problem_gen import main" in open(script).read()
+
+
+def test_determinism_across_processes(tmp_path, suite_dir):
+    """Another interpreter with another hash seed writes the same bytes."""
+    import subprocess
+    import sys
+    src = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "src"))
+    env = dict(os.environ, PYTHONHASHSEED="123", PYTHONPATH=src)
+    out = tmp_path / "proc"
+    subprocess.run([sys.executable, "-c", "from dhrta.problem_gen import main; main()",
+                    "--out", str(out), "--seed", str(SEED)], check=True, env=env,
+                   capture_output=True, timeout=120)
+    for f in _files(suite_dir):
+        assert (out / f).read_bytes() == open(os.path.join(suite_dir, f), "rb").read(), f
