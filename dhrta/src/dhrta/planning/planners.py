@@ -7,7 +7,7 @@ process group is killed (see :mod:`dhrta.planning.process`).
 Planner specs accepted by :func:`make_planner`:
 
 ``portfolio`` (default)
-    ``kairos-fast`` first with half the budget (never leaves a robot without
+    ``kairos-fast`` first with 80% of the budget (never leaves a robot without
     a plan when the fast strategy can find one), then improvers (Kairos
     anytime search, stopping after 2 s without a better plan; LPG-td runs of
     improving plans) for up to 4x the time the fast run took; the valid plan
@@ -391,8 +391,11 @@ class CommandPlanner(Planner):
 class PortfolioPlanner(Planner):
     """Fast first, then improve: never leaves a robot without a plan a fast strategy finds.
 
-    1. ``fast`` (default ``kairos-fast``) gets ``fast_share`` of the budget
-       (at least ``min_fast_s``). A proof of unsolvability ends the run.
+    1. ``fast`` (default ``kairos-fast``) gets ``fast_share`` (0.8) of the
+       budget, at least ``min_fast_s``: the goals search is what solves these
+       problems (on suite problem p06, 49 goals, it needed 20 s on a loaded
+       machine; every fallback found nothing), so it gets most of the
+       budget. A proof of unsolvability ends the run.
     2. Then each improver (default Kairos anytime search, then LPG-td runs of
        improving plans) runs in turn with a fair share of the improvement
        window. After a solved fast run that window is
@@ -412,7 +415,7 @@ class PortfolioPlanner(Planner):
     """
 
     def __init__(self, fast: Optional[Planner] = None, improvers: Optional[Sequence[Planner]] = None,
-                 fast_share: float = 0.5, min_fast_s: float = 2.0, improve_factor: Optional[float] = 4.0,
+                 fast_share: float = 0.8, min_fast_s: float = 2.0, improve_factor: Optional[float] = 4.0,
                  improve_cap_s: Optional[float] = None, min_improve_s: float = 2.0, validate: bool = True,
                  name: str = "portfolio"):
         self.name = name
