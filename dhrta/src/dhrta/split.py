@@ -92,7 +92,8 @@ def _num(v: float) -> str:
     v = float(v)
     if v == int(v) and abs(v) < 1e15:
         return str(int(v))
-    return repr(round(v, 6))
+    text = "%.9f" % v  # fixed point: exponents are not PDDL numbers
+    return text.rstrip("0").rstrip(".") if "." in text else text
 
 
 def simulate(domain: Domain, problem: Problem, actions, until: Optional[float] = None):

@@ -1,0 +1,142 @@
+"""dhrta_plan: bad input, a crashing planner, and both modes end to end."""
+import io
+import json
+import os
+import sys
+
+import pytest
+
+from dhrta import plan_tool
+from dhrta.allocation import build_mission, find_allocator, run_allocator
+from dhrta.planning import parse_plan, validate_plan
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
+DOMAIN = os.path.join(ROOT, "pddl", "dhrta_auv.pddl")
+EX = os.path.join(ROOT, "pddl", "examples")
+ALLOCATOR = find_allocator()
+needs_allocator = pytest.mark.skipif(
+    ALLOCATOR is None, reason="dhrta_allocate is not built (make build; or set DHRTA_ALLOCATE)")
+
+
+def run(*argv):
+    out, err = io.StringIO(), io.StringIO()
+    code = plan_tool.main(list(argv), stdout=out, stderr=err)
+    lines = out.getvalue().strip().splitlines()
+    summary = json.loads(lines[-1]) if lines and "--json" in argv else None
+    return code, summary, err.getvalue()
+
+
+def test_help_documents_exit_status(capsys):
+    with pytest.raises(SystemExit):
+        plan_tool.main(["--help"])
+    text = capsys.readouterr().out
+    assert "exit status" in text and "partial" in text and "bad input" in text
+
+
+def test_syntax_error_is_bad_input_with_position(tmp_path):
+    bad = tmp_path / "bad.pddl"
+    bad.write_text("(define (problem x)\n  (:domain dhrta_auv)\n  (:goal (and (image_taken poi1))\n")
+    code, summary, err = run("--domain", DOMAIN, "--problem", str(bad), "--out", str(tmp_path / "o"), "--json")
+    assert code == 2 and f"{bad}:3:3: unclosed" in err
+    assert summary["solved"] is False
+
+
+def test_undefined_object_in_goal_is_bad_input(tmp_path):
+    text = open(os.path.join(EX, "small.pddl")).read().replace("(rock_sampled poi3)", "(rock_sampled poi9)")
+    prob = tmp_path / "p.pddl"
+    prob.write_text(text)
+    code, _, err = run("--domain", DOMAIN, "--problem", str(prob), "--out", str(tmp_path / "o"))
+    assert code == 2 and "undefined object 'poi9'" in err and f"{prob}:" in err
+
+
+def test_unwritable_output_dir_is_checked_first(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a directory")
+    code, _, err = run("--domain", DOMAIN, "--problem", os.path.join(EX, "small.pddl"),
+                       "--out", str(blocker / "out"))
+    assert code == 2 and "not writable" in err
+
+
+def test_unknown_planner_is_bad_input(tmp_path):
+    code, _, err = run("--domain", DOMAIN, "--problem", os.path.join(EX, "small.pddl"),
+                       "--out", str(tmp_path / "o"), "--planner", "no-such-planner")
+    assert code == 2 and "no-such-planner" in err
+
+
+@needs_allocator
+def test_allocation_of_experiment1_respects_capabilities():
+    from dhrta.capabilities import infer_capabilities
+    from dhrta.pddl import read_domain, read_problem
+    from dhrta.positions import read_waypoints_csv
+    d = read_domain(DOMAIN)
+    p = read_problem(os.path.join(EX, "experiment1.pddl"), d)
+    caps = infer_capabilities(d, p)
+    pos = read_waypoints_csv(os.path.join(EX, "experiment1_waypoints.csv"))
+    mission, groups, skipped = build_mission(caps, pos, caps.robot_start(p), {r: 1.5 for r in caps.robots})
+    alloc = run_allocator(mission, ALLOCATOR)
+    assert not skipped and not alloc.unallocated
+    done = alloc.goal_robot()
+    assert sorted(done) == sorted(g.name for g in caps.goals)
+    for g, r in done.items():
+        assert r in caps.goal(g).robots
+
+
+@needs_allocator
+def test_crashing_planner_is_reported_and_the_rest_is_written(tmp_path):
+    crash = f"{sys.executable} -c \"import sys; sys.stderr.write('planner exploded'); sys.exit(3)\" {{domain}} {{problem}}"
+    out = tmp_path / "o"
+    code, summary, err = run("--domain", DOMAIN, "--problem", os.path.join(EX, "small.pddl"),
+                             "--out", str(out), "--planner", crash, "--strategy", "whole",
+                             "--timeout", "20", "--json")
+    assert code == 3
+    assert summary["solved"] is False
+    statuses = {r: v["status"] for r, v in summary["robots"].items()}
+    assert set(statuses.values()) == {"error"}
+    assert all("planner exploded" in v["message"] for v in summary["robots"].values())
+    assert (out / "allocation.yaml").is_file() and (out / "auv1" / "problem.pddl").is_file()
+    assert json.loads((out / "summary.json").read_text())["solved"] is False
+
+
+@needs_allocator
+@pytest.mark.parametrize("strategy", ["sequenced", "whole"])
+def test_end_to_end_both_modes_validate(tmp_path, strategy):
+    problem = os.path.join(EX, "small.pddl")
+    res = {}
+    for mode in ("dhrta", "centralised"):
+        out = tmp_path / mode
+        args = ["--domain", DOMAIN, "--problem", problem, "--out", str(out), "--mode", mode,
+                "--planner", "kairos-fast", "--timeout", "30", "--strategy", strategy, "--json"]
+        if mode == "centralised":
+            args += ["--waypoints", os.path.join(EX, "small_waypoints.csv")]
+        code, summary, err = run(*args)
+        assert code == 0, err
+        assert summary["mode"] == mode and summary["solved"] and summary["valid"]
+        assert summary["goals"] == 6 and summary["unallocated"] == []
+        assert set(summary["time_s"]) == {"allocation", "planning", "total"}
+        merged = out / "plan.txt"
+        assert validate_plan(DOMAIN, problem, str(merged)).valid
+        assert summary["makespan"] == pytest.approx(max(a.end for a in parse_plan(merged.read_text())), abs=1e-3)
+        assert json.loads((out / "summary.json").read_text())["valid"] is True
+        res[mode] = summary
+    robots = res["dhrta"]["robots"]
+    assert {r for r, v in robots.items() if v["goals"]} == {"auv1", "auv2"}
+    assert "(rock_sampled poi3)" in robots["auv2"]["goals"]
+    assert all(v["status"] == "solved" and v["valid"] for v in robots.values())
+    for r in ("auv1", "auv2"):
+        rdir = tmp_path / "dhrta" / r
+        assert validate_plan(DOMAIN, str(rdir / "problem.pddl"), str(rdir / "plan.txt")).valid
+    assert (tmp_path / "dhrta" / "allocation.yaml").is_file()
+
+
+@needs_allocator
+def test_time_windows_pass_through_dhrta_mode(tmp_path):
+    problem = os.path.join(EX, "time_window.pddl")
+    code, summary, err = run("--domain", DOMAIN, "--problem", problem, "--out", str(tmp_path / "o"),
+                             "--planner", "kairos-fast", "--timeout", "30", "--json")
+    assert code == 0, err
+    assert summary["valid"] and validate_plan(DOMAIN, problem, str(tmp_path / "o" / "plan.txt")).valid
+    # the image at poi5 is taken inside its window [600, 1400]
+    steps = [a for a in parse_plan((tmp_path / "o" / "plan.txt").read_text()) if a.name == "take_image"
+             and a.args[1] == "poi5"]
+    assert steps and 600 <= steps[0].start and steps[0].end <= 1400

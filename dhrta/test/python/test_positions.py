@@ -1,0 +1,71 @@
+"""Waypoint positions: CSV reading with file:line errors, MDS from distances."""
+import math
+import os
+
+import pytest
+
+from dhrta.pddl import read_domain, read_problem
+from dhrta.positions import (PositionError, classical_mds, distance_matrix,
+                             positions_from_distances, read_waypoints_csv)
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
+
+
+def test_csv_reads_and_lowercases(tmp_path):
+    f = tmp_path / "w.csv"
+    f.write_text("name,x,y,z\nWP1,1,2,-3\n\nwp2, 4.5 ,0,0\n")
+    assert read_waypoints_csv(str(f)) == {"wp1": (1.0, 2.0, -3.0), "wp2": (4.5, 0.0, 0.0)}
+
+
+@pytest.mark.parametrize("text,line,what", [
+    ("name,x,y,z\nwp1,1,2\n", 2, "expected 4 fields"),
+    ("name,x,y,z\nwp1,1,2,3\nwp2,a,2,3\n", 3, "not numbers"),
+    ("name,x,y,z\nwp1,1,2,3\nwp1,1,2,3\n", 3, "listed twice"),
+    ("id,lat,lon\nwp1,1,2\n", 1, "header"),
+    ("name,x,y,z\nwp1,nan,2,3\n", 2, "not finite"),
+])
+def test_csv_bad_rows_name_file_and_line(tmp_path, text, line, what):
+    f = tmp_path / "bad.csv"
+    f.write_text(text)
+    with pytest.raises(PositionError) as exc:
+        read_waypoints_csv(str(f))
+    assert str(exc.value).startswith(f"{f}:{line}:") and what in str(exc.value)
+
+
+def _pairwise(points):
+    return [[math.dist(a, b) for b in points] for a in points]
+
+
+def test_mds_recovers_distances_of_a_known_layout():
+    layout = [(0, 0, 0), (100, 0, -10), (30, 80, -50), (-60, 40, -20), (10, -70, -90), (55, 55, 0)]
+    D = _pairwise(layout)
+    X = classical_mds(D, 3)
+    rec = _pairwise([tuple(row) for row in X])
+    for i in range(len(layout)):
+        for j in range(len(layout)):
+            assert rec[i][j] == pytest.approx(D[i][j], abs=1e-6)
+
+
+def test_positions_from_a_bare_problem_match_its_distances():
+    d = read_domain(os.path.join(ROOT, "pddl", "dhrta_auv.pddl"))
+    p = read_problem(os.path.join(ROOT, "pddl", "examples", "small.pddl"), d)
+    names = p.objects_of_type(d, "waypoint")
+    pos = positions_from_distances(p, names)
+    m = distance_matrix(p, names)
+    for i, a in enumerate(names):
+        for j, b in enumerate(names):
+            # the example's distances come from 3-D positions (rounded): MDS is near exact
+            assert math.dist(pos[a], pos[b]) == pytest.approx(m[i][j], abs=1.0)
+
+
+def test_distance_matrix_completes_by_shortest_paths():
+    d = read_domain(os.path.join(ROOT, "pddl", "dhrta_auv.pddl"))
+    from dhrta.pddl import parse_problem
+    p = parse_problem("""(define (problem line) (:domain dhrta_auv)
+      (:objects a b c z - waypoint)
+      (:init (= (distance a b) 3) (= (distance b c) 4))
+      (:goal (and)))""", "line", d)
+    m = distance_matrix(p, ["a", "b", "c", "z"])
+    assert m[0][2] == 7 and m[2][0] == 7 and m[0][3] is None
+    assert distance_matrix(p, ["a", "b", "c"], complete=False)[0][2] is None

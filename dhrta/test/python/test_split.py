@@ -1,0 +1,89 @@
+"""Per-robot problems: own goals only, pruned objects/facts, TILs kept, kairos check."""
+import os
+import subprocess
+import sys
+
+import pytest
+
+from dhrta.capabilities import infer_capabilities
+from dhrta.pddl import parse_problem, read_domain, read_problem, write_problem
+from dhrta.pddl.model import symbols_in
+from dhrta.planning.plan import TimedAction
+from dhrta.split import (location_pruning, owners, prune_locations, robot_problem, simulate,
+                         with_init_state)
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
+DOMAIN = os.path.join(ROOT, "pddl", "dhrta_auv.pddl")
+KAIROS = os.path.join(os.path.dirname(sys.executable), "kairos")
+
+
+def _load(name):
+    d = read_domain(DOMAIN)
+    return d, read_problem(os.path.join(ROOT, "pddl", "examples", name + ".pddl"), d)
+
+
+def test_owned_objects():
+    d, p = _load("small")
+    own = owners(p, ["auv1", "auv2"])
+    assert own["camera_auv1"] == "auv1" and own["s_rock_auv2"] == "auv2"
+    assert "poi1" not in own and "start" not in own and "dock1" not in own
+
+
+def test_robot_problem_keeps_world_prunes_others(tmp_path):
+    d, p = _load("time_window")
+    goals = [("image_taken", "poi5"), ("image_taken", "poi2")]
+    rp = robot_problem(d, p, "auv1", ["auv1", "auv2"], goals)
+    assert rp.name == "time_window_auv1"
+    assert rp.goal == ("and",) + tuple(goals)            # only its goals, in the given order
+    syms = set(s for e in rp.init for s in symbols_in(e))
+    assert "auv2" not in rp.objects and "auv2" not in syms
+    assert "s_rock_auv2" not in rp.objects                # another robot's sensor
+    assert "camera_auv1" in rp.objects and "dock1" in rp.objects and "poi3" in rp.objects
+    assert ("recharge_at", "dock1") in rp.facts() and ("at", "auv1", "start") in rp.facts()
+    assert rp.fluents()[("distance", "poi1", "poi2")] == p.fluents()[("distance", "poi1", "poi2")]
+    assert not any(k[1:] and k[1] == "auv2" for k in rp.fluents())
+    assert rp.tils() == p.tils() and rp.tils()            # time windows pass through
+    path = tmp_path / "problem.pddl"
+    path.write_text(write_problem(rp))
+    assert read_problem(str(path), d) == rp
+    res = subprocess.run([KAIROS, "check", DOMAIN, str(path)], stdout=subprocess.PIPE,
+                         stderr=subprocess.STDOUT, text=True, timeout=60)
+    assert res.returncode == 0, res.stdout
+
+
+def test_goal_naming_an_absent_object_is_rejected():
+    d, p = _load("small")
+    with pytest.raises(ValueError):
+        robot_problem(d, p, "auv1", ["auv1", "auv2"], [("rock_sampled", "poi3"), ("at", "auv2", "poi1")])
+
+
+def test_location_pruning_keeps_goal_start_and_support_points():
+    d, p = _load("small")
+    caps = infer_capabilities(d, p)
+    info = location_pruning(d, caps)
+    assert info.support_predicates == {"recharge_at", "surface_at"}
+    rp = robot_problem(d, p, "auv2", caps.robots, [("rock_sampled", "poi3")])
+    pr = prune_locations(d, rp, "auv2", info)
+    wps = set(pr.objects_of_type(d, "waypoint"))
+    assert wps == {"start", "poi3", "dock1", "surface1"}
+    assert not any("poi1" in symbols_in(e) for e in pr.init)
+
+
+def test_simulate_and_chain_the_end_state():
+    d, p = _load("time_window")
+    rp = robot_problem(d, p, "auv1", ["auv1", "auv2"], [("image_taken", "poi2")])
+    dist = p.fluents()[("distance", "start", "poi2")]
+    plan = [TimedAction(0.0, "navigation", ("auv1", "start", "poi2"), dist / 1.5),
+            TimedAction(dist / 1.5 + 0.01, "take_image", ("auv1", "poi2", "camera_auv1"), 10.0)]
+    facts, fluents = simulate(d, rp, plan)
+    assert ("at", "auv1", "poi2") in facts and ("at", "auv1", "start") not in facts
+    assert ("image_taken", "poi2") in facts and ("available", "auv1") in facts
+    assert fluents[("data", "auv1")] == 1
+    assert fluents[("energy", "auv1")] == pytest.approx(p.fluents()[("energy", "auv1")] - dist * 0.01)
+    end = plan[-1].start + plan[-1].duration
+    nxt = with_init_state(rp, facts, fluents, end, [("image_taken", "poi5")])
+    assert nxt.goal == ("and", ("image_taken", "poi5"))
+    # time windows shifted back by the elapsed time
+    assert sorted(t for t, _ in nxt.tils()) == pytest.approx(sorted(t - end for t, _ in p.tils() if t > end))
+    assert parse_problem(write_problem(nxt), "n", d) == nxt
