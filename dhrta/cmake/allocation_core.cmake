@@ -8,6 +8,7 @@ add_library(dhrta_core
   src/core/hungarian.cpp
   src/core/improve.cpp
   src/core/random_mission.cpp
+  src/core/energy.cpp
 )
 target_include_directories(dhrta_core PUBLIC include)
 

@@ -25,6 +25,27 @@ struct Point
   double z = 0.0;
 };
 
+/// Optional energy model of a robot (ours, beyond the paper).  Consumption is
+/// per metre travelled plus per second of action; capacity 0 = no limit (the
+/// paper's model).  Only the makespan *estimate* (and so the improvement
+/// phase) sees it; the paper's RD and GA are unchanged.
+struct EnergyModel
+{
+  double capacity = 0.0;           ///< battery capacity (any unit, e.g. Wh); 0 = unlimited
+  double initial = -1.0;           ///< energy at the start; < 0 = full
+  double per_metre = 0.0;          ///< consumption per metre travelled (>= 0)
+  double per_action_second = 0.0;  ///< consumption per second of goal execution (>= 0)
+  bool enabled() const { return capacity > 0.0; }
+};
+
+/// A place where robots recharge (e.g. a docking station), at `rate` energy per second.
+struct RechargePoint
+{
+  std::string name;
+  Point position;
+  double rate = 1.0;  ///< > 0
+};
+
 /// A robot of the fleet.
 struct Robot
 {
@@ -33,6 +54,7 @@ struct Robot
   Point start;                            ///< start position
   std::string start_waypoint;             ///< optional: start waypoint name (for distance matrices)
   double speed = 1.0;                     ///< cruise speed, m/s (> 0)
+  EnergyModel energy;                     ///< optional energy limit (ours)
 };
 
 /// A mission goal: one task at one waypoint needing one capability.
@@ -51,6 +73,7 @@ struct Mission
 {
   std::vector<Robot> robots;
   std::vector<Goal> goals;
+  std::vector<RechargePoint> recharge_points;  ///< used by robots with an energy model
 };
 
 /// A place a robot can be: its start, or the waypoint of a goal.
@@ -120,6 +143,9 @@ struct RobotAllocation
   Location position;               ///< location after its last goal
   double makespan = 0.0;           ///< accumulated travel + execution time, s
   double travel = 0.0;             ///< accumulated travel time, s
+  int recharges = 0;               ///< recharge detours of the estimate (energy model only)
+  double recharge_time = 0.0;      ///< time spent recharging in the estimate, s
+  bool energy_feasible = true;     ///< false: some goal cannot be reached even after recharging
 };
 
 /// What the improvement phase did.
@@ -218,12 +244,32 @@ std::vector<int> maxWeightAssignment(const std::vector<std::vector<double>>& wei
 double routeMakespan(const Mission& mission, const TravelTimeFn& travel, std::size_t robot,
                      const std::vector<std::size_t>& goals, double* travel_out = nullptr);
 
+/// Estimate of one robot doing `goals` in order, counting its energy model
+/// (when enabled): before a goal whose travel + execution energy plus the
+/// reserve to reach the nearest recharge point afterwards exceeds what is left,
+/// the robot detours via the recharge point minimising the detour (reachable
+/// with the energy left), recharges to full and continues.  Detour legs are
+/// Euclidean / speed; energy per metre uses travel time x speed.  A goal that
+/// cannot be reached even from a full recharge makes the estimate infeasible
+/// (makespan +infinity).  Without an energy model this equals routeMakespan().
+struct RouteEstimate
+{
+  double makespan = 0.0;
+  double travel = 0.0;        ///< travel time including detours
+  double recharge_time = 0.0;
+  int recharges = 0;
+  bool feasible = true;
+};
+RouteEstimate estimateRoute(const Mission& mission, const TravelTimeFn& travel, std::size_t robot,
+                            const std::vector<std::size_t>& goals);
+
 /// Improvement phase (ours, beyond the paper): deterministic local search over
 /// relocate (a goal to another capable robot or another position), swap (two
 /// goals between two robots) and 2-opt (reverse a segment of one robot's
 /// order).  A move is accepted only if it lowers the estimated mission
 /// makespan (max over robots of travel + execution), or keeps it and lowers
-/// the sum over robots.  Stops at a local optimum, after
+/// the sum over robots; with energy models the estimate is estimateRoute()'s
+/// and a move that makes fewer robots infeasible always wins.  Stops at a local optimum, after
 /// config.improve_max_iterations moves, or at config.improve_time_budget_s.
 /// Never makes the estimate worse; every goal stays with a capable robot.
 Status improveAllocation(const Mission& mission, const AllocationConfig& config, const TravelTimeFn& travel,

@@ -19,7 +19,11 @@
 ///   durations: {auv1: [[0, 9], [9, 0]]}  # optional per-robot seconds, override distance/speed
 /// settings: {gamma: 0.45, k: 0, seed: 1, improve: true, improve_time_budget_s: 0.05,
 ///            improve_max_iterations: 1000}
+/// # optional energy model (ours): per robot, plus recharge points
+/// #   robots[i].energy: {capacity: 5000, initial: 4000, per_metre: 1.0, per_action_second: 2.0}
+/// recharge_points: [{name: dock, waypoint: dock, rate: 20}]   # or position: [x, y, z]
 /// \endcode
+/// Unknown keys are ignored (a mission file may carry more than allocation needs).
 /// With a travel matrix: goal waypoints must be in it; a robot with a
 /// start_waypoint in it uses the matrix from its start; a robot with only a
 /// `start` position travels Euclidean (distance / speed) from the start to its

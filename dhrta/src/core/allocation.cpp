@@ -346,6 +346,28 @@ Status validate(const Mission& mission, const AllocationConfig& config)
       return Status::error(robotId(mission, i) + ": " + bad);
     if (!(r.speed > 0.0) || std::isinf(r.speed))
       return Status::error(robotId(mission, i) + ": speed must be > 0 and finite (got " + num(r.speed) + ")");
+    const EnergyModel& e = r.energy;
+    if (!(e.capacity >= 0.0) || std::isinf(e.capacity))
+      return Status::error(robotId(mission, i) + ": energy.capacity must be >= 0 and finite (0 = unlimited)");
+    if (e.enabled())
+    {
+      if (std::isnan(e.initial) || e.initial > e.capacity)
+        return Status::error(robotId(mission, i) + ": energy.initial must be <= energy.capacity (< 0 = full)");
+      if (!(e.per_metre >= 0.0) || std::isinf(e.per_metre))
+        return Status::error(robotId(mission, i) + ": energy.per_metre must be >= 0 and finite");
+      if (!(e.per_action_second >= 0.0) || std::isinf(e.per_action_second))
+        return Status::error(robotId(mission, i) + ": energy.per_action_second must be >= 0 and finite");
+    }
+  }
+  for (std::size_t i = 0; i < mission.recharge_points.size(); ++i)
+  {
+    const RechargePoint& c = mission.recharge_points[i];
+    const std::string id = "recharge point '" + c.name + "' (recharge_points[" + std::to_string(i) + "])";
+    const std::string bad = badPoint(c.position, "position");
+    if (!bad.empty())
+      return Status::error(id + ": " + bad);
+    if (!(c.rate > 0.0) || std::isinf(c.rate))
+      return Status::error(id + ": rate must be > 0 and finite (got " + num(c.rate) + ")");
   }
   seen.clear();
   for (std::size_t i = 0; i < mission.goals.size(); ++i)
@@ -444,6 +466,17 @@ Status allocate(const Mission& mission, const AllocationConfig& config, const Tr
   st = gaIncrementalImpl(mission, config, travel, cap, &a.robots, &a.unallocated);
   if (!st.ok)
     return st;
+  // With energy models the estimate counts recharge detours (GA is unchanged).
+  for (std::size_t r = 0; r < a.robots.size(); ++r)
+    if (mission.robots[r].energy.enabled())
+    {
+      const RouteEstimate est = estimateRoute(mission, travel, r, a.robots[r].goals);
+      a.robots[r].makespan = est.makespan;
+      a.robots[r].travel = est.travel;
+      a.robots[r].recharges = est.recharges;
+      a.robots[r].recharge_time = est.recharge_time;
+      a.robots[r].energy_feasible = est.feasible;
+    }
   a.makespan_before_improvement = 0.0;
   for (const RobotAllocation& r : a.robots)
     a.makespan_before_improvement = std::max(a.makespan_before_improvement, r.makespan);

@@ -38,8 +38,10 @@ public:
     const std::size_t ng = mission_.goals.size(), entries = routes_.size() * (ng + 1) * ng;
     if (entries <= kMaxCache)
       cache_.assign(entries, std::numeric_limits<double>::quiet_NaN());
+    for (const Robot& r : mission_.robots)
+      energy_ = energy_ || r.energy.enabled();
     for (std::size_t r = 0; r < routes_.size(); ++r)
-      mk_[r] = routeMakespan(mission_, travel_, r, routes_[r]);
+      mk_[r] = eval(r, routes_[r]);
   }
 
   double maxMakespan() const { return mk_.empty() ? 0.0 : *std::max_element(mk_.begin(), mk_.end()); }
@@ -101,6 +103,14 @@ private:
   double T(std::size_t r, std::size_t from, std::size_t to) const { return T(r, static_cast<long>(from), to); }
   double dur(std::size_t g) const { return mission_.goals[g].duration; }
 
+  /// The estimate of one robot's route: energy-aware when it has a model.
+  double eval(std::size_t r, const std::vector<std::size_t>& route) const
+  {
+    if (mission_.robots[r].energy.enabled())
+      return estimateRoute(mission_, travel_, r, route).makespan;
+    return routeMakespan(mission_, travel_, r, route);
+  }
+
   /// Time check every 256 candidate evaluations: the budget is a safety net.
   bool tick()
   {
@@ -115,9 +125,27 @@ private:
     std::iota(order_.begin(), order_.end(), 0);
     // Critical (largest makespan) robots first; ties by index: deterministic.
     std::stable_sort(order_.begin(), order_.end(), [this](std::size_t a, std::size_t b) { return mk_[a] > mk_[b]; });
-    cur_max_ = maxMakespan();
-    cur_sum_ = sumMakespan();
+    keyOf(mk_, &cur_inf_, &cur_max_, &cur_sum_);
     eps_ = 1e-9 * (1.0 + cur_max_);
+    exact_only_ = energy_ || cur_inf_ > 0;
+  }
+
+  /// (robots with an infeasible estimate, max and sum of the finite ones).
+  static void keyOf(const std::vector<double>& mk, int* inf, double* mx, double* sum)
+  {
+    *inf = 0;
+    *mx = 0.0;
+    *sum = 0.0;
+    for (double v : mk)
+    {
+      if (!(v < kInf))
+      {
+        ++*inf;
+        continue;
+      }
+      *mx = std::max(*mx, v);
+      *sum += v;
+    }
   }
 
   /// Largest makespan of the robots other than a and b.
@@ -134,17 +162,29 @@ private:
     return new_max < cur_max_ - eps_ || (new_max <= cur_max_ && new_sum < cur_sum_ - eps_);
   }
 
+  /// Cheap O(1) pre-filter by travel-time deltas; with energy models (or an
+  /// infeasible robot) every candidate goes to the exact check instead.
+  bool promising(double new_max, double new_sum) const
+  {
+    if (exact_only_)
+      return true;
+    return new_max < kInf && better(new_max, new_sum);
+  }
+
   /// Replace the routes of robots a and b (a may equal b) if the exact
   /// re-evaluation confirms the estimate; returns whether it did.
   bool commit(std::size_t a, std::vector<std::size_t> ra, std::size_t b, std::vector<std::size_t> rb)
   {
-    const double ma = routeMakespan(mission_, travel_, a, ra);
-    const double mb = a == b ? ma : routeMakespan(mission_, travel_, b, rb);
-    double new_max = std::max({maxExcluding(a, b), ma, mb});
-    double new_sum = cur_sum_ - mk_[a] + ma;
-    if (a != b)
-      new_sum += mb - mk_[b];
-    if (!better(new_max, new_sum))
+    const double ma = eval(a, ra);
+    const double mb = a == b ? ma : eval(b, rb);
+    std::vector<double>& mk = scratch_;
+    mk = mk_;
+    mk[a] = ma;
+    mk[b] = mb;
+    int new_inf = 0;
+    double new_max = 0.0, new_sum = 0.0;
+    keyOf(mk, &new_inf, &new_max, &new_sum);
+    if (new_inf > cur_inf_ || (new_inf == cur_inf_ && !better(new_max, new_sum)))
       return false;
     routes_[a] = std::move(ra);
     mk_[a] = ma;
@@ -205,7 +245,7 @@ private:
               if (j < rb.size())
                 ins += T(b, last, rb[j]) - T(b, bprev, rb[j]);
               const double new_max = std::max({maxExcluding(a, b), mk_[a] + rem, mk_[b] + ins});
-              if (!(new_max < kInf) || !better(new_max, cur_sum_ + rem + ins))
+              if (!promising(new_max, cur_sum_ + rem + ins))
                 continue;
               std::vector<std::size_t> na = ra, nb = rb;
               na.erase(na.begin() + static_cast<std::ptrdiff_t>(i), na.begin() + static_cast<std::ptrdiff_t>(i + len));
@@ -250,7 +290,7 @@ private:
               return false;
             const double da = replaceDelta(a, i, gb), db = replaceDelta(b, j, ga);
             const double new_max = std::max({maxExcluding(a, b), mk_[a] + da, mk_[b] + db});
-            if (!(new_max < kInf) || !better(new_max, cur_sum_ + da + db))
+            if (!promising(new_max, cur_sum_ + da + db))
               continue;
             std::vector<std::size_t> na = routes_[a], nb = routes_[b];
             na[i] = gb;
@@ -289,7 +329,7 @@ private:
           if (j < n - 1)
             ins += T(a, g, at(j)) - T(a, p, at(j));
           const double d = rem + ins;
-          if (!(d < kInf) || !better(std::max(maxExcluding(a, a), mk_[a] + d), cur_sum_ + d))
+          if (!promising(std::max(maxExcluding(a, a), mk_[a] + d), cur_sum_ + d))
             continue;
           std::vector<std::size_t> na = ra;
           na.erase(na.begin() + static_cast<std::ptrdiff_t>(i));
@@ -323,7 +363,7 @@ private:
           double d = T(a, prev, ra[j]) - T(a, prev, ra[i]) + bwd - fwd;
           if (j + 1 < n)
             d += T(a, ra[i], ra[j + 1]) - T(a, ra[j], ra[j + 1]);
-          if (!(d < kInf) || !better(std::max(maxExcluding(a, a), mk_[a] + d), cur_sum_ + d))
+          if (!promising(std::max(maxExcluding(a, a), mk_[a] + d), cur_sum_ + d))
             continue;
           std::vector<std::size_t> na = ra;
           std::reverse(na.begin() + static_cast<std::ptrdiff_t>(i), na.begin() + static_cast<std::ptrdiff_t>(j) + 1);
@@ -344,6 +384,9 @@ private:
   std::vector<double> mk_;
   std::vector<std::size_t> order_;
   double cur_max_ = 0.0, cur_sum_ = 0.0, eps_ = 0.0;
+  int cur_inf_ = 0;
+  bool energy_ = false, exact_only_ = false;
+  std::vector<double> scratch_;
   std::chrono::steady_clock::time_point deadline_;
   unsigned long evaluations_ = 0;
   bool out_of_time_ = false;
@@ -376,7 +419,12 @@ Status improveAllocation(const Mission& mission, const AllocationConfig& config,
   {
     RobotAllocation& ra = (*state)[r];
     ra.goals = imp.routes()[r];
-    ra.makespan = routeMakespan(mission, travel, r, ra.goals, &ra.travel);
+    const RouteEstimate est = estimateRoute(mission, travel, r, ra.goals);
+    ra.makespan = est.makespan;
+    ra.travel = est.travel;
+    ra.recharges = est.recharges;
+    ra.recharge_time = est.recharge_time;
+    ra.energy_feasible = est.feasible;
     ra.position = ra.goals.empty() ? Location{Location::Kind::kStart, r}
                                    : Location{Location::Kind::kGoal, ra.goals.back()};
   }

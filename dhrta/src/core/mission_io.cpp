@@ -203,6 +203,8 @@ public:
         if (!(r.speed > 0.0))
           fail(rn["speed"], field + ".speed", "must be > 0");
       }
+      if (rn["energy"] && !rn["energy"].IsNull())
+        r.energy = energy(rn["energy"], field + ".energy");
       f.mission.robots.push_back(std::move(r));
     }
 
@@ -249,11 +251,73 @@ public:
       f.mission.goals.push_back(std::move(g));
     }
 
+    const YAML::Node docks = root["recharge_points"];
+    if (docks && !docks.IsNull())
+    {
+      if (!docks.IsSequence())
+        fail(docks, "recharge_points", "must be a list of {name, position or waypoint, rate}");
+      for (std::size_t i = 0; i < docks.size(); ++i)
+      {
+        const YAML::Node dn = docks[i];
+        const std::string field = "recharge_points[" + std::to_string(i) + "]";
+        if (!dn.IsMap())
+          fail(dn, field, "must be a mapping");
+        RechargePoint c;
+        if (dn["name"])
+          c.name = string(dn["name"], field + ".name");
+        if (dn["position"])
+          c.position = point(dn["position"], field + ".position");
+        else
+        {
+          const std::string wp = dn["waypoint"] ? string(dn["waypoint"], field + ".waypoint") : "";
+          auto it = f.waypoints.find(wp);
+          if (it == f.waypoints.end())
+            fail(dn, field + ".position", "missing (give position or a waypoint listed in waypoints)");
+          c.position = it->second;
+          if (c.name.empty())
+            c.name = wp;
+        }
+        if (!dn["rate"])
+          fail(dn, field + ".rate", "missing (energy per second)");
+        c.rate = finite(dn["rate"], field + ".rate");
+        if (!(c.rate > 0.0))
+          fail(dn["rate"], field + ".rate", "must be > 0");
+        f.mission.recharge_points.push_back(c);
+      }
+    }
+
     parseTravel(root["travel"], robots, goals, &f);
     *out = std::move(f);
   }
 
 private:
+  EnergyModel energy(const YAML::Node& n, const std::string& field) const
+  {
+    if (!n.IsMap())
+      fail(n, field, "must be a mapping {capacity, initial, per_metre, per_action_second}");
+    EnergyModel e;
+    if (!n["capacity"])
+      fail(n, field + ".capacity", "missing");
+    e.capacity = finite(n["capacity"], field + ".capacity");
+    if (!(e.capacity > 0.0))
+      fail(n["capacity"], field + ".capacity", "must be > 0");
+    if (n["initial"])
+    {
+      e.initial = finite(n["initial"], field + ".initial");
+      if (e.initial < 0.0 || e.initial > e.capacity)
+        fail(n["initial"], field + ".initial", "must be in [0, capacity]");
+    }
+    for (const char* key : {"per_metre", "per_action_second"})
+      if (n[key])
+      {
+        const double v = finite(n[key], field + "." + key);
+        if (v < 0.0)
+          fail(n[key], field + "." + key, "must be >= 0");
+        (std::string(key) == "per_metre" ? e.per_metre : e.per_action_second) = v;
+      }
+    return e;
+  }
+
   void parseSettings(const YAML::Node& s, AllocationConfig* c) const
   {
     if (!s || s.IsNull())
@@ -364,6 +428,22 @@ private:
 
   std::string source_;
 };
+
+std::string fixed1(double v);
+
+std::vector<std::string> makespanCell(const Robot& robot, const RobotAllocation& ra)
+{
+  std::vector<std::string> cell = {fixed1(ra.makespan)};
+  if (robot.energy.enabled())
+  {
+    if (!ra.energy_feasible)
+      cell.push_back("energy: infeasible");
+    else if (ra.recharges > 0)
+      cell.push_back("incl. " + std::to_string(ra.recharges) + " recharge" + (ra.recharges > 1 ? "s" : "") + " (" +
+                     fixed1(ra.recharge_time) + " s)");
+  }
+  return cell;
+}
 
 std::string pad(const std::string& s, std::size_t w)
 {
@@ -531,7 +611,11 @@ std::string allocationToJson(const Mission& mission, const Allocation& a, double
        << ", \"goals\": [";
     for (std::size_t i = 0; i < ra.goals.size(); ++i)
       os << (i ? ", " : "") << jsonString(mission.goals[ra.goals[i]].name);
-    os << "], \"makespan\": " << jsonNumber(ra.makespan) << ", \"travel\": " << jsonNumber(ra.travel) << "}";
+    os << "], \"makespan\": " << jsonNumber(ra.makespan) << ", \"travel\": " << jsonNumber(ra.travel);
+    if (mission.robots[r].energy.enabled())
+      os << ", \"recharges\": " << ra.recharges << ", \"recharge_s\": " << jsonNumber(ra.recharge_time)
+         << ", \"energy_feasible\": " << (ra.energy_feasible ? "true" : "false");
+    os << "}";
   }
   os << "], \"goal_region\": {";
   for (std::size_t g = 0; g < mission.goals.size() && g < d.goal_region.size(); ++g)
@@ -600,7 +684,7 @@ std::string allocationTable(const Mission& mission, const Allocation& a)
       names.push_back(mission.goals[g].name);
     rows.push_back({{mission.robots[r].name}, wrap(mission.robots[r].capabilities, ", ", 40),
                     {region < 0 ? "-" : std::to_string(region)}, {first < 0 ? "-" : mission.goals[first].name},
-                    wrap(names, " ", 60), {fixed1(ra.makespan)}});
+                    wrap(names, " ", 60), makespanCell(mission.robots[r], ra)});
   }
   std::vector<std::size_t> width(rows[0].size(), 0);
   for (const auto& row : rows)
@@ -638,8 +722,8 @@ std::string allocationTable(const Mission& mission, const Allocation& a)
       ++per_region[s];
   for (std::size_t s = 0; s < d.centroids.size(); ++s)
     os << "  " << s << ": (" << fixed1(d.centroids[s].x) << ", " << fixed1(d.centroids[s].y) << ", "
-       << fixed1(d.centroids[s].z) << ")  " << per_region[s] << " goals\n";
-  os << "\nunallocated goals: " << (a.unallocated.empty() ? "none" : "") << "\n";
+       << fixed1(d.centroids[s].z) << ")  " << per_region[s] << (per_region[s] == 1 ? " goal\n" : " goals\n");
+  os << "\nunallocated goals:" << (a.unallocated.empty() ? " none" : "") << "\n";
   for (const Unallocated& u : a.unallocated)
     os << "  " << mission.goals[u.goal].name << ": " << u.reason << "\n";
   os << "\nestimated mission makespan: " << fixed1(a.makespan_before_improvement) << " s after GA, ";

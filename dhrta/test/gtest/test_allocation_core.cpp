@@ -516,6 +516,90 @@ TEST(Improvement, ZeroIterationsChangesNothing)
   EXPECT_EQ(imp.makespan, ga.makespan);
 }
 
+// ---------------------------------------------------------------- energy (stretch)
+
+TEST(Energy, RouteEstimateCountsRechargeDetours)
+{
+  Mission m;
+  m.robots = {robot("r", {"x"}, 0, 0)};
+  m.robots[0].energy.capacity = 100.0;
+  m.robots[0].energy.per_metre = 1.0;
+  m.goals = {goal("g0", 40, 0, "x", 0), goal("g1", -40, 0, "x", 0), goal("far", 200, 0, "x", 0)};
+  m.recharge_points = {{"dock", {0, 0, 0}, 10.0}};
+  const TravelTimeFn t = euclideanTravelTime(m);
+  // g0: 40 m + 40 m reserve <= 100: direct, 60 left.  g1: 80 m + 40 m reserve
+  // > 60: detour via the dock (40 m, 20 left), recharge 80 / 10 = 8 s, 40 m on.
+  RouteEstimate e = estimateRoute(m, t, 0, {0, 1});
+  EXPECT_TRUE(e.feasible);
+  EXPECT_DOUBLE_EQ(e.makespan, 40.0 + 80.0 + 8.0);
+  EXPECT_DOUBLE_EQ(e.travel, 120.0);
+  EXPECT_EQ(e.recharges, 1);
+  EXPECT_DOUBLE_EQ(e.recharge_time, 8.0);
+  e = estimateRoute(m, t, 0, {2});  // 200 m each way from any full charge: impossible
+  EXPECT_FALSE(e.feasible);
+  EXPECT_EQ(e.makespan, kInf);
+  m.robots[0].energy = EnergyModel();  // no model: plain travel + execution
+  e = estimateRoute(m, t, 0, {0, 1, 2});
+  EXPECT_DOUBLE_EQ(e.makespan, routeMakespan(m, t, 0, {0, 1, 2}));
+  EXPECT_EQ(e.recharges, 0);
+}
+
+TEST(Energy, ImprovementSeesEnergyLimits)
+{
+  // GA (energy-blind, unchanged) gives `small` the goals next to it, which its
+  // battery cannot reach without a dock; the improvement phase moves them to
+  // `big`, so the estimate becomes finite.
+  Mission m;
+  m.robots = {robot("small", {"x"}, 0, 0), robot("big", {"x"}, 300, 0)};
+  m.robots[0].energy.capacity = 50.0;
+  m.robots[0].energy.per_metre = 1.0;
+  for (int i = 0; i < 6; ++i)
+    m.goals.push_back(goal("g" + std::to_string(i), 30.0 + 20.0 * i, 0, "x", 5));
+  AllocationConfig cfg;
+  cfg.improve = false;
+  Allocation ga, imp;
+  ASSERT_TRUE(allocate(m, cfg, euclideanTravelTime(m), &ga).ok);
+  ASSERT_FALSE(ga.robots[0].energy_feasible);
+  EXPECT_EQ(ga.makespan, kInf);
+  cfg.improve = true;
+  cfg.improve_time_budget_s = 60.0;
+  ASSERT_TRUE(allocate(m, cfg, euclideanTravelTime(m), &imp).ok);
+  EXPECT_TRUE(imp.robots[0].energy_feasible);
+  EXPECT_LT(imp.makespan, kInf);
+  expectConsistent(m, imp.robots, imp.unallocated);
+  for (std::size_t r = 0; r < 2; ++r)
+    EXPECT_DOUBLE_EQ(imp.robots[r].makespan, estimateRoute(m, euclideanTravelTime(m), r, imp.robots[r].goals).makespan);
+}
+
+TEST(Energy, ImprovementNeverWorseWithRechargePoints)
+{
+  int fewer_or_faster = 0;
+  for (int trial = 0; trial < 25; ++trial)
+  {
+    Mission m = randomMission(8 + trial % 20, 2 + trial % 4, 500 + trial);
+    for (Robot& r : m.robots)
+    {
+      r.energy.capacity = 6000.0;
+      r.energy.per_metre = 1.0;
+      r.energy.per_action_second = 2.0;
+    }
+    m.recharge_points = {{"dock", m.robots[0].start, 20.0}};
+    AllocationConfig cfg;
+    cfg.improve = false;
+    Allocation ga, imp;
+    ASSERT_TRUE(allocate(m, cfg, euclideanTravelTime(m), &ga).ok);
+    cfg.improve = true;
+    cfg.improve_time_budget_s = 60.0;
+    cfg.improve_max_iterations = 100;
+    ASSERT_TRUE(allocate(m, cfg, euclideanTravelTime(m), &imp).ok);
+    EXPECT_EQ(imp.makespan_before_improvement, ga.makespan);
+    EXPECT_LE(imp.makespan, ga.makespan) << "trial " << trial;
+    expectConsistent(m, imp.robots, imp.unallocated);
+    fewer_or_faster += imp.makespan < ga.makespan;
+  }
+  EXPECT_GT(fewer_or_faster, 5);
+}
+
 // ---------------------------------------------------------------- bad input
 
 namespace
@@ -584,6 +668,13 @@ TEST(BadInput, EachCaseNamesTheItem)
   m = goodMission();
   m.goals[1].duration = -1.0;
   EXPECT_EQ(errorOf(m), "goal 'g2' (goals[1]): duration must be >= 0 and finite (got -1)");
+  m = goodMission();
+  m.robots[0].energy.capacity = 10.0;
+  m.robots[0].energy.initial = 20.0;
+  EXPECT_EQ(errorOf(m), "robot 'r1' (robots[0]): energy.initial must be <= energy.capacity (< 0 = full)");
+  m = goodMission();
+  m.recharge_points = {{"dock", {0, 0, 0}, 0.0}};
+  EXPECT_EQ(errorOf(m), "recharge point 'dock' (recharge_points[0]): rate must be > 0 and finite (got 0)");
   m = goodMission();
   m.goals[1].name = "";
   EXPECT_EQ(errorOf(m), "goals[1]: name is empty");

@@ -160,6 +160,33 @@ TEST(MissionIo, ErrorsNameFileLineAndField)
   EXPECT_EQ(s.message, "/nonexistent/mission.yaml: cannot read the mission file");
 }
 
+TEST(MissionIo, EnergyAndRechargePoints)
+{
+  const std::string text = edit("    speed: 2.0\n", "    speed: 2.0\n    energy: {capacity: 500, initial: 400, per_metre: 1.5, per_action_second: 0.5}\n") +
+                           "recharge_points:\n  - {name: d1, waypoint: dock, rate: 5}\n  - {position: [1, 2, 3], rate: 2}\n";
+  MissionFile f;
+  const Status s = parseMissionYaml(text, "m.yaml", &f);
+  ASSERT_TRUE(s.ok) << s.message;
+  const EnergyModel& e = f.mission.robots[0].energy;
+  EXPECT_TRUE(e.enabled());
+  EXPECT_EQ(e.capacity, 500.0);
+  EXPECT_EQ(e.initial, 400.0);
+  EXPECT_EQ(e.per_metre, 1.5);
+  EXPECT_EQ(e.per_action_second, 0.5);
+  EXPECT_FALSE(f.mission.robots[1].energy.enabled());
+  ASSERT_EQ(f.mission.recharge_points.size(), 2u);
+  EXPECT_EQ(f.mission.recharge_points[0].position.y, 50.0);
+  EXPECT_EQ(f.mission.recharge_points[1].rate, 2.0);
+  Allocation a;
+  ASSERT_TRUE(allocate(f.mission, f.config, makeTravelTime(f), &a).ok);
+  EXPECT_NE(allocationToJson(f.mission, a, 0).find("\"energy_feasible\": true"), std::string::npos);
+
+  EXPECT_EQ(errorOf(edit("    speed: 2.0\n", "    speed: 2.0\n    energy: {capacity: 10, initial: 11}\n")),
+            "m.yaml:6: robots[0].energy.initial: must be in [0, capacity]");
+  EXPECT_EQ(errorOf(std::string(kGood) + "recharge_points: [{position: [0, 0, 0], rate: 0}]\n"),
+            "m.yaml:23: recharge_points[0].rate: must be > 0");
+}
+
 TEST(MissionIo, JsonHelpers)
 {
   EXPECT_EQ(jsonNumber(std::numeric_limits<double>::infinity()), "null");
