@@ -40,6 +40,7 @@ if(CATKIN_ENABLE_TESTING)
     list(APPEND _sim_rostest_deps navigation_node)
   endif()
   add_rostest(test/sim_two_vehicles.test DEPENDENCIES ${_sim_rostest_deps})
+  add_rostest(test/sim_fast.test DEPENDENCIES ${_sim_rostest_deps})
 endif()
 
 install(TARGETS auv_mission auv_sim_core

@@ -66,8 +66,12 @@ class TwoVehicles(unittest.TestCase):
         cls.follow1 = actionlib.SimpleActionClient("/auv1/follow_path", FollowPathAction)
         cls.act1 = actionlib.SimpleActionClient("/auv1/perform_action", PerformActionAction)
         cls.follow2 = actionlib.SimpleActionClient("/auv2/follow_path", FollowPathAction)
+        # wall-clock bound: in fast_as_possible mode a sim-time timeout passes in milliseconds
+        deadline = _wall() + WAIT
         for c in (cls.follow1, cls.act1, cls.follow2):
-            assert c.wait_for_server(rospy.Duration(WAIT)), "action server missing"
+            while not c.wait_for_server(rospy.Duration(1.0)):
+                assert _wall() < deadline, "action server missing"
+                _wall_sleep(0.05)
 
     def wait_result(self, client):
         deadline = _wall() + WAIT
