@@ -152,3 +152,63 @@ TEST(SimEnergy, EmptyDuringAnActionFailsIt)
   EXPECT_EQ(sim.mode(0), "idle");
   EXPECT_TRUE(sim.followPath("auv1", {{20, 0, -10}}).accepted);
 }
+
+TEST(SimEnergy, TwoHourMissionBookkeepingHoldsForEveryVehicle)
+{
+  // The example mission's three vehicles shuttle between waypoints and take images
+  // for two sim hours (144 000 steps); at every step level = initial - per_metre *
+  // odometer - per_action_second * action time, within [0, capacity].
+  const Mission m = loadMission(std::string(AUV_SIM_CONFIG_DIR) + "/test_mission.yaml");
+  Simulator sim(m, SimConfig());
+  const std::vector<std::vector<std::string>> legs = {{"wp1", "wp2"}, {"wp4", "wp0"}, {"wp6", "wp5"}};
+  std::vector<std::size_t> next(3, 0);
+  std::vector<std::uint64_t> task(3, 0);
+  std::vector<double> action_time(3, 0.0);
+  std::vector<bool> acting(3, false);
+  while (sim.time() < 7200.0)
+  {
+    for (std::size_t i = 0; i < 3; ++i)
+    {
+      const TaskReport* r = task[i] ? sim.report(task[i]) : nullptr;
+      if (r && r->status == TaskStatus::Running)
+        continue;
+      if (r && acting[i])
+        action_time[i] += r->elapsed;
+      if (sim.vehicle(i).battery_empty)
+        continue;
+      const std::string name = sim.vehicle(i).spec.name;
+      const bool can_image = name != "auv2";
+      if (r && !acting[i] && can_image && r->status == TaskStatus::Succeeded)
+      {
+        // arrived: image the waypoint just reached
+        task[i] = sim.performAction(name, {"take-image", legs[i][(next[i] + 1) % 2], "", 20.0}).id;
+        acting[i] = true;
+        ASSERT_NE(task[i], 0u);
+        continue;
+      }
+      const Waypoint* w = m.findWaypoint(legs[i][next[i]]);
+      next[i] = (next[i] + 1) % 2;
+      task[i] = sim.followPath(name, {{w->x, w->y, w->z}}).id;
+      acting[i] = false;
+      ASSERT_NE(task[i], 0u);
+    }
+    sim.step();
+    for (std::size_t i = 0; i < 3; ++i)
+    {
+      const VehicleSpec& s = m.vehicles[i];
+      ASSERT_GE(sim.battery(i), 0.0);
+      ASSERT_LE(sim.battery(i), s.energy.capacity);
+    }
+  }
+  for (std::size_t i = 0; i < 3; ++i)
+  {
+    const VehicleSpec& s = m.vehicles[i];
+    const TaskReport* r = sim.report(task[i]);
+    const double running_action = (acting[i] && r->status == TaskStatus::Running) ? r->elapsed : 0.0;
+    const double expected = s.energy.initial - s.energy.per_metre * sim.vehicle(i).odometer -
+                            s.energy.per_action_second * (action_time[i] + running_action);
+    EXPECT_NEAR(sim.battery(i), std::max(0.0, expected), 1e-6) << s.name;
+    EXPECT_GT(sim.vehicle(i).odometer, 100.0) << s.name;
+  }
+  EXPECT_EQ(sim.world().imaged().count("wp1") + sim.world().imaged().count("wp2"), 2u);
+}
