@@ -322,6 +322,25 @@ class Run:
         planning = time.monotonic() - t_plan
         robots, plans = {}, {}
         all_ok = True
+        for r, res in results.items():
+            if res.solved:
+                plan_file = os.path.join(self.out, r, "plan.txt")
+                if not os.path.isfile(plan_file) or res.plan_file != plan_file:
+                    atomic_write(plan_file, format_plan(res.actions))
+                plans[r] = res.actions
+        merged = merge_plans(plans)
+        merged_file = os.path.join(self.out, "plan.txt")
+        atomic_write(merged_file, format_plan(merged))
+        # the per-robot plans and the merged one are validated at once (pool sized to the cores)
+        t_val = time.monotonic()
+        from concurrent.futures import ThreadPoolExecutor
+        with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
+            checks = {r: pool.submit(validate_plan, self.domain_path, problems[r][1],
+                                     os.path.join(self.out, r, "plan.txt")) for r in plans}
+            merged_check = pool.submit(validate_plan, self.domain_path, self.problem_path, merged_file)
+            checks = {r: f.result() for r, f in checks.items()}
+            v = merged_check.result()
+        validation = time.monotonic() - t_val
         for r in caps.robots:
             entry = {"goals": [_lit(caps.goal(g).literal) for g in robot_goals[r]],
                      "makespan": 0.0, "plan_time": 0.0, "status": "idle", "valid": True}
@@ -330,25 +349,18 @@ class Run:
                 entry.update(status=res.status, plan_time=round(res.time_s, 6),
                              planner=res.planner)
                 if res.solved:
-                    plan_file = os.path.join(self.out, r, "plan.txt")
-                    if not os.path.isfile(plan_file) or res.plan_file != plan_file:
-                        atomic_write(plan_file, format_plan(res.actions))
-                    v = validate_plan(self.domain_path, problems[r][1], plan_file)
-                    entry.update(makespan=round(res.makespan, 6), valid=v.valid)
-                    if not v.valid:
-                        entry["message"] = v.message
+                    entry.update(makespan=round(res.makespan, 6), valid=checks[r].valid)
+                    if res.message:
+                        entry["message"] = res.message
+                    if not checks[r].valid:
+                        entry["message"] = checks[r].message
                         all_ok = False
-                    plans[r] = res.actions
                 else:
                     entry.update(valid=False, message=res.message)
                     self.log(f"{r}: planning {res.status}: {res.message}")
                     all_ok = False
             robots[r] = entry
-        merged = merge_plans(plans)
-        merged_file = os.path.join(self.out, "plan.txt")
-        atomic_write(merged_file, format_plan(merged))
         solved = all(robots[r]["status"] in ("solved", "idle") for r in robots)
-        v = validate_plan(self.domain_path, self.problem_path, merged_file)
         self.summary = {
             "mode": "dhrta", "planner": args.planner, "strategy": args.strategy,
             "solved": solved, "valid": v.valid,
@@ -358,6 +370,7 @@ class Run:
             "estimated_makespan": round(alloc.estimated_makespan, 6),
             "positions": pos_source,
             "time_s": {"allocation": round(allocation_s, 6), "planning": round(planning, 6),
+                       "validation": round(validation, 6),
                        "total": round(time.monotonic() - self.t0, 6)},
         }
         self.write_summary()

@@ -113,7 +113,7 @@ def test_end_to_end_both_modes_validate(tmp_path, strategy):
         assert code == 0, err
         assert summary["mode"] == mode and summary["solved"] and summary["valid"]
         assert summary["goals"] == 6 and summary["unallocated"] == []
-        assert set(summary["time_s"]) == {"allocation", "planning", "total"}
+        assert {"allocation", "planning", "total"} <= set(summary["time_s"])
         merged = out / "plan.txt"
         assert validate_plan(DOMAIN, problem, str(merged)).valid
         assert summary["makespan"] == pytest.approx(max(a.end for a in parse_plan(merged.read_text())), abs=1e-3)
