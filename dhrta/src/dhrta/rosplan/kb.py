@@ -1,0 +1,605 @@
+"""Knowledge base of one AUV, after ROSPlan's (no ROS inside).
+
+Holds a PDDL 2.1 domain and the robot's state: instances (objects), facts,
+function values, timed initial literals (TILs), goals and the metric. Every
+update is checked against the domain: an unknown predicate, function or type,
+a wrong number of arguments, an unknown object or one of the wrong type is
+refused with a message (``KnowledgeError`` inside, ``(False, message)`` at the
+public entry points) and leaves the state unchanged; a batch of updates is all
+or nothing.
+
+:func:`ground_effects` turns an executed action's ``at start`` / ``at end``
+effects (add, delete, assign/increase/decrease/scale-up/scale-down with
+``?duration``, ``forall``, ``when``) into ordinary updates, evaluated on a
+:class:`StateView`, so an executor or the dispatcher can send them to a knowledge
+base over its update services and the knowledge base stays the single owner of
+the state. Deletes come before adds (PDDL 2.1: an atom both deleted and added at
+one instant holds), numeric right-hand sides are evaluated before any change.
+
+Field and code names mirror ROSPlan's KnowledgeItem / KnowledgeUpdateService.
+"""
+from __future__ import annotations
+
+import copy
+import itertools
+import math
+from dataclasses import dataclass, field
+from typing import Dict, Iterable, List, Optional, Sequence, Tuple
+
+from ..pddl.model import Domain, Problem, check_name, is_number, is_valid_name
+
+# KnowledgeItem.knowledge_type
+INSTANCE, FACT, FUNCTION, EXPRESSION, INEQUALITY = 0, 1, 2, 3, 4
+# KnowledgeUpdateService.update_type
+ADD_KNOWLEDGE, ADD_GOAL, REMOVE_KNOWLEDGE, REMOVE_GOAL, ADD_METRIC, REMOVE_METRIC = 0, 1, 2, 3, 4, 5
+# KnowledgeItem.assign_op
+ASSIGN, INCREASE, DECREASE, SCALE_UP, SCALE_DOWN = 0, 1, 2, 3, 4
+ASSIGN_OPS = {"assign": ASSIGN, "increase": INCREASE, "decrease": DECREASE,
+              "scale-up": SCALE_UP, "scale-down": SCALE_DOWN}
+UPDATE_NAMES = {ADD_KNOWLEDGE: "ADD_KNOWLEDGE", ADD_GOAL: "ADD_GOAL", REMOVE_KNOWLEDGE: "REMOVE_KNOWLEDGE",
+                REMOVE_GOAL: "REMOVE_GOAL", ADD_METRIC: "ADD_METRIC", REMOVE_METRIC: "REMOVE_METRIC"}
+
+Atom = Tuple[str, ...]  # ("at", "auv1", "wp0")
+
+
+class KnowledgeError(ValueError):
+    """An update or query the domain does not allow; the message says why."""
+
+
+@dataclass
+class Knowledge:
+    """Plain mirror of ``dhrta_msgs/KnowledgeItem``."""
+
+    knowledge_type: int
+    instance_type: str = ""
+    instance_name: str = ""
+    attribute_name: str = ""
+    values: List[Tuple[str, str]] = field(default_factory=list)  # (key, value)
+    function_value: float = 0.0
+    assign_op: int = ASSIGN
+    is_negative: bool = False
+    initial_time: float = 0.0
+
+    @staticmethod
+    def instance(name: str, type_: str) -> "Knowledge":
+        return Knowledge(INSTANCE, instance_type=type_, instance_name=name)
+
+    @staticmethod
+    def fact(name: str, args: Sequence[str], keys: Optional[Sequence[str]] = None,
+             negative: bool = False, time: float = 0.0) -> "Knowledge":
+        keys = list(keys) if keys is not None else [""] * len(args)
+        return Knowledge(FACT, attribute_name=name, values=list(zip(keys, args)), is_negative=negative,
+                         initial_time=time)
+
+    @staticmethod
+    def function(name: str, args: Sequence[str], value: float, op: int = ASSIGN,
+                 keys: Optional[Sequence[str]] = None) -> "Knowledge":
+        keys = list(keys) if keys is not None else [""] * len(args)
+        return Knowledge(FUNCTION, attribute_name=name, values=list(zip(keys, args)),
+                         function_value=float(value), assign_op=op)
+
+    def args(self) -> Tuple[str, ...]:
+        return tuple(v for _, v in self.values)
+
+
+@dataclass
+class Update:
+    """One ``(update_type, knowledge)`` pair of a KnowledgeUpdateService call."""
+
+    update_type: int
+    knowledge: Knowledge
+
+
+@dataclass
+class State:
+    """A snapshot of a knowledge base's state (what a problem is written from)."""
+
+    instances: Dict[str, str] = field(default_factory=dict)      # name -> type
+    facts: Dict[Atom, None] = field(default_factory=dict)        # ordered set
+    fluents: Dict[Atom, float] = field(default_factory=dict)     # (f, args...) -> value
+    tils: List[Tuple[float, object]] = field(default_factory=list)  # (time, atom | ("not", atom))
+    goals: List[Tuple[bool, Atom]] = field(default_factory=list)    # (positive, atom)
+    metric: Optional[object] = None                               # ("minimize", expr) or None
+
+
+class StateView:
+    """What effect grounding needs to read: facts, function values, objects."""
+
+    def holds(self, atom: Atom) -> bool:  # pragma: no cover - interface
+        raise NotImplementedError
+
+    def value(self, key: Atom) -> float:  # pragma: no cover - interface
+        raise NotImplementedError
+
+    def objects_of_type(self, type_: str) -> List[str]:  # pragma: no cover - interface
+        raise NotImplementedError
+
+
+def _num_text(v: float) -> str:
+    v = float(v)
+    if v == int(v) and abs(v) < 1e15:
+        return str(int(v))
+    return repr(round(v, 6))
+
+
+def atom_text(atom) -> str:
+    if isinstance(atom, tuple):
+        return "(" + " ".join(atom_text(x) for x in atom) + ")"
+    return str(atom)
+
+
+class KnowledgeBase(StateView):
+    """The state of one robot under one domain; see the module doc."""
+
+    def __init__(self, domain: Domain):
+        self.domain = domain
+        self.state = State()
+
+    # -- loading ------------------------------------------------------------------
+    def clear(self) -> None:
+        """Forget every instance, fact, function value, TIL, goal and the metric."""
+        self.state = State()
+
+    def load_problem(self, problem: Problem) -> None:
+        """Replace the state by ``problem``'s objects, :init, goal and metric.
+
+        Raises KnowledgeError when the problem is not of this domain or its goal is
+        not a conjunction of (possibly negated) atoms.
+        """
+        if problem.domain_name != self.domain.name:
+            raise KnowledgeError(f"problem {problem.name!r} is for domain {problem.domain_name!r}, "
+                                 f"not {self.domain.name!r}")
+        st = State(instances=dict(problem.objects))
+        for f in problem.facts():
+            st.facts[tuple(f)] = None
+        st.fluents = {tuple(k): float(v) for k, v in problem.fluents().items()}
+        st.tils = [(float(t), lit) for t, lit in problem.tils()]
+        for g in problem.goal_literals():
+            if isinstance(g, tuple) and g and g[0] == "not" and isinstance(g[1], tuple):
+                st.goals.append((False, tuple(g[1])))
+            elif isinstance(g, tuple) and g and g[0] not in ("or", "imply", "exists", "forall", "not") \
+                    and g[0] in self.domain.predicates:
+                st.goals.append((True, tuple(g)))
+            else:
+                raise KnowledgeError(f"goal {atom_text(g)} of problem {problem.name!r} is not a "
+                                     "(negated) atom; the knowledge base holds conjunctive goals only")
+        st.metric = problem.metric
+        self.state = st
+
+    # -- updates ------------------------------------------------------------------
+    def update(self, update_type: int, knowledge: Knowledge) -> Tuple[bool, str]:
+        """One update; ``(success, message)``. A refused update changes nothing."""
+        return self.update_array([Update(update_type, knowledge)])
+
+    def update_array(self, updates: Sequence[Update]) -> Tuple[bool, str]:
+        """Every update or none: ``(success, message)`` (message names the bad one)."""
+        saved = copy.deepcopy(self.state)
+        try:
+            for i, u in enumerate(updates):
+                try:
+                    self._apply(u)
+                except KnowledgeError as exc:
+                    where = f"update {i} " if len(updates) > 1 else ""
+                    raise KnowledgeError(f"{where}{UPDATE_NAMES.get(u.update_type, u.update_type)}: {exc}")
+        except KnowledgeError as exc:
+            self.state = saved
+            return False, str(exc)
+        return True, ""
+
+    def _apply(self, u: Update) -> None:
+        k = u.knowledge
+        t = u.update_type
+        if t in (ADD_METRIC, REMOVE_METRIC):
+            self._metric(t, k)
+            return
+        if t not in (ADD_KNOWLEDGE, ADD_GOAL, REMOVE_KNOWLEDGE, REMOVE_GOAL):
+            raise KnowledgeError(f"unknown update_type {t}")
+        if k.knowledge_type == INSTANCE:
+            if t in (ADD_GOAL, REMOVE_GOAL):
+                raise KnowledgeError("a goal must be a FACT, not an INSTANCE")
+            self._instance(t == ADD_KNOWLEDGE, k)
+        elif k.knowledge_type == FACT:
+            if t in (ADD_GOAL, REMOVE_GOAL):
+                self._goal(t == ADD_GOAL, k)
+            else:
+                self._fact(t == ADD_KNOWLEDGE, k)
+        elif k.knowledge_type == FUNCTION:
+            if t in (ADD_GOAL, REMOVE_GOAL):
+                raise KnowledgeError("numeric goals are not supported; a goal must be a FACT")
+            self._function(t == ADD_KNOWLEDGE, k)
+        else:
+            raise KnowledgeError(f"knowledge_type {k.knowledge_type} is not supported here "
+                                 "(INSTANCE, FACT, FUNCTION; EXPRESSION for the metric)")
+
+    def _instance(self, add: bool, k: Knowledge) -> None:
+        name = k.instance_name
+        if add:
+            if not is_valid_name(name):
+                raise KnowledgeError(f"instance name {name!r} is not a valid PDDL identifier")
+            t = k.instance_type
+            if t != "object" and t not in self.domain.types:
+                raise KnowledgeError(f"unknown type {t!r} for instance {name!r} (domain types: "
+                                     f"{', '.join(sorted(self.domain.types))})")
+            if name in self.domain.constants:
+                raise KnowledgeError(f"{name!r} is a constant of the domain")
+            old = self.state.instances.get(name)
+            if old is not None and old != t:
+                raise KnowledgeError(f"instance {name!r} already exists with type {old!r}")
+            self.state.instances[name] = t
+            return
+        if not name:
+            raise KnowledgeError("REMOVE of an instance needs instance_name")
+        if name not in self.state.instances:
+            raise KnowledgeError(f"unknown instance {name!r}")
+        # as ROSPlan: removing an instance removes every fact, value, TIL and goal naming it
+        st = self.state
+        del st.instances[name]
+        st.facts = {f: None for f in st.facts if name not in f[1:]}
+        st.fluents = {f: v for f, v in st.fluents.items() if name not in f[1:]}
+        st.tils = [(tm, lit) for tm, lit in st.tils if name not in _lit_atom(lit)[1:]]
+        st.goals = [(p, g) for p, g in st.goals if name not in g[1:]]
+
+    def _signature(self, k: Knowledge, kind: str):
+        table = self.domain.predicates if kind == "predicate" else self.domain.functions
+        sig = table.get(k.attribute_name)
+        if sig is None:
+            raise KnowledgeError(f"unknown {kind} {k.attribute_name!r}")
+        return sig
+
+    def _ground(self, k: Knowledge, kind: str, partial: bool = False) -> Tuple:
+        """The atom ``(name, args...)``; with ``partial`` a pattern with None for the
+        parameters not given (keys must then name the parameters)."""
+        sig = self._signature(k, kind)
+        names = [p.lstrip("?") for p, _ in sig.params]
+        keys = [key.lstrip("?") for key, _ in k.values]
+        if k.values and all(keys) and set(keys) <= set(names) and len(set(keys)) == len(keys):
+            by_key = dict((key.lstrip("?"), v) for key, v in k.values)
+            args = [by_key.get(n) for n in names]
+            if not partial and None in args:
+                missing = [n for n, a in zip(names, args) if a is None]
+                raise KnowledgeError(f"{kind} {k.attribute_name} needs {len(names)} arguments "
+                                     f"({', '.join(names)}); missing {', '.join(missing)}")
+        else:
+            bad = [key for key in keys if key and key not in names]
+            if bad:
+                raise KnowledgeError(f"{kind} {k.attribute_name} has no parameter {bad[0]!r} "
+                                     f"(parameters: {', '.join(names) or 'none'})")
+            args = [v for _, v in k.values]
+            if partial and not args:
+                args = [None] * len(names)
+            if len(args) != len(names):
+                raise KnowledgeError(f"{kind} {k.attribute_name} takes {len(names)} arguments "
+                                     f"({', '.join(names) or 'none'}), got {len(args)}")
+        for (pname, ptype), a in zip(sig.params, args):
+            if a is None:
+                continue
+            ot = self.object_type(a)
+            if ot is None:
+                raise KnowledgeError(f"unknown object {a!r} in {kind} {k.attribute_name}")
+            if not self.domain.is_subtype(ot, ptype):
+                raise KnowledgeError(f"object {a!r} of type {ot!r} cannot be {pname} - {ptype} "
+                                     f"of {kind} {k.attribute_name}")
+        return (k.attribute_name,) + tuple(args)
+
+    def _fact(self, add: bool, k: Knowledge) -> None:
+        st = self.state
+        if k.initial_time > 0:
+            if not add:
+                atom = self._ground(k, "predicate", partial=True)
+                st.tils = [(tm, lit) for tm, lit in st.tils
+                           if not (abs(tm - k.initial_time) < 1e-9 and _matches(_lit_atom(lit), atom))]
+                return
+            atom = self._ground(k, "predicate")
+            lit = ("not", atom) if k.is_negative else atom
+            if not math.isfinite(k.initial_time):
+                raise KnowledgeError("initial_time is not finite")
+            st.tils.append((float(k.initial_time), lit))
+            st.tils.sort(key=lambda e: e[0])
+            return
+        if add and not k.is_negative:
+            atom = self._ground(k, "predicate")
+            st.facts[atom] = None
+            return
+        # REMOVE (or ADD of a negative fact): with partial arguments, every match
+        atom = self._ground(k, "predicate", partial=not add)
+        st.facts = {f: None for f in st.facts if not _matches(f, atom)}
+
+    def _function(self, add: bool, k: Knowledge) -> None:
+        st = self.state
+        if k.initial_time > 0:
+            raise KnowledgeError("timed function values are not PDDL 2.1")
+        if not add:
+            pattern = self._ground(k, "function", partial=True)
+            st.fluents = {f: v for f, v in st.fluents.items() if not _matches(f, pattern)}
+            return
+        key = self._ground(k, "function")
+        v = float(k.function_value)
+        if not math.isfinite(v):
+            raise KnowledgeError(f"value {v} of function {atom_text(key)} is not finite")
+        if k.assign_op == ASSIGN:
+            st.fluents[key] = v
+            return
+        if key not in st.fluents:
+            raise KnowledgeError(f"function {atom_text(key)} has no value to change")
+        cur = st.fluents[key]
+        if k.assign_op == INCREASE:
+            st.fluents[key] = cur + v
+        elif k.assign_op == DECREASE:
+            st.fluents[key] = cur - v
+        elif k.assign_op == SCALE_UP:
+            st.fluents[key] = cur * v
+        elif k.assign_op == SCALE_DOWN:
+            if v == 0:
+                raise KnowledgeError(f"scale-down of {atom_text(key)} by 0")
+            st.fluents[key] = cur / v
+        else:
+            raise KnowledgeError(f"unknown assign_op {k.assign_op}")
+
+    def _goal(self, add: bool, k: Knowledge) -> None:
+        st = self.state
+        if add:
+            atom = self._ground(k, "predicate")
+            g = (not k.is_negative, atom)
+            if g not in st.goals:
+                st.goals.append(g)
+            return
+        pattern = self._ground(k, "predicate", partial=True)
+        st.goals = [(p, g) for p, g in st.goals if not _matches(g, pattern)]
+
+    def _metric(self, t: int, k: Knowledge) -> None:
+        if t == REMOVE_METRIC:
+            self.state.metric = None
+            return
+        from ..pddl.sexpr import PddlError
+        from ..pddl.parser import parse_problem
+        direction = k.attribute_name.strip().lower()
+        if direction not in ("minimize", "maximize"):
+            raise KnowledgeError(f"metric direction {k.attribute_name!r}: use minimize or maximize")
+        if len(k.values) != 1:
+            raise KnowledgeError("a metric needs one value: the PDDL expression, e.g. '(total-time)'")
+        text = k.values[0][1]
+        # parse it the way a problem's :metric is parsed (the checks included)
+        probe = f"(define (problem m) (:domain {self.domain.name}) (:goal (and)) (:metric {direction} {text}))"
+        try:
+            prob = parse_problem(probe, "<metric>")
+        except PddlError as exc:
+            raise KnowledgeError(f"bad metric expression {text!r}: {exc}")
+        self.state.metric = prob.metric
+
+    # -- StateView -----------------------------------------------------------------
+    def object_type(self, name: str) -> Optional[str]:
+        return self.state.instances.get(name, self.domain.constants.get(name))
+
+    def holds(self, atom: Atom) -> bool:
+        return tuple(atom) in self.state.facts
+
+    def value(self, key: Atom) -> float:
+        key = tuple(key)
+        if key not in self.state.fluents:
+            raise KnowledgeError(f"function {atom_text(key)} has no value")
+        return self.state.fluents[key]
+
+    def objects_of_type(self, type_: str) -> List[str]:
+        out = [o for o, t in self.domain.constants.items() if self.domain.is_subtype(t, type_)]
+        out += [o for o, t in self.state.instances.items() if self.domain.is_subtype(t, type_) and o not in out]
+        return out
+
+    # -- queries (ROSPlan's state/... services) ------------------------------------
+    def propositions(self, name: str = "") -> List[Knowledge]:
+        return [self._fact_item(f) for f in self.state.facts if not name or f[0] == name]
+
+    def functions(self, name: str = "") -> List[Knowledge]:
+        out = []
+        for key, v in self.state.fluents.items():
+            if not name or key[0] == name:
+                item = self._fact_item(key)
+                out.append(Knowledge(FUNCTION, attribute_name=key[0], values=item.values, function_value=v))
+        return out
+
+    def goals(self, name: str = "") -> List[Knowledge]:
+        out = []
+        for positive, g in self.state.goals:
+            if not name or g[0] == name:
+                item = self._fact_item(g)
+                item.is_negative = not positive
+                out.append(item)
+        return out
+
+    def timed_knowledge(self, name: str = "") -> List[Knowledge]:
+        out = []
+        for tm, lit in self.state.tils:
+            atom = _lit_atom(lit)
+            if not name or atom[0] == name:
+                item = self._fact_item(atom)
+                item.initial_time = tm
+                item.is_negative = lit[0] == "not"
+                out.append(item)
+        return out
+
+    def instances(self, type_: str = "") -> List[Tuple[str, str]]:
+        """``[(name, declared type)]`` of ``type_`` and its subtypes (all when empty)."""
+        if type_ and type_ != "object" and type_ not in self.domain.types:
+            raise KnowledgeError(f"unknown type {type_!r}")
+        return [(o, t) for o, t in self.state.instances.items()
+                if not type_ or self.domain.is_subtype(t, type_)]
+
+    def _fact_item(self, atom: Atom) -> Knowledge:
+        sig = self.domain.predicates.get(atom[0]) or self.domain.functions.get(atom[0])
+        keys = [p.lstrip("?") for p, _ in sig.params] if sig is not None else [""] * (len(atom) - 1)
+        return Knowledge(FACT, attribute_name=atom[0], values=list(zip(keys, atom[1:])))
+
+    def goals_achieved(self) -> bool:
+        """Every goal holds in the current state."""
+        return all(self.holds(g) == positive for positive, g in self.state.goals)
+
+    # -- time and executed actions -------------------------------------------------
+    def advance_time(self, now: float) -> int:
+        """Apply (and drop) the TILs due at or before ``now``; how many were applied."""
+        due = [(tm, lit) for tm, lit in self.state.tils if tm <= now + 1e-9]
+        self.state.tils = [(tm, lit) for tm, lit in self.state.tils if tm > now + 1e-9]
+        for _, lit in due:
+            if lit[0] == "not":
+                self.state.facts.pop(tuple(lit[1]), None)
+            else:
+                self.state.facts[tuple(lit)] = None
+        return len(due)
+
+    def apply_action(self, name: str, args: Sequence[str], when: str,
+                     duration: float = 0.0) -> Tuple[bool, str]:
+        """Apply the ``when`` ("start" / "end") effects of a grounded action."""
+        try:
+            updates = ground_effects(self.domain, name, args, when, duration, self)
+        except KnowledgeError as exc:
+            return False, str(exc)
+        return self.update_array(updates)
+
+
+def _lit_atom(lit) -> Atom:
+    return tuple(lit[1]) if lit[0] == "not" else tuple(lit)
+
+
+def _matches(atom: Atom, pattern: Tuple) -> bool:
+    return (len(atom) == len(pattern) and atom[0] == pattern[0]
+            and all(p is None or p == a for a, p in zip(atom[1:], pattern[1:])))
+
+
+# -- effects of an executed action -------------------------------------------------
+
+def _typed_vars(items) -> List[Tuple[str, str]]:
+    out, pending, i = [], [], 0
+    items = list(items)
+    while i < len(items):
+        if items[i] == "-" and i + 1 < len(items):
+            out += [(p, items[i + 1]) for p in pending]
+            pending = []
+            i += 2
+            continue
+        pending.append(items[i])
+        i += 1
+    return out + [(p, "object") for p in pending]
+
+
+def _eval(e, b: Dict[str, str], view: StateView) -> float:
+    if isinstance(e, tuple):
+        h = e[0]
+        if h in ("+", "-", "*", "/"):
+            v = [_eval(x, b, view) for x in e[1:]]
+            if h == "+":
+                return sum(v)
+            if h == "-":
+                return -v[0] if len(v) == 1 else v[0] - sum(v[1:])
+            if h == "*":
+                out = 1.0
+                for x in v:
+                    out *= x
+                return out
+            out = v[0]
+            for x in v[1:]:
+                if x == 0:
+                    raise KnowledgeError(f"division by zero in {atom_text(e)}")
+                out /= x
+            return out
+        return view.value(tuple(b.get(x, x) for x in e))
+    s = b.get(e, e)
+    if is_number(s):
+        return float(s)
+    return view.value((s,))
+
+
+def _holds(c, b: Dict[str, str], view: StateView) -> bool:
+    if c is None or c == ():
+        return True
+    h = c[0]
+    if h == "and":
+        return all(_holds(x, b, view) for x in c[1:])
+    if h == "or":
+        return any(_holds(x, b, view) for x in c[1:])
+    if h == "not":
+        return not _holds(c[1], b, view)
+    if h == "imply":
+        return (not _holds(c[1], b, view)) or _holds(c[2], b, view)
+    if h in ("at", "over") and len(c) == 3 and c[1] in ("start", "end", "all"):
+        return _holds(c[2], b, view)
+    if h in ("<", "<=", ">", ">=") or (h == "=" and (isinstance(c[1], tuple) or is_number(c[1]))):
+        x, y = _eval(c[1], b, view), _eval(c[2], b, view)
+        return {"<": x < y, "<=": x <= y, ">": x > y, ">=": x >= y, "=": abs(x - y) < 1e-9}[h]
+    if h == "=":
+        return b.get(c[1], c[1]) == b.get(c[2], c[2])
+    return view.holds(tuple(b.get(x, x) for x in c))
+
+
+def ground_effects(domain: Domain, name: str, args: Sequence[str], when: str, duration: float,
+                   view: StateView) -> List[Update]:
+    """The updates that apply ``when`` ("start" or "end") effects of ``(name args)``.
+
+    Deletes first, then adds, then numeric changes (their values evaluated on
+    ``view`` before any change). A non-durative action has all its effects at
+    "end". Raises KnowledgeError for an unknown action, a wrong arity or a
+    function without a value.
+    """
+    if when not in ("start", "end"):
+        raise ValueError(f"when must be 'start' or 'end', not {when!r}")
+    act = domain.action(name)
+    if act is None:
+        raise KnowledgeError(f"unknown action {name!r}")
+    if len(args) != len(act.params):
+        raise KnowledgeError(f"action {name} takes {len(act.params)} arguments, got {len(args)}")
+    b = dict(zip(act.param_names, args))
+    b["?duration"] = repr(float(duration))
+    dels: List[Atom] = []
+    adds: List[Atom] = []
+    nums: List[Tuple[int, Atom, float]] = []
+
+    def walk(eff, b, active: bool):
+        if not isinstance(eff, tuple) or not eff:
+            return
+        h = eff[0]
+        if h == "and":
+            for x in eff[1:]:
+                walk(x, b, active)
+        elif h == "at" and len(eff) == 3 and eff[1] in ("start", "end"):
+            walk(eff[2], b, eff[1] == when)
+        elif h == "forall":
+            typed = _typed_vars(eff[1])
+            pools = [view.objects_of_type(t) for _, t in typed]
+            for combo in itertools.product(*pools):
+                nb = dict(b)
+                nb.update(zip([v for v, _ in typed], combo))
+                walk(eff[2], nb, active)
+        elif h == "when":
+            if _holds(eff[1], b, view):
+                walk(eff[2], b, active)
+        elif not active:
+            return
+        elif h == "not":
+            dels.append(tuple(b.get(x, x) for x in eff[1]))
+        elif h in ASSIGN_OPS:
+            lhs = eff[1] if isinstance(eff[1], tuple) else (eff[1],)
+            key = tuple(b.get(x, x) for x in lhs)
+            nums.append((ASSIGN_OPS[h], key, _eval(eff[2], b, view)))
+        else:
+            adds.append(tuple(b.get(x, x) for x in eff))
+
+    walk(act.effect, b, not act.durative and when == "end")
+    out = [Update(REMOVE_KNOWLEDGE, _item(domain, FACT, a)) for a in dels]
+    out += [Update(ADD_KNOWLEDGE, _item(domain, FACT, a)) for a in adds]
+    for op, key, v in nums:
+        it = _item(domain, FUNCTION, key)
+        it.function_value = v
+        it.assign_op = op
+        out.append(Update(ADD_KNOWLEDGE, it))
+    return out
+
+
+def _item(domain: Domain, kind: int, atom: Atom) -> Knowledge:
+    sig = (domain.predicates if kind == FACT else domain.functions).get(atom[0])
+    keys = [p.lstrip("?") for p, _ in sig.params] if sig is not None else [""] * (len(atom) - 1)
+    return Knowledge(kind, attribute_name=atom[0], values=list(zip(keys, atom[1:])))
+
+
+def check_problem_name(name: str) -> str:
+    return check_name(name, "problem name")
+
+
+def items_to_atoms(items: Iterable[Knowledge]) -> List[Atom]:
+    return [(k.attribute_name,) + k.args() for k in items]

@@ -1,0 +1,188 @@
+"""Knowledge base core: loading, checked updates, queries, effects of actions."""
+import os
+
+import pytest
+
+from dhrta.pddl import read_domain, read_problem
+from dhrta.rosplan.kb import (ADD_GOAL, ADD_KNOWLEDGE, ADD_METRIC, DECREASE, FACT, INCREASE, REMOVE_GOAL,
+                              REMOVE_KNOWLEDGE, REMOVE_METRIC, Knowledge, KnowledgeBase, Update, ground_effects)
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.join(HERE, "..", "..", "..")
+DOMAIN = os.path.join(ROOT, "pddl", "dhrta_auv.pddl")
+PROBLEM = os.path.join(HERE, "data", "rosplan", "auv1_small.pddl")
+
+
+def make_kb():
+    dom = read_domain(DOMAIN)
+    kb = KnowledgeBase(dom)
+    kb.load_problem(read_problem(PROBLEM, dom))
+    return kb
+
+
+def test_load_problem_fills_state():
+    kb = make_kb()
+    assert ("at", "auv1", "start") in kb.state.facts
+    assert kb.value(("energy", "auv1")) == 20.0
+    assert (True, ("image_taken", "poi2")) in kb.state.goals
+    assert kb.state.metric == ("minimize", ("total-time",))
+    assert ("auv1", "auv") in kb.instances("auv")
+    assert not kb.goals_achieved()
+
+
+def test_propositions_use_domain_parameter_names_as_keys():
+    kb = make_kb()
+    items = kb.propositions("at")
+    assert len(items) == 1
+    assert items[0].values == [("auv", "auv1"), ("wp", "start")]
+    assert len(kb.propositions("")) == len(kb.state.facts)
+    assert kb.functions("speed")[0].function_value == 1.5
+    assert {g.attribute_name for g in kb.goals()} == {"image_taken", "structure_identified"}
+
+
+def test_update_adds_and_removes_a_fact_by_keys_or_position():
+    kb = make_kb()
+    ok, msg = kb.update(ADD_KNOWLEDGE, Knowledge.fact("at", ["poi1", "auv1"], keys=["wp", "auv"]))
+    assert ok, msg
+    assert ("at", "auv1", "poi1") in kb.state.facts
+    ok, msg = kb.update(REMOVE_KNOWLEDGE, Knowledge.fact("at", ["auv1", "poi1"]))
+    assert ok, msg
+    assert ("at", "auv1", "poi1") not in kb.state.facts
+    assert ("at", "auv1", "start") in kb.state.facts
+
+
+def test_remove_with_partial_arguments_removes_every_match():
+    kb = make_kb()
+    ok, msg = kb.update(REMOVE_KNOWLEDGE, Knowledge.fact("poi_available", []))
+    assert ok, msg
+    assert not kb.propositions("poi_available")
+    ok, msg = kb.update(REMOVE_KNOWLEDGE, Knowledge.fact("at", ["auv1"], keys=["auv"]))
+    assert ok, msg
+    assert not kb.propositions("at")
+
+
+@pytest.mark.parametrize("item, words", [
+    (Knowledge.fact("flying", ["auv1"]), "unknown predicate 'flying'"),
+    (Knowledge.fact("at", ["auv1"]), "takes 2 arguments"),
+    (Knowledge.fact("at", ["auv1", "nowhere"]), "unknown object 'nowhere'"),
+    (Knowledge.fact("at", ["poi1", "poi2"]), "object 'poi1' of type 'waypoint' cannot be ?auv - auv"),
+    (Knowledge.fact("at", ["auv1", "poi1"], keys=["robot", "wp"]), "no parameter 'robot'"),
+    (Knowledge.function("speedd", ["auv1"], 2.0), "unknown function 'speedd'"),
+    (Knowledge.instance("auv9", "submarine"), "unknown type 'submarine'"),
+    (Knowledge.instance("9auv", "auv"), "not a valid PDDL identifier"),
+])
+def test_bad_updates_are_refused_with_a_message(item, words):
+    kb = make_kb()
+    before = (dict(kb.state.facts), dict(kb.state.fluents), dict(kb.state.instances))
+    ok, msg = kb.update(ADD_KNOWLEDGE, item)
+    assert not ok
+    assert words in msg
+    assert before == (dict(kb.state.facts), dict(kb.state.fluents), dict(kb.state.instances))
+
+
+def test_update_array_is_all_or_nothing():
+    kb = make_kb()
+    ok, msg = kb.update_array([Update(ADD_KNOWLEDGE, Knowledge.fact("at", ["auv1", "poi1"])),
+                               Update(ADD_KNOWLEDGE, Knowledge.fact("at", ["auv1", "mars"]))])
+    assert not ok and "update 1" in msg and "mars" in msg
+    assert ("at", "auv1", "poi1") not in kb.state.facts
+
+
+def test_functions_assign_increase_decrease():
+    kb = make_kb()
+    assert kb.update(ADD_KNOWLEDGE, Knowledge.function("data", ["auv1"], 2, op=INCREASE))[0]
+    assert kb.value(("data", "auv1")) == 2.0
+    assert kb.update(ADD_KNOWLEDGE, Knowledge.function("energy", ["auv1"], 5, op=DECREASE))[0]
+    assert kb.value(("energy", "auv1")) == 15.0
+    ok, msg = kb.update(ADD_KNOWLEDGE, Knowledge.function("distance", ["poi1", "poi1"], 1, op=INCREASE))
+    assert not ok and "no value" in msg
+
+
+def test_goals_add_remove_and_achieved():
+    kb = make_kb()
+    assert kb.update(ADD_GOAL, Knowledge.fact("valve_turned", ["poi1"]))[0]
+    assert len(kb.goals()) == 3
+    assert kb.update(REMOVE_GOAL, Knowledge.fact("valve_turned", ["poi1"]))[0]
+    assert kb.update(ADD_KNOWLEDGE, Knowledge.fact("image_taken", ["poi2"]))[0]
+    assert kb.update(ADD_KNOWLEDGE, Knowledge.fact("structure_identified", ["poi2"]))[0]
+    assert kb.goals_achieved()
+
+
+def test_removing_an_instance_removes_what_names_it():
+    kb = make_kb()
+    assert kb.update(REMOVE_KNOWLEDGE, Knowledge.instance("poi2", ""))[0]
+    assert not [f for f in kb.state.facts if "poi2" in f]
+    assert not [g for _, g in kb.state.goals if "poi2" in g]
+    assert not [k for k in kb.state.fluents if "poi2" in k]
+
+
+def test_timed_initial_literals_and_advance_time():
+    kb = make_kb()
+    assert kb.update(ADD_KNOWLEDGE, Knowledge.fact("poi_available", ["poi2"], negative=True, time=50.0))[0]
+    items = kb.timed_knowledge()
+    assert len(items) == 1 and items[0].initial_time == 50.0 and items[0].is_negative
+    assert kb.advance_time(10.0) == 0
+    assert kb.holds(("poi_available", "poi2"))
+    assert kb.advance_time(50.0) == 1
+    assert not kb.holds(("poi_available", "poi2"))
+    assert not kb.timed_knowledge()
+
+
+def test_metric_add_and_remove():
+    kb = make_kb()
+    assert kb.update(REMOVE_METRIC, Knowledge(FACT))[0]
+    assert kb.state.metric is None
+    ok, msg = kb.update(ADD_METRIC, Knowledge(3, attribute_name="minimize", values=[("", "(total-time)")]))
+    assert ok, msg
+    assert kb.state.metric == ("minimize", ("total-time",))
+    ok, msg = kb.update(ADD_METRIC, Knowledge(3, attribute_name="fastest", values=[("", "(total-time)")]))
+    assert not ok and "minimize or maximize" in msg
+
+
+def test_navigation_effects_at_start_and_end():
+    kb = make_kb()
+    ok, msg = kb.apply_action("navigation", ["auv1", "start", "poi2"], "start", 127.3)
+    assert ok, msg
+    assert not kb.holds(("at", "auv1", "start"))
+    assert not kb.holds(("available", "auv1"))
+    assert kb.value(("energy", "auv1")) == pytest.approx(20 - 191 * 0.01)
+    assert not kb.holds(("at", "auv1", "poi2"))
+    ok, msg = kb.apply_action("navigation", ["auv1", "start", "poi2"], "end", 127.3)
+    assert ok, msg
+    assert kb.holds(("at", "auv1", "poi2")) and kb.holds(("available", "auv1"))
+    # energy is changed at start only
+    assert kb.value(("energy", "auv1")) == pytest.approx(20 - 191 * 0.01)
+
+
+def test_effects_assign_and_increase_and_goal():
+    kb = make_kb()
+    assert kb.apply_action("take_image", ["auv1", "poi2", "camera_auv1"], "end", 10)[0]
+    assert kb.holds(("image_taken", "poi2"))
+    assert kb.value(("data", "auv1")) == 1.0
+    assert kb.apply_action("broadcast_data", ["auv1", "surface1"], "end", 10)[0]
+    assert kb.value(("data", "auv1")) == 0.0
+
+
+def test_ground_effects_order_deletes_before_adds():
+    kb = make_kb()
+    ups = ground_effects(kb.domain, "turn_valve", ["auv1", "poi1", "arm_auv1", "valve_closed", "valve_open"],
+                         "start", 30, kb)
+    assert [u.update_type for u in ups] == [REMOVE_KNOWLEDGE, REMOVE_KNOWLEDGE]
+    ups = ground_effects(kb.domain, "turn_valve", ["auv1", "poi1", "arm_auv1", "valve_closed", "valve_open"],
+                         "end", 30, kb)
+    assert {(u.knowledge.attribute_name,) + u.knowledge.args() for u in ups} == {
+        ("valve_in_state", "poi1", "valve_open"), ("valve_turned", "poi1"), ("available", "auv1")}
+
+
+def test_apply_action_refuses_unknown_action_or_arity():
+    kb = make_kb()
+    ok, msg = kb.apply_action("teleport", ["auv1"], "end")
+    assert not ok and "unknown action 'teleport'" in msg
+    ok, msg = kb.apply_action("navigation", ["auv1"], "end")
+    assert not ok and "takes 3 arguments" in msg
+
+
+def test_clear_empties_everything():
+    kb = make_kb()
+    kb.clear()
+    assert not kb.propositions() and not kb.functions() and not kb.goals() and not kb.instances()
