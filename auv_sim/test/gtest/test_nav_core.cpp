@@ -274,9 +274,13 @@ TEST_F(NavCore, TooSteepForTheDubinsLengthUsesAHelixWithinTheClimbLimit)
   Navigator nav2(w, NavConfig{});
   const PlanResult r2 = nav2.plan(v, s, g, 2.0);
   if (r2.ok())
+  {
     EXPECT_EQ(checkPath(w, v, r2, s, g), "") << toString(r2.method);
+  }
   else
+  {
     EXPECT_EQ(r2.status, NavStatus::NO_PATH);
+  }
 }
 
 TEST_F(NavCore, UnreachableEndpointsAreReportedNotStraightLined)

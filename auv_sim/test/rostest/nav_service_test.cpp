@@ -60,7 +60,9 @@ TEST(NavService, PlanPathAvoidsStructuresAndReportsLengthAndDuration)
     for (const auv_sim::Structure& s : g_mission.structures)
     {
       if (p.z < g_mission.seabed_z + s.height + g_mission.safety_margin)
+      {
         EXPECT_GE(std::hypot(p.x - s.x, p.y - s.y), s.radius + g_mission.safety_margin - 1e-6) << "pose " << i;
+      }
     }
     EXPECT_LE(p.z, 0.0);
     EXPECT_GE(p.z, g_mission.seabed_z);
