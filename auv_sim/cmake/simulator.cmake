@@ -34,11 +34,17 @@ if(CATKIN_ENABLE_TESTING)
     endif()
   endforeach()
 
-  find_package(rostest REQUIRED)
-  set(_sim_rostest_deps auv_sim_node)
-  if(TARGET navigation_node)
-    list(APPEND _sim_rostest_deps navigation_node)
+  # The controller on the navigation core's paths (both halves of the package).
+  # auv_nav_core and navigation_node are defined later (navigation.cmake); CMake
+  # resolves target names at generate time.
+  catkin_add_gtest(test_sim_nav_tracking test/gtest/test_sim_nav_tracking.cpp)
+  if(TARGET test_sim_nav_tracking)
+    target_link_libraries(test_sim_nav_tracking auv_sim_core auv_nav_core gtest_main)
+    target_compile_definitions(test_sim_nav_tracking PRIVATE AUV_SIM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   endif()
+
+  find_package(rostest REQUIRED)
+  set(_sim_rostest_deps auv_sim_node navigation_node)
   add_rostest(test/sim_two_vehicles.test DEPENDENCIES ${_sim_rostest_deps})
   add_rostest(test/sim_fast.test DEPENDENCIES ${_sim_rostest_deps})
 endif()
