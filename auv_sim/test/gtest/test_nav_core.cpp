@@ -441,3 +441,58 @@ TEST_F(NavCore, TestMissionWaypointsFromTheMissionFile)
         }
   }
 }
+
+TEST_F(NavCore, DenseWorldMatricesOnlyContainValidPathsOverSeveralSeeds)
+{
+  // Like navigation_bench --area 300 --structures 25: many blocked and steep pairs.
+  const NavVehicle v = auv();
+  for (std::uint32_t seed = 1; seed <= 3; ++seed)
+  {
+    std::mt19937 rng(100 + seed);
+    std::uniform_real_distribution<double> u(0, 300), rad(3, 8), height(10, 40), z(-57, -1);
+    NavWorld w = openWorld();
+    for (int tries = 0; w.cylinders.size() < 25 && tries < 100000; ++tries)
+    {
+      const Cylinder c = cyl("bop" + std::to_string(w.cylinders.size()), u(rng), u(rng), rad(rng), -60 + height(rng));
+      bool apart = true;
+      for (const Cylinder& o : w.cylinders)
+        apart = apart && std::hypot(c.x - o.x, c.y - o.y) > c.radius + o.radius + 4 + 4 * v.turning_radius;
+      if (apart)
+        w.cylinders.push_back(c);
+    }
+    NavConfig cfg;
+    cfg.seed = seed;
+    Navigator nav(w, cfg);
+    std::vector<NavPoint> pts;
+    while (pts.size() < 20)
+    {
+      const NavPoint p{ u(rng), u(rng), z(rng) };
+      bool clear = true;
+      for (const Cylinder& c : w.cylinders)
+        clear = clear && (p.z >= c.z_top + w.safety_margin ||
+                          std::hypot(p.x - c.x, p.y - c.y) > c.radius + w.safety_margin + v.turning_radius + 2);
+      if (clear)
+        pts.push_back(p);
+    }
+    const MatrixResult m = nav.distanceMatrix(v, pts, 0.5);
+    EXPECT_LE(m.unreachable, 380 / 50) << "seed " << seed;
+    EXPECT_GT(m.sampled + m.helix, 0);
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      for (std::size_t j = 0; j < pts.size(); ++j)
+      {
+        if (i == j)
+          continue;
+        const NavPoint &a = pts[i], &b = pts[j];
+        const double yaw = std::atan2(b.y - a.y, b.x - a.x);
+        const NavPose s{ a.x, a.y, a.z, yaw }, g{ b.x, b.y, b.z, yaw };
+        const PlanResult r = nav.plan(v, s, g, 0.5);  // from the cache: the matrix's own path
+        ASSERT_TRUE(r.cached);
+        EXPECT_EQ(r.ok() ? r.length : -1.0, m.lengths[i * pts.size() + j]);
+        if (r.ok())
+        {
+          EXPECT_EQ(checkPath(w, v, r, s, g), "") << "seed " << seed << " " << i << "->" << j << " "
+                                                  << toString(r.method);
+        }
+      }
+  }
+}
