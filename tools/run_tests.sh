@@ -12,7 +12,10 @@ mkdir -p "$results"
 # Loopback only: rostest starts its own master on a free port.
 export ROS_IP=127.0.0.1 ROS_HOSTNAME=localhost
 export ROS_MASTER_URI=http://localhost:11311
+# ROS setup scripts use unset variables: source them without -u.
+set +u
 source "${DEVEL_DIR:-$root/devel}/setup.bash"
+set -u
 export PATH="$root/.venv/bin:$PATH"
 
 status=0
