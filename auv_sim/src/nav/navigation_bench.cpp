@@ -176,7 +176,7 @@ int main(int argc, char** argv)
   // Baseline: the straight line.
   const std::size_t n = pts.size();
   int blocked = 0, steep = 0, reachable = 0, below_straight = 0;
-  double ratio_sum = 0.0, ratio_max = 0.0, len_sum = 0.0, straight_sum = 0.0;
+  double ratio_sum = 0.0, ratio_max = 0.0, len_sum = 0.0, straight_sum = 0.0, sampled_ratio_sum = 0.0;
   bool same = true;
   std::string max_ratio_pair = "-";
   for (std::size_t i = 0; i < n; ++i)
@@ -199,6 +199,8 @@ int main(int argc, char** argv)
       ++reachable;
       below_straight += l < straight - 1e-6;
       ratio_sum += l / straight;
+      if (m.methods[i * n + j] == PlanMethod::SAMPLED)
+        sampled_ratio_sum += l / straight;
       if (l / straight > ratio_max)
       {
         ratio_max = l / straight;
@@ -223,10 +225,10 @@ int main(int argc, char** argv)
   std::printf("{\"waypoints\": %zu, \"structures\": %zu, \"pairs\": %ld, \"matrix_s\": %.4f, \"unreachable\": %d, "
               "\"direct\": %d, \"helix\": %d, \"sampled\": %d, \"sampler_runs\": %ld, \"matrix_cached_s\": %.4f, "
               "\"cache_hits\": %d, \"cached_identical\": %s, \"straight_blocked\": %d, \"straight_too_steep\": %d, "
-              "\"mean_length_ratio\": %.5f, \"max_length_ratio\": %.4f, \"below_straight\": %d, "
+              "\"mean_length_ratio\": %.5f, \"max_length_ratio\": %.4f, \"mean_ratio_sampled\": %.4f, \"below_straight\": %d, "
               "\"seed\": %u, \"budget_s\": %.3g}\n",
               n, world.cylinders.size(), pairs, matrix_s, m.unreachable, m.direct, m.helix, m.sampled,
               nav.stats().sampler_runs, cached_s, m2.cache_hits, same ? "true" : "false", blocked, steep, mean_ratio,
-              ratio_max, below_straight, a.seed, a.budget);
+              ratio_max, m.sampled ? sampled_ratio_sum / m.sampled : 0.0, below_straight, a.seed, a.budget);
   return 0;
 }
