@@ -67,13 +67,15 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
                   starts: Mapping[str, Optional[str]], speeds: Mapping[str, float],
                   travel_names: Optional[Sequence[str]] = None,
                   travel_distance: Optional[Sequence[Sequence[Optional[float]]]] = None,
-                  gamma: float = 0.45, improve: bool = True):
+                  gamma: float = 0.45, improve: bool = True, energy=None):
     """The dhrta_allocate input for the goals of ``caps`` (dependent goals grouped
     into one allocation goal, named after its last member).
 
     Returns ``(mission, groups, skipped)``: ``groups`` maps each allocation goal
     name to its member goal names (dependency order); ``skipped`` lists
     ``{"goal", "reason"}`` for goals that cannot be sent (no capable robot, no position).
+    ``energy`` (a :class:`dhrta.capabilities.EnergyInfo`) adds the robots' battery
+    model and the recharge points, which the core's makespan estimate counts.
     """
     skipped: List[Dict[str, str]] = []
     goals = []
@@ -110,10 +112,19 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
                 entry["start_waypoint"] = s
         else:
             entry["start"] = [0.0, 0.0, 0.0]
+        if energy is not None and r in energy.robots:
+            entry["energy"] = {k: float(v) for k, v in energy.robots[r].items()}
         robots.append(entry)
     mission = {"robots": robots, "goals": goals,
                "waypoints": {n: [float(v) for v in p] for n, p in positions.items()},
                "settings": {"gamma": float(gamma), "improve": bool(improve)}}
+    if energy is not None:
+        points = [dict(p) for p in energy.recharge_points if p["waypoint"] in positions]
+        if points:
+            mission["recharge_points"] = points
+        else:
+            for r in robots:
+                r.pop("energy", None)
     if travel_names is not None and travel_distance is not None:
         mission["travel"] = {"waypoints": list(travel_names),
                              "distance": [[-1.0 if v is None else float(v) for v in row]

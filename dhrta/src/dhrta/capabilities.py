@@ -656,3 +656,81 @@ def robot_speeds(domain: Domain, problem: Problem, caps: Capabilities,
         if d and d > 0:
             out[r] = dist / d
     return out
+
+
+@dataclass
+class EnergyInfo:
+    """A robot resource the mover consumes and some action refills (a battery)."""
+    function: str                       # e.g. energy
+    refill_action: str                  # e.g. refuel
+    robots: Dict[str, Dict[str, float]]  # per robot: capacity, initial, per_metre, per_action_second
+    recharge_points: List[Dict]          # {name, waypoint, rate}
+
+
+def infer_energy(domain: Domain, problem: Problem, caps: Capabilities,
+                 distances: Dict[Tuple[str, str], float]) -> Optional[EnergyInfo]:
+    """Read a battery model off the domain, when there is one: a function ``F(?robot)``
+    that the mover decreases by an amount proportional to the distance (its
+    ``per_metre`` is that amount over the distance of a known pair), and that
+    another action sets back with ``(assign (F ?robot) CAPACITY)``; that action's
+    possible locations are the recharge points, its rate capacity / duration.
+    None when the domain has no such function."""
+    if not caps.mover_action or not distances or not caps.at_predicate:
+        return None
+    from .pddl.model import numeric_effects
+    mover = domain.action(caps.mover_action)
+    an = Analyzer(domain, problem, caps.robot_type)
+    rp = an.robot_param(mover)
+    add = next((l for p, l in effect_literals(mover.effect) if p and l[0] == caps.at_predicate), None)
+    dele = next((l for p, l in effect_literals(mover.effect) if not p and l[0] == caps.at_predicate), None)
+    if rp is None or add is None or dele is None:
+        return None
+    ri, li = caps.at_positions
+    to_v, from_v = add[1 + li], dele[1 + li]
+    (wa, wb), dist = max(distances.items(), key=lambda kv: kv[1])
+    if dist <= 0:
+        return None
+    for op, lhs, expr in numeric_effects(mover.effect):
+        if op != "decrease" or not isinstance(lhs, tuple) or lhs[1:] != (rp,):
+            continue
+        fname = lhs[0]
+        for a in domain.actions:
+            if a.name == mover.name:
+                continue
+            arp = an.robot_param(a)
+            refill = next((e for o, l, e in numeric_effects(a.effect)
+                           if o == "assign" and isinstance(l, tuple) and l == (fname, arp)), None)
+            if refill is None or arp is None:
+                continue
+            robots = {}
+            for r in caps.robots:
+                b = {rp: r, from_v: wa, to_v: wb}
+                used = an.number(expr, b)
+                cap = an.number(refill, {arp: r})
+                init = an.world.fluents.get((fname, r))
+                if used is None or cap is None or cap <= 0 or init is None:
+                    robots = {}
+                    break
+                robots[r] = {"capacity": cap, "initial": min(max(init, 0.0), cap),
+                             "per_metre": used / dist, "per_action_second": 0.0}
+            if not robots:
+                continue
+            # the refill action's locations: its (at ?robot ?wp) with the static atoms satisfied
+            loc_var = None
+            for at in atoms_in(a.condition):
+                if at[0] == caps.at_predicate and len(at) > max(ri, li) + 1 and at[1 + ri] == arp:
+                    loc_var = at[1 + li]
+            if loc_var is None:
+                continue
+            points = set()
+            for r in caps.robots[:1]:
+                for s in an.solutions(a, {arp: r}):
+                    if loc_var in s:
+                        points.add(s[loc_var])
+            if not points:
+                continue
+            dur = an.duration(a, {arp: caps.robots[0]}) or 60.0
+            rate = max(v["capacity"] for v in robots.values()) / max(dur, 1e-6)
+            return EnergyInfo(fname, a.name, robots,
+                              [{"name": p, "waypoint": p, "rate": rate} for p in sorted(points)])
+    return None

@@ -20,7 +20,7 @@ import time
 from typing import Dict, List, Optional, Sequence, TextIO, Tuple
 
 from .allocation import AllocationError, build_mission, find_allocator, run_allocator
-from .capabilities import CapabilityError, infer_capabilities, robot_speeds
+from .capabilities import CapabilityError, infer_capabilities, infer_energy, robot_speeds
 from .pddl import PddlError, read_domain, read_problem, write_problem
 from .pddl.model import Domain, Problem, check_name
 from .pddl.writer import atomic_write
@@ -81,12 +81,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--gamma", type=float, default=0.45, help="DHRTA weight of makespan vs distance")
     p.add_argument("--seed", type=int, default=1, help="allocation (k-means) seed")
     p.add_argument("--no-improve", action="store_true", help="skip the allocation improvement phase")
+    p.add_argument("--no-energy", action="store_true",
+                   help="do not give the allocation the battery model read from the domain")
     p.add_argument("--robot-type", help="the type of the robots (default: inferred)")
     p.add_argument("--capabilities", help="YAML overriding capabilities/durations per goal predicate")
-    p.add_argument("--strategy", choices=("sequenced", "whole"), default="sequenced",
+    p.add_argument("--strategy", choices=("best", "sequenced", "whole"), default="best",
                    help="per-robot planning: 'sequenced' plans the goals in the allocation's "
                         "order in batches, chaining the end state (falls back to 'whole' when a "
-                        "batch fails); 'whole' plans all the robot's goals in one call")
+                        "batch fails); 'whole' plans all the robot's goals in one call (the "
+                        "planner picks the order); 'best' (default) does both and keeps the "
+                        "plan with the smaller makespan")
     p.add_argument("--batch", type=int, default=1, help="goals per batch of the sequenced strategy")
     p.add_argument("--no-prune", action="store_true",
                    help="keep every location in the per-robot problems (default: drop those "
@@ -257,9 +261,11 @@ class Run:
                      if k[0] == dfun and len(k) == 3}
         speeds = robot_speeds(dom, prob, caps, dists)
         starts = caps.robot_start(prob)
+        energy = None if args.no_energy else infer_energy(dom, prob, caps, dists)
         mission, groups, skipped = build_mission(caps, pos, starts, speeds,
                                                  names if matrix is not None else None, matrix,
-                                                 gamma=args.gamma, improve=not args.no_improve)
+                                                 gamma=args.gamma, improve=not args.no_improve,
+                                                 energy=energy)
         binary = find_allocator(self.env)
         if binary is None:
             raise ToolError("dhrta_allocate is not built: run `make build` (or set DHRTA_ALLOCATE, "
@@ -288,6 +294,9 @@ class Run:
         alloc_yaml = {
             "mode": "dhrta", "domain": self.domain_path, "problem": self.problem_path,
             "robot_type": caps.robot_type, "positions": pos_source, "gamma": args.gamma,
+            "energy_model": (None if energy is None else
+                             {"function": energy.function, "refill_action": energy.refill_action,
+                              "recharge_points": [p["waypoint"] for p in energy.recharge_points]}),
             "estimated_makespan": round(alloc.estimated_makespan, 3),
             "estimated_makespan_before_improvement": round(alloc.estimated_makespan_before_improvement, 3),
             "robots": {r: {"capabilities": caps.robot_capabilities.get(r, []),
@@ -313,10 +322,11 @@ class Run:
             problems[r] = (rp, path)
             jobs.append(PlanJob(r, self.domain_path, path, rdir))
         t_plan = time.monotonic()
-        if args.strategy == "sequenced" and jobs:
+        if args.strategy in ("sequenced", "best") and jobs:
             results = plan_sequenced_many(jobs, {r: problems[r][0] for r in problems}, dom,
                                           self.planner, args.timeout, batch=max(1, args.batch),
-                                          log=self.log, pruning=pruning)
+                                          log=self.log, pruning=pruning,
+                                          also_whole=args.strategy == "best")
         else:
             results = plan_many(jobs, self.planner, args.timeout)
         planning = time.monotonic() - t_plan
@@ -465,17 +475,53 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
                       message=f"sequenced: {calls} planner calls")
 
 
+def _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning):
+    from .planning import format_plan
+    t0 = time.monotonic()
+    wdir = os.path.join(job.out_dir, "whole")
+    os.makedirs(wdir, exist_ok=True)
+    whole = planner.solve(job.domain, job.problem, wdir, timeout_s * 0.5)
+    plan_file = os.path.join(job.out_dir, "plan.txt")
+    if whole.solved:
+        atomic_write(plan_file, format_plan(whole.actions))  # nothing planned is lost
+    left = timeout_s - (time.monotonic() - t0)
+    seq = None
+    if left > 0.1:
+        sjob = type(job)(job.name, job.domain, job.problem, os.path.join(job.out_dir, "seq"))
+        os.makedirs(sjob.out_dir, exist_ok=True)
+        seq = plan_sequenced(sjob, rproblem, domain, planner, left, batch, log, pruning)
+    cands = [r for r in (whole, seq) if r is not None and r.solved]
+    elapsed = time.monotonic() - t0
+    if not cands:
+        res = seq if seq is not None else whole
+        res.time_s = elapsed
+        return res
+    best = min(cands, key=lambda r: r.makespan)
+    atomic_write(plan_file, format_plan(best.actions))
+    best.plan_file = plan_file
+    best.time_s = elapsed
+    tag = "sequenced" if best is seq else "whole"
+    other = [f"{'sequenced' if r is seq else 'whole'} {r.makespan:.1f}" for r in cands if r is not best]
+    best.message = f"best: {tag} {best.makespan:.1f}" + (f" (vs {other[0]})" if other else "")
+    return best
+
+
 def plan_sequenced_many(jobs, problems: Dict[str, Problem], domain: Domain, planner,
                         timeout_s: float, batch: int = 1, log=None, workers: Optional[int] = None,
-                        pruning=None):
-    """:func:`plan_sequenced` for every job, in a pool sized to the cores."""
+                        pruning=None, also_whole: bool = False):
+    """:func:`plan_sequenced` for every job, in a pool sized to the cores.  With
+    ``also_whole`` each robot is first planned in one call (half the budget at
+    most, the plan written at once), then sequenced with the rest of the budget,
+    and the plan with the smaller makespan is kept."""
     from concurrent.futures import ThreadPoolExecutor
     from .planning.planners import PlanResult
 
     def run(job):
         t0 = time.monotonic()
         try:
-            return plan_sequenced(job, problems[job.name], domain, planner, timeout_s, batch, log, pruning)
+            if not also_whole:
+                return plan_sequenced(job, problems[job.name], domain, planner, timeout_s, batch, log, pruning)
+            return _best_of_both(job, problems[job.name], domain, planner, timeout_s, batch, log, pruning)
         except Exception as exc:  # one robot's failure must not lose the others
             return PlanResult("error", time_s=time.monotonic() - t0, planner=getattr(planner, "name", "?"),
                               message=f"{type(exc).__name__}: {exc}")
