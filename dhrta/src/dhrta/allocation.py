@@ -67,7 +67,7 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
                   starts: Mapping[str, Optional[str]], speeds: Mapping[str, float],
                   travel_names: Optional[Sequence[str]] = None,
                   travel_distance: Optional[Sequence[Sequence[Optional[float]]]] = None,
-                  gamma: float = 0.45, improve: bool = True, energy=None):
+                  gamma: float = 0.45, improve: bool = True, energy=None, data=None):
     """The dhrta_allocate input for the goals of ``caps`` (dependent goals grouped
     into one allocation goal, named after its last member).
 
@@ -76,7 +76,34 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
     ``{"goal", "reason"}`` for goals that cannot be sent (no capable robot, no position).
     ``energy`` (a :class:`dhrta.capabilities.EnergyInfo`) adds the robots' battery
     model and the recharge points, which the core's makespan estimate counts.
+    ``data`` (a :class:`dhrta.capabilities.DataInfo`) adds to each goal's duration
+    its share of the detours a full data buffer forces (the core has no data
+    model): ``usage / capacity * (empty_duration + 2 * travel to the nearest
+    emptying point)``, with the smallest capacity and speed of the capable robots.
     """
+    import math
+
+    idx = {n: i for i, n in enumerate(travel_names or [])}
+
+    def dist(a: str, b: str) -> float:
+        if travel_distance is not None and a in idx and b in idx:
+            v = travel_distance[idx[a]][idx[b]]
+            if v is not None:
+                return float(v)
+        return math.dist(positions[a], positions[b])
+
+    def data_share(g, wp: str, robots_: Sequence[str]) -> float:
+        if data is None or not data.usage.get(g.name):
+            return 0.0
+        pts = [p for p in data.points if p in positions]
+        if not pts:
+            return 0.0
+        cap = min(data.capacity.get(r, math.inf) for r in robots_)
+        speed = min(float(speeds.get(r, 1.0) or 1.0) for r in robots_)
+        if not math.isfinite(cap) or cap <= 0:
+            return 0.0
+        detour = data.empty_duration + 2.0 * min(dist(wp, p) for p in pts) / speed
+        return data.usage[g.name] / cap * detour
     skipped: List[Dict[str, str]] = []
     goals = []
     groups: Dict[str, List[str]] = {}
@@ -96,7 +123,8 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
             continue
         last = infos[-1]
         common = set(last.robots)
-        duration = sum(min(g.durations[r] for r in common) for g in infos)
+        duration = sum(min(g.durations[r] for r in common) + data_share(g, wp, sorted(common))
+                       for g in infos)
         goals.append({"name": last.name, "type": last.predicate, "waypoint": wp,
                       "position": [float(v) for v in positions[wp]],
                       "capability": last.capability, "duration": float(duration)})

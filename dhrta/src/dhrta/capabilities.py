@@ -734,3 +734,91 @@ def infer_energy(domain: Domain, problem: Problem, caps: Capabilities,
             return EnergyInfo(fname, a.name, robots,
                               [{"name": p, "waypoint": p, "rate": rate} for p in sorted(points)])
     return None
+
+
+@dataclass
+class DataInfo:
+    """A robot buffer the goal actions fill and some action empties (recorded data)."""
+    function: str
+    empty_action: str
+    capacity: Dict[str, float]     # per robot
+    usage: Dict[str, float]        # per goal name: units its achieving action adds
+    points: List[str]              # locations where the buffer can be emptied
+    empty_duration: float
+
+
+def infer_data(domain: Domain, problem: Problem, caps: Capabilities) -> Optional[DataInfo]:
+    """Read a data-buffer model off the domain, when there is one: a function
+    ``D(?robot)`` that goal-achieving actions increase, bounded by a precondition
+    ``(< (D ?robot) CAP)`` (or ``<=``), and that another action sets to 0 with
+    ``(assign (D ?robot) 0)`` at the locations its static preconditions allow.
+    None when the domain has no such function."""
+    from .pddl.model import COMPARATORS, numeric_effects
+    if not caps.at_predicate or not caps.goals:
+        return None
+    an = Analyzer(domain, problem, caps.robot_type)
+    ri, li = caps.at_positions
+    r0 = caps.robots[0]
+    # candidate functions: increased by an achieving action of some goal
+    usage_by_action: Dict[Tuple[str, str], float] = {}
+    bound: Dict[str, Tree] = {}
+    for g in caps.goals:
+        for a_name in g.actions:
+            a = domain.action(a_name)
+            rp = an.robot_param(a)
+            if rp is None:
+                continue
+            for op, lhs, expr in numeric_effects(a.effect):
+                if op == "increase" and isinstance(lhs, tuple) and lhs[1:] == (rp,):
+                    v = an.number(expr, {rp: r0})
+                    if v is not None and v > 0:
+                        usage_by_action[(a_name, lhs[0])] = v
+            for c in atoms_in_comparisons(a.condition):
+                if c[0] in ("<", "<=") and isinstance(c[1], tuple) and c[1][1:] == (rp,):
+                    bound[c[1][0]] = (c[0], c[2], rp)
+    for fname in sorted({f for _, f in usage_by_action}):
+        if fname not in bound:
+            continue
+        op, cap_expr, rp = bound[fname]
+        capacity = {}
+        for r in caps.robots:
+            v = an.number(cap_expr, {rp: r})
+            if v is None or v <= 0:
+                break
+            capacity[r] = v
+        if len(capacity) != len(caps.robots):
+            continue
+        for a in domain.actions:
+            arp = an.robot_param(a)
+            if arp is None or not any(o == "assign" and isinstance(l, tuple) and l == (fname, arp)
+                                      and an.number(e, {}) == 0 for o, l, e in numeric_effects(a.effect)):
+                continue
+            loc_var = next((at[1 + li] for at in atoms_in(a.condition)
+                            if at[0] == caps.at_predicate and len(at) > max(ri, li) + 1
+                            and at[1 + ri] == arp), None)
+            if loc_var is None:
+                continue
+            points = sorted({s[loc_var] for s in an.solutions(a, {arp: r0}) if loc_var in s})
+            if not points:
+                continue
+            usage = {}
+            for g in caps.goals:
+                usage[g.name] = max([usage_by_action.get((n, fname), 0.0) for n in g.actions] or [0.0])
+            return DataInfo(fname, a.name, capacity, usage, points,
+                            an.duration(a, {arp: r0}) or 0.0)
+    return None
+
+
+def atoms_in_comparisons(f):
+    """Every numeric comparison in a condition."""
+    from .pddl.model import COMPARATORS
+    if not isinstance(f, tuple) or not f:
+        return
+    h = f[0]
+    if h in ("and", "or"):
+        for x in f[1:]:
+            yield from atoms_in_comparisons(x)
+    elif h in ("at", "over") and len(f) == 3 and f[1] in TIME_SPECS:
+        yield from atoms_in_comparisons(f[2])
+    elif h in COMPARATORS and len(f) == 3:
+        yield f

@@ -20,7 +20,8 @@ import time
 from typing import Dict, List, Optional, Sequence, TextIO, Tuple
 
 from .allocation import AllocationError, build_mission, find_allocator, run_allocator
-from .capabilities import CapabilityError, infer_capabilities, infer_energy, robot_speeds
+from .capabilities import (CapabilityError, infer_capabilities, infer_data, infer_energy,
+                           robot_speeds)
 from .pddl import PddlError, read_domain, read_problem, write_problem
 from .pddl.model import Domain, Problem, check_name
 from .pddl.writer import atomic_write
@@ -83,6 +84,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-improve", action="store_true", help="skip the allocation improvement phase")
     p.add_argument("--no-energy", action="store_true",
                    help="do not give the allocation the battery model read from the domain")
+    p.add_argument("--no-data", action="store_true",
+                   help="do not add to goal durations their share of the data-offload detours "
+                        "(the data-buffer model read from the domain)")
     p.add_argument("--robot-type", help="the type of the robots (default: inferred)")
     p.add_argument("--capabilities", help="YAML overriding capabilities/durations per goal predicate")
     p.add_argument("--strategy", choices=("best", "sequenced", "whole"), default="best",
@@ -262,10 +266,11 @@ class Run:
         speeds = robot_speeds(dom, prob, caps, dists)
         starts = caps.robot_start(prob)
         energy = None if args.no_energy else infer_energy(dom, prob, caps, dists)
+        data = None if args.no_data else infer_data(dom, prob, caps)
         mission, groups, skipped = build_mission(caps, pos, starts, speeds,
                                                  names if matrix is not None else None, matrix,
                                                  gamma=args.gamma, improve=not args.no_improve,
-                                                 energy=energy)
+                                                 energy=energy, data=data)
         binary = find_allocator(self.env)
         if binary is None:
             raise ToolError("dhrta_allocate is not built: run `make build` (or set DHRTA_ALLOCATE, "
@@ -297,6 +302,9 @@ class Run:
             "energy_model": (None if energy is None else
                              {"function": energy.function, "refill_action": energy.refill_action,
                               "recharge_points": [p["waypoint"] for p in energy.recharge_points]}),
+            "data_model": (None if data is None else
+                           {"function": data.function, "empty_action": data.empty_action,
+                            "points": data.points}),
             "estimated_makespan": round(alloc.estimated_makespan, 3),
             "estimated_makespan_before_improvement": round(alloc.estimated_makespan_before_improvement, 3),
             "robots": {r: {"capabilities": caps.robot_capabilities.get(r, []),
