@@ -105,3 +105,27 @@ def test_robot_type_override_and_yaml_overrides():
     assert "rocks" in caps.robot_capabilities["auv1"]
     with pytest.raises(CapabilityError):
         infer_capabilities(d, p, overrides={"goals": {"image_taken": {"robots": ["nobody"]}}})
+
+
+def test_battery_and_data_models_read_from_our_domain():
+    from dhrta.capabilities import infer_data, infer_energy
+    d, p = _ours()
+    caps = infer_capabilities(d, p)
+    dists = {(k[1], k[2]): v for k, v in p.fluents().items() if k[0] == "distance"}
+    e = infer_energy(d, p, caps, dists)
+    assert e.function == "energy" and e.refill_action == "refuel"
+    assert e.robots["auv1"]["capacity"] == 20 and e.robots["auv1"]["per_metre"] == pytest.approx(0.01)
+    assert [x["waypoint"] for x in e.recharge_points] == ["dock1"]
+    data = infer_data(d, p, caps)
+    assert data.function == "data" and data.empty_action == "broadcast_data"
+    assert data.points == ["surface1"] and data.capacity == {"auv1": 10.0, "auv2": 10.0}
+    assert set(data.usage.values()) == {1.0} and data.empty_duration == 10
+
+
+def test_no_battery_or_data_model_in_other_styles():
+    from dhrta.capabilities import infer_data, infer_energy
+    d, p = _load(os.path.join(DATA, "survey_domain.pddl"), os.path.join(DATA, "survey_problem.pddl"))
+    caps = infer_capabilities(d, p)
+    dists = {(k[1], k[2]): v for k, v in p.fluents().items() if k[0] == "dist"}
+    assert infer_energy(d, p, caps, dists) is None   # battery decreases but nothing refills it
+    assert infer_data(d, p, caps) is None
