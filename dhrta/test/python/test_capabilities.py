@@ -119,7 +119,10 @@ def test_battery_and_data_models_read_from_our_domain():
     data = infer_data(d, p, caps)
     assert data.function == "data" and data.empty_action == "broadcast_data"
     assert data.points == ["surface1"] and data.capacity == {"auv1": 10.0, "auv2": 10.0}
-    assert set(data.usage.values()) == {1.0} and data.empty_duration == 10
+    g = _by_literal(caps)
+    assert data.usage[g["image_taken poi2"].name] == 1.0
+    assert data.usage[g["valve_turned poi1"].name] == 0.0   # turning a valve records nothing
+    assert data.empty_duration == 10
 
 
 def test_no_battery_or_data_model_in_other_styles():
