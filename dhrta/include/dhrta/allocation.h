@@ -182,6 +182,12 @@ bool capable(const Robot& robot, const Goal& goal);
 
 /// Robot Distribution: k-means regions, weights w(r,S), optimal robot<->region
 /// assignment maximising sum w (Eq. 2), closest first goal per robot.
+/// k = config.k, or the number of robots when 0.  A region without goals
+/// (fewer distinct goal positions than k) has weight 0 for every robot; a
+/// robot assigned to a region holding none of its goals (or none reachable)
+/// gets first_goal -1 and starts GA from its start.  With more robots than
+/// regions the surplus robots get robot_region -1 (rectangular assignment).
+/// First goal: least travel time from the start, ties to the lowest goal index.
 Status robotsDistribution(const Mission& mission, const AllocationConfig& config, const TravelTimeFn& travel,
                           Distribution* out);
 

@@ -158,7 +158,7 @@ Status gaIncrementalImpl(const Mission& mission, const AllocationConfig& config,
                          std::vector<Unallocated>* unallocated)
 {
   unallocated->clear();
-  std::vector<std::size_t> rem;
+  std::vector<std::size_t> rem;  // ascending goal index, kept sorted
   Status st = prepareGa(mission, *state, cap, &rem, unallocated);
   if (!st.ok)
     return st;
@@ -166,79 +166,89 @@ Status gaIncrementalImpl(const Mission& mission, const AllocationConfig& config,
   const double gamma = config.gamma;
   std::vector<RobotAllocation>& robots = *state;
 
-  // Cached per (goal, robot) cost and travel time, goal-major so that a rescan
-  // over the robots of one goal is contiguous.
-  std::vector<double> cost(ng * nr, kInf), trav(ng * nr, kInf);
+  // Cached cost and travel time per (goal, robot), goal-major so that the
+  // rescan of one goal over all robots reads contiguous memory.
+  struct Entry
+  {
+    double cost = kInf;
+    double travel = kInf;
+  };
+  std::vector<Entry> cache(ng * nr);
   std::vector<double> best_c(ng, kInf);
   std::vector<int> best_r(ng, -1);
   auto refresh = [&](std::size_t g, std::size_t r) {
-    double& c = cost[g * nr + r];
-    if (!cap.can(g, r))
-    {
-      c = kInf;
-      return;
-    }
-    const double t = sanitizeTravel(travel(r, robots[r].position, Location{Location::Kind::kGoal, g}));
-    trav[g * nr + r] = t;
-    c = goalCost(gamma, robots[r].makespan, mission.goals[g].duration, t);
+    Entry& e = cache[g * nr + r];
+    e.travel = sanitizeTravel(travel(r, robots[r].position, Location{Location::Kind::kGoal, g}));
+    e.cost = goalCost(gamma, robots[r].makespan, mission.goals[g].duration, e.travel);
   };
   auto rescan = [&](std::size_t g) {
-    best_c[g] = kInf;
-    best_r[g] = -1;
-    const double* row = &cost[g * nr];
+    double bc = kInf;
+    int br = -1;
+    const Entry* row = &cache[g * nr];
     for (std::size_t r = 0; r < nr; ++r)
-      if (row[r] < best_c[g])
+      if (row[r].cost < bc)
       {
-        best_c[g] = row[r];
-        best_r[g] = static_cast<int>(r);
+        bc = row[r].cost;
+        br = static_cast<int>(r);
       }
+    best_c[g] = bc;
+    best_r[g] = br;
   };
-  for (std::size_t g : rem)
+  // Eq. 4: the cheapest (goal, robot) pair; rem is ascending, so a strict <
+  // keeps the lowest goal index on ties (and best_r the lowest robot index).
+  std::size_t pick = rem.size();
+  for (std::size_t r = 0; r < nr; ++r)
+    for (std::size_t g : rem)
+      if (cap.can(g, r))
+        refresh(g, r);
+  for (std::size_t i = 0; i < rem.size(); ++i)
   {
-    for (std::size_t r = 0; r < nr; ++r)
-      refresh(g, r);
-    rescan(g);
+    rescan(rem[i]);
+    if (best_c[rem[i]] < (pick == rem.size() ? kInf : best_c[rem[pick]]))
+      pick = i;
   }
 
-  while (!rem.empty())
+  while (pick < rem.size())
   {
-    // Eq. 4: the cheapest (goal, robot) pair; ties: lowest goal, then robot.
-    std::size_t pick = rem.size();
-    for (std::size_t i = 0; i < rem.size(); ++i)
-    {
-      const std::size_t g = rem[i];
-      if (best_c[g] == kInf)
-        continue;
-      if (pick == rem.size() || best_c[g] < best_c[rem[pick]] ||
-          (best_c[g] == best_c[rem[pick]] && g < rem[pick]))
-        pick = i;
-    }
-    if (pick == rem.size())
-      break;  // everything left is unreachable
     const std::size_t g = rem[pick];
     const std::size_t r = static_cast<std::size_t>(best_r[g]);
-    applyGoal(&robots[r], g, trav[g * nr + r], mission.goals[g].duration);
-    rem[pick] = rem.back();
-    rem.pop_back();
+    applyGoal(&robots[r], g, cache[g * nr + r].travel, mission.goals[g].duration);
+    rem.erase(rem.begin() + static_cast<std::ptrdiff_t>(pick));
 
-    // Only robot r changed: refresh its cost for every remaining goal.
-    for (std::size_t h : rem)
+    // Only robot r changed: refresh its cost for every remaining goal, and
+    // find the next pick in the same pass.
+    pick = rem.size();
+    double pick_c = kInf;
+    for (std::size_t i = 0; i < rem.size(); ++i)
     {
-      if (!cap.can(h, r))
-        continue;
-      refresh(h, r);
-      const double c = cost[h * nr + r];
-      if (best_r[h] == static_cast<int>(r))
-        rescan(h);  // r was the best: its cost changed either way
-      else if (c < best_c[h] || (c == best_c[h] && c < kInf && static_cast<int>(r) < best_r[h]))
+      const std::size_t h = rem[i];
+      if (cap.can(h, r))
       {
-        best_c[h] = c;
-        best_r[h] = static_cast<int>(r);
+        refresh(h, r);
+        const double c = cache[h * nr + r].cost;
+        if (best_r[h] == static_cast<int>(r))
+        {
+          // r was the best: it stays so if its cost did not rise (the others
+          // are >= the old best, and any tie has a higher robot index).
+          if (c <= best_c[h])
+            best_c[h] = c;
+          else
+            rescan(h);
+        }
+        else if (c < best_c[h] || (c == best_c[h] && c < kInf && static_cast<int>(r) < best_r[h]))
+        {
+          best_c[h] = c;
+          best_r[h] = static_cast<int>(r);
+        }
+      }
+      if (best_c[h] < pick_c)
+      {
+        pick_c = best_c[h];
+        pick = i;
       }
     }
   }
-  std::sort(rem.begin(), rem.end());
-  finishGa(rem, unallocated);
+  finishGa(rem, unallocated);  // everything left is unreachable
   return Status::success();
 }
 

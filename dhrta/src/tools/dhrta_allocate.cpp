@@ -35,13 +35,15 @@ const char* kUsage =
     "  --json                  print the result as one JSON line, the last line of stdout\n"
     "  --out FILE              write the JSON result to FILE\n"
     "\n"
+    "With a travel matrix in the file, a robot that has a start position but no\n"
+    "start_waypoint travels Euclidean (distance / speed) to its first goal.\n"
     "Flags override the file's settings.  Exit status: 0 on success, also when\n"
     "some goals are unallocated (they are listed with a reason); 2 on bad usage or\n"
     "bad input (the message names the file, line and field); 1 if --out cannot be written.\n";
 
 int usageError(const std::string& msg)
 {
-  std::cerr << "dhrta_allocate: " << msg << "\n" << kUsage;
+  std::cerr << "dhrta_allocate: " << msg << " (see dhrta_allocate --help)\n";
   return 2;
 }
 

@@ -404,7 +404,8 @@ TEST(GoalAllocation, IncrementalEqualsNaiveOnRandomInstances)
   int compared = 0;
   for (int trial = 0; trial < 300; ++trial)
   {
-    const int goals = 1 + rng() % 60, robots = 1 + rng() % 8;
+    const bool big = trial % 50 == 49;  // a few larger ones
+    const int goals = big ? 300 : 1 + rng() % 60, robots = big ? 12 : 1 + rng() % 8;
     Mission m = randomMission(goals, robots, trial, 1 + rng() % 6);
     const bool lattice = trial % 3 == 0;  // many exact ties
     if (lattice)
