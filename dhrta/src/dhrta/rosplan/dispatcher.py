@@ -49,6 +49,10 @@ ACTION_PRECONDITION_FALSE = 5
 # per-action states
 PENDING, DISPATCHED, ENABLED, ACHIEVED, FAILED = "pending", "dispatched", "enabled", "achieved", "failed"
 _EPS = 1e-6
+#: slack of the "finishes before it starts" test: ActionDispatch carries float32
+#: times (about 2.4e-4 s resolution at 4000 s), planners separate dependent steps
+#: by 1e-3 s (Kairos) or more
+_DEP_EPS = 5e-4
 
 
 @dataclass
@@ -117,7 +121,7 @@ class Dispatcher:
             ra = robot(a)
             same = [b for b in self.plan if b is not a and robot(b) == ra]
             self._needs_done[a.action_id] = [b.action_id for b in same
-                                             if b.end_time <= a.dispatch_time + _EPS]
+                                             if b.end_time <= a.dispatch_time + _DEP_EPS]
             self._needs_sent[a.action_id] = [b.action_id for b in same
                                              if (b.dispatch_time, b.action_id) < (a.dispatch_time, a.action_id)]
 

@@ -135,6 +135,19 @@ class KnowledgeBase(StateView):
         self.domain = domain
         self.state = State()
 
+    @staticmethod
+    def from_files(domain_path: str, problem_path: str = "") -> "KnowledgeBase":
+        """A knowledge base of the domain file, with the state of the problem file if
+        given. Raises PddlError (``FILE:LINE:COL: ...``) or KnowledgeError."""
+        from ..pddl.parser import read_domain, read_problem
+        kb = KnowledgeBase(read_domain(domain_path))
+        if problem_path:
+            try:
+                kb.load_problem(read_problem(problem_path, kb.domain))
+            except KnowledgeError as exc:
+                raise KnowledgeError(f"{problem_path}: {exc}") from exc
+        return kb
+
     # -- loading ------------------------------------------------------------------
     def clear(self) -> None:
         """Forget every instance, fact, function value, TIL, goal and the metric."""

@@ -1,0 +1,8 @@
+# The per-AUV ROSPlan-style stack (issue 5): knowledge_base, problem_interface,
+# planner_interface, parsing_interface and plan_dispatcher are Python scripts in
+# scripts/ (installed by dhrta/CMakeLists.txt) over dhrta.rosplan; their pytest
+# lives in test/python. Here: the rostest of two AUV stacks with fake executors.
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  add_rostest(test/rosplan_stack.test)
+endif()

@@ -1,0 +1,184 @@
+"""``plan_dispatcher`` node: dispatches the last parsed plan (core: :mod:`.dispatcher`).
+
+Parameters: ``~domain_path`` (required), ``~knowledge_base`` (default
+``knowledge_base``), ``~plan_topic`` (default ``parsing_interface/complete_plan``),
+``~robot_type`` (default ``auv``: an action's robot is its first parameter of that
+type), ``~speed_factor`` (plan seconds per ROS-clock second, default 1; the
+simulator's speed-up), ``~action_timeout_factor`` (0 = off) and
+``~action_timeout_slack`` (s), ``~poll`` (s), ``~wait_for_plan`` (s).
+
+Services: ``~dispatch_plan`` (DispatchService; blocks until the plan ends, as
+ROSPlan's; success = every action achieved, goal_achieved = and the knowledge
+base's goals hold; a plan is dispatched at most once) and ``~cancel_dispatch``
+(std_srvs/Empty). Topics: ``~action_dispatch`` (ActionDispatch out; a dispatch
+named ``cancel_action`` asks an executor to stop that action, as ROSPlan) and
+``~action_feedback`` (ActionFeedback in). Effects of executed actions go to the
+knowledge base through its ``update_array`` service, so it stays their one owner.
+"""
+from __future__ import annotations
+
+import sys
+import threading
+from typing import List, Optional
+
+import rospy
+from dhrta_msgs.msg import ActionDispatch, ActionFeedback, CompletePlan
+from dhrta_msgs.srv import DispatchService, DispatchServiceResponse
+from std_srvs.srv import Empty, EmptyResponse
+
+from ..pddl.parser import read_domain
+from ..pddl.sexpr import PddlError
+from .config import ConfigError, DispatcherConfig
+from .convert_ros import dispatch_to_msg, msg_to_dispatch
+from .dispatcher import Dispatcher
+from .kb import KnowledgeError, ground_effects
+from .kb_client_ros import KnowledgeBaseClient, KnowledgeBaseUnavailable, RemoteStateView
+from .plan_parser import Dispatch
+
+
+def robot_selector(domain, robot_type: str):
+    """``action -> robot``: the value of its first parameter of ``robot_type``."""
+    def robot_of(a: Dispatch) -> Optional[str]:
+        act = domain.action(a.name)
+        if act is not None:
+            for (_, ptype), (_, value) in zip(act.params, a.parameters):
+                if domain.is_subtype(ptype, robot_type):
+                    return value
+        return None
+    return robot_of
+
+
+class PlanDispatcherNode:
+    def __init__(self, cfg: DispatcherConfig, domain):
+        self.cfg = cfg
+        self.domain = domain
+        self.kb = KnowledgeBaseClient(cfg.knowledge_base, cfg.service_timeout)
+        self.robot_of = robot_selector(domain, cfg.robot_type)
+        self.lock = threading.RLock()           # guards the core
+        self.plan_cond = threading.Condition()  # guards plan/fresh
+        self.wake = threading.Event()
+        self.plan: Optional[List[Dispatch]] = None
+        self.fresh = False
+        self.core: Optional[Dispatcher] = None
+        self.pub = None
+        self.subs = []
+        self.services = []
+
+    def advertise(self) -> None:
+        self.pub = rospy.Publisher("~action_dispatch", ActionDispatch, queue_size=100)
+        self.subs.append(rospy.Subscriber(self.cfg.plan_topic, CompletePlan, self.on_plan, queue_size=1))
+        self.subs.append(rospy.Subscriber("~action_feedback", ActionFeedback, self.on_feedback, queue_size=100))
+        self.services.append(rospy.Service("~dispatch_plan", DispatchService, self.on_dispatch))
+        self.services.append(rospy.Service("~cancel_dispatch", Empty, self.on_cancel))
+
+    # -- inputs ------------------------------------------------------------------------
+    def on_plan(self, msg: CompletePlan) -> None:
+        with self.plan_cond:
+            self.plan = [msg_to_dispatch(m) for m in msg.plan]
+            self.fresh = True
+            self.plan_cond.notify_all()
+
+    def on_feedback(self, msg: ActionFeedback) -> None:
+        info = "; ".join("%s=%s" % (kv.key, kv.value) for kv in msg.information)
+        with self.lock:
+            core = self.core
+            if core is None or not core.feedback(msg.action_id, msg.status, plan_id=msg.plan_id, info=info):
+                rospy.logdebug("feedback %d for action %d ignored", msg.status, msg.action_id)
+        self.wake.set()
+
+    def apply_effects(self, a: Dispatch, when: str):
+        try:
+            updates = ground_effects(self.domain, a.name, list(a.args), when, a.duration,
+                                     RemoteStateView(self.kb))
+            return self.kb.update_array(updates)
+        except (KnowledgeError, KnowledgeBaseUnavailable) as exc:
+            return False, str(exc)
+
+    def goal_check(self) -> bool:
+        try:
+            return self.kb.goals_achieved()
+        except KnowledgeBaseUnavailable as exc:
+            rospy.logerr("cannot check the goals: %s", exc)
+            return False
+
+    def clock(self) -> float:
+        return rospy.get_time() * self.cfg.speed_factor
+
+    def send(self, a: Dispatch) -> None:
+        rospy.loginfo("dispatch %d %s (planned %.2f, now %.2f)", a.action_id, a.pddl(), a.dispatch_time,
+                      self.core.now() if self.core else 0.0)
+        self.pub.publish(dispatch_to_msg(a))
+
+    def send_cancel(self, a: Dispatch) -> None:
+        m = dispatch_to_msg(a)
+        m.name = "cancel_action"
+        self.pub.publish(m)
+
+    def wait(self, dt: Optional[float]) -> bool:
+        if rospy.is_shutdown():
+            return False
+        real = self.cfg.poll if dt is None else max(0.001, min(dt / self.cfg.speed_factor, self.cfg.poll))
+        self.wake.wait(real)
+        self.wake.clear()
+        return not rospy.is_shutdown()
+
+    # -- services --------------------------------------------------------------------
+    def on_dispatch(self, _req):
+        with self.plan_cond:
+            if not self.fresh:
+                self.plan_cond.wait_for(lambda: self.fresh, timeout=self.cfg.wait_for_plan)
+            if not self.fresh:
+                why = ("no plan received on %s" % self.subs[0].resolved_name if self.plan is None
+                       else "the last plan was dispatched already; parse a new one")
+                rospy.logerr("dispatch_plan: %s", why)
+                return DispatchServiceResponse(success=False, goal_achieved=False, message=why)
+            plan, self.fresh = self.plan, False
+        with self.lock:
+            if self.core is not None and not self.core.finished:
+                return DispatchServiceResponse(success=False, goal_achieved=False, message="already dispatching")
+            self.core = Dispatcher(plan, self.clock, self.send, apply_effects=self.apply_effects,
+                                   on_cancel=self.send_cancel, robot_of=self.robot_of, goal_check=self.goal_check,
+                                   timeout_factor=self.cfg.timeout_factor, timeout_slack=self.cfg.timeout_slack,
+                                   log=rospy.logdebug)
+            core = self.core
+            rospy.loginfo("dispatching plan %d: %d actions", core.plan_id, len(plan))
+            core.start()
+        while True:
+            with self.lock:
+                if core.finished:
+                    break
+                core.step()
+                if core.finished:
+                    break
+                due = core.next_due()
+            if not self.wait(due):
+                with self.lock:
+                    core.cancel("node shutting down")
+        res = core.result
+        (rospy.loginfo if res.success else rospy.logerr)("plan %d: %s", core.plan_id, res.message)
+        return DispatchServiceResponse(success=res.success, goal_achieved=res.goal_achieved, message=res.message)
+
+    def on_cancel(self, _req):
+        with self.lock:
+            if self.core is not None and not self.core.finished:
+                self.core.cancel("cancelled by cancel_dispatch")
+                rospy.logwarn("dispatch cancelled")
+        self.wake.set()
+        return EmptyResponse()
+
+
+def main() -> None:
+    rospy.init_node("plan_dispatcher")
+    try:
+        cfg = DispatcherConfig.from_params(lambda n, d: rospy.get_param("~" + n, d), rospy.get_namespace())
+        domain = read_domain(cfg.domain_path)
+        if cfg.robot_type != "object" and cfg.robot_type not in domain.types:
+            raise ConfigError("parameter ~robot_type: %r is not a type of domain %s" % (cfg.robot_type, domain.name))
+    except (ConfigError, PddlError) as exc:
+        rospy.logfatal("plan_dispatcher: %s", exc)
+        sys.stderr.write("plan_dispatcher: %s\n" % exc)
+        sys.exit(1)
+    node = PlanDispatcherNode(cfg, domain)
+    node.advertise()
+    rospy.loginfo("plan dispatcher: plans from %s, speed factor %g", node.subs[0].resolved_name, cfg.speed_factor)
+    rospy.spin()
