@@ -6,9 +6,15 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <limits>
 #include <string>
+#include <vector>
 
 using namespace dhrta;
 
@@ -215,6 +221,88 @@ TEST(MissionIo, Experiment1AllocatesEveryGoal)
   }
   EXPECT_EQ(n, 17u);
   EXPECT_LE(a.makespan, a.makespan_before_improvement);
+}
+
+namespace
+{
+/// Run the dhrta_allocate binary (argv list, no shell); returns its exit
+/// status and fills stdout / stderr.
+int runCli(const std::vector<std::string>& args, std::string* out, std::string* err)
+{
+  int po[2], pe[2];
+  if (pipe(po) != 0 || pipe(pe) != 0)
+    return -1;
+  const pid_t pid = fork();
+  if (pid == 0)
+  {
+    dup2(po[1], 1);
+    dup2(pe[1], 2);
+    close(po[0]);
+    close(pe[0]);
+    std::vector<char*> argv;
+    static std::string bin = DHRTA_ALLOCATE_BIN;
+    argv.push_back(&bin[0]);
+    std::vector<std::string> copy = args;
+    for (std::string& a : copy)
+      argv.push_back(&a[0]);
+    argv.push_back(nullptr);
+    execv(bin.c_str(), argv.data());
+    _exit(127);
+  }
+  close(po[1]);
+  close(pe[1]);
+  auto drain = [](int fd, std::string* s) {
+    char buf[4096];
+    ssize_t n;
+    while ((n = read(fd, buf, sizeof(buf))) > 0)
+      s->append(buf, static_cast<std::size_t>(n));
+    close(fd);
+  };
+  drain(po[0], out);  // outputs here are small: reading one pipe then the other is safe
+  drain(pe[0], err);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+}  // namespace
+
+TEST(Cli, JsonIsTheLastLineAndBadInputExitsTwo)
+{
+  const std::string dir = testing::TempDir();
+  const std::string good = dir + "/dhrta_cli_good.yaml", bad = dir + "/dhrta_cli_bad.yaml",
+                    out_json = dir + "/dhrta_cli_out.json";
+  std::ofstream(good) << kGood;
+  std::ofstream(bad) << edit("duration: 25", "duration: -3");
+  std::string out, err;
+  EXPECT_EQ(runCli({"--mission", good, "--table", "--json", "--out", out_json, "--gamma", "0.5", "--no-improve"},
+                   &out, &err),
+            0)
+      << err;
+  ASSERT_FALSE(out.empty());
+  ASSERT_EQ(out.back(), '\n');
+  const std::string last = out.substr(out.rfind('\n', out.size() - 2) + 1);
+  EXPECT_EQ(last.rfind("{\"robots\": [", 0), 0u) << last;
+  EXPECT_NE(last.find("\"improvement\": {\"ran\": false"), std::string::npos);
+  EXPECT_NE(out.find("est. makespan"), std::string::npos);  // the table came first
+  std::ifstream written(out_json);
+  std::string file_json;
+  std::getline(written, file_json);
+  EXPECT_EQ(file_json + "\n", last);
+
+  out.clear();
+  err.clear();
+  EXPECT_EQ(runCli({"--mission", bad, "--json"}, &out, &err), 2);
+  EXPECT_EQ(err, bad + ":19: goals[1].duration: must be >= 0\n");
+  EXPECT_TRUE(out.empty());
+  err.clear();
+  EXPECT_EQ(runCli({"--mission", good, "--gamma", "7"}, &out, &err), 2);
+  EXPECT_NE(err.find("--gamma"), std::string::npos);
+  err.clear();
+  EXPECT_EQ(runCli({"--mission", dir + "/does_not_exist.yaml"}, &out, &err), 2);
+  EXPECT_NE(err.find("cannot read the mission file"), std::string::npos);
+  std::remove(good.c_str());
+  std::remove(bad.c_str());
+  std::remove(out_json.c_str());
 }
 
 int main(int argc, char** argv)
