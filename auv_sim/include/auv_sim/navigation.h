@@ -6,9 +6,10 @@
 /// Stands in for the sampling-based motion planner of Pairet et al. 2018 used by
 /// Carreno et al., ICAPS 2020 ("Motion Planner Strategy").  The kinematic model is a
 /// Dubins car in the horizontal plane (minimum turning radius R; Dubins 1957)
-/// composed with depth, where depth changes linearly with horizontal arc length along every edge, so the climb/dive angle of an
-/// edge is atan(|dz| / horizontal length) and must not exceed max_pitch.  Dubins curves
-/// are computed here (dubinsPath), not by OMPL's DubinsStateSpace, whose Debian build
+/// composed with depth: depth changes linearly with horizontal arc length along every
+/// edge, so an edge's climb/dive angle is atan(|dz| / horizontal length) and must not
+/// exceed max_pitch.  Dubins curves are computed here (dubinsPath, the word formulas
+/// of Shkel & Lumelsky 2001), not by OMPL's DubinsStateSpace, whose Debian build
 /// aborts on an internal assertion for some near-degenerate inputs.
 ///
 /// A query is answered, in this order, by
@@ -20,13 +21,13 @@
 ///               circles (radius R) at the start or at the goal (a helix), and two
 ///               Dubins curves through a via pose near the midpoint (an extended loop);
 ///  4. sampled:  OMPL RRT-Connect (Kuffner & LaValle 2000) over the compound space
-///               Dubins(R) x R(z), with a motion validator that rejects edges steeper
-///               than max_pitch and then checks the edge against the cylinders
-///               analytically (or, optionally, states every check_resolution as
-///               OMPL's DiscreteMotionValidator does),
-///               inside a local box around start and goal, under a time budget; the
-///               result is shortened deterministically (greedy farthest-reachable
-///               shortcuts over its vertices, then over poses along it) and re-verified.
+///               Dubins(R) x R(z) in a local box around start and goal, under a time
+///               budget, with a motion validator that rejects edges steeper than
+///               max_pitch and then checks the edge against the cylinders analytically
+///               (or, optionally, states every check_resolution as OMPL's
+///               DiscreteMotionValidator does); the result is shortened
+///               deterministically (greedy farthest-reachable shortcuts over its
+///               vertices, then over poses along it) and re-verified.
 /// Expected failures (invalid start or goal, no path within the budget) are returned
 /// as a status with a reason; a straight line is never substituted.
 ///
@@ -36,10 +37,8 @@
 /// seabed + seabed_clearance and below -surface_clearance.
 
 #include <cstdint>
-#include <list>
 #include <memory>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 namespace auv_sim

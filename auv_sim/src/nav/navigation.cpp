@@ -9,7 +9,9 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <list>
 #include <stdexcept>
+#include <unordered_map>
 
 #include <ompl/base/DiscreteMotionValidator.h>
 #include <ompl/base/ProblemDefinition.h>
