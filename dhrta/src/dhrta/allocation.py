@@ -78,8 +78,10 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
     model and the recharge points, which the core's makespan estimate counts.
     ``data`` (a :class:`dhrta.capabilities.DataInfo`) adds to each goal's duration
     its share of the detours a full data buffer forces (the core has no data
-    model): ``usage / capacity * (empty_duration + 2 * travel to the nearest
-    emptying point)``, with the smallest capacity and speed of the capable robots.
+    model): with ``U`` units of data over the ``n`` robots that record and mean
+    capacity ``C``, a robot expects ``max(0, U/n/C - 1)`` offloads, each
+    ``empty_duration + 2 * travel to the nearest emptying point`` (slowest capable
+    robot), shared by its ``U/n`` units: 0 when the data fits in the buffers.
     """
     import math
 
@@ -92,18 +94,28 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
                 return float(v)
         return math.dist(positions[a], positions[b])
 
+    # expected offloads per robot: a robot's share of the data, U/n, over its
+    # capacity, less the first buffer (it starts empty); 0 when the data fits
+    per_unit = 0.0
+    if data is not None:
+        users = [r for r in caps.robots
+                 if any(data.usage.get(g.name) and r in g.robots for g in caps.goals)]
+        total = sum(data.usage.get(g.name, 0.0) for g in caps.goals if g.robots)
+        if users and total > 0:
+            u_r = total / len(users)
+            cap_mean = sum(data.capacity.get(r, math.inf) for r in users) / len(users)
+            if math.isfinite(cap_mean) and cap_mean > 0:
+                per_unit = max(0.0, u_r / cap_mean - 1.0) / u_r
+
     def data_share(g, wp: str, robots_: Sequence[str]) -> float:
-        if data is None or not data.usage.get(g.name):
+        if per_unit <= 0 or not data.usage.get(g.name):
             return 0.0
         pts = [p for p in data.points if p in positions]
         if not pts:
             return 0.0
-        cap = min(data.capacity.get(r, math.inf) for r in robots_)
         speed = min(float(speeds.get(r, 1.0) or 1.0) for r in robots_)
-        if not math.isfinite(cap) or cap <= 0:
-            return 0.0
         detour = data.empty_duration + 2.0 * min(dist(wp, p) for p in pts) / speed
-        return data.usage[g.name] / cap * detour
+        return data.usage[g.name] * per_unit * detour
     skipped: List[Dict[str, str]] = []
     goals = []
     groups: Dict[str, List[str]] = {}

@@ -44,12 +44,14 @@ outputs (DIR):
 exit status:
   0  every robot with goals has a plan, each valid, and the merged plan is valid
      for the input problem
-  1  a tool failed (dhrta_allocate missing or crashed; no plan in centralised mode)
+  1  a tool failed (dhrta_allocate not built, crashed or rejected its input)
   2  bad input: PDDL syntax error (FILE:LINE:COL), undefined predicate/object/type
      in :init or :goal, arity mismatch, bad waypoints CSV or capabilities YAML,
      unwritable output directory (checked before any planning)
-  3  partial: some goals unallocated, or a robot unsolved or its plan invalid, or
-     the merged plan invalid; everything that was planned is still written
+  3  partial: some goals unallocated, or a robot unsolved (timeout, unsolvable,
+     planner crash: its stderr tail is in the summary) or its plan invalid, or the
+     merged plan invalid, or (centralised) no valid plan; everything that was
+     planned is still written
 """
 
 
@@ -218,9 +220,7 @@ class Run:
                        "total": round(time.monotonic() - self.t0, 6)},
         }
         self.write_summary()
-        if not res.solved:
-            return EXIT_FAILURE
-        return EXIT_OK if valid else EXIT_PARTIAL
+        return EXIT_OK if res.solved and valid else EXIT_PARTIAL
 
     # ------------------------------------------------------------------
     def positions(self):
