@@ -301,7 +301,8 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool,
     ap.add_argument("--out", help="write the final JSON object to this file too")
     ap.add_argument("--work", help="directory for the tool outputs (default: a new temporary directory)")
     ap.add_argument("--problems", nargs="*", help="only these problems (e.g. p01 p02)")
-    args = ap.parse_args(argv)
+    # roslaunch may append __name:= style remappings
+    args = ap.parse_args([a for a in (sys.argv[1:] if argv is None else argv) if not a.startswith("__")])
     if not os.path.isfile(os.path.join(args.dir, "domain.pddl")):
         stderr.write("plan_bench: %s has no domain.pddl\n" % args.dir)
         return 2
