@@ -4,6 +4,7 @@
 #include "dhrta/ros/allocation_server.h"
 
 #include <exception>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,22 @@ Status readParam(const ros::NodeHandle& nh, const std::string& name, const char*
 
 Status loadAllocationConfig(const ros::NodeHandle& private_nh, AllocationConfig* config)
 {
+  // A misspelt key would silently leave a default in place: say so.
+  static const std::set<std::string> kKnown = {"gamma", "k", "seed", "kmeans_max_iterations",
+                                               "improve", "improve_time_budget_s", "improve_max_iterations"};
+  std::vector<std::string> names;
+  const std::string ns = private_nh.getNamespace() + "/";
+  if (ros::param::getParamNames(names))
+  {
+    for (const std::string& n : names)
+    {
+      if (n.compare(0, ns.size(), ns) == 0 && n.find('/', ns.size()) == std::string::npos &&
+          kKnown.count(n.substr(ns.size())) == 0)
+        ROS_WARN("unknown allocation parameter %s ignored (known: gamma, k, seed, kmeans_max_iterations, improve, "
+                 "improve_time_budget_s, improve_max_iterations)", n.c_str());
+    }
+  }
+
   AllocationConfig c;  // explicit defaults: those of the core
   int seed = static_cast<int>(c.seed);
   Status st = readParam(private_nh, "gamma", "a number", &c.gamma);
@@ -78,7 +95,9 @@ void serveRobotsDistribution(const AllocationConfig& config, const dhrta_msgs::R
 {
   const Mission mission = toMission(req.robots, req.goals);
   const DistanceMatrix matrix = toCore(req.distances);
-  Status st = validate(mission, config);
+  Status st = checkRobotMessages(req.robots);
+  if (st.ok)
+    st = validate(mission, config);
   if (st.ok)
     st = checkDistanceMatrix(mission, matrix);
   if (st.ok)
@@ -95,9 +114,11 @@ void serveRobotsDistribution(const AllocationConfig& config, const dhrta_msgs::R
 void serveGoalAllocation(const AllocationConfig& config, const dhrta_msgs::GoalAllocation::Request& req,
                          dhrta_msgs::GoalAllocation::Response* res)
 {
-  Mission mission = toMission(req.robots, req.goals);
+  Mission mission = toMission(req.robots, req.goals, req.recharge_points);
   const DistanceMatrix matrix = toCore(req.distances);
-  Status st = validate(mission, config);
+  Status st = checkRobotMessages(req.robots);
+  if (st.ok)
+    st = validate(mission, config);
   std::vector<RobotAllocation> state;
   const bool ga_only = !req.initial_state.empty();
   if (st.ok && ga_only)

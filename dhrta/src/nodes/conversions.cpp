@@ -37,7 +37,35 @@ Robot toCore(const dhrta_msgs::Robot& msg)
   out.start = toCore(msg.start);
   out.start_waypoint = msg.start_waypoint;
   out.speed = msg.speed;
+  out.energy.capacity = msg.energy_capacity;
+  out.energy.initial = msg.energy_used > 0.0 ? msg.energy_capacity - msg.energy_used : -1.0;  // < 0 = full
+  out.energy.per_metre = msg.energy_per_metre;
+  out.energy.per_action_second = msg.energy_per_action_second;
   return out;
+}
+
+RechargePoint toCore(const dhrta_msgs::RechargePoint& msg)
+{
+  RechargePoint out;
+  out.name = msg.name;
+  out.position = toCore(msg.position);
+  out.rate = msg.rate;
+  return out;
+}
+
+Status checkRobotMessages(const std::vector<dhrta_msgs::Robot>& robots)
+{
+  for (const auto& r : robots)
+  {
+    if (r.energy_capacity > 0.0 && !(r.energy_used >= 0.0 && r.energy_used <= r.energy_capacity))
+    {
+      std::ostringstream msg;
+      msg << "robot '" << r.name << "': energy_used = " << r.energy_used << " must be in [0, energy_capacity = "
+          << r.energy_capacity << "]";
+      return Status::error(msg.str());
+    }
+  }
+  return Status::success();
 }
 
 Goal toCore(const dhrta_msgs::Goal& msg)
@@ -60,7 +88,8 @@ DistanceMatrix toCore(const dhrta_msgs::WaypointDistances& msg)
   return out;
 }
 
-Mission toMission(const std::vector<dhrta_msgs::Robot>& robots, const std::vector<dhrta_msgs::Goal>& goals)
+Mission toMission(const std::vector<dhrta_msgs::Robot>& robots, const std::vector<dhrta_msgs::Goal>& goals,
+                  const std::vector<dhrta_msgs::RechargePoint>& recharge_points)
 {
   Mission mission;
   mission.robots.reserve(robots.size());
@@ -72,6 +101,10 @@ Mission toMission(const std::vector<dhrta_msgs::Robot>& robots, const std::vecto
   for (const auto& g : goals)
   {
     mission.goals.push_back(toCore(g));
+  }
+  for (const auto& c : recharge_points)
+  {
+    mission.recharge_points.push_back(toCore(c));
   }
   return mission;
 }
@@ -204,6 +237,9 @@ dhrta_msgs::RobotAllocation robotAllocation(const Mission& mission, std::size_t 
   }
   out.makespan = a.makespan;
   out.travel = a.travel;
+  out.recharges = a.recharges;
+  out.recharge_time = a.recharge_time;
+  out.energy_feasible = a.energy_feasible;
   return out;
 }
 

@@ -122,6 +122,39 @@ TEST(Conversions, RequestFieldsReachTheCore)
   EXPECT_DOUBLE_EQ(m.goals[0].duration, 12.0);
 }
 
+TEST(Conversions, EnergyUsedBecomesInitialEnergy)
+{
+  dhrta_msgs::Robot r = robotMsg("auv1", "a", 0, 0);
+  EXPECT_FALSE(dhrta::toCore(r).energy.enabled());  // message defaults: no energy limit
+  r.energy_capacity = 100.0;
+  r.energy_per_metre = 0.5;
+  r.energy_per_action_second = 0.25;
+  EXPECT_LT(dhrta::toCore(r).energy.initial, 0.0);  // nothing used: full
+  r.energy_used = 30.0;
+  const dhrta::Robot core = dhrta::toCore(r);
+  EXPECT_DOUBLE_EQ(core.energy.initial, 70.0);
+  EXPECT_DOUBLE_EQ(core.energy.per_metre, 0.5);
+  EXPECT_DOUBLE_EQ(core.energy.per_action_second, 0.25);
+  EXPECT_TRUE(dhrta::checkRobotMessages({r}).ok);
+  r.energy_used = 130.0;
+  dhrta::Status st = dhrta::checkRobotMessages({r});
+  ASSERT_FALSE(st.ok);
+  EXPECT_TRUE(contains(st.message, "robot 'auv1'")) << st.message;
+  EXPECT_TRUE(contains(st.message, "energy_used = 130")) << st.message;
+  r.energy_used = std::nan("");
+  EXPECT_FALSE(dhrta::checkRobotMessages({r}).ok);
+
+  dhrta_msgs::RechargePoint dock;
+  dock.name = "dock";
+  dock.position.x = 7.0;
+  dock.rate = 2.0;
+  const dhrta::Mission m = dhrta::toMission({robotMsg("auv1", "a", 0, 0)}, {goalMsg("g", "a", 1, 0)}, {dock});
+  ASSERT_EQ(m.recharge_points.size(), 1u);
+  EXPECT_EQ(m.recharge_points[0].name, "dock");
+  EXPECT_DOUBLE_EQ(m.recharge_points[0].position.x, 7.0);
+  EXPECT_DOUBLE_EQ(m.recharge_points[0].rate, 2.0);
+}
+
 class MatrixTest : public ::testing::Test
 {
 protected:
@@ -300,6 +333,50 @@ TEST(Handlers, CapabilitiesForceTheAllocation)
   EXPECT_NEAR(res.allocations[0].makespan, 20.0 + 10.0, 1e-9);
   EXPECT_NEAR(res.makespan, 30.0, 1e-9);
   EXPECT_LE(res.makespan, res.makespan_before_improvement + 1e-9);
+}
+
+TEST(Handlers, EnergyModelReachesTheEstimate)
+{
+  const dhrta::AllocationConfig config;
+  dhrta_msgs::GoalAllocation::Request req;
+  req.robots = {robotMsg("auv1", "a", 0, 0)};
+  req.goals = {goalMsg("east", "a", 40, 0), goalMsg("west", "a", -40, 0)};
+  dhrta_msgs::GoalAllocation::Response plain;
+  dhrta::serveGoalAllocation(config, req, &plain);
+  ASSERT_TRUE(plain.success) << plain.message;
+  EXPECT_EQ(plain.allocations[0].recharges, 0);
+  EXPECT_TRUE(plain.allocations[0].energy_feasible);
+  EXPECT_NEAR(plain.allocations[0].makespan, 120.0, 1e-9);
+
+  // A 100-unit battery at 1 unit/m and a dock at the start: 40 m out, 80 m
+  // across is too far with a reserve to get back, so the estimate goes via
+  // the dock (40 m back, 8 s charging at 10 units/s) and then 40 m out.
+  req.robots[0].energy_capacity = 100.0;
+  req.robots[0].energy_per_metre = 1.0;
+  dhrta_msgs::RechargePoint dock;
+  dock.name = "dock";
+  dock.rate = 10.0;
+  req.recharge_points = {dock};
+  dhrta_msgs::GoalAllocation::Response res;
+  dhrta::serveGoalAllocation(config, req, &res);
+  ASSERT_TRUE(res.success) << res.message;
+  EXPECT_EQ(res.allocations[0].recharges, 1);
+  EXPECT_NEAR(res.allocations[0].recharge_time, 8.0, 1e-9);
+  EXPECT_TRUE(res.allocations[0].energy_feasible);
+  EXPECT_NEAR(res.allocations[0].makespan, 128.0, 1e-9);
+
+  // 60 m out and back does not fit a 100-unit battery: infeasible, said so
+  req.goals = {goalMsg("far", "a", 60, 0)};
+  res = dhrta_msgs::GoalAllocation::Response();
+  dhrta::serveGoalAllocation(config, req, &res);
+  ASSERT_TRUE(res.success) << res.message;
+  EXPECT_FALSE(res.allocations[0].energy_feasible);
+
+  req.robots[0].energy_used = 150.0;
+  res = dhrta_msgs::GoalAllocation::Response();
+  dhrta::serveGoalAllocation(config, req, &res);
+  EXPECT_FALSE(res.success);
+  EXPECT_TRUE(contains(res.message, "energy_used")) << res.message;
 }
 
 int main(int argc, char** argv)

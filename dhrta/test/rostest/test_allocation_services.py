@@ -50,6 +50,14 @@ class AllocationServicesTest(unittest.TestCase):
         cls.rd = rospy.ServiceProxy("/dhrta/robots_distribution", RobotsDistribution)
         cls.ga = rospy.ServiceProxy("/dhrta/goal_allocation", GoalAllocation)
 
+    def test_launch_loads_the_yaml(self):
+        import yaml
+        with open(os.path.join(roslib.packages.get_pkg_dir(PKG), "config", "allocation.yaml")) as f:
+            expected = yaml.safe_load(f)
+        self.assertIn("gamma", expected)
+        for key, value in expected.items():
+            self.assertEqual(rospy.get_param("/dhrta/allocation/" + key), value, key)
+
     # -- the whole DHRTA ------------------------------------------------------
     def test_goal_allocation_forced_by_capabilities(self):
         robots, goals = mission()

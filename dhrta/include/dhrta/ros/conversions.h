@@ -8,6 +8,7 @@
 
 #include <dhrta_msgs/WaypointDistances.h>
 #include <dhrta_msgs/Goal.h>
+#include <dhrta_msgs/RechargePoint.h>
 #include <dhrta_msgs/GoalAllocation.h>
 #include <dhrta_msgs/Robot.h>
 #include <dhrta_msgs/RobotAllocationState.h>
@@ -22,12 +23,19 @@ namespace dhrta
 
 Point toCore(const geometry_msgs::Point& p);
 geometry_msgs::Point toMsg(const Point& p);
+/// \pre checkRobotMessages({msg}).ok (energy_used -> EnergyModel::initial)
 Robot toCore(const dhrta_msgs::Robot& msg);
+RechargePoint toCore(const dhrta_msgs::RechargePoint& msg);
 Goal toCore(const dhrta_msgs::Goal& msg);
 DistanceMatrix toCore(const dhrta_msgs::WaypointDistances& msg);
 
-/// The mission of a request: robots and goals in request order.
-Mission toMission(const std::vector<dhrta_msgs::Robot>& robots, const std::vector<dhrta_msgs::Goal>& goals);
+/// What the core cannot see once converted: energy_used must be finite and in
+/// [0, energy_capacity] for a robot with an energy model (capacity > 0).
+Status checkRobotMessages(const std::vector<dhrta_msgs::Robot>& robots);
+
+/// The mission of a request: robots, goals and recharge points in request order.
+Mission toMission(const std::vector<dhrta_msgs::Robot>& robots, const std::vector<dhrta_msgs::Goal>& goals,
+                  const std::vector<dhrta_msgs::RechargePoint>& recharge_points = {});
 
 /// Turn a request's initial state into the core's Goal Allocation state.
 /// Every robot starts at its start with zero makespan; a robot with an entry
