@@ -168,8 +168,11 @@ class _World:
                 self.til_preds.add(lit[0])
                 self.til_added.add(tuple(lit))
         self.by_pred: Dict[str, List[Tuple[str, ...]]] = {}
-        for f in self.facts | self.til_added:
+        self.by_arg: Dict[Tuple[str, int, str], List[Tuple[str, ...]]] = {}
+        for f in sorted(self.facts | self.til_added):
             self.by_pred.setdefault(f[0], []).append(f)
+            for i, v in enumerate(f[1:], start=1):
+                self.by_arg.setdefault((f[0], i, v), []).append(f)
         self.fluents = problem.fluents()
         self.obj_type = dict(domain.constants)
         self.obj_type.update(problem.objects)
@@ -204,6 +207,11 @@ class Analyzer:
         self.problem = problem
         self.world = _World(domain, problem)
         self.mover = _find_mover(domain)
+        self._adds: Dict[str, List[Tuple[Action, Tuple[str, ...]]]] = {}
+        for a in domain.actions:
+            for pos, lit in effect_literals(a.effect):
+                if pos:
+                    self._adds.setdefault(lit[0], []).append((a, lit))
         if robot_type:
             if robot_type != "object" and robot_type not in domain.types:
                 raise CapabilityError(f"robot type {robot_type!r} is not a type of domain {domain.name!r}")
@@ -217,6 +225,8 @@ class Analyzer:
             self.heuristic = "most common parameter type of goal-achieving actions"
         self.robots = self.world.objects_of(self.robot_type)
         self._memo: Dict[Tuple, bool] = {}
+        self._static_atoms: Dict[str, List[Tuple[str, ...]]] = {}
+        self._options: Dict[Tuple, List] = {}
 
     # -- robot type ---------------------------------------------------------
     def _robot_type_by_count(self) -> str:
@@ -249,13 +259,10 @@ class Analyzer:
 
     # -- achievers ----------------------------------------------------------
     def _achievers(self, atom: Tuple[str, ...], binding: Dict[str, str]):
-        for a in self.domain.actions:
-            for pos, lit in effect_literals(a.effect):
-                if not pos or lit[0] != atom[0]:
-                    continue
-                b = _unify(lit, atom, binding)
-                if b is not None:
-                    yield a, b
+        for a, lit in self._adds.get(atom[0], ()):
+            b = _unify(lit, atom, binding)
+            if b is not None:
+                yield a, b
 
     # -- binding search over static atoms -------------------------------------
     def solutions(self, a: Action, binding: Dict[str, str]) -> Iterable[Dict[str, str]]:
@@ -266,14 +273,17 @@ class Analyzer:
             t = a.param_type(v)
             if t is not None and not w.type_ok(o, t):
                 return
-        static_atoms = []
-        for c in conjuncts(a.condition):
-            c = strip_time(c)
-            for cc in conjuncts(c):
-                cc = strip_time(cc)
-                if (isinstance(cc, tuple) and cc and cc[0] in w.static_preds
-                        and cc[0] not in w.til_preds):
-                    static_atoms.append(cc)
+        static_atoms = self._static_atoms.get(a.name)
+        if static_atoms is None:
+            static_atoms = []
+            for c in conjuncts(a.condition):
+                c = strip_time(c)
+                for cc in conjuncts(c):
+                    cc = strip_time(cc)
+                    if (isinstance(cc, tuple) and cc and cc[0] in w.static_preds
+                            and cc[0] not in w.til_preds):
+                        static_atoms.append(cc)
+            self._static_atoms[a.name] = static_atoms
         count = [0]
 
         def rec(b, remaining):
@@ -287,7 +297,12 @@ class Analyzer:
             remaining = sorted(remaining, key=lambda x: -sum(1 for t in x[1:] if not is_var(t) or t in b))
             atom, rest = remaining[0], remaining[1:]
             g = substitute(atom, b)
-            for f in w.by_pred.get(atom[0], ()):
+            pool = w.by_pred.get(atom[0], ())
+            for i, t in enumerate(g[1:], start=1):
+                if not is_var(t):
+                    pool = w.by_arg.get((atom[0], i, t), ())
+                    break
+            for f in pool:
                 nb = _unify(g, f, b)
                 if nb is None:
                     continue
@@ -419,7 +434,13 @@ class Analyzer:
 
     # -- per robot ------------------------------------------------------------
     def options(self, robot: Optional[str], atom: Tuple[str, ...], depth: int):
-        """``(action, binding)`` by which ``robot`` may achieve ``atom``."""
+        """``(action, binding)`` by which ``robot`` may achieve ``atom`` (memoised)."""
+        key = (robot, atom, depth)
+        if key not in self._options:
+            self._options[key] = list(self._options_gen(robot, atom, depth))
+        return self._options[key]
+
+    def _options_gen(self, robot: Optional[str], atom: Tuple[str, ...], depth: int):
         for a, b in self._achievers(atom, {}):
             rp = self.robot_param(a)
             if rp is not None and robot is not None:
@@ -435,7 +456,7 @@ class Analyzer:
         key = (robot, atom, depth)
         if key not in self._memo:
             self._memo[key] = False  # cycle guard
-            self._memo[key] = any(True for _ in self.options(robot, atom, depth))
+            self._memo[key] = any(True for _ in self._options_gen(robot, atom, depth))
         return self._memo[key]
 
 
