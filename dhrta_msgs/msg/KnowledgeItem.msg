@@ -9,9 +9,9 @@ uint8 INEQUALITY = 4
 
 uint8 knowledge_type
 
-# Time (s, plan time from the knowledge base's time origin) at which this
-# knowledge becomes true; > 0 on a FACT or FUNCTION makes it a timed initial
-# literal / timed fluent.
+# Time at which this knowledge becomes true, in mission seconds since the
+# knowledge base's time origin (see its state/time service); > 0 on a FACT
+# makes it a timed initial literal, applied to the state when it falls due.
 float64 initial_time
 
 # The knowledge is explicitly false (a negative fact, a negative goal, a

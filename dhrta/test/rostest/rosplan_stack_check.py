@@ -19,7 +19,7 @@ import rospy
 import rostest
 import roslib.packages
 from dhrta_msgs.msg import ActionDispatch, ActionFeedback, CompletePlan, KnowledgeItem
-from dhrta_msgs.srv import (DispatchService, GetAttributeService, KnowledgeUpdateService,
+from dhrta_msgs.srv import (DispatchService, GetAttributeService, GetTimeService, KnowledgeUpdateService,
                             KnowledgeUpdateServiceRequest)
 from diagnostic_msgs.msg import KeyValue
 from std_msgs.msg import String
@@ -156,6 +156,24 @@ class RosplanStackTest(unittest.TestCase):
         r = upd(KnowledgeUpdateServiceRequest.ADD_KNOWLEDGE, k)
         self.assertFalse(r.success)
         self.assertIn("unknown object 'atlantis'", r.message)
+
+    def test_timed_literal_is_applied_when_due(self):
+        s = self.auv1
+        now = s.srv("knowledge_base/state/time", GetTimeService)().time
+        self.assertGreater(now, 0.0)
+        self.assertIn(("poi1",), s.facts("poi_available"))
+        upd = s.srv("knowledge_base/update", KnowledgeUpdateService)
+        k = KnowledgeItem(knowledge_type=KnowledgeItem.FACT, attribute_name="poi_available", is_negative=True,
+                          initial_time=now + 25.0, values=[KeyValue("poi", "poi1")])
+        r = upd(KnowledgeUpdateServiceRequest.ADD_KNOWLEDGE, k)
+        self.assertTrue(r.success, r.message)
+        timed = s.srv("knowledge_base/state/timed_knowledge", GetAttributeService)("poi_available").attributes
+        self.assertTrue(any(abs(t.initial_time - (now + 25.0)) < 1e-6 and t.is_negative for t in timed))
+        deadline = rospy.get_time() + 20.0
+        while ("poi1",) in s.facts("poi_available") and rospy.get_time() < deadline:
+            rospy.sleep(0.1)
+        self.assertNotIn(("poi1",), s.facts("poi_available"))
+        self.assertGreaterEqual(s.srv("knowledge_base/state/time", GetTimeService)().time, now + 25.0)
 
     def test_domain_error_is_fatal_at_start_and_names_the_line(self):
         exe = roslib.packages.find_node(PKG, "knowledge_base")

@@ -94,13 +94,19 @@ def _inside(data_path: str, path: str) -> str:
 @dataclass
 class KnowledgeBaseConfig:
     domain_path: str
-    problem_path: str = ""   # optional initial state
+    problem_path: str = ""    # optional initial state
+    time_origin: float = 0.0  # ROS time (s) of mission time 0; 0: when the node starts
+    speed_factor: float = 1.0  # mission seconds per ROS-clock second
+    til_rate: float = 10.0    # Hz at which due timed initial literals are applied
 
     @staticmethod
     def from_params(get: Getter) -> "KnowledgeBaseConfig":
         dom = _readable(_string(get, "domain_path", required=True), "domain_path")
         prob = _string(get, "problem_path", "")
-        return KnowledgeBaseConfig(dom, _readable(prob, "problem_path") if prob else "")
+        return KnowledgeBaseConfig(dom, _readable(prob, "problem_path") if prob else "",
+                                   time_origin=_number(get, "time_origin", 0.0, allow_zero=True),
+                                   speed_factor=_number(get, "speed_factor", 1.0),
+                                   til_rate=_number(get, "til_rate", 10.0))
 
 
 @dataclass

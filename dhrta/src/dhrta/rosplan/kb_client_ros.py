@@ -6,7 +6,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 import rospy
 from dhrta_msgs.srv import (GetAttributeService, GetDomainNameService, GetInstanceService, GetMetricService,
-                            KnowledgeUpdateServiceArray)
+                            GetTimeService, KnowledgeUpdateServiceArray)
 
 from ..pddl.sexpr import PddlError
 from .convert_ros import msg_to_knowledge
@@ -70,6 +70,10 @@ class KnowledgeBaseClient:
         except PddlError as exc:
             raise KnowledgeBaseUnavailable("bad metric from the knowledge base: %s" % exc) from exc
         return prob.metric
+
+    def time(self) -> float:
+        """The knowledge base's mission time (s)."""
+        return self._call("state/time", GetTimeService).time
 
     def domain_name(self) -> str:
         return self._call("domain/name", GetDomainNameService).domain_name

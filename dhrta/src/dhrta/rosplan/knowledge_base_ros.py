@@ -1,12 +1,17 @@
 """``knowledge_base`` node: the KnowledgeBase core behind ROSPlan's services.
 
 Parameters (private, read once): ``~domain_path`` (required), ``~problem_path``
-(optional initial state). A PDDL error in either file is a fatal start-up error
+(optional initial state), ``~time_origin`` (ROS time of mission time 0; default:
+when the node starts — a coordinator gives every AUV the same), ``~speed_factor``
+(mission seconds per ROS second), ``~til_rate`` (Hz). Timed initial literals
+(``initial_time`` in mission seconds) are applied to the state when they fall due.
+A PDDL error in either file is a fatal start-up error
 naming ``FILE:LINE:COL`` (the node exits with status 1).
 
 Services (in the node's namespace, e.g. ``/auv1/knowledge_base/update``):
 ``update``, ``update_array``, ``state/propositions``, ``state/functions``,
 ``state/goals``, ``state/timed_knowledge``, ``state/instances``, ``state/metric``,
+``state/time``,
 ``clear``, ``domain/name``, ``domain/types``, ``domain/predicates``,
 ``domain/functions``, ``domain/operators``.
 """
@@ -21,6 +26,7 @@ from dhrta_msgs.srv import (GetAttributeService, GetAttributeServiceResponse, Ge
                             GetDomainAttributeServiceResponse, GetDomainNameService, GetDomainNameServiceResponse,
                             GetDomainTypeService, GetDomainTypeServiceResponse, GetInstanceService,
                             GetInstanceServiceResponse, GetMetricService, GetMetricServiceResponse,
+                            GetTimeService, GetTimeServiceResponse,
                             KnowledgeUpdateService, KnowledgeUpdateServiceArray,
                             KnowledgeUpdateServiceArrayResponse, KnowledgeUpdateServiceResponse)
 from std_srvs.srv import Empty, EmptyResponse
@@ -35,10 +41,23 @@ from .kb import EXPRESSION, KnowledgeBase, KnowledgeError, Update
 class KnowledgeBaseNode:
     """ROS services over one KnowledgeBase (every call under one lock)."""
 
-    def __init__(self, kb: KnowledgeBase):
+    def __init__(self, kb: KnowledgeBase, cfg: KnowledgeBaseConfig):
         self.kb = kb
+        self.cfg = cfg
         self.lock = threading.Lock()
         self.services = []
+        self.timer = None
+        self.origin = cfg.time_origin
+
+    def mission_time(self) -> float:
+        return (rospy.get_time() - self.origin) * self.cfg.speed_factor
+
+    def on_tick(self, _event=None) -> None:
+        now = self.mission_time()
+        with self.lock:
+            n = self.kb.advance_time(now)
+        if n:
+            rospy.loginfo("%d timed initial literal(s) applied at mission time %.1f s", n, now)
 
     def advertise(self) -> None:
         s = self.services
@@ -53,6 +72,7 @@ class KnowledgeBaseNode:
                                lambda r: self._attributes(self.kb.timed_knowledge, r)))
         s.append(rospy.Service("~state/instances", GetInstanceService, self.on_instances))
         s.append(rospy.Service("~state/metric", GetMetricService, self.on_metric))
+        s.append(rospy.Service("~state/time", GetTimeService, lambda r: GetTimeServiceResponse(self.mission_time())))
         s.append(rospy.Service("~clear", Empty, self.on_clear))
         s.append(rospy.Service("~domain/name", GetDomainNameService,
                                lambda r: GetDomainNameServiceResponse(self.kb.domain.name)))
@@ -141,8 +161,12 @@ def main() -> None:
         sys.stderr.write("knowledge_base: %s\n" % exc)
         sys.stderr.flush()
         sys.exit(1)
-    node = KnowledgeBaseNode(kb)
+    node = KnowledgeBaseNode(kb, cfg)
+    if not cfg.time_origin:
+        node.origin = rospy.get_time()
+    node.on_tick()
     node.advertise()
+    node.timer = rospy.Timer(rospy.Duration(1.0 / cfg.til_rate), node.on_tick)
     rospy.loginfo("knowledge base of domain %s: %d instances, %d facts, %d function values, %d goals%s",
                   kb.domain.name, len(kb.state.instances), len(kb.state.facts), len(kb.state.fluents),
                   len(kb.state.goals), (" from " + cfg.problem_path) if cfg.problem_path else "")

@@ -44,7 +44,8 @@ class ProblemInterfaceNode:
             kb = self.kb
             state = state_from_items(kb.instances(), kb.propositions(), kb.functions(), kb.goals(),
                                      kb.timed_knowledge(), kb.metric())
-            problem = build_problem(kb.domain_name(), state, self.cfg.problem_name)
+            now = kb.time()  # timed initial literals are written relative to now
+            problem = build_problem(kb.domain_name(), state, self.cfg.problem_name, now=now)
             text = write_problem_file(problem, path)
         rospy.loginfo("problem %s written to %s (%d objects, %d init entries, %d goals)", problem.name, path,
                       len(problem.objects), len(problem.init), len(state.goals))
