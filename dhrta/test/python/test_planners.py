@@ -296,3 +296,55 @@ def test_interrupted_caller_kills_its_child_group(tmp_path):
         if driver.poll() is None:
             driver.kill()
             driver.wait()
+
+
+def _write(path, text, age_s=0.0):
+    with open(path, "w") as f:
+        f.write(text)
+    if age_s:
+        t = time.time() - age_s
+        os.utime(path, (t, t))
+    return str(path)
+
+
+def test_only_complete_numbered_plans_are_read_after_a_kill(tmp_path):
+    good = "; makespan = 20.000\n0.000: (navigate r1 w0 w1) [10.000]\n10.000: (take-image r1 w1) [10.000]\n"
+    better_but_cut = "; makespan = 15.000\n0.000: (navigate r1 w0 w1) [5.000]\n"  # the kill hit mid-write
+    f1 = _write(tmp_path / "k.plan.1", good)
+    f2 = _write(tmp_path / "k.plan.2", better_but_cut)
+    files = [(1, f1), (2, f2)]
+    now = time.time()
+    assert planners._best_plan(files, killed=True, killed_at=now)[-1].end == 20.0
+    # a file whose steps do not reach its stated makespan is never read
+    assert planners._best_plan(files, killed=False, killed_at=now)[-1].end == 20.0
+    # a complete last file (its steps reach its stated makespan) is read after a kill too
+    f3 = _write(tmp_path / "k.plan.3", "; makespan = 12.000\n0.000: (navigate r1 w0 w1) [12.000]\n")
+    assert planners._best_plan(files + [(3, f3)], killed=True, killed_at=now)[-1].end == 12.0
+    # without makespan headers: a planner that stopped by itself finished its files
+    n1 = _write(tmp_path / "n.1", "0.0: (navigate r1 w0 w1) [30.0]\n")
+    n2 = _write(tmp_path / "n.2", "0.0: (navigate r1 w0 w1) [25.0]\n")
+    assert planners._best_plan([(1, n1), (2, n2)], killed=False, killed_at=time.time())[-1].end == 25.0
+    # LPG files state no makespan: the last one counts only if it was not being written at the kill
+    l1 = _write(tmp_path / "l_1.SOL", "0.0: (navigate r1 w0 w1) [30.0]\n", age_s=5)
+    l2 = _write(tmp_path / "l_2.SOL", "0.0: (navigate r1 w0 w1) [25.0]\n")
+    assert planners._best_plan([(1, l1), (2, l2)], killed=True, killed_at=time.time())[-1].end == 30.0
+    assert planners._best_plan([(1, l1)], killed=True, killed_at=time.time())[-1].end == 30.0
+
+
+def test_kairos_is_reproducible_by_default(tmp_path):
+    a = make_planner("kairos-fast").solve(DOMAIN, os.path.join(DATA, "p_order.pddl"), str(tmp_path / "a"), 20.0)
+    b = make_planner("kairos-fast").solve(DOMAIN, os.path.join(DATA, "p_order.pddl"), str(tmp_path / "b"), 20.0)
+    assert a.status == b.status == "solved"
+    assert open(a.plan_file).read() == open(b.plan_file).read()
+
+
+def test_kairos_own_timeout_is_status_timeout(tmp_path):
+    repo = os.path.abspath(os.path.join(DATA, "..", "..", "..", "..", ".."))
+    domain = os.path.join(repo, "pddl", "dhrta_auv.pddl")
+    problem = os.path.join(repo, "pddl", "examples", "experiment1.pddl")
+    if not os.path.isfile(problem):
+        pytest.skip("pddl/examples/experiment1.pddl not present")
+    # lama finds no plan for this 17-goal problem in seconds (measured: none in 8 s)
+    res = KairosPlanner("kairos-lama", search="lama", anytime=False).solve(domain, problem, str(tmp_path), 1.0)
+    assert res.status == "timeout", res.message
+    assert res.plan_file is None and not (tmp_path / "plan.txt").exists()

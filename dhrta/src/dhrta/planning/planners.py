@@ -168,28 +168,27 @@ def _read_plan_file(path: str) -> Optional[List[TimedAction]]:
 def _complete(path: str, actions: List[TimedAction], is_last: bool, killed: bool, killed_at: float) -> bool:
     """Whether a plan file is known to be completely written.
 
-    A planner that stopped by itself finished every file. After a kill, a file
-    followed by a higher-numbered one is complete; the last one only when it
-    states its makespan and the steps read reach it (Kairos), or it had not
-    been touched for a while before the kill.
+    A file that states its makespan (Kairos: ``; makespan = X``) is complete
+    when its steps reach it. Otherwise: a planner that stopped by itself
+    finished every file, and after a kill a file followed by a higher-numbered
+    one is complete; the last one only if it had not been touched for a while
+    before the kill.
     """
-    if not killed or not is_last:
-        return True
     try:
         with open(path, "r", encoding="utf-8", errors="replace") as f:
             text = f.read()
         mtime = os.path.getmtime(path)
     except OSError:
         return False
-    if not text.endswith("\n"):
-        return False
     m = _MAKESPAN_HEADER.search(text)
     if m:
         try:
-            return abs(float(m.group(1)) - plan_makespan(actions)) < 1e-2
+            return abs(float(m.group(1)) - plan_makespan(actions)) < 1e-2 and text.endswith("\n")
         except ValueError:
             return False
-    return mtime < killed_at - 0.5
+    if not killed or not is_last:
+        return True
+    return text.endswith("\n") and mtime < killed_at - 0.5
 
 
 def _best_plan(files: List[Tuple[int, str]], killed: bool, killed_at: float) -> Optional[List[TimedAction]]:
