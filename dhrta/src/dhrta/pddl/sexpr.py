@@ -6,6 +6,7 @@ remembers where it came from), lists are :class:`SList`.
 """
 from __future__ import annotations
 
+import re
 from typing import List, Tuple, Union
 
 
@@ -48,36 +49,21 @@ class SList(list):
 SExpr = Union[Sym, SList]
 
 
+_TOKEN = re.compile(r";[^\n]*|\n|[()]|[^\s();]+")
+
+
 def tokenize(text: str, source: str = "<string>") -> List[Tuple[str, int, int]]:
     """Split ``text`` into ``(token, line, col)``; tokens are '(' ')' or lower-cased atoms."""
     tokens = []
-    line, col = 1, 1
-    i, n = 0, len(text)
-    while i < n:
-        c = text[i]
+    line, line_start = 1, 0
+    for m in _TOKEN.finditer(text):
+        tok = m.group()
+        c = tok[0]
         if c == "\n":
             line += 1
-            col = 1
-            i += 1
-            continue
-        if c in " \t\r\f\v":
-            i += 1
-            col += 1
-            continue
-        if c == ";":
-            while i < n and text[i] != "\n":
-                i += 1
-            continue
-        if c in "()":
-            tokens.append((c, line, col))
-            i += 1
-            col += 1
-            continue
-        start, scol = i, col
-        while i < n and text[i] not in " \t\r\n\f\v();":
-            i += 1
-            col += 1
-        tokens.append((text[start:i].lower(), line, scol))
+            line_start = m.end()
+        elif c != ";":
+            tokens.append((tok.lower() if c not in "()" else tok, line, m.start() - line_start + 1))
     return tokens
 
 
