@@ -186,3 +186,27 @@ def test_clear_empties_everything():
     kb = make_kb()
     kb.clear()
     assert not kb.propositions() and not kb.functions() and not kb.goals() and not kb.instances()
+
+
+def test_updates_from_problem_load_an_empty_kb_to_the_same_state():
+    from dhrta.rosplan.kb import updates_from_problem
+    kb = make_kb()
+    kb.update(ADD_KNOWLEDGE, Knowledge.fact("poi_available", ["poi1"], negative=True, time=100.0))
+    from dhrta.rosplan.problem_interface import build_problem
+    prob = build_problem(kb.domain.name, kb.state, "p")
+    fresh = KnowledgeBase(kb.domain)
+    ok, msg = fresh.update_array(updates_from_problem(kb.domain, prob))
+    assert ok, msg
+    assert fresh.state.instances == kb.state.instances
+    assert set(fresh.state.facts) == set(kb.state.facts)
+    assert fresh.state.fluents == kb.state.fluents
+    assert fresh.state.tils == kb.state.tils
+    assert fresh.state.goals == kb.state.goals
+    assert fresh.state.metric == kb.state.metric
+
+
+def test_knowledge_messages_round_trip():
+    convert = pytest.importorskip("dhrta.rosplan.convert_ros", reason="dhrta_msgs not built/sourced")
+    k = Knowledge.function("energy", ["auv1"], 12.5, op=DECREASE, keys=["auv"])
+    back = convert.msg_to_knowledge(convert.knowledge_to_msg(k))
+    assert back == k

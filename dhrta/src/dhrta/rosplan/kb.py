@@ -20,13 +20,12 @@ Field and code names mirror ROSPlan's KnowledgeItem / KnowledgeUpdateService.
 """
 from __future__ import annotations
 
-import copy
 import itertools
 import math
 from dataclasses import dataclass, field
-from typing import Dict, Iterable, List, Optional, Sequence, Tuple
+from typing import Dict, List, Optional, Sequence, Tuple
 
-from ..pddl.model import Domain, Problem, check_name, is_number, is_valid_name
+from ..pddl.model import Domain, Problem, is_number, is_valid_name
 
 # KnowledgeItem.knowledge_type
 INSTANCE, FACT, FUNCTION, EXPRESSION, INEQUALITY = 0, 1, 2, 3, 4
@@ -100,6 +99,11 @@ class State:
     tils: List[Tuple[float, object]] = field(default_factory=list)  # (time, atom | ("not", atom))
     goals: List[Tuple[bool, Atom]] = field(default_factory=list)    # (positive, atom)
     metric: Optional[object] = None                               # ("minimize", expr) or None
+
+    def copy(self) -> "State":
+        """An independent copy (the entries are immutable tuples)."""
+        return State(dict(self.instances), dict(self.facts), dict(self.fluents), list(self.tils),
+                     list(self.goals), self.metric)
 
 
 class StateView:
@@ -186,7 +190,7 @@ class KnowledgeBase(StateView):
 
     def update_array(self, updates: Sequence[Update]) -> Tuple[bool, str]:
         """Every update or none: ``(success, message)`` (message names the bad one)."""
-        saved = copy.deepcopy(self.state)
+        saved = self.state.copy()
         try:
             for i, u in enumerate(updates):
                 try:
@@ -610,9 +614,21 @@ def _item(domain: Domain, kind: int, atom: Atom) -> Knowledge:
     return Knowledge(kind, attribute_name=atom[0], values=list(zip(keys, atom[1:])))
 
 
-def check_problem_name(name: str) -> str:
-    return check_name(name, "problem name")
-
-
-def items_to_atoms(items: Iterable[Knowledge]) -> List[Atom]:
-    return [(k.attribute_name,) + k.args() for k in items]
+def updates_from_problem(domain: Domain, problem: Problem) -> List[Update]:
+    """The updates that load ``problem`` into an empty knowledge base over its
+    services (instances, facts, function values, TILs, goals, metric) — what a
+    coordinator sends to ``update_array`` after ``clear``."""
+    from ..pddl.writer import sexpr
+    kb = KnowledgeBase(domain)
+    kb.load_problem(problem)  # checks the goal form
+    out = [Update(ADD_KNOWLEDGE, Knowledge.instance(o, t)) for o, t in problem.objects.items()]
+    out += [Update(ADD_KNOWLEDGE, k) for k in kb.propositions()]
+    for k in kb.functions():
+        k.assign_op = ASSIGN
+        out.append(Update(ADD_KNOWLEDGE, k))
+    out += [Update(ADD_KNOWLEDGE, k) for k in kb.timed_knowledge()]
+    out += [Update(ADD_GOAL, k) for k in kb.goals()]
+    if problem.metric is not None:
+        out.append(Update(ADD_METRIC, Knowledge(EXPRESSION, attribute_name=problem.metric[0],
+                                                values=[("expression", sexpr(problem.metric[1]))])))
+    return out
