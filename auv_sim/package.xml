@@ -21,6 +21,8 @@
   <depend>tf2_ros</depend>
   <depend>rosgraph_msgs</depend>
   <depend>dhrta_msgs</depend>
+  <depend>actionlib</depend>
+  <depend>actionlib_msgs</depend>
   <depend>ompl</depend>
   <depend>yaml-cpp</depend>
   <build_depend>eigen</build_depend>
