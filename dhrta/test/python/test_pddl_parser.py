@@ -127,3 +127,12 @@ def test_writer_refuses_invalid_names():
     with pytest.raises(ValueError) as exc:
         write_problem(p)
     assert "not a valid PDDL identifier" in str(exc.value)
+
+
+def test_writer_refuses_invalid_names_in_facts_and_goals():
+    p = Problem(name="t", domain_name="d", objects={"o1": "thing"}, init=(("p", "o1;x"),), goal=("and",))
+    with pytest.raises(ValueError):
+        write_problem(p)
+    p = Problem(name="t", domain_name="d", objects={"o1": "thing"}, goal=("and", ("p", "o(1")))
+    with pytest.raises(ValueError):
+        write_problem(p)

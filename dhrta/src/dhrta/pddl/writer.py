@@ -103,6 +103,17 @@ def write_domain(dom: Domain) -> str:
     return "\n".join(lines) + "\n"
 
 
+_OPERATORS = {"=", "<", "<=", ">", ">=", "+", "-", "*", "/"}
+
+
+def _check_symbols(tree, what: str) -> None:
+    from .model import is_number, symbols_in
+    for sym in symbols_in(tree):
+        if sym in _OPERATORS or is_number(sym) or (is_var(sym) and check_name(sym[1:], what)):
+            continue
+        check_name(sym, what)
+
+
 def write_problem(prob: Problem) -> str:
     """Text of a problem (object names checked to be PDDL identifiers)."""
     check_name(prob.name, "problem name")
@@ -126,6 +137,8 @@ def write_problem(prob: Problem) -> str:
             line += " " + o
         lines.append(line + f" - {t}")
     lines.append("  )")
+    _check_symbols(prob.init, "name in :init")
+    _check_symbols(prob.goal, "name in :goal")
     lines.append("  (:init")
     for e in prob.init:
         lines.append("    " + pretty(e, 4))
