@@ -154,7 +154,7 @@ struct ImprovementStats
   double makespan_before = 0.0;  ///< estimated mission makespan before
   double makespan_after = 0.0;   ///< ... and after (never larger)
   int iterations = 0;            ///< accepted moves
-  int relocations = 0;           ///< goal moved to another robot / position
+  int relocations = 0;           ///< 1-3 consecutive goals moved to another robot, or one goal within a robot
   int swaps = 0;                 ///< goals exchanged between two robots
   int reversals = 0;             ///< 2-opt segment reversals within a robot
   bool local_optimum = false;    ///< stopped because no move improves
@@ -204,8 +204,9 @@ std::vector<RobotAllocation> initialState(const Mission& mission, const TravelTi
 /// is capable of and the goals unreachable for every capable robot.
 /// Incremental: only the assigned robot's costs are recomputed, so the travel
 /// function is called O(G^2 + G*R) times; a goal whose best robot was the one
-/// just assigned rescans its R cached costs (O(G R) comparisons per round in
-/// the worst case, cheap and rare).  Result identical to goalAllocationNaive().
+/// just assigned and got dearer rescans its R cached costs (contiguous, no
+/// travel calls; O(G R) comparisons per round in the worst case).  Result
+/// identical to goalAllocationNaive().
 Status goalAllocation(const Mission& mission, const AllocationConfig& config, const TravelTimeFn& travel,
                       std::vector<RobotAllocation>* state, std::vector<Unallocated>* unallocated);
 

@@ -48,25 +48,40 @@ public:
   double sumMakespan() const { return std::accumulate(mk_.begin(), mk_.end(), 0.0); }
   const std::vector<std::vector<std::size_t>>& routes() const { return routes_; }
 
+  /// First-improvement local search.  Source robots are visited cyclically,
+  /// starting with the largest makespan and continuing after the robot of the
+  /// last accepted move (re-scanning a failed prefix after every move would
+  /// cost a full pass); on each robot the neighbourhoods are tried in order:
+  /// relocate a segment, swap, or-opt, 2-opt.  Stops when a whole cycle finds
+  /// nothing (local optimum), at the iteration cap or at the time budget.
   void run(ImprovementStats* stats)
   {
-    while (stats->iterations < config_.improve_max_iterations)
+    const std::size_t nr = routes_.size();
+    prepareScan();
+    std::size_t cursor = order_.empty() ? 0 : order_[0];
+    std::size_t failed = 0;  // consecutive source robots without a move
+    while (stats->iterations < config_.improve_max_iterations && failed < nr && !out_of_time_)
     {
-      prepareScan();
+      const std::size_t a = cursor;
       int kind = 0;
-      if (relocateBetween())
+      if (relocateBetween(a))
         kind = 1;
-      else if (!out_of_time_ && swapBetween())
+      else if (!out_of_time_ && swapBetween(a))
         kind = 2;
-      else if (!out_of_time_ && moveWithin())
+      else if (!out_of_time_ && moveWithin(a))
         kind = 1;
-      else if (!out_of_time_ && reverseWithin())
+      else if (!out_of_time_ && reverseWithin(a))
         kind = 3;
       if (kind == 0)
       {
-        stats->local_optimum = !out_of_time_;
-        break;
+        if (!out_of_time_)
+        {
+          ++failed;
+          cursor = (cursor + 1) % nr;
+        }
+        continue;
       }
+      failed = 0;  // stay on robot a: it may have more
       ++stats->iterations;
       if (kind == 1)
         ++stats->relocations;
@@ -74,9 +89,9 @@ public:
         ++stats->swaps;
       else
         ++stats->reversals;
-      if (out_of_time_)
-        break;
+      prepareScan();
     }
+    stats->local_optimum = failed >= nr && !out_of_time_;
     stats->budget_exhausted = out_of_time_;
   }
 
@@ -207,9 +222,8 @@ private:
 
   /// Move a segment of 1..kMaxSegment consecutive goals from robot a to a
   /// robot b capable of all of them (any position, order kept).
-  bool relocateBetween()
+  bool relocateBetween(std::size_t a)
   {
-    for (std::size_t a : order_)
     {
       const std::vector<std::size_t>& ra = routes_[a];
       for (std::size_t i = 0; i < ra.size(); ++i)
@@ -273,9 +287,8 @@ private:
   }
 
   /// Exchange two goals between robots a and b (each capable of the other's).
-  bool swapBetween()
+  bool swapBetween(std::size_t a)
   {
-    for (std::size_t a : order_)
       for (std::size_t b = 0; b < routes_.size(); ++b)
       {
         if (b == a)
@@ -303,9 +316,8 @@ private:
   }
 
   /// Or-opt: move one goal to another position of the same robot.
-  bool moveWithin()
+  bool moveWithin(std::size_t a)
   {
-    for (std::size_t a : order_)
     {
       const std::vector<std::size_t>& ra = routes_[a];
       const std::size_t n = ra.size();
@@ -344,9 +356,8 @@ private:
 
   /// 2-opt: reverse the segment [i, j] (>= 3 goals) of one robot's order;
   /// travel may be asymmetric, so both directions of the inner edges are summed.
-  bool reverseWithin()
+  bool reverseWithin(std::size_t a)
   {
-    for (std::size_t a : order_)
     {
       const std::vector<std::size_t>& ra = routes_[a];
       const std::size_t n = ra.size();
