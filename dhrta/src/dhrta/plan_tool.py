@@ -23,7 +23,7 @@ from .allocation import AllocationError, build_mission, find_allocator, run_allo
 from .capabilities import (CapabilityError, infer_capabilities, infer_data, infer_energy,
                            robot_speeds)
 from .pddl import PddlError, read_domain, read_problem, write_problem
-from .pddl.model import Domain, Problem, check_name
+from .pddl.model import Domain, Problem, check_name, is_valid_name
 from .pddl.writer import atomic_write
 from .positions import (PositionError, distance_function, distance_matrix,
                         positions_from_distances, read_waypoints_csv)
@@ -166,6 +166,11 @@ class Run:
             self.problem = read_problem(a.problem, self.domain)
         except PddlError as exc:
             raise InputError(str(exc)) from exc
+        bad = [o for o in list(self.problem.objects) + [self.problem.name]
+               if not is_valid_name(o)]
+        if bad:
+            raise InputError(f"{a.problem}: name(s) {', '.join(map(repr, bad[:5]))} are not valid PDDL "
+                             "identifiers (a letter, then letters, digits, '-' or '_')")
         if a.timeout <= 0:
             raise InputError("--timeout must be > 0")
         if not 0.0 <= a.gamma <= 1.0:

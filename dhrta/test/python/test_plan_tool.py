@@ -50,6 +50,14 @@ def test_undefined_object_in_goal_is_bad_input(tmp_path):
     assert code == 2 and "undefined object 'poi9'" in err and f"{prob}:" in err
 
 
+def test_invalid_identifier_is_bad_input(tmp_path):
+    text = open(os.path.join(EX, "small.pddl")).read().replace("poi4", "poi4@x")
+    prob = tmp_path / "p.pddl"
+    prob.write_text(text)
+    code, _, err = run("--domain", DOMAIN, "--problem", str(prob), "--out", str(tmp_path / "o"))
+    assert code == 2 and "'poi4@x'" in err and "not valid PDDL identifiers" in err
+
+
 def test_unwritable_output_dir_is_checked_first(tmp_path):
     blocker = tmp_path / "file"
     blocker.write_text("not a directory")
