@@ -325,6 +325,8 @@ Status validate(const Mission& mission, const AllocationConfig& config)
     return Status::error("config: gamma must be in [0, 1] (got " + num(config.gamma) + ")");
   if (config.k < 0)
     return Status::error("config: k must be >= 0 (0 = number of robots), got " + std::to_string(config.k));
+  if (config.k > 1000000)
+    return Status::error("config: k must be <= 1000000, got " + std::to_string(config.k));
   if (config.kmeans_max_iterations < 1)
     return Status::error("config: kmeans_max_iterations must be >= 1");
   if (!(config.improve_time_budget_s >= 0.0))
