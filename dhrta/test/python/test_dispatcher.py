@@ -117,6 +117,8 @@ def test_failed_action_stops_dispatch_and_is_reported():
     assert "action 1 (valve_inspection auv1) failed: thruster" in res.message
     assert [i for _, i in w.sent] == [0, 1]
     assert d.state[2] == PENDING and d.state[3] == PENDING
+    # the failed action (started: ENABLED came) is released, nothing else
+    assert w.effects == [(0, "start"), (0, "end"), (1, "start"), (1, "failed")]
     # no more dispatch afterwards, whatever the time
     w.t += 1000.0
     assert d.step() == []
@@ -128,6 +130,7 @@ def test_precondition_false_is_a_failure_too():
     d.start()
     assert d.feedback(0, ACTION_PRECONDITION_FALSE)
     assert d.finished and not d.result.success and "precondition false" in d.result.message
+    assert w.effects == []  # never started: nothing to release
 
 
 def test_no_action_is_dispatched_twice_and_repeated_feedback_is_ignored():

@@ -210,3 +210,17 @@ def test_knowledge_messages_round_trip():
     k = Knowledge.function("energy", ["auv1"], 12.5, op=DECREASE, keys=["auv"])
     back = convert.msg_to_knowledge(convert.knowledge_to_msg(k))
     assert back == k
+
+
+def test_failed_action_releases_only_its_locks():
+    kb = make_kb()
+    nav = ["auv1", "start", "poi2"]
+    assert kb.apply_action("navigation", nav, "start", 127.3)[0]
+    energy = kb.value(("energy", "auv1"))
+    assert kb.apply_action("navigation", nav, "failed", 127.3)[0]
+    assert kb.holds(("available", "auv1"))           # re-added: deleted at start, added at end
+    assert not kb.holds(("at", "auv1", "start"))     # not re-added: the robot left
+    assert not kb.holds(("at", "auv1", "poi2"))
+    assert kb.value(("energy", "auv1")) == energy   # spent energy stays spent
+    ups = ground_effects(kb.domain, "take_image", ["auv1", "poi2", "camera_auv1"], "failed", 10, kb)
+    assert [(u.update_type, u.knowledge.attribute_name) for u in ups] == [(ADD_KNOWLEDGE, "available")]

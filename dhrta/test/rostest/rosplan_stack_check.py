@@ -20,7 +20,7 @@ import rostest
 import roslib.packages
 from dhrta_msgs.msg import ActionDispatch, ActionFeedback, CompletePlan, KnowledgeItem
 from dhrta_msgs.srv import (DispatchService, GetAttributeService, GetTimeService, KnowledgeUpdateService,
-                            KnowledgeUpdateServiceRequest)
+                            KnowledgeUpdateServiceRequest, PlanningService)
 from diagnostic_msgs.msg import KeyValue
 from std_msgs.msg import String
 from std_srvs.srv import Empty
@@ -71,8 +71,9 @@ class Stack:
         r = self.srv("knowledge_base/state/functions", GetAttributeService)(name)
         return {tuple(kv.value for kv in k.values): k.function_value for k in r.attributes}
 
-    def plan_and_dispatch(self, test):
-        """Generate, plan, parse, dispatch; returns (CompletePlan, dispatch response)."""
+    def plan_and_dispatch(self, test, first="navigation"):
+        """Generate, plan, parse, dispatch; returns (CompletePlan, dispatch response).
+        ``first``: the expected first action (None: any)."""
         problem = os.path.join(self.data, "problem.pddl")
         if os.path.exists(problem):
             os.remove(problem)
@@ -80,8 +81,7 @@ class Stack:
         test.assertTrue(os.path.isfile(problem), "no problem written to %s" % problem)
         text = open(problem).read()
         test.assertIn("(:domain dhrta_auv)", text)
-        test.assertIn("(at %s start)" % self.ns, text)
-        test.assertIn("(image_taken poi2)", text)
+        test.assertIn("(at %s " % self.ns, text)
         test.assertTrue(self.problems.wait_count(1))
         test.assertEqual(self.problems.msgs[-1].data, text)
         self.srv("planner_interface/planning_server", Empty)()
@@ -90,11 +90,11 @@ class Stack:
         self.srv("parsing_interface/parse_plan", Empty)()
         test.assertTrue(self.plans.wait_count(n_plans + 1), "no complete_plan published")
         plan = self.plans.msgs[-1]
-        test.assertGreaterEqual(len(plan.plan), 3)
-        first = plan.plan[0]
-        test.assertEqual(first.name, "navigation")
-        test.assertEqual([(kv.key, kv.value) for kv in first.parameters][:2],
-                         [("auv", self.ns), ("from", "start")])
+        test.assertGreaterEqual(len(plan.plan), 1)
+        if first == "navigation":
+            test.assertEqual(plan.plan[0].name, "navigation")
+            test.assertEqual([kv.key for kv in plan.plan[0].parameters], ["auv", "from", "to"])
+        test.assertEqual(plan.plan[0].parameters[0].value, self.ns)
         times = [a.dispatch_time for a in plan.plan]
         test.assertEqual(times, sorted(times))
         test.assertEqual([a.action_id for a in plan.plan], list(range(len(plan.plan))))
@@ -135,7 +135,7 @@ class RosplanStackTest(unittest.TestCase):
         self.assertFalse(again.success)
         self.assertEqual(len([m for m in s.dispatches.msgs if m.name != "cancel_action"]), len(plan.plan))
 
-    def test_failed_action_stops_dispatch(self):
+    def test_failed_action_stops_dispatch_then_replan_and_cancel(self):
         s = self.auv2
         plan, res = s.plan_and_dispatch(self)
         self.assertFalse(res.success)
@@ -147,7 +147,50 @@ class RosplanStackTest(unittest.TestCase):
         self.assertEqual(sent, [0, 1])
         # the first action (navigation to poi2) was achieved and its effects applied
         self.assertEqual(s.facts("at"), {("auv2", "poi2")})
-        self.assertEqual(s.facts("image_taken") & s.facts("structure_identified"), set())
+        self.assertEqual(s.facts("image_taken") | s.facts("structure_identified"), set())
+
+        # replanning from the state the KB now holds: the robot is at poi2 already
+        n_sent = len(s.dispatches.msgs)
+        plan, res = s.plan_and_dispatch(self, first=None)
+        self.assertTrue(res.success, res.message)
+        self.assertTrue(res.goal_achieved, res.message)
+        self.assertNotIn("navigation", [a.name for a in plan.plan])
+        self.assertEqual(len(s.dispatches.msgs) - n_sent, len(plan.plan))
+        self.assertEqual(s.facts("image_taken"), {("poi2",)})
+
+        # cancel: a new goal at poi1, cancelled once its first action is out
+        upd = s.srv("knowledge_base/update", KnowledgeUpdateService)
+        r = upd(KnowledgeUpdateServiceRequest.ADD_GOAL,
+                KnowledgeItem(knowledge_type=KnowledgeItem.FACT, attribute_name="valve_inspected",
+                              values=[KeyValue("poi", "poi1")]))
+        self.assertTrue(r.success, r.message)
+        n_sent = len(s.dispatches.msgs)
+        out = {}
+        worker = threading.Thread(target=lambda: out.update(res=s.plan_and_dispatch(self, first="navigation")))
+        worker.start()
+        self.assertTrue(s.dispatches.wait_count(n_sent + 1, timeout=TIMEOUT))
+        s.srv("plan_dispatcher/cancel_dispatch", Empty)()
+        worker.join(TIMEOUT)
+        self.assertFalse(worker.is_alive())
+        plan, res = out["res"]
+        self.assertFalse(res.success)
+        self.assertIn("cancel", res.message)
+        new = s.dispatches.msgs[n_sent:]
+        self.assertEqual([(m.name, m.action_id) for m in new], [("navigation", 0), ("cancel_action", 0)])
+        # the fake executor ignores cancels: its late ACHIEVED still reaches the KB
+        deadline = rospy.get_time() + 10.0
+        while s.facts("at") != {("auv2", "poi1")} and rospy.get_time() < deadline:
+            rospy.sleep(0.1)
+        self.assertEqual(s.facts("at"), {("auv2", "poi1")})
+        self.assertEqual(s.facts("valve_inspected"), set())
+
+    def test_planner_failure_is_reported_not_a_silent_success(self):
+        plan_srv = self.auv1.srv("planner_interface/planning_server_params", PlanningService)
+        problem = os.path.join(HERE, "..", "python", "data", "rosplan", "auv1_small.pddl")
+        r = plan_srv(domain_path="", problem_path=os.path.abspath(problem), data_path="",
+                     planner_command="no_such_planner_binary {domain} {problem}", use_problem_topic=False)
+        self.assertFalse(r.plan_found)
+        self.assertTrue(r.message)
 
     def test_bad_update_is_refused_with_a_message(self):
         upd = self.auv1.srv("knowledge_base/update", KnowledgeUpdateService)

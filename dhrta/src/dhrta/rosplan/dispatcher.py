@@ -20,7 +20,9 @@ that do not depend on it; they keep their plan times.
 Feedback (ROSPlan's ActionFeedback codes): ENABLED applies the action's ``at start``
 effects, ACHIEVED its ``at end`` effects (and the start ones if ENABLED never came)
 through the injected ``apply_effects`` — so the knowledge base learns what was
-executed. FAILED or PRECONDITION_FALSE (or an action running longer than
+executed; a failed action whose start effects were applied gets
+``apply_effects(action, "failed")`` (release its locks, see
+:func:`.kb.ground_effects`), so the robot can replan from the state it is in. FAILED or PRECONDITION_FALSE (or an action running longer than
 ``timeout_factor * duration + timeout_slack``, when set) ends the dispatch with a
 failure naming the action; nothing more is dispatched, actions still running keep
 being tracked (their effects still reach the knowledge base). No action is ever
@@ -75,8 +77,8 @@ class Dispatcher:
     :param plan: the actions (any order; ``action_id`` unique).
     :param clock: plan-time seconds, monotone (injected: tests pass a fake).
     :param send: called once per action when it is dispatched.
-    :param apply_effects: ``(action, "start"|"end") -> (ok, message)``; a failure
-        ends the dispatch as failed.
+    :param apply_effects: ``(action, "start"|"end"|"failed") -> (ok, message)``; a
+        failure at "start"/"end" ends the dispatch as failed.
     :param on_cancel: called for each running action when the dispatch is cancelled
         or an action timed out.
     :param robot_of: the robot an action belongs to (None: all actions one robot).
@@ -201,6 +203,7 @@ class Dispatcher:
                 if now - self.dispatched_at[a.action_id] > limit + _EPS:
                     self.state[a.action_id] = FAILED
                     self._on_cancel(a)
+                    self._release(a)
                     self._finish(DispatchResult(False, False, "action %d %s timed out after %.1f s (planned %.1f s)"
                                                 % (a.action_id, a.pddl(), now - self.dispatched_at[a.action_id],
                                                    a.duration), failed_action=a))
@@ -236,6 +239,7 @@ class Dispatcher:
             return True
         if status in (ACTION_FAILED, ACTION_PRECONDITION_FALSE):
             self.state[action_id] = FAILED
+            self._release(a)
             why = "failed" if status == ACTION_FAILED else "found its precondition false"
             self._finish(DispatchResult(False, False, "action %d %s %s%s" % (
                 action_id, a.pddl(), why, (": " + info) if info else ""), failed_action=a))
@@ -254,6 +258,13 @@ class Dispatcher:
             self._finish(DispatchResult(False, False, "the %s effects of action %d %s could not be applied: %s"
                                         % (when, a.action_id, a.pddl(), msg), failed_action=a))
         return ok
+
+    def _release(self, a: Dispatch) -> None:
+        """A failed action whose start effects were applied: undo its locks."""
+        if self.start_applied[a.action_id]:
+            ok, msg = self._effects(a, "failed")
+            if not ok:
+                self._log("could not release action %d %s: %s" % (a.action_id, a.pddl(), msg))
 
     # -- cancel / end --------------------------------------------------------------
     def running(self) -> List[Dispatch]:

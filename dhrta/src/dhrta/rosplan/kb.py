@@ -463,7 +463,7 @@ class KnowledgeBase(StateView):
 
     def apply_action(self, name: str, args: Sequence[str], when: str,
                      duration: float = 0.0) -> Tuple[bool, str]:
-        """Apply the ``when`` ("start" / "end") effects of a grounded action."""
+        """Apply the ``when`` ("start" / "end" / "failed") effects of a grounded action."""
         try:
             updates = ground_effects(self.domain, name, args, when, duration, self)
         except KnowledgeError as exc:
@@ -553,9 +553,23 @@ def ground_effects(domain: Domain, name: str, args: Sequence[str], when: str, du
     ``view`` before any change). A non-durative action has all its effects at
     "end". Raises KnowledgeError for an unknown action, a wrong arity or a
     function without a value.
+
+    ``when="failed"``: the action's start effects were applied and it failed; the
+    updates re-add every atom it deletes at start and adds back at end (a lock such
+    as ``available``: the action is over, so the robot is free again). Nothing else
+    is undone: energy spent stays spent, and where a failed navigation left the
+    robot is for its executor to tell the knowledge base.
     """
+    if when == "failed":
+        start = ground_effects(domain, name, args, "start", duration, view)
+        end = ground_effects(domain, name, args, "end", duration, view)
+        start_dels = [u.knowledge for u in start if u.update_type == REMOVE_KNOWLEDGE]
+        end_adds = {(u.knowledge.attribute_name,) + u.knowledge.args()
+                    for u in end if u.update_type == ADD_KNOWLEDGE and u.knowledge.knowledge_type == FACT}
+        return [Update(ADD_KNOWLEDGE, k) for k in start_dels
+                if (k.attribute_name,) + k.args() in end_adds]
     if when not in ("start", "end"):
-        raise ValueError(f"when must be 'start' or 'end', not {when!r}")
+        raise ValueError(f"when must be 'start', 'end' or 'failed', not {when!r}")
     act = domain.action(name)
     if act is None:
         raise KnowledgeError(f"unknown action {name!r}")

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import sys
 import threading
-from typing import List, Optional
+from typing import Dict, List, Optional
 
 import rospy
 from dhrta_msgs.msg import ActionDispatch, ActionFeedback, CompletePlan
@@ -57,9 +57,13 @@ class PlanDispatcherNode:
         self.lock = threading.RLock()           # guards the core
         self.plan_cond = threading.Condition()  # guards plan/fresh
         self.wake = threading.Event()
+        self.dispatching = threading.Lock()     # one dispatch_plan at a time
         self.plan: Optional[List[Dispatch]] = None
         self.fresh = False
         self.core: Optional[Dispatcher] = None
+        # earlier plans whose actions still run (after a failure or a cancel): their
+        # feedback still applies the effects to the KB
+        self.old: Dict[int, Dispatcher] = {}
         self.pub = None
         self.subs = []
         self.services = []
@@ -82,8 +86,13 @@ class PlanDispatcherNode:
         info = "; ".join("%s=%s" % (kv.key, kv.value) for kv in msg.information)
         with self.lock:
             core = self.core
+            if core is None or core.plan_id != msg.plan_id:
+                core = self.old.get(msg.plan_id)
             if core is None or not core.feedback(msg.action_id, msg.status, plan_id=msg.plan_id, info=info):
-                rospy.logdebug("feedback %d for action %d ignored", msg.status, msg.action_id)
+                rospy.logwarn("feedback %d for action %d of plan %d ignored", msg.status, msg.action_id,
+                              msg.plan_id)
+            elif core is not self.core and not core.running():
+                del self.old[core.plan_id]
         self.wake.set()
 
     def apply_effects(self, a: Dispatch, when: str):
@@ -124,6 +133,14 @@ class PlanDispatcherNode:
 
     # -- services --------------------------------------------------------------------
     def on_dispatch(self, _req):
+        if not self.dispatching.acquire(blocking=False):
+            return DispatchServiceResponse(success=False, goal_achieved=False, message="already dispatching")
+        try:
+            return self._dispatch()
+        finally:
+            self.dispatching.release()
+
+    def _dispatch(self):
         with self.plan_cond:
             if not self.fresh:
                 self.plan_cond.wait_for(lambda: self.fresh, timeout=self.cfg.wait_for_plan)
@@ -134,13 +151,12 @@ class PlanDispatcherNode:
                 return DispatchServiceResponse(success=False, goal_achieved=False, message=why)
             plan, self.fresh = self.plan, False
         with self.lock:
-            if self.core is not None and not self.core.finished:
-                return DispatchServiceResponse(success=False, goal_achieved=False, message="already dispatching")
-            self.core = Dispatcher(plan, self.clock, self.send, apply_effects=self.apply_effects,
-                                   on_cancel=self.send_cancel, robot_of=self.robot_of, goal_check=self.goal_check,
-                                   timeout_factor=self.cfg.timeout_factor, timeout_slack=self.cfg.timeout_slack,
-                                   log=rospy.logdebug)
-            core = self.core
+            if self.core is not None and self.core.running():
+                self.old[self.core.plan_id] = self.core
+            self.core = core = Dispatcher(
+                plan, self.clock, self.send, apply_effects=self.apply_effects, on_cancel=self.send_cancel,
+                robot_of=self.robot_of, goal_check=self.goal_check, timeout_factor=self.cfg.timeout_factor,
+                timeout_slack=self.cfg.timeout_slack, log=rospy.logdebug)
             rospy.loginfo("dispatching plan %d: %d actions", core.plan_id, len(plan))
             core.start()
         while True:
