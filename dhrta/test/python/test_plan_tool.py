@@ -148,3 +148,51 @@ def test_time_windows_pass_through_dhrta_mode(tmp_path):
     steps = [a for a in parse_plan((tmp_path / "o" / "plan.txt").read_text()) if a.name == "take_image"
              and a.args[1] == "poi5"]
     assert steps and 600 <= steps[0].start and steps[0].end <= 1400
+
+
+class _Flaky:
+    """The real kairos-fast planner, failing on the calls listed."""
+
+    def __init__(self, fail_calls):
+        from dhrta.planning import make_planner
+        self.real = make_planner("kairos-fast")
+        self.name = "flaky"
+        self.fail_calls = set(fail_calls)
+        self.calls = []
+
+    def solve(self, domain, problem, out_dir, timeout_s):
+        from dhrta.planning.planners import PlanResult
+        self.calls.append(problem)
+        if len(self.calls) in self.fail_calls:
+            return PlanResult("unsolvable", planner=self.name, message="refused")
+        return self.real.solve(domain, problem, out_dir, timeout_s)
+
+
+@pytest.mark.parametrize("fail_calls,expect_calls", [((), 3), ((2,), 4), ((2, 3), 4)])
+def test_sequenced_keeps_order_and_recovers_from_failed_batches(tmp_path, fail_calls, expect_calls):
+    from dhrta.capabilities import infer_capabilities
+    from dhrta.pddl import read_domain, read_problem, write_problem
+    from dhrta.planning import PlanJob
+    from dhrta.split import robot_problem
+    d = read_domain(DOMAIN)
+    p = read_problem(os.path.join(EX, "small.pddl"), d)
+    caps = infer_capabilities(d, p)
+    goals = [("image_taken", "poi2"), ("valve_inspected", "poi1"), ("valve_turned", "poi1")]
+    rp = robot_problem(d, p, "auv1", caps.robots, goals)
+    path = tmp_path / "problem.pddl"
+    path.write_text(write_problem(rp))
+    planner = _Flaky(fail_calls)
+    res = plan_tool.plan_sequenced(PlanJob("auv1", DOMAIN, str(path), str(tmp_path)), rp, d, planner, 60.0)
+    assert res.solved, res.message
+    assert validate_plan(DOMAIN, str(path), str(tmp_path / "plan.txt")).valid
+    done = [a for a in res.actions if a.name in ("take_image", "valve_inspection", "turn_valve")]
+    assert len(planner.calls) == expect_calls
+    if not fail_calls:
+        # one goal per call, in the listed order
+        assert [a.name for a in done] == ["take_image", "valve_inspection", "turn_valve"]
+    elif fail_calls == (2,):
+        # batch 2 failed: retried together with batch 1 from the start, then batch 3
+        assert planner.calls[-1] != str(path) and [a.name for a in done][-1] == "turn_valve"
+    else:
+        # the retry failed too: all goals planned at once from the initial state
+        assert planner.calls[-1] == str(path)
