@@ -358,7 +358,9 @@ class Run:
             results = plan_sequenced_many(jobs, {r: problems[r][0] for r in problems}, dom,
                                           self.planner, args.timeout, batch=max(1, args.batch),
                                           log=self.log, pruning=pruning,
-                                          also_whole=args.strategy == "best")
+                                          also_whole=args.strategy == "best",
+                                          targets={r: ra.makespan for r, ra in alloc.robots.items()
+                                                   if ra.makespan > 0})
         else:
             results = plan_many(jobs, self.planner, args.timeout)
         planning = time.monotonic() - t_plan
@@ -507,7 +509,7 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
                       message=f"sequenced: {calls} planner calls")
 
 
-def _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning):
+def _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning, target=None):
     from .planning import format_plan
     t0 = time.monotonic()
     wdir = os.path.join(job.out_dir, "whole")
@@ -518,7 +520,8 @@ def _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning
         atomic_write(plan_file, format_plan(whole.actions))  # nothing planned is lost
     left = timeout_s - (time.monotonic() - t0)
     seq = None
-    if left > 0.1:
+    good_enough = whole.solved and target is not None and whole.makespan <= target * 1.001 + 1e-6
+    if left > 0.1 and not good_enough:
         sjob = type(job)(job.name, job.domain, job.problem, os.path.join(job.out_dir, "seq"))
         os.makedirs(sjob.out_dir, exist_ok=True)
         seq = plan_sequenced(sjob, rproblem, domain, planner, left, batch, log, pruning)
@@ -540,11 +543,14 @@ def _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning
 
 def plan_sequenced_many(jobs, problems: Dict[str, Problem], domain: Domain, planner,
                         timeout_s: float, batch: int = 1, log=None, workers: Optional[int] = None,
-                        pruning=None, also_whole: bool = False):
+                        pruning=None, also_whole: bool = False,
+                        targets: Optional[Dict[str, float]] = None):
     """:func:`plan_sequenced` for every job, in a pool sized to the cores.  With
     ``also_whole`` each robot is first planned in one call (half the budget at
     most, the plan written at once), then sequenced with the rest of the budget,
-    and the plan with the smaller makespan is kept."""
+    and the plan with the smaller makespan is kept; the sequenced run is skipped
+    when the one-call plan is already as short as ``targets[robot]`` (the
+    allocation's estimate of that robot's makespan)."""
     from concurrent.futures import ThreadPoolExecutor
     from .planning.planners import PlanResult
 
@@ -553,7 +559,8 @@ def plan_sequenced_many(jobs, problems: Dict[str, Problem], domain: Domain, plan
         try:
             if not also_whole:
                 return plan_sequenced(job, problems[job.name], domain, planner, timeout_s, batch, log, pruning)
-            return _best_of_both(job, problems[job.name], domain, planner, timeout_s, batch, log, pruning)
+            return _best_of_both(job, problems[job.name], domain, planner, timeout_s, batch, log, pruning,
+                                 (targets or {}).get(job.name))
         except Exception as exc:  # one robot's failure must not lose the others
             return PlanResult("error", time_s=time.monotonic() - t0, planner=getattr(planner, "name", "?"),
                               message=f"{type(exc).__name__}: {exc}")
