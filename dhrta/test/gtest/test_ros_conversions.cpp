@@ -335,6 +335,41 @@ TEST(Handlers, CapabilitiesForceTheAllocation)
   EXPECT_LE(res.makespan, res.makespan_before_improvement + 1e-9);
 }
 
+TEST(Handlers, GoalUnreachableForEveryRobotIsReportedNotDropped)
+{
+  const dhrta::AllocationConfig config;
+  dhrta_msgs::GoalAllocation::Request req;
+  req.robots = {robotMsg("auv1", "a", 0, 0), robotMsg("auv2", "a", 5, 0)};
+  req.robots[0].start_waypoint = "s1";
+  req.robots[1].start_waypoint = "s2";
+  req.goals = {goalMsg("g1", "a", 1, 0), goalMsg("walled", "a", 2, 0)};
+  req.distances.names = {"s1", "s2", "wp_g1", "wp_walled"};
+  req.distances.metres = {0, 5, 1, -1,  //
+                          5, 0, 4, -1,  //
+                          1, 4, 0, -1,  //
+                          -1, -1, -1, 0};
+  for (bool ga_only : {false, true})
+  {
+    if (ga_only)  // GA from auv1 at its start waypoint
+    {
+      dhrta_msgs::RobotAllocationState at_start;
+      at_start.robot = "auv1";
+      at_start.waypoint = "s1";
+      req.initial_state = {at_start};
+    }
+    dhrta_msgs::GoalAllocation::Response res;
+    dhrta::serveGoalAllocation(config, req, &res);
+    ASSERT_TRUE(res.success) << res.message;
+    ASSERT_EQ(res.unallocated.size(), 1u) << "ga_only " << ga_only;
+    EXPECT_EQ(res.unallocated[0].goal, "walled");
+    EXPECT_FALSE(res.unallocated[0].reason.empty());
+    std::vector<std::string> all;
+    for (const auto& a : res.allocations)
+      all.insert(all.end(), a.goals.begin(), a.goals.end());
+    EXPECT_EQ(all, (std::vector<std::string>{"g1"})) << "ga_only " << ga_only;
+  }
+}
+
 TEST(Handlers, EnergyModelReachesTheEstimate)
 {
   const dhrta::AllocationConfig config;
