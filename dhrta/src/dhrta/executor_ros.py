@@ -1,0 +1,306 @@
+"""``action_executor`` node: runs one AUV's dispatched PDDL actions in auv_sim.
+
+Core (no ROS): :mod:`dhrta.executor` (action -> simulator request table, config).
+
+Runs in the AUV's namespace (``/auv1/action_executor``). Parameters (private, read
+once): ``~mission`` (or ``/mission_file``; the mission YAML with the waypoints),
+``~robot`` (default: the last namespace component), ``~action_map`` (rules merged
+over the defaults for pddl/dhrta_auv.pddl, see :mod:`dhrta.executor`),
+``~dispatch_topic`` / ``~feedback_topic`` (default
+``plan_dispatcher/action_dispatch`` / ``plan_dispatcher/action_feedback``, relative
+to the namespace), ``~plan_path_service`` (``/navigation/plan_path``),
+``~speed_factor`` (sim s per wall s, to bound waits), ``~timeout_factor``,
+``~timeout_slack``, ``~server_timeout`` (wall s), ``~plan_time_budget``,
+``~acceptance_radius``.
+
+Feedback: ACTION_ENABLED once the simulator runs the task, ACTION_ACHIEVED when it
+succeeded, ACTION_FAILED with ``information`` ``reason=...`` (simulator refusal or
+abort, unreachable waypoint, unknown action, timeout, cancel). Actions of another
+robot are ignored; a (plan_id, action_id) runs at most once. Actions run one after
+another on a worker thread (a vehicle does one thing at a time; a newer action
+preempts the running one), so the ROS callbacks never block; every wait is
+bounded by wall time.
+"""
+from __future__ import annotations
+
+import math
+import queue
+import sys
+import threading
+import time
+from typing import Optional
+
+import actionlib
+import rospy
+from actionlib_msgs.msg import GoalStatus
+from diagnostic_msgs.msg import KeyValue
+from dhrta_msgs.msg import (ActionDispatch, ActionFeedback, FollowPathAction, FollowPathGoal, PerformActionAction,
+                            PerformActionGoal)
+from dhrta_msgs.srv import PlanPath, PlanPathRequest
+from geometry_msgs.msg import Pose
+from nav_msgs.msg import Odometry
+
+from .executor import (ActionTable, DispatchLedger, ExecutorConfig, MappingError, NavigateRequest, feedback_info,
+                       goal_yaw, load_mission_waypoints, wall_bound, yaw_of_quaternion)
+
+POLL = 0.02  # wall s
+STATE_NAMES = {getattr(GoalStatus, n): n.lower() for n in ("PENDING", "ACTIVE", "PREEMPTED", "SUCCEEDED", "ABORTED",
+                                                           "REJECTED", "PREEMPTING", "RECALLING", "RECALLED", "LOST")}
+
+
+class Job:
+    def __init__(self, msg: ActionDispatch):
+        self.msg = msg
+        self.key = (msg.plan_id, msg.action_id)
+        self.stop = threading.Event()
+        self.stop_reason = ""
+        self.enabled = False
+
+    def cancel(self, reason: str) -> None:
+        if not self.stop.is_set():
+            self.stop_reason = reason
+            self.stop.set()
+
+    def describe(self) -> str:
+        return "%d/%d %s(%s)" % (self.msg.plan_id, self.msg.action_id, self.msg.name,
+                                 " ".join(kv.value for kv in self.msg.parameters))
+
+
+class ActionExecutorNode:
+    def __init__(self, cfg: ExecutorConfig, table: ActionTable):
+        self.cfg = cfg
+        self.table = table
+        self.ledger = DispatchLedger()
+        self.lock = threading.Lock()
+        self.jobs: "queue.Queue[Optional[Job]]" = queue.Queue()
+        self.current: Optional[Job] = None
+        self.queued = {}
+        self.pose: Optional[Odometry] = None
+        self.pub = None
+        self.sub = None
+        self.pose_sub = None
+        self.follow = None
+        self.perform = None
+        self.worker = None
+
+    # -- set-up --------------------------------------------------------------------
+    def start(self) -> None:
+        self.pub = rospy.Publisher(self.cfg.feedback_topic, ActionFeedback, queue_size=100)
+        self.follow = actionlib.SimpleActionClient(self.cfg.follow_path_action, FollowPathAction)
+        self.perform = actionlib.SimpleActionClient(self.cfg.perform_action_action, PerformActionAction)
+        self.pose_sub = rospy.Subscriber(self.cfg.pose_topic, Odometry, self.on_pose, queue_size=1)
+        self.worker = threading.Thread(target=self.work, name="action_executor", daemon=True)
+        self.worker.start()
+        self.sub = rospy.Subscriber(self.cfg.dispatch_topic, ActionDispatch, self.on_dispatch, queue_size=100)
+        rospy.on_shutdown(self.shutdown)
+
+    def shutdown(self) -> None:
+        with self.lock:
+            if self.current is not None:
+                self.current.cancel("executor shutting down")
+        self.jobs.put(None)
+
+    # -- inputs (never block) ----------------------------------------------------------
+    def on_pose(self, msg: Odometry) -> None:
+        self.pose = msg
+
+    def on_dispatch(self, msg: ActionDispatch) -> None:
+        params = [(kv.key, kv.value) for kv in msg.parameters]
+        if msg.name == "cancel_action":
+            self.on_cancel(msg)
+            return
+        robot = self.table.robot_of(msg.name, params)
+        if robot is None:
+            # unknown action (or no robot parameter): ours if it names us anywhere
+            if self.cfg.robot not in [v for _, v in params]:
+                rospy.logdebug("ignoring %s: not for %s", msg.name, self.cfg.robot)
+                return
+        elif robot != self.cfg.robot:
+            rospy.logdebug("ignoring %s for %s", msg.name, robot)
+            return
+        with self.lock:
+            if not self.ledger.accept(msg.plan_id, msg.action_id):
+                rospy.logwarn("action %d of plan %d (%s) was dispatched before: not executed again",
+                              msg.action_id, msg.plan_id, msg.name)
+                return
+            job = Job(msg)
+            if self.current is not None:
+                self.current.cancel("preempted by action %d of plan %d (%s)" % (msg.action_id, msg.plan_id,
+                                                                                 msg.name))
+            self.queued[job.key] = job
+        self.jobs.put(job)
+
+    def on_cancel(self, msg: ActionDispatch) -> None:
+        key = (msg.plan_id, msg.action_id)
+        with self.lock:
+            job = self.current if self.current is not None and self.current.key == key else self.queued.get(key)
+            if job is not None:
+                job.cancel("cancelled by the dispatcher")
+                rospy.loginfo("cancel %s", job.describe())
+
+    # -- feedback ----------------------------------------------------------------------
+    def feedback(self, job: Job, status: int, info=()) -> None:
+        self.pub.publish(ActionFeedback(action_id=job.msg.action_id, plan_id=job.msg.plan_id, status=status,
+                                        information=[KeyValue(key=k, value=v) for k, v in info]))
+
+    def enable(self, job: Job) -> None:
+        if not job.enabled:
+            job.enabled = True
+            self.feedback(job, ActionFeedback.ACTION_ENABLED)
+
+    def fail(self, job: Job, reason: str, request=None) -> None:
+        rospy.logwarn("action %s failed: %s", job.describe(), reason)
+        self.feedback(job, ActionFeedback.ACTION_FAILED, feedback_info(reason, request))
+
+    def achieve(self, job: Job, message: str, request=None) -> None:
+        self.enable(job)
+        rospy.loginfo("action %s achieved: %s", job.describe(), message)
+        self.feedback(job, ActionFeedback.ACTION_ACHIEVED, feedback_info("", request, [("result", message)]))
+
+    # -- worker ------------------------------------------------------------------------
+    def work(self) -> None:
+        while True:
+            job = self.jobs.get()
+            if job is None:
+                return
+            with self.lock:
+                self.queued.pop(job.key, None)
+                self.current = job
+            try:
+                self.run(job)
+            except Exception as exc:  # a bug must not kill the worker: report the action failed
+                rospy.logerr("action %s: executor error: %r", job.describe(), exc)
+                self.fail(job, "executor error: %r" % (exc,))
+            finally:
+                with self.lock:
+                    self.current = None
+
+    def run(self, job: Job) -> None:
+        if job.stop.is_set():
+            self.fail(job, job.stop_reason)
+            return
+        m = job.msg
+        try:
+            req = self.table.request(m.name, [(kv.key, kv.value) for kv in m.parameters], m.duration)
+        except MappingError as exc:
+            self.fail(job, str(exc))
+            return
+        rospy.loginfo("execute %s -> %s", job.describe(), req)
+        if isinstance(req, NavigateRequest):
+            self.navigate(job, req)
+        else:
+            goal = PerformActionGoal(action_type=req.action_type, target=req.target, argument=req.argument,
+                                     duration=req.duration)
+            # recharge until full (duration 0): no planned time to bound it by; the domain's 60 s
+            expected = req.duration if req.duration > 0 else max(float(m.duration), 60.0)
+            self.drive(job, req, self.perform, self.cfg.perform_action_action, goal, expected)
+
+    def wait_pose(self, job: Job) -> Optional[Odometry]:
+        deadline = time.monotonic() + self.cfg.server_timeout
+        while self.pose is None and time.monotonic() < deadline and not job.stop.is_set() \
+                and not rospy.is_shutdown():
+            time.sleep(POLL)
+        return self.pose
+
+    def navigate(self, job: Job, req: NavigateRequest) -> None:
+        odom = self.wait_pose(job)
+        if job.stop.is_set():
+            self.fail(job, job.stop_reason, req)
+            return
+        if odom is None:
+            self.fail(job, "no pose of %s on %s within %.0f s" % (self.cfg.robot, self.cfg.pose_topic,
+                                                                   self.cfg.server_timeout), req)
+            return
+        start = odom.pose.pose
+        q = start.orientation
+        yaw = goal_yaw((start.position.x, start.position.y, start.position.z), req.position,
+                       yaw_of_quaternion(q.x, q.y, q.z, q.w))
+        goal = Pose()
+        goal.position.x, goal.position.y, goal.position.z = req.position
+        goal.orientation.z, goal.orientation.w = math.sin(yaw / 2.0), math.cos(yaw / 2.0)
+        try:
+            rospy.wait_for_service(self.cfg.plan_path_service, timeout=self.cfg.server_timeout)  # wall time
+            res = rospy.ServiceProxy(self.cfg.plan_path_service, PlanPath)(PlanPathRequest(
+                vehicle=self.cfg.robot, start=start, goal=goal, time_budget=self.cfg.plan_time_budget))
+        except rospy.ROSException as exc:
+            self.fail(job, "navigation service %s unavailable: %s" % (self.cfg.plan_path_service, exc), req)
+            return
+        except rospy.ServiceException as exc:
+            self.fail(job, "navigation service %s failed: %s" % (self.cfg.plan_path_service, exc), req)
+            return
+        if not res.success:
+            self.fail(job, "no path to %s: %s" % (req.destination, res.message), req)
+            return
+        if job.stop.is_set():
+            self.fail(job, job.stop_reason, req)
+            return
+        expected = max(req.planned_duration, res.duration if res.duration > 0 else 0.0)
+        self.drive(job, req, self.follow, self.cfg.follow_path_action,
+                   FollowPathGoal(path=res.path, acceptance_radius=self.cfg.acceptance_radius), expected)
+
+    def wait_server(self, client, name: str) -> bool:
+        deadline = time.monotonic() + self.cfg.server_timeout
+        # a sim-time timeout may pass in ms (fast simulator): poll, bounded by wall time
+        while not rospy.is_shutdown():
+            if client.wait_for_server(rospy.Duration(0.01)):
+                return True
+            if time.monotonic() >= deadline:
+                return False
+            time.sleep(POLL)
+        return False
+
+    def drive(self, job: Job, req, client, name: str, goal, expected: float) -> None:
+        if not self.wait_server(client, name):
+            self.fail(job, "simulator action server %s not available within %.0f s" % (name, self.cfg.server_timeout),
+                      req)
+            return
+        done = threading.Event()
+        out = {}
+
+        def on_active():
+            self.enable(job)
+
+        def on_done(state, result):
+            out["state"], out["result"] = state, result
+            done.set()
+
+        client.send_goal(goal, done_cb=on_done, active_cb=on_active)
+        bound = wall_bound(expected, self.cfg.speed_factor, self.cfg.timeout_factor, self.cfg.timeout_slack)
+        deadline = time.monotonic() + bound
+        why = ""
+        while not done.wait(POLL):
+            if job.stop.is_set():
+                why = job.stop_reason
+            elif rospy.is_shutdown():
+                why = "executor shutting down"
+            elif time.monotonic() >= deadline:
+                why = "no result from %s within %.1f s (wall)" % (name, bound)
+            if why:
+                client.cancel_goal()
+                done.wait(min(5.0, self.cfg.server_timeout))
+                self.fail(job, why, req)
+                return
+        state, result = out["state"], out.get("result")
+        if state == GoalStatus.SUCCEEDED and result is not None and result.success:
+            self.achieve(job, result.message, req)
+            return
+        msg = (result.message if result is not None and result.message else
+               "goal %s by the simulator" % STATE_NAMES.get(state, str(state)))
+        self.fail(job, "%s: %s" % (name.rsplit("/", 1)[-1], msg), req)
+
+
+def main() -> None:
+    rospy.init_node("action_executor")
+    try:
+        cfg = ExecutorConfig.from_params(lambda n, d: rospy.get_param("~" + n, d), rospy.get_namespace(),
+                                         rospy.get_param)
+        table = ActionTable.from_config(cfg.action_map, load_mission_waypoints(cfg.mission))
+    except MappingError as exc:
+        rospy.logfatal("action_executor: %s", exc)
+        sys.stderr.write("action_executor: %s\n" % exc)
+        sys.exit(1)
+    node = ActionExecutorNode(cfg, table)
+    node.start()
+    rospy.loginfo("action executor of %s: dispatches on %s, %d waypoints, actions %s", cfg.robot,
+                  node.sub.resolved_name, len(table.waypoints), ", ".join(sorted(table.rules)))
+    rospy.spin()
