@@ -69,7 +69,7 @@ goals:
 
 settings:
   gamma: 0.45                 # Eq. 5 weight (the paper's value)
-  k: 0                        # RD regions; 0 = number of robots (the paper's choice)
+  k: 0                        # RD regions; 0 = number of robots (the paper's choice); --k 5 = one per BOP
   seed: 1                     # k-means++ seed
   improve: true               # our improvement phase (never worsens the estimate)
   improve_time_budget_s: 0.05

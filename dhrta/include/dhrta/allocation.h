@@ -102,6 +102,10 @@ struct AllocationConfig
   int k = 0;                       ///< number of RD regions; 0 = number of robots
   unsigned seed = 1;               ///< k-means++ seed (fixed: results are reproducible)
   int kmeans_max_iterations = 100;
+  /// k-means runs from successive k-means++ seedings of the same RNG stream;
+  /// the one with the least within-region sum of squares wins (ties: the
+  /// earliest).  0 = auto: 10 when G*k <= 2e4, 3 when <= 2e5, else 1.
+  int kmeans_restarts = 0;
   bool improve = true;             ///< run the improvement phase after GA
   double improve_time_budget_s = 0.05;  ///< wall-clock budget of the improvement phase
   /// Cap on accepted improvement moves: the phase stops at a local optimum or
@@ -227,7 +231,8 @@ struct KMeansResult
 {
   std::vector<Point> centroids;  ///< k entries (a region with no goal keeps its seed position)
   std::vector<int> labels;       ///< per point: index of its centroid
-  int iterations = 0;            ///< Lloyd iterations run
+  int iterations = 0;            ///< Lloyd iterations run (of the chosen restart)
+  double inertia = 0.0;          ///< within-region sum of squared distances
 };
 
 /// k-means (Lloyd, as used by RD, paper Eq. 1) with k-means++ seeding from a
@@ -236,8 +241,10 @@ struct KMeansResult
 /// the point farthest from its centroid (taken from a cluster with more than
 /// one point); when there are fewer distinct points than k, the surplus
 /// centroids duplicate the first centroid and stay empty (RD gives them
-/// weight 0).  \pre k >= 1, points not empty.
-KMeansResult kmeans(const std::vector<Point>& points, int k, unsigned seed, int max_iterations = 100);
+/// weight 0).  With restarts > 1 the seeding + Lloyd run is repeated on the
+/// same RNG stream and the least-inertia result kept.  \pre k >= 1, points not empty.
+KMeansResult kmeans(const std::vector<Point>& points, int k, unsigned seed, int max_iterations = 100,
+                    int restarts = 1);
 
 /// Optimal assignment (Hungarian / Kuhn-Munkres, O(n^2 m)) on a rectangular
 /// weight matrix rows x cols, maximising the sum of the chosen weights

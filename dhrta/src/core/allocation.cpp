@@ -113,7 +113,13 @@ Status distributionImpl(const Mission& mission, const AllocationConfig& config, 
   std::vector<Point> points(ng);
   for (std::size_t g = 0; g < ng; ++g)
     points[g] = mission.goals[g].position;
-  KMeansResult km = kmeans(points, k, config.seed, config.kmeans_max_iterations);
+  int restarts = config.kmeans_restarts;
+  if (restarts <= 0)
+  {
+    const double work = static_cast<double>(ng) * k;
+    restarts = work <= 2e4 ? 10 : work <= 2e5 ? 3 : 1;
+  }
+  KMeansResult km = kmeans(points, k, config.seed, config.kmeans_max_iterations, restarts);
 
   Distribution d;
   d.centroids = km.centroids;
@@ -329,6 +335,8 @@ Status validate(const Mission& mission, const AllocationConfig& config)
     return Status::error("config: k must be <= 1000000, got " + std::to_string(config.k));
   if (config.kmeans_max_iterations < 1)
     return Status::error("config: kmeans_max_iterations must be >= 1");
+  if (config.kmeans_restarts < 0 || config.kmeans_restarts > 1000)
+    return Status::error("config: kmeans_restarts must be in [0, 1000] (0 = auto)");
   if (!(config.improve_time_budget_s >= 0.0))
     return Status::error("config: improve_time_budget_s must be >= 0 (got " + num(config.improve_time_budget_s) + ")");
   if (config.improve_max_iterations < 0)

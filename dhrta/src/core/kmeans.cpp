@@ -45,12 +45,12 @@ int nearest(const Point& p, const std::vector<Point>& centroids, double* d2_out)
 }
 }  // namespace
 
-KMeansResult kmeans(const std::vector<Point>& points, int k, unsigned seed, int max_iterations)
+namespace
 {
-  assert(k >= 1 && !points.empty());
+KMeansResult kmeansOnce(const std::vector<Point>& points, int k, std::mt19937& rng, int max_iterations)
+{
   const std::size_t n = points.size();
   KMeansResult res;
-  std::mt19937 rng(seed);
 
   // k-means++ seeding (Arthur & Vassilvitskii 2007).
   res.centroids.reserve(k);
@@ -144,7 +144,25 @@ KMeansResult kmeans(const std::vector<Point>& points, int k, unsigned seed, int 
     if (!changed)
       break;
   }
+  res.inertia = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+    res.inertia += sqDist(points[i], res.centroids[res.labels[i]]);
   return res;
+}
+}  // namespace
+
+KMeansResult kmeans(const std::vector<Point>& points, int k, unsigned seed, int max_iterations, int restarts)
+{
+  assert(k >= 1 && !points.empty());
+  std::mt19937 rng(seed);
+  KMeansResult best = kmeansOnce(points, k, rng, max_iterations);
+  for (int r = 1; r < restarts; ++r)
+  {
+    KMeansResult next = kmeansOnce(points, k, rng, max_iterations);
+    if (next.inertia < best.inertia)
+      best = std::move(next);
+  }
+  return best;
 }
 
 }  // namespace dhrta

@@ -359,6 +359,13 @@ private:
         fail(s["improve_max_iterations"], "settings.improve_max_iterations", "must be >= 0");
       c->improve_max_iterations = static_cast<int>(n);
     }
+    if (s["kmeans_restarts"])
+    {
+      const long n = integer(s["kmeans_restarts"], "settings.kmeans_restarts");
+      if (n < 0 || n > 1000)
+        fail(s["kmeans_restarts"], "settings.kmeans_restarts", "must be in [0, 1000] (0 = auto)");
+      c->kmeans_restarts = static_cast<int>(n);
+    }
     if (s["kmeans_max_iterations"])
     {
       const long n = integer(s["kmeans_max_iterations"], "settings.kmeans_max_iterations");

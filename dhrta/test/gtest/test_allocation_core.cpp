@@ -318,6 +318,40 @@ TEST(KMeans, DeterministicForASeedAndSeparatesBlobs)
   }
 }
 
+TEST(KMeans, RestartsKeepTheLeastInertia)
+{
+  // Five structures of 1-4 points (like Experiment 1): one k-means++ run can
+  // split a structure and merge two others; ten restarts find all five.
+  const double cx[] = {400, 1800, 1900, 500, 1150}, cy[] = {400, 450, 1750, 1850, 1500};
+  const int sizes[] = {4, 3, 4, 3, 1};
+  std::vector<Point> pts;
+  std::vector<int> blob;
+  for (int b = 0; b < 5; ++b)
+    for (int i = 0; i < sizes[b]; ++i)
+    {
+      pts.push_back({cx[b] + 25.0 * i, cy[b] - 20.0 * i, -40.0});
+      blob.push_back(b);
+    }
+  int single_failures = 0;
+  for (unsigned seed = 0; seed < 30; ++seed)
+  {
+    const KMeansResult one = kmeans(pts, 5, seed, 100, 1), ten = kmeans(pts, 5, seed, 100, 10);
+    EXPECT_LE(ten.inertia, one.inertia);
+    std::map<int, std::set<int>> blob_labels;
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      blob_labels[blob[i]].insert(ten.labels[i]);
+    std::set<int> distinct;
+    for (const auto& kv : blob_labels)
+    {
+      EXPECT_EQ(kv.second.size(), 1u) << "seed " << seed << ": structure " << kv.first << " split";
+      distinct.insert(*kv.second.begin());
+    }
+    EXPECT_EQ(distinct.size(), 5u) << "seed " << seed;
+    single_failures += one.inertia > ten.inertia + 1e-9;
+  }
+  RecordProperty("single_run_worse", single_failures);
+}
+
 TEST(KMeans, FewerDistinctPointsThanK)
 {
   std::vector<Point> pts = {{0, 0, 0}, {0, 0, 0}, {5, 5, 0}, {0, 0, 0}, {5, 5, 0}};
