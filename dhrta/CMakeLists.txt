@@ -25,6 +25,8 @@ include(cmake/allocation_core.cmake)
 include(cmake/allocation_nodes.cmake)
 # The per-AUV ROSPlan-style stack (knowledge base, problem/planner/parsing interfaces, dispatcher).
 include(cmake/rosplan_stack.cmake OPTIONAL)
+# The running mission: action executors, fleet launcher, launch files.
+include(cmake/mission_stack.cmake OPTIONAL)
 
 # Python entry points: every file in scripts/ is a thin wrapper over a module in
 # src/dhrta (kept non-executable in git so rosrun finds only the devel relay).

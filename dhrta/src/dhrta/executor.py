@@ -40,7 +40,7 @@ from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Seque
 __all__ = ["MappingError", "ActionRule", "ActionTable", "NavigateRequest", "PerformRequest",
            "DEFAULT_RULES", "SIM_ACTION_TYPES", "VALVE_STATES", "waypoints_from_mission", "goal_yaw",
            "yaw_of_quaternion", "DispatchLedger", "wall_bound", "feedback_info", "ExecutorConfig",
-           "load_mission_waypoints"]
+           "load_mission_waypoints", "load_mission", "valves_from_mission"]
 
 #: Action types auv_sim's ``perform_action`` server knows (dhrta_msgs/PerformAction.action).
 SIM_ACTION_TYPES = ("take-image", "take-rock-sample", "take-soil-sample", "identify-structure",
@@ -73,6 +73,9 @@ class ActionRule:
     :param argument: perform: a parameter name (value mapped through
         ``argument_map``), ``=literal``, or "" (no argument).
     :param duration: ``planned``, ``until_full`` or seconds (> 0).
+    :param valve_target: the target is a waypoint beside a valve: send the valve's
+        name (from the mission's ``structures[].valves[].waypoint``), so only that
+        valve is inspected/turned and not every valve of the structure.
     """
     kind: str
     robot: str = "auv"
@@ -82,6 +85,7 @@ class ActionRule:
     argument: str = ""
     argument_map: Mapping[str, str] = field(default_factory=dict)
     duration: Union[str, float] = "planned"
+    valve_target: bool = False
 
     def __post_init__(self):
         if self.kind not in KINDS:
@@ -102,7 +106,8 @@ class ActionRule:
     def from_dict(d: Mapping[str, Any]) -> "ActionRule":
         if not isinstance(d, Mapping):
             raise MappingError("an entry must be a mapping, got %r" % (d,))
-        known = {"kind", "robot", "to", "action_type", "target", "argument", "argument_map", "duration"}
+        known = {"kind", "robot", "to", "action_type", "target", "argument", "argument_map", "duration",
+                 "valve_target"}
         extra = sorted(set(d) - known)
         if extra:
             raise MappingError("unknown field(s) %s (known: %s)" % (", ".join(map(str, extra)),
@@ -121,6 +126,10 @@ class ActionRule:
             kw["argument_map"] = dict(m)
         if "duration" in d:
             kw["duration"] = d["duration"]
+        if "valve_target" in d:
+            if not isinstance(d["valve_target"], bool):
+                raise MappingError("valve_target must be true or false, got %r" % (d["valve_target"],))
+            kw["valve_target"] = d["valve_target"]
         if "kind" not in kw:
             raise MappingError("kind is required (navigate or perform)")
         return ActionRule(**kw)
@@ -133,9 +142,9 @@ DEFAULT_RULES: Dict[str, ActionRule] = {
     "rock_inspection": ActionRule("perform", action_type="take-rock-sample", target="poi"),
     "soil_inspection": ActionRule("perform", action_type="take-soil-sample", target="poi"),
     "structure_id": ActionRule("perform", action_type="identify-structure", target="poi"),
-    "valve_inspection": ActionRule("perform", action_type="inspect-valve", target="poi"),
+    "valve_inspection": ActionRule("perform", action_type="inspect-valve", target="poi", valve_target=True),
     "turn_valve": ActionRule("perform", action_type="manipulate-valve", target="poi", argument="s2",
-                             argument_map=VALVE_STATES),
+                             argument_map=VALVE_STATES, valve_target=True),
     # energy := energy_capacity in the domain: charge until full, so the simulated
     # battery matches what the plan assumes (it may take longer than planned)
     "refuel": ActionRule("perform", action_type="recharge", target="wp", duration="until_full"),
@@ -173,12 +182,16 @@ def _params(params: Union[Mapping[str, str], Iterable[Tuple[str, str]]]) -> Dict
 class ActionTable:
     """Domain action name -> :class:`ActionRule`; turns dispatches into requests."""
 
-    def __init__(self, rules: Mapping[str, ActionRule], waypoints: Mapping[str, Position]):
+    def __init__(self, rules: Mapping[str, ActionRule], waypoints: Mapping[str, Position],
+                 valves: Optional[Mapping[str, str]] = None):
+        """:param valves: waypoint -> the valve beside it (see :func:`valves_from_mission`)."""
         self.rules = {k.lower(): v for k, v in rules.items()}
         self.waypoints = {k.lower(): tuple(float(c) for c in v) for k, v in waypoints.items()}
+        self.valves = {k.lower(): v for k, v in (valves or {}).items()}
 
     @staticmethod
     def from_config(overrides: Optional[Mapping[str, Any]], waypoints: Mapping[str, Position],
+                    valves: Optional[Mapping[str, str]] = None,
                     defaults: Mapping[str, ActionRule] = DEFAULT_RULES) -> "ActionTable":
         """The defaults with ``overrides`` (a YAML dict: action name -> rule dict, or
         null to drop a default) merged over them."""
@@ -197,7 +210,7 @@ class ActionTable:
                 rules[name.strip()] = ActionRule.from_dict(d)
             except MappingError as exc:
                 raise MappingError("action_map.%s: %s" % (name, exc)) from None
-        return ActionTable(rules, waypoints)
+        return ActionTable(rules, waypoints, valves)
 
     def robot_of(self, name: str, params) -> Optional[str]:
         """The robot that executes this action, or None if the action is unknown or
@@ -232,6 +245,8 @@ class ActionTable:
                                    % (name, dest))
             return NavigateRequest(robot, dest, pos, max(0.0, float(planned_duration)))
         target = need(rule.target, "the target") if rule.target else ""
+        if rule.valve_target:
+            target = self.valves.get(target.lower(), target)
         argument = ""
         if rule.argument.startswith("="):
             argument = rule.argument[1:]
@@ -338,8 +353,35 @@ def feedback_info(reason: str, request: Optional[Request] = None, extra: Sequenc
     return info
 
 
+def valves_from_mission(data: Any, source: str = "mission") -> Dict[str, str]:
+    """``waypoint -> valve`` for the valves that name the waypoint beside them
+    (``structures: [{..., valves: [{name: v1, waypoint: bop1_n}]}]``); a waypoint
+    beside two valves is left out (the simulator then acts on the structure)."""
+    out: Dict[str, str] = {}
+    twice = set()
+    structures = data.get("structures") if isinstance(data, Mapping) else None
+    for s in structures if isinstance(structures, list) else []:
+        for v in (s.get("valves") or []) if isinstance(s, Mapping) else []:
+            if isinstance(v, Mapping) and isinstance(v.get("name"), str) and isinstance(v.get("waypoint"), str):
+                wp = v["waypoint"].strip()
+                if wp in out:
+                    twice.add(wp)
+                out[wp] = v["name"].strip()
+    return {k: v for k, v in out.items() if k not in twice}
+
+
+def load_mission(path: str) -> Tuple[Dict[str, Position], Dict[str, str]]:
+    """(waypoints, waypoint -> valve) of a mission YAML file."""
+    data = _read_yaml(path)
+    return waypoints_from_mission(data, path), valves_from_mission(data, path)
+
+
 def load_mission_waypoints(path: str) -> Dict[str, Position]:
     """Waypoints of a mission YAML file (see :func:`waypoints_from_mission`)."""
+    return waypoints_from_mission(_read_yaml(path), path)
+
+
+def _read_yaml(path: str) -> Any:
     import yaml  # PyYAML; imported here so the mapping core needs nothing else
     try:
         with open(path) as f:
@@ -348,7 +390,7 @@ def load_mission_waypoints(path: str) -> Dict[str, Position]:
         raise MappingError("cannot read the mission file %r: %s" % (path, exc.strerror)) from None
     except yaml.YAMLError as exc:
         raise MappingError("%s: not valid YAML: %s" % (path, exc)) from None
-    return waypoints_from_mission(data, path)
+    return data
 
 
 def _robot_from_namespace(namespace: str) -> str:

@@ -41,7 +41,7 @@ from geometry_msgs.msg import Pose
 from nav_msgs.msg import Odometry
 
 from .executor import (ActionTable, DispatchLedger, ExecutorConfig, MappingError, NavigateRequest, feedback_info,
-                       goal_yaw, load_mission_waypoints, wall_bound, yaw_of_quaternion)
+                       goal_yaw, load_mission, wall_bound, yaw_of_quaternion)
 
 POLL = 0.02  # wall s
 STATE_NAMES = {getattr(GoalStatus, n): n.lower() for n in ("PENDING", "ACTIVE", "PREEMPTED", "SUCCEEDED", "ABORTED",
@@ -294,7 +294,7 @@ def main() -> None:
     try:
         cfg = ExecutorConfig.from_params(lambda n, d: rospy.get_param("~" + n, d), rospy.get_namespace(),
                                          rospy.get_param)
-        table = ActionTable.from_config(cfg.action_map, load_mission_waypoints(cfg.mission))
+        table = ActionTable.from_config(cfg.action_map, *load_mission(cfg.mission))
     except MappingError as exc:
         rospy.logfatal("action_executor: %s", exc)
         sys.stderr.write("action_executor: %s\n" % exc)

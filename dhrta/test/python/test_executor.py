@@ -7,7 +7,8 @@ import yaml
 
 from dhrta.executor import (DEFAULT_RULES, SIM_ACTION_TYPES, ActionRule, ActionTable, DispatchLedger, ExecutorConfig,
                             MappingError, NavigateRequest, PerformRequest, feedback_info, goal_yaw,
-                            load_mission_waypoints, waypoints_from_mission, wall_bound, yaw_of_quaternion)
+                            load_mission, load_mission_waypoints, valves_from_mission,
+                            waypoints_from_mission, wall_bound, yaw_of_quaternion)
 from dhrta.pddl.parser import read_domain
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..")
@@ -237,3 +238,24 @@ def test_config_errors_name_the_parameter(tmp_path, params, ns, match):
     params = {k: (str(m) if v == "M" else v) for k, v in params.items()}
     with pytest.raises(MappingError, match=match):
         ExecutorConfig.from_params(params.get, ns)
+
+
+SMALL_MISSION = os.path.join(ROOT, "pddl", "missions", "small.yaml")
+
+
+def test_valve_actions_target_the_valve_beside_the_waypoint():
+    wps, valves = load_mission(SMALL_MISSION)
+    assert valves == {"bop1_n": "v1", "bop1_s": "v2"}
+    t = ActionTable.from_config(None, wps, valves)
+    r = t.request("turn_valve", {"auv": "auv1", "poi": "bop1_n", "s1": "valve_closed", "s2": "valve_open"}, 30)
+    assert (r.target, r.argument) == ("v1", "open")
+    assert t.request("valve_inspection", {"auv": "auv1", "poi": "bop1_s"}, 25).target == "v2"
+    # other actions at that waypoint keep the waypoint; a waypoint without a valve is sent as is
+    assert t.request("take_image", {"auv": "auv1", "poi": "bop1_n"}, 10).target == "bop1_n"
+    assert t.request("valve_inspection", {"auv": "auv1", "poi": "bop1_e"}, 25).target == "bop1_e"
+
+
+def test_a_waypoint_beside_two_valves_is_not_resolved():
+    data = {"structures": [{"name": "s", "valves": [{"name": "a", "waypoint": "w"}, {"name": "b", "waypoint": "w"},
+                                                    {"name": "c"}]}]}
+    assert valves_from_mission(data) == {}

@@ -1,0 +1,7 @@
+# The running mission (issue 5): action executors (scripts/action_executor over
+# src/dhrta/executor*.py), the fleet launcher and the top-level launch/ files.
+# Their pytest lives in test/python; here: the rostests that need a running graph.
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  add_rostest(test/executor_sim.test)
+endif()
