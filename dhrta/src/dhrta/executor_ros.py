@@ -44,6 +44,7 @@ from .executor import (ActionTable, DispatchLedger, ExecutorConfig, MappingError
                        goal_yaw, load_mission, wall_bound, yaw_of_quaternion)
 
 POLL = 0.02  # wall s
+FRESH_WAIT = 2.0  # wall s to wait for a pose newer than the action
 STATE_NAMES = {getattr(GoalStatus, n): n.lower() for n in ("PENDING", "ACTIVE", "PREEMPTED", "SUCCEEDED", "ABORTED",
                                                            "REJECTED", "PREEMPTING", "RECALLING", "RECALLED", "LOST")}
 
@@ -196,9 +197,16 @@ class ActionExecutorNode:
             self.drive(job, req, self.perform, self.cfg.perform_action_action, goal, expected)
 
     def wait_pose(self, job: Job) -> Optional[Odometry]:
-        deadline = time.monotonic() + self.cfg.server_timeout
-        while self.pose is None and time.monotonic() < deadline and not job.stop.is_set() \
-                and not rospy.is_shutdown():
+        """A pose published after now: pose_gt comes at ~10 wall Hz, which at a high
+        speed factor is tens of simulated metres, so the last one may be stale
+        (the vehicle stopped since). Falls back to the last pose after FRESH_WAIT."""
+        since = rospy.get_rostime()
+        start = time.monotonic()
+        deadline = start + self.cfg.server_timeout
+        while time.monotonic() < deadline and not job.stop.is_set() and not rospy.is_shutdown():
+            p = self.pose
+            if p is not None and (p.header.stamp >= since or time.monotonic() - start > FRESH_WAIT):
+                return p
             time.sleep(POLL)
         return self.pose
 

@@ -74,13 +74,23 @@ class ExecutorSim(unittest.TestCase):
         self.fail("no final feedback for action %d (%s): %s" % (msg.action_id, msg.name,
                                                                  self.statuses(msg.action_id)))
 
+    def assert_near_wp1(self):
+        """pose_gt comes at ~10 wall Hz, tens of sim metres apart at this speed factor:
+        the vehicle has stopped, so its newest pose settles where it ended."""
+        deadline = time.monotonic() + WAIT
+        while time.monotonic() < deadline:
+            p = self.pose
+            if math.dist((p.x, p.y, p.z), WP1) < 3.0:
+                return
+            time.sleep(0.05)
+        self.fail("auv1 ended at %s, not at wp1 %s" % (p, WP1))
+
     def test_sequence(self):
         E, A, F = ActionFeedback.ACTION_ENABLED, ActionFeedback.ACTION_ACHIEVED, ActionFeedback.ACTION_FAILED
         # 1. navigation to wp1
         fb = self.run_action(dispatch(0, "navigation", [("auv", "auv1"), ("from", "wp0"), ("to", "wp1")], 40.6))
         self.assertEqual([s for s, _ in fb], [E, A], fb)
-        p = self.pose
-        self.assertLess(math.dist((p.x, p.y, p.z), WP1), 3.0, "auv1 ended at %s, not at wp1" % p)
+        self.assert_near_wp1()
 
         # 2. take_image there: recorded in the world
         fb = self.run_action(dispatch(1, "take_image", [("auv", "auv1"), ("poi", "wp1"), ("camera", "cam1")], 10.0))
@@ -107,8 +117,7 @@ class ExecutorSim(unittest.TestCase):
         # the executor handles dispatches in order, so 4 and the repeat of 1 were seen before 5
         self.assertEqual(self.statuses(4), [])
         self.assertEqual([s for s, _ in self.statuses(1)], [E, A])
-        p = self.pose
-        self.assertLess(math.dist((p.x, p.y, p.z), WP1), 3.0, "auv1 moved away from wp1: %s" % p)
+        self.assert_near_wp1()
 
 
 if __name__ == "__main__":
