@@ -1,0 +1,392 @@
+"""Mission coordinator core (no ROS): goal tracking, progress lines, goal status
+file and the data of the mission report.
+
+The ROS wrapper (:mod:`dhrta.coordinator_ros`) feeds it: the allocation, every
+AUV's plan, the dispatches and feedback of every AUV's dispatcher, the
+vehicles' poses and batteries, and the end of every AUV's dispatch.  Time comes
+from an injected ``clock()`` (simulated seconds; the mission starts at
+:meth:`MissionTracker.start`), output goes to an injected ``emit(line)``.
+
+Goal statuses: ``pending`` (not allocated yet), ``allocated``, ``achieved``,
+``failed``, ``unallocated`` (no robot was given it).  Every change is written
+at once, atomically (temporary file + rename), to the goal status file
+(issue 6 resumes from it).
+"""
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+import threading
+from dataclasses import dataclass, field
+from typing import Callable, Dict, List, Mapping, Optional, Sequence, Tuple
+
+from .mission import Mission
+
+#: domain action -> goal predicate it achieves (its ``?poi`` argument)
+PREDICATE_OF_ACTION = {
+    "take_image": "image_taken", "rock_inspection": "rock_sampled", "soil_inspection": "soil_sampled",
+    "structure_id": "structure_identified", "valve_inspection": "valve_inspected",
+    "turn_valve": "valve_turned",
+}
+# ActionFeedback status codes (ROSPlan's)
+ENABLED, ACHIEVED, FAILED, PRECONDITION_FALSE = 0, 3, 4, 5
+
+PENDING, ALLOCATED, ACHIEVED_S, FAILED_S, UNALLOCATED = "pending", "allocated", "achieved", "failed", "unallocated"
+FINAL = (ACHIEVED_S, FAILED_S, UNALLOCATED)
+
+REPORT_KEYS = ("mission", "mission_file", "complete", "goals", "robots", "totals", "timing",
+               "allocation", "unreachable", "world", "traces")
+
+
+def atomic_write_json(path: str, data) -> None:
+    """Write ``data`` as JSON to ``path`` atomically (temp file in the same
+    directory, fsync, rename): a reader sees the old or the new file, never a torn one."""
+    d = os.path.dirname(os.path.abspath(path))
+    os.makedirs(d, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=".tmp", dir=d)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            json.dump(data, f, indent=1, sort_keys=True)
+            f.write("\n")
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+
+
+@dataclass
+class GoalState:
+    name: str
+    type: str
+    waypoint: str
+    atom: Tuple[str, str]
+    robot: str = ""
+    status: str = PENDING
+    time: Optional[float] = None       # mission time when achieved / failed
+    reason: str = ""
+
+
+@dataclass
+class ExecutedAction:
+    action_id: int
+    plan_id: int
+    name: str
+    args: List[str]
+    planned_start: float
+    duration: float
+    start: Optional[float] = None      # mission time, from feedback
+    end: Optional[float] = None
+    status: str = "dispatched"         # dispatched | running | achieved | failed
+    info: str = ""
+    params: Dict[str, str] = field(default_factory=dict)   # domain parameter name -> object
+
+
+@dataclass
+class RobotState:
+    name: str
+    capabilities: List[str]
+    goals: List[str] = field(default_factory=list)
+    plan: List[dict] = field(default_factory=list)       # [{start, name, args, duration}]
+    plan_status: str = "none"      # none | planned | failed | no-goals
+    plan_message: str = ""
+    planning_time: Optional[float] = None                # wall s
+    dispatch_result: str = ""      # "" while running; succeeded | failed
+    dispatch_message: str = ""
+    actions: Dict[Tuple[int, int], ExecutedAction] = field(default_factory=dict)
+    poses: List[List[float]] = field(default_factory=list)      # [t, x, y, z]
+    energy: List[List[float]] = field(default_factory=list)     # [t, battery]
+    odometer: Optional[float] = None
+    odometer_start: Optional[float] = None
+    energy_start: Optional[float] = None
+
+
+def _fmt_time(t: Optional[float]) -> str:
+    return "%8.1f s" % (t or 0.0)
+
+
+class MissionTracker:
+    """Tracks every goal of ``mission`` to achieved or failed (thread-safe)."""
+
+    def __init__(self, mission: Mission, clock: Callable[[], float], emit: Callable[[str], None],
+                 status_path: Optional[str] = None, min_pose_step: float = 1.0):
+        self.mission = mission
+        self.clock = clock
+        self.emit = emit
+        self.status_path = status_path
+        self.min_pose_step = min_pose_step
+        self.lock = threading.RLock()
+        self.t0: Optional[float] = None
+        self.goals: Dict[str, GoalState] = {
+            g.name: GoalState(g.name, g.type, g.waypoint, g.atom) for g in mission.goals}
+        self.robots: Dict[str, RobotState] = {
+            v.name: RobotState(v.name, list(v.capabilities)) for v in mission.vehicles}
+        self.timing: Dict[str, object] = {}
+        self.allocation: Dict[str, object] = {}
+        self.unreachable: Dict[str, List[List[str]]] = {}
+        self.finished_at: Optional[float] = None
+        self._persist()
+
+    # -- time ------------------------------------------------------------------
+    def now(self) -> float:
+        """Mission time: clock seconds since :meth:`start` (0 before)."""
+        if self.t0 is None:
+            return 0.0
+        return max(0.0, self.clock() - self.t0)
+
+    def start(self) -> None:
+        with self.lock:
+            self.t0 = self.clock()
+            self.emit("[mission] %s: execution started, %d goals, %d robots"
+                      % (self.mission.name, len(self.goals), len(self.robots)))
+
+    # -- counts ----------------------------------------------------------------
+    def count(self, status: str) -> int:
+        return sum(1 for g in self.goals.values() if g.status == status)
+
+    def done(self) -> bool:
+        with self.lock:
+            return all(g.status in FINAL for g in self.goals.values())
+
+    def open_goals(self, robot: Optional[str] = None) -> List[str]:
+        with self.lock:
+            return [g.name for g in self.goals.values() if g.status in (PENDING, ALLOCATED)
+                    and (robot is None or g.robot == robot)]
+
+    def _tally(self) -> str:
+        total = len(self.goals)
+        s = "%d/%d achieved" % (self.count(ACHIEVED_S), total)
+        bad = self.count(FAILED_S) + self.count(UNALLOCATED)
+        return s + (", %d failed" % bad if bad else "")
+
+    # -- allocation and planning --------------------------------------------------
+    def set_allocation(self, allocation: Mapping[str, Sequence[str]], unallocated: Mapping[str, str],
+                       info: Optional[Mapping[str, object]] = None) -> None:
+        with self.lock:
+            for robot, goals in allocation.items():
+                self.robots[robot].goals = list(goals)
+                if not goals:
+                    self.robots[robot].plan_status = "no-goals"
+                for g in goals:
+                    gs = self.goals[g]
+                    gs.robot, gs.status = robot, ALLOCATED
+            for g, why in unallocated.items():
+                gs = self.goals[g]
+                gs.status, gs.reason, gs.robot = UNALLOCATED, why, ""
+                self.emit("[mission] %s goal %s UNALLOCATED: %s  %s" % (_fmt_time(self.now()), g, why,
+                                                                         self._tally()))
+            if info:
+                self.allocation.update(info)
+            self._persist()
+
+    def set_plan(self, robot: str, actions: Sequence[dict], planning_time: Optional[float],
+                 ok: bool, message: str = "") -> None:
+        """``actions``: [{start, name, args, duration}] (empty when planning failed)."""
+        with self.lock:
+            r = self.robots[robot]
+            r.plan = [dict(a) for a in actions]
+            r.plan_status = "planned" if ok else "failed"
+            r.plan_message = message
+            r.planning_time = planning_time
+            if not ok:
+                self.emit("[mission] %s robot %s: planning failed: %s" % (_fmt_time(self.now()), robot, message))
+                for g in self.open_goals(robot):
+                    self._fail(g, robot, "planning failed: %s" % message)
+
+    # -- execution -------------------------------------------------------------
+    def on_dispatch(self, robot: str, action_id: int, plan_id: int, name: str, params: Sequence[Tuple[str, str]],
+                    duration: float, dispatch_time: float) -> None:
+        if name == "cancel_action":
+            return
+        with self.lock:
+            self.robots[robot].actions[(plan_id, action_id)] = ExecutedAction(
+                action_id, plan_id, name, [v for _, v in params], dispatch_time, duration, params=dict(params))
+
+    def on_feedback(self, robot: str, action_id: int, plan_id: int, status: int, info: str = "") -> None:
+        with self.lock:
+            a = self.robots[robot].actions.get((plan_id, action_id))
+            if a is None:
+                return
+            t = self.now()
+            if status == ENABLED:
+                if a.start is None:
+                    a.start, a.status = t, "running"
+            elif status == ACHIEVED:
+                if a.start is None:
+                    a.start = t
+                a.end, a.status = t, "achieved"
+                self._achieved_by(robot, a, t)
+            elif status in (FAILED, PRECONDITION_FALSE):
+                if a.start is None:
+                    a.start = t
+                a.end, a.status, a.info = t, "failed", info
+                self.emit("[mission] %s robot %s: action %s(%s) FAILED%s  %s"
+                          % (_fmt_time(t), robot, a.name, " ".join(a.args), (": " + info) if info else "",
+                             self._tally()))
+
+    def _achieved_by(self, robot: str, a: ExecutedAction, t: float) -> None:
+        pred = PREDICATE_OF_ACTION.get(a.name)
+        if pred is None:
+            return
+        poi = a.params.get("poi") or (a.args[1] if len(a.args) > 1 else "")
+        atom = (pred, poi)
+        match = [g for g in self.goals.values() if g.atom == atom and g.status not in (ACHIEVED_S,)]
+        match.sort(key=lambda g: g.robot != robot)   # the robot's own goal first
+        if match:
+            self.goal_achieved(match[0].name, robot, t)
+
+    def goal_achieved(self, goal: str, robot: str, t: Optional[float] = None) -> None:
+        with self.lock:
+            g = self.goals[goal]
+            if g.status == ACHIEVED_S:
+                return
+            g.status, g.time, g.reason = ACHIEVED_S, self.now() if t is None else t, ""
+            g.robot = robot or g.robot
+            self._persist()
+            self.emit("[mission] %s goal %s achieved by %s (%s at %s)  %s"
+                      % (_fmt_time(g.time), goal, g.robot, g.type, g.waypoint, self._tally()))
+
+    def _fail(self, goal: str, robot: str, reason: str) -> None:
+        g = self.goals[goal]
+        if g.status in FINAL:
+            return
+        g.status, g.time, g.reason = FAILED_S, self.now(), reason
+        self._persist()
+        self.emit("[mission] %s goal %s FAILED (%s): %s  %s"
+                  % (_fmt_time(g.time), goal, robot or "-", reason, self._tally()))
+
+    def goal_failed(self, goal: str, robot: str, reason: str) -> None:
+        with self.lock:
+            self._fail(goal, robot, reason)
+
+    def robot_finished(self, robot: str, success: bool, message: str,
+                       facts: Optional[Sequence[Tuple[str, ...]]] = None) -> List[str]:
+        """The robot's dispatch ended.  ``facts``: its knowledge base's true
+        propositions (None if unknown): goals whose atom holds there are
+        achieved.  Returns the robot's goals still open, which are failed here
+        unless ``success`` (the hook for replanning is the caller's: it calls
+        this only once it gives up on the robot)."""
+        with self.lock:
+            r = self.robots[robot]
+            r.dispatch_result = "succeeded" if success else "failed"
+            r.dispatch_message = message
+            held = set(tuple(f) for f in facts) if facts is not None else set()
+            for g in self.open_goals(robot):
+                if self.goals[g].atom in held:
+                    self.goal_achieved(g, robot)
+            left = self.open_goals(robot)
+            for g in left:
+                self._fail(g, robot, message if not success else "plan ended without it: %s" % message)
+            self.emit("[mission] %s robot %s finished: %s%s  %s"
+                      % (_fmt_time(self.now()), robot, "ok" if success else "FAILED",
+                         "" if success else " (%s)" % message, self._tally()))
+            return left
+
+    def finish(self) -> None:
+        with self.lock:
+            self.finished_at = self.now()
+            for g in self.open_goals():
+                self._fail(g, self.goals[g].robot, "mission ended before it was achieved")
+            self.emit("[mission] %s mission %s: %s%s"
+                      % (_fmt_time(self.finished_at), self.mission.name, self._tally(),
+                         "  COMPLETE" if self.count(ACHIEVED_S) == len(self.goals) else "  INCOMPLETE"))
+
+    # -- samples -----------------------------------------------------------------
+    def on_pose(self, robot: str, t: float, x: float, y: float, z: float) -> None:
+        with self.lock:
+            p = self.robots[robot].poses
+            if p and ((p[-1][1] - x) ** 2 + (p[-1][2] - y) ** 2 + (p[-1][3] - z) ** 2) < self.min_pose_step ** 2:
+                return
+            p.append([round(t, 3), round(x, 2), round(y, 2), round(z, 2)])
+
+    def on_status(self, robot: str, t: float, battery: float, odometer: float) -> None:
+        with self.lock:
+            r = self.robots[robot]
+            if r.energy_start is None:
+                r.energy_start, r.odometer_start = battery, odometer
+            r.odometer = odometer
+            if not r.energy or abs(r.energy[-1][1] - battery) > 1e-3 or t - r.energy[-1][0] > 30.0:
+                r.energy.append([round(t, 3), round(battery, 3)])
+
+    # -- persistence and report -------------------------------------------------
+    def status_data(self) -> dict:
+        return {"mission": self.mission.name, "time": self.now(),
+                "goals": {g.name: {"robot": g.robot, "status": g.status, "time": g.time, "reason": g.reason,
+                                   "type": g.type, "waypoint": g.waypoint}
+                          for g in self.goals.values()}}
+
+    def _persist(self) -> None:
+        if self.status_path:
+            atomic_write_json(self.status_path, self.status_data())
+
+    def report_data(self) -> dict:
+        """Everything :func:`dhrta.report.write_report` needs (plain JSON types)."""
+        with self.lock:
+            m = self.mission
+            robots = {}
+            for r in self.robots.values():
+                acts = sorted(r.actions.values(), key=lambda a: (a.start if a.start is not None else 1e18,
+                                                                 a.plan_id, a.action_id))
+                ends = [a.end for a in acts if a.end is not None]
+                v = m.vehicle(r.name)
+                e_used = None
+                if r.energy_start is not None and r.energy:
+                    # battery drawn: drops summed (recharges do not cancel use)
+                    e_used = 0.0
+                    prev = r.energy_start
+                    for _, b in r.energy:
+                        if b < prev:
+                            e_used += prev - b
+                        prev = b
+                robots[r.name] = {
+                    "capabilities": r.capabilities,
+                    "goals": r.goals,
+                    "goals_achieved": [g.name for g in self.goals.values()
+                                       if g.robot == r.name and g.status == ACHIEVED_S],
+                    "plan": r.plan,
+                    "plan_status": r.plan_status,
+                    "plan_message": r.plan_message,
+                    "plan_makespan": max([a["start"] + a["duration"] for a in r.plan], default=0.0),
+                    "planning_time": r.planning_time,
+                    "dispatch_result": r.dispatch_result,
+                    "dispatch_message": r.dispatch_message,
+                    "makespan": max(ends, default=0.0),
+                    "distance": (None if r.odometer is None else round(r.odometer - (r.odometer_start or 0.0), 2)),
+                    "energy_used": None if e_used is None else round(e_used, 3),
+                    "energy_capacity": v.energy.capacity,
+                    "executed": [{"name": a.name, "args": a.args, "start": a.start, "end": a.end,
+                                  "planned_start": a.planned_start, "duration": a.duration,
+                                  "status": a.status, "info": a.info, "plan_id": a.plan_id,
+                                  "action_id": a.action_id} for a in acts],
+                }
+            goals = {g.name: {"type": g.type, "waypoint": g.waypoint, "robot": g.robot, "status": g.status,
+                              "time_achieved": g.time if g.status == ACHIEVED_S else None,
+                              "time": g.time, "reason": g.reason} for g in self.goals.values()}
+            n_ach = self.count(ACHIEVED_S)
+            dist = [x["distance"] for x in robots.values() if x["distance"] is not None]
+            energy = [x["energy_used"] for x in robots.values() if x["energy_used"] is not None]
+            totals = {"goals": len(goals), "achieved": n_ach, "failed": self.count(FAILED_S),
+                      "unallocated": self.count(UNALLOCATED),
+                      "open": len(goals) - n_ach - self.count(FAILED_S) - self.count(UNALLOCATED),
+                      "makespan": max([x["makespan"] for x in robots.values()], default=0.0),
+                      "distance": round(sum(dist), 2), "energy_used": round(sum(energy), 3)}
+            world = {
+                "waypoints": {w.name: [w.x, w.y, w.z] for w in m.waypoints.values()},
+                "structures": [{"name": s.name, "x": s.x, "y": s.y, "radius": s.radius,
+                                "valves": [v.name for v in s.valves]} for s in m.structures],
+                "docks": [{"name": d.name, "waypoint": d.waypoint} for d in m.docks],
+                "surface_points": [{"name": s.name, "waypoint": s.waypoint} for s in m.surface_points],
+                "starts": {v.name: [v.x, v.y, v.z] for v in m.vehicles},
+            }
+            return {
+                "mission": m.name, "mission_file": os.path.abspath(m.source) if m.source else "",
+                "complete": n_ach == len(goals),
+                "goals": goals, "robots": robots, "totals": totals, "timing": dict(self.timing),
+                "allocation": dict(self.allocation), "unreachable": dict(self.unreachable), "world": world,
+                "traces": {r.name: {"pose": r.poses, "energy": r.energy} for r in self.robots.values()},
+            }

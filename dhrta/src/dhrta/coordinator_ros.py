@@ -1,0 +1,399 @@
+"""``mission_coordinator`` node: runs a whole mission over the per-AUV stacks.
+
+1. load and validate the mission (``~mission``): a bad field stops the node at
+   once (exit status 2) with ``FILE:LINE: FIELD: problem``;
+2. ``/navigation/distance_matrix`` per vehicle for the waypoints that matter
+   (goals, docks, surface points, starts); unreachable pairs are reported;
+3. ``/dhrta/goal_allocation`` (Robot Distribution + Goal Allocation);
+4. every AUV's knowledge base (``/<auv>/knowledge_base/clear`` + ``update_array``)
+   gets its initial state and goals (:func:`dhrta.mission_pddl.robot_problem`);
+5. all AUVs plan in parallel (``problem_generation_server`` -> ``planning_server``
+   -> ``parse_plan``, one thread each), then ``dispatch_plan`` on every AUV at once;
+6. every goal is tracked to achieved or failed from the dispatchers' action
+   feedback and, at the end of a dispatch, the knowledge base; progress lines are
+   printed as it goes; goal status goes to ``~data_dir/goal_status.json``;
+7. the report (``~report_dir``: report.json + plots) is written.
+
+An AUV whose plan fails does not stop the others.  :meth:`replan_robot` replans
+one robot from its knowledge base (which holds what it achieved); it is used
+``~replan_attempts`` times (default 0; issue 6 builds the failure handling on it).
+
+Parameters: ``~mission`` (required), ``~data_dir`` (default /tmp/dhrta/coordinator),
+``~report_dir`` (default ``<data_dir>/report``), ``~planner`` and ``~timeout``
+(default: the mission's ``planning``; the planner goes to each AUV's
+``planning_server_params``; the timeout is the AUV planner_interface's own ``~timeout``,
+which the launch sets; ``~timeout`` here is recorded in the report), ``~domain_path``
+(default pddl/dhrta_auv.pddl), ``~robot_namespace`` (default ``/{robot}``),
+``~wait_timeout`` (wall s to wait for every service, default 60),
+``~distance_time_budget`` (s per pair, 0 = the navigation node's default),
+``~replan_attempts`` (0), ``~exit_when_done`` (false: keep running after the report).
+"""
+from __future__ import annotations
+
+import os
+import sys
+import threading
+import time
+from dataclasses import dataclass
+from typing import Any, Callable, Dict, List, Optional, Tuple
+
+from .coordinator import MissionTracker
+from .mission import Mission, MissionError, load_mission
+from .mission_pddl import TravelMatrix, problem_text, robot_problem
+from .pddl.parser import read_domain
+from .pddl.sexpr import PddlError
+from .pddl.writer import atomic_write
+from .problem_gen import domain_path as default_domain_path
+from .report import summary_lines, write_report
+
+EXIT_OK, EXIT_INCOMPLETE, EXIT_BAD_MISSION = 0, 3, 2
+
+
+class CoordinatorConfigError(ValueError):
+    pass
+
+
+@dataclass
+class CoordinatorConfig:
+    mission: str
+    data_dir: str
+    report_dir: str
+    planner: str
+    timeout: float
+    domain_path: str
+    robot_namespace: str
+    wait_timeout: float
+    distance_time_budget: float
+    replan_attempts: int
+    exit_when_done: bool
+
+    @staticmethod
+    def from_params(get: Callable[[str, Any], Any]) -> "CoordinatorConfig":
+        def s(name, default=""):
+            v = get(name, default)
+            if v is None:
+                v = ""
+            if not isinstance(v, str):
+                raise CoordinatorConfigError("parameter ~%s must be a string, got %r" % (name, v))
+            return v.strip()
+
+        def num(name, default, allow_zero=True):
+            v = get(name, default)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or v < 0 or (v == 0 and not allow_zero):
+                raise CoordinatorConfigError("parameter ~%s must be a number %s 0, got %r"
+                                             % (name, ">=" if allow_zero else ">", v))
+            return float(v)
+
+        mission = s("mission")
+        if not mission:
+            raise CoordinatorConfigError("parameter ~mission is required (the mission YAML file)")
+        data = os.path.abspath(os.path.expanduser(s("data_dir") or "/tmp/dhrta/coordinator"))
+        report = os.path.abspath(os.path.expanduser(s("report_dir") or os.path.join(data, "report")))
+        ns = s("robot_namespace", "/{robot}") or "/{robot}"
+        if "{robot}" not in ns:
+            raise CoordinatorConfigError("parameter ~robot_namespace must contain {robot}, got %r" % ns)
+        ra = get("replan_attempts", 0)
+        if isinstance(ra, bool) or not isinstance(ra, int) or ra < 0:
+            raise CoordinatorConfigError("parameter ~replan_attempts must be an integer >= 0, got %r" % (ra,))
+        ex = get("exit_when_done", False)
+        if not isinstance(ex, bool):
+            raise CoordinatorConfigError("parameter ~exit_when_done must be true or false, got %r" % (ex,))
+        return CoordinatorConfig(mission=os.path.abspath(os.path.expanduser(mission)), data_dir=data,
+                                 report_dir=report, planner=s("planner"), timeout=num("timeout", 0.0),
+                                 domain_path=s("domain_path") or default_domain_path(), robot_namespace=ns,
+                                 wait_timeout=num("wait_timeout", 60.0, allow_zero=False),
+                                 distance_time_budget=num("distance_time_budget", 0.0),
+                                 replan_attempts=ra, exit_when_done=ex)
+
+
+def _emit(line: str) -> None:
+    sys.stdout.write(line + "\n")
+    sys.stdout.flush()
+
+
+class MissionCoordinatorNode:
+    """The ROS side of the coordinator: every call to the graph lives here; the
+    bookkeeping is :class:`dhrta.coordinator.MissionTracker`."""
+
+    def __init__(self, cfg: CoordinatorConfig, mission: Mission, domain):
+        self.cfg = cfg
+        self.mission = mission
+        self.domain = domain
+        self.tracker: Optional[MissionTracker] = None
+        self.matrices: Dict[str, TravelMatrix] = {}
+        self.allocation: Dict[str, List[str]] = {}
+        self.subs: List[Any] = []
+        self.wall0 = time.monotonic()
+
+    # -- helpers -------------------------------------------------------------------
+    def ns(self, robot: str) -> str:
+        return self.cfg.robot_namespace.format(robot=robot).rstrip("/")
+
+    def call(self, name: str, srv, *args, **kw):
+        import rospy
+        rospy.wait_for_service(name, timeout=self.cfg.wait_timeout)
+        return rospy.ServiceProxy(name, srv)(*args, **kw)
+
+    # -- the mission ---------------------------------------------------------------
+    def run(self) -> int:
+        import rospy
+        os.makedirs(self.cfg.data_dir, exist_ok=True)
+        self.tracker = tr = MissionTracker(self.mission, rospy.get_time, _emit,
+                                           os.path.join(self.cfg.data_dir, "goal_status.json"))
+        tr.timing["planner"] = self.cfg.planner or self.mission.planning.planner
+        tr.timing["planner_timeout_s"] = self.cfg.timeout or self.mission.planning.timeout
+        self.subscribe()
+        try:
+            t = time.monotonic()
+            self.distance_matrices()
+            tr.timing["distance_matrix_s"] = round(time.monotonic() - t, 3)
+            t = time.monotonic()
+            self.allocate()
+            tr.timing["allocation_s"] = round(time.monotonic() - t, 3)
+            t = time.monotonic()
+            self.load_knowledge_bases()
+            tr.timing["kb_load_s"] = round(time.monotonic() - t, 3)
+            t = time.monotonic()
+            planned = self.plan_all()
+            tr.timing["planning_s"] = round(time.monotonic() - t, 3)
+            t = time.monotonic()
+            self.dispatch_all(planned)
+            tr.timing["execution_wall_s"] = round(time.monotonic() - t, 3)
+        except (rospy.ROSException, rospy.ServiceException, RuntimeError) as exc:
+            _emit("[mission] ERROR: %s" % exc)
+            rospy.logerr("mission coordinator: %s", exc)
+            for g in tr.open_goals():
+                tr.goal_failed(g, tr.goals[g].robot, "coordinator error: %s" % exc)
+        tr.finish()
+        tr.timing["total_wall_s"] = round(time.monotonic() - self.wall0, 3)
+        tr.timing["execution_sim_s"] = tr.finished_at
+        data = tr.report_data()
+        paths = write_report(data, self.cfg.report_dir)
+        for line in summary_lines(data):
+            _emit("[mission] " + line)
+        _emit("[mission] report: %s" % paths["report"])
+        return EXIT_OK if data["complete"] else EXIT_INCOMPLETE
+
+    def subscribe(self) -> None:
+        import rospy
+        from dhrta_msgs.msg import ActionDispatch, ActionFeedback, VehicleStatus
+        from nav_msgs.msg import Odometry
+        tr = self.tracker
+
+        def rel(stamp) -> float:
+            t = stamp.to_sec()
+            return 0.0 if tr.t0 is None else max(0.0, t - tr.t0)
+
+        for v in self.mission.vehicles:
+            r, ns = v.name, self.ns(v.name)
+            self.subs.append(rospy.Subscriber(
+                ns + "/plan_dispatcher/action_dispatch", ActionDispatch,
+                lambda m, r=r: tr.on_dispatch(r, m.action_id, m.plan_id, m.name,
+                                              [(kv.key, kv.value) for kv in m.parameters],
+                                              m.duration, m.dispatch_time), queue_size=200))
+            self.subs.append(rospy.Subscriber(
+                ns + "/plan_dispatcher/action_feedback", ActionFeedback,
+                lambda m, r=r: tr.on_feedback(r, m.action_id, m.plan_id, m.status,
+                                              "; ".join("%s=%s" % (kv.key, kv.value) for kv in m.information)),
+                queue_size=200))
+            self.subs.append(rospy.Subscriber(
+                "/%s/pose_gt" % r, Odometry,
+                lambda m, r=r: tr.on_pose(r, rel(m.header.stamp), m.pose.pose.position.x,
+                                          m.pose.pose.position.y, m.pose.pose.position.z), queue_size=50))
+            self.subs.append(rospy.Subscriber(
+                "/%s/status" % r, VehicleStatus,
+                lambda m, r=r: tr.on_status(r, rel(m.header.stamp), m.battery, m.odometer), queue_size=50))
+
+    def distance_matrices(self) -> None:
+        from dhrta_msgs.srv import DistanceMatrix
+        from geometry_msgs.msg import Point
+        names = self.mission.relevant_waypoints()
+        pts = [Point(*self.mission.waypoints[n].position) for n in names]
+        for v in self.mission.vehicles:
+            res = self.call("/navigation/distance_matrix", DistanceMatrix, vehicle=v.name, names=names,
+                            points=pts, time_budget=self.cfg.distance_time_budget)
+            if not res.success:
+                raise RuntimeError("distance matrix for %s: %s" % (v.name, res.message))
+            m = TravelMatrix.from_row_major(list(res.names) or names, list(res.lengths))
+            self.matrices[v.name] = m
+            bad = m.unreachable()
+            self.tracker.unreachable[v.name] = [list(p) for p in bad]
+            if bad:
+                _emit("[mission] %s: %d unreachable pairs, e.g. %s" % (
+                    v.name, len(bad), ", ".join("%s->%s" % p for p in bad[:5])))
+
+    def allocation_request(self):
+        from dhrta_msgs.msg import Goal, RechargePoint, Robot, WaypointDistances
+        from geometry_msgs.msg import Point
+        m = self.mission
+        names = self.mission.relevant_waypoints()
+        flat: List[float] = []
+        for a in names:
+            for b in names:
+                vals = [mx.length(a, b) for mx in self.matrices.values()]
+                ok = [x for x in vals if x is not None]
+                flat.append(sum(ok) / len(ok) if ok else -1.0)
+        robots = [Robot(name=v.name, capabilities=list(v.capabilities), start=Point(*v.position),
+                        start_waypoint=v.start_waypoint, speed=v.speed, energy_capacity=v.energy.capacity,
+                        energy_used=v.energy.capacity - v.energy.initial, energy_per_metre=v.energy.per_metre,
+                        energy_per_action_second=v.energy.per_action_second) for v in m.vehicles]
+        goals = [Goal(name=g.name, type=g.type, waypoint=g.waypoint, position=Point(*m.waypoints[g.waypoint].position),
+                      capability=g.type, duration=g.duration) for g in m.goals]
+        docks = [RechargePoint(name=d.name, position=Point(*m.waypoints[d.waypoint].position), rate=d.rate)
+                 for d in m.docks]
+        return robots, goals, WaypointDistances(names=names, metres=flat), docks
+
+    def allocate(self) -> None:
+        from dhrta_msgs.srv import GoalAllocation
+        robots, goals, dist, docks = self.allocation_request()
+        res = self.call("/dhrta/goal_allocation", GoalAllocation, robots=robots, goals=goals, distances=dist,
+                        initial_state=[], recharge_points=docks)
+        if not res.success:
+            raise RuntimeError("goal allocation failed: %s" % res.message)
+        self.allocation = {a.robot: list(a.goals) for a in res.allocations}
+        for v in self.mission.vehicles:
+            self.allocation.setdefault(v.name, [])
+        unalloc = {u.goal: u.reason for u in res.unallocated}
+        regions = {g.name: int(r) for g, r in zip(goals, res.goal_region)}
+        self.tracker.set_allocation(self.allocation, unalloc, {
+            "gamma_mission": self.mission.planning.gamma,
+            "estimated_makespan": res.makespan,
+            "estimated_makespan_before_improvement": res.makespan_before_improvement,
+            "goal_region": regions,
+            "robots": {a.robot: {"goals": list(a.goals), "region": a.region, "first_goal": a.first_goal,
+                                 "makespan": a.makespan, "travel": a.travel} for a in res.allocations},
+            "unallocated": unalloc})
+        for r, gs in self.allocation.items():
+            _emit("[mission] allocation: %s <- %s" % (r, " ".join(gs) or "(nothing)"))
+
+    def load_knowledge_bases(self) -> None:
+        from dhrta_msgs.srv import KnowledgeUpdateServiceArray
+        from std_srvs.srv import Empty
+        from .rosplan.convert_ros import knowledge_to_msg
+        from .rosplan.kb import updates_from_problem
+        for robot, goals in self.allocation.items():
+            if not goals:
+                continue
+            prob = robot_problem(self.mission, robot, goals, self.matrices)
+            d = os.path.join(self.cfg.data_dir, robot)
+            os.makedirs(d, exist_ok=True)
+            atomic_write(os.path.join(d, "initial_problem.pddl"), problem_text(prob))
+            ups = updates_from_problem(self.domain, prob)
+            kb = self.ns(robot) + "/knowledge_base"
+            self.call(kb + "/clear", Empty)
+            res = self.call(kb + "/update_array", KnowledgeUpdateServiceArray,
+                            update_type=[u.update_type for u in ups],
+                            knowledge=[knowledge_to_msg(u.knowledge) for u in ups])
+            if not res.success:
+                raise RuntimeError("knowledge base of %s refused the mission state: %s" % (robot, res.message))
+
+    def plan_robot(self, robot: str) -> Tuple[bool, str, List[dict], float]:
+        """Problem generation -> planning -> parsing on one AUV; (ok, message, plan, wall s)."""
+        import rospy
+        from dhrta_msgs.msg import CompletePlan
+        from dhrta_msgs.srv import PlanningService
+        from std_srvs.srv import Empty
+        ns = self.ns(robot)
+        t = time.monotonic()
+        try:
+            self.call(ns + "/problem_interface/problem_generation_server", Empty)
+            planner = self.cfg.planner or self.mission.planning.planner
+            res = self.call(ns + "/planner_interface/planning_server_params", PlanningService,
+                            planner_command=planner)
+            if not res.plan_found:
+                return False, "no plan (%s): %s" % (planner, res.message), [], time.monotonic() - t
+            self.call(ns + "/parsing_interface/parse_plan", Empty)
+            msg = rospy.wait_for_message(ns + "/parsing_interface/complete_plan", CompletePlan,
+                                         timeout=self.cfg.wait_timeout)
+        except (rospy.ROSException, rospy.ServiceException) as exc:
+            return False, str(exc), [], time.monotonic() - t
+        plan = [{"start": round(a.dispatch_time, 6), "name": a.name, "args": [kv.value for kv in a.parameters],
+                 "duration": round(a.duration, 6)} for a in msg.plan]
+        return True, "%d actions" % len(plan), plan, time.monotonic() - t
+
+    def plan_all(self) -> List[str]:
+        robots = [r for r, g in self.allocation.items() if g]
+        results: Dict[str, Tuple] = {}
+        threads = [threading.Thread(target=lambda r=r: results.__setitem__(r, self.plan_robot(r)),
+                                    name="plan-" + r, daemon=True) for r in robots]
+        for th in threads:
+            th.start()
+        for th in threads:
+            th.join()
+        ok = []
+        for r in robots:
+            good, msg, plan, dt = results[r]
+            self.tracker.set_plan(r, plan, round(dt, 3), good, msg)
+            _emit("[mission] planning %s: %s in %.2f s" % (r, msg if good else "FAILED: " + msg, dt))
+            if good:
+                ok.append(r)
+        self.tracker.timing["planning_per_robot"] = {r: round(results[r][3], 3) for r in robots}
+        return ok
+
+    def kb_facts(self, robot: str):
+        from .rosplan.kb_client_ros import KnowledgeBaseClient, KnowledgeBaseUnavailable
+        try:
+            c = KnowledgeBaseClient(self.ns(robot) + "/knowledge_base", timeout=5.0)
+            return [(k.attribute_name,) + tuple(k.args()) for k in c.propositions()]
+        except KnowledgeBaseUnavailable:
+            return None
+
+    def dispatch_robot(self, robot: str) -> None:
+        import rospy
+        from dhrta_msgs.srv import DispatchService
+        attempts = 0
+        while True:
+            try:
+                res = self.call(self.ns(robot) + "/plan_dispatcher/dispatch_plan", DispatchService)
+                ok, msg = bool(res.success), res.message
+            except (rospy.ROSException, rospy.ServiceException) as exc:
+                ok, msg = False, str(exc)
+            if ok or attempts >= self.cfg.replan_attempts or rospy.is_shutdown():
+                break
+            attempts += 1
+            _emit("[mission] robot %s: %s; replanning (attempt %d)" % (robot, msg, attempts))
+            good, pmsg, plan, dt = self.replan_robot(robot)
+            if not good:
+                msg = "replanning failed: %s" % pmsg
+                break
+        self.tracker.robot_finished(robot, ok, msg, self.kb_facts(robot))
+
+    def replan_robot(self, robot: str) -> Tuple[bool, str, List[dict], float]:
+        """Replan one robot from its knowledge base (its current state and the goals
+        still in it): the same generate -> plan -> parse cycle; the plan is recorded."""
+        good, msg, plan, dt = self.plan_robot(robot)
+        self.tracker.set_plan(robot, plan, dt, good, msg) if good else None
+        return good, msg, plan, dt
+
+    def dispatch_all(self, robots: List[str]) -> None:
+        self.tracker.start()
+        threads = [threading.Thread(target=self.dispatch_robot, args=(r,), name="dispatch-" + r, daemon=True)
+                   for r in robots]
+        for th in threads:
+            th.start()
+        for th in threads:
+            th.join()
+
+
+def main(argv=None) -> None:
+    import rospy
+    rospy.init_node("mission_coordinator")
+    try:
+        cfg = CoordinatorConfig.from_params(lambda n, d: rospy.get_param("~" + n, d))
+        mission = load_mission(cfg.mission)
+        domain = read_domain(cfg.domain_path)
+    except (CoordinatorConfigError, MissionError, PddlError, OSError) as exc:
+        msg = "mission_coordinator: %s" % exc
+        rospy.logfatal(msg)
+        sys.stderr.write(msg + "\n")
+        sys.stderr.flush()
+        _emit("[mission] ERROR: %s" % exc)
+        sys.exit(EXIT_BAD_MISSION)
+    _emit("[mission] %s: %d vehicles, %d goals, %d waypoints (%s)"
+          % (mission.name, len(mission.vehicles), len(mission.goals), len(mission.waypoints), cfg.mission))
+    node = MissionCoordinatorNode(cfg, mission, domain)
+    code = node.run()
+    if cfg.exit_when_done:
+        rospy.signal_shutdown("mission done")
+        sys.exit(code)
+    rospy.spin()
