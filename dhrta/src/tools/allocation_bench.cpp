@@ -22,15 +22,17 @@ const char* kUsage =
     "usage: allocation_bench --goals G --robots R [--seed S] [--clusters C]\n"
     "                        [--improve-budget SECONDS] [--improve-iterations N]\n"
     "Times RD+GA (improvement off) on a seeded random mission (Table 1 fleet,\n"
-    "clustered goals; median of repeated runs for fast cases), the naive\n"
+    "clustered goals; median of >= 3 runs), the naive\n"
     "O(G^2 R) GA for G <= 2000 (must give the same allocation), then the\n"
     "improvement phase separately.  Last line: one JSON object.\n"
     "Exit status 1 if the naive and incremental GA disagree, 2 on bad usage.\n";
 
-/// Median wall time of fn() over adaptive repetitions (>= 1 run, up to
-/// `max_runs`, stopping once `total_s` has been spent).
+/// Median wall time of fn() over adaptive repetitions (>= 3 runs, up to
+/// `max_runs`, stopping once `total_s` has been spent): one slow sample on a
+/// shared machine does not decide the figure.
 double medianSeconds(const std::function<void()>& fn, int max_runs = 200, double total_s = 0.3)
 {
+  const int min_runs = std::min(3, max_runs);
   std::vector<double> t;
   const auto start = Clock::now();
   do
@@ -38,8 +40,9 @@ double medianSeconds(const std::function<void()>& fn, int max_runs = 200, double
     const auto t0 = Clock::now();
     fn();
     t.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
-  } while (static_cast<int>(t.size()) < max_runs &&
-           std::chrono::duration<double>(Clock::now() - start).count() < total_s);
+  } while (static_cast<int>(t.size()) < min_runs ||
+           (static_cast<int>(t.size()) < max_runs &&
+            std::chrono::duration<double>(Clock::now() - start).count() < total_s));
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];
 }
