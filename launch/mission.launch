@@ -1,0 +1,79 @@
+<!-- A whole multi-AUV mission (issue 5):
+       roslaunch launch/mission.launch mission:=pddl/missions/small.yaml
+     auv_sim (the world, /clock), navigation (/navigation/plan_path,
+     /navigation/distance_matrix), the DHRTA allocation services
+     (/dhrta/robots_distribution, /dhrta/goal_allocation), one auv.launch per AUV
+     of the mission file (fleet_launcher: /<auv>/knowledge_base, ...,
+     /<auv>/action_executor) and the mission coordinator, which is required: the
+     launch ends when the mission ends. Every AUV writes to $(arg data_dir)/<auv>/.
+     fast:=true runs the simulator as fast as possible (speed_factor is then only
+     the executors' bound on waits); headless:=false starts rviz when installed. -->
+<launch>
+  <arg name="mission"/>
+  <!-- nodes run in ~/.ros: a relative mission path is taken relative to the shell's $PWD -->
+  <arg name="mission_path" default="$(eval arg('mission') if arg('mission').startswith('/') else optenv('PWD', '.') + '/' + arg('mission'))"/>
+  <arg name="headless" default="true"/>
+  <arg name="rviz" default="$(eval not arg('headless'))"/>
+  <arg name="rviz_config" default="$(dirname)/mission.rviz"/>
+  <arg name="speed_factor" default="200.0"/>
+  <arg name="fast" default="false"/>
+  <!-- "" / <= 0: the mission file's planning.planner / planning.timeout -->
+  <arg name="planner" default=""/>
+  <arg name="timeout" default="0"/>
+  <arg name="data_dir" default="/tmp/dhrta_mission"/>
+  <arg name="report_dir" default="$(arg data_dir)/report"/>
+  <arg name="use_sim_time" default="true"/>
+  <arg name="domain" default="$(dirname)/../pddl/dhrta_auv.pddl"/>
+  <arg name="allocation_config" default="$(find dhrta)/config/allocation.yaml"/>
+  <arg name="coordinator" default="true"/>
+  <arg name="respawn" default="true"/>
+  <arg name="auv_output" default="log"/>
+  <!-- plan s per ROS-clock s for the KBs and dispatchers: 1 on sim time -->
+  <arg name="clock_factor" default="$(eval 1.0 if arg('use_sim_time') else float(arg('speed_factor')))"/>
+
+  <param name="/use_sim_time" value="$(arg use_sim_time)"/>
+  <param name="/mission_file" value="$(arg mission_path)"/>
+
+  <node pkg="auv_sim" type="auv_sim_node" name="auv_sim" required="true">
+    <param name="mission" value="$(arg mission_path)"/>
+    <param name="speed_factor" value="$(arg speed_factor)"/>
+    <param name="fast_as_possible" value="$(arg fast)"/>
+  </node>
+  <node pkg="auv_sim" type="navigation_node" name="navigation_node" ns="navigation" required="true">
+    <param name="mission" value="$(arg mission_path)"/>
+  </node>
+
+  <include file="$(find dhrta)/launch/allocation.launch">
+    <arg name="ns" value="dhrta"/>
+    <arg name="config" value="$(arg allocation_config)"/>
+  </include>
+
+  <node pkg="dhrta" type="fleet_launcher" name="fleet_launcher" required="true" output="screen">
+    <param name="mission" value="$(arg mission_path)"/>
+    <param name="launch_file" value="$(dirname)/auv.launch"/>
+    <param name="log_dir" value="$(arg data_dir)/launch"/>
+    <rosparam param="args" subst_value="true">
+      domain: "$(arg domain)"
+      data_dir: "$(arg data_dir)"
+      planner: "$(arg planner)"
+      timeout: $(arg timeout)
+      speed_factor: $(arg speed_factor)
+      clock_factor: $(arg clock_factor)
+      respawn: $(arg respawn)
+      output: "$(arg auv_output)"
+    </rosparam>
+  </node>
+
+  <node if="$(arg coordinator)" pkg="dhrta" type="mission_coordinator" name="mission_coordinator"
+        required="true" output="screen">
+    <param name="mission" value="$(arg mission_path)"/>
+    <param name="domain" value="$(arg domain)"/>
+    <param name="data_dir" value="$(arg data_dir)"/>
+    <param name="report_dir" value="$(arg report_dir)"/>
+    <param name="planner" value="$(arg planner)"/>
+    <param name="timeout" value="$(arg timeout)"/>
+    <param name="speed_factor" value="$(arg clock_factor)"/>
+  </node>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg rviz_config)"/>
+</launch>
