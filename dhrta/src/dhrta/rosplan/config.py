@@ -164,7 +164,7 @@ class ParsingInterfaceConfig:
             domain_path=_readable(_string(get, "domain_path", required=True), "domain_path"),
             data_path=_data_dir(get, namespace),
             planner_topic=_string(get, "planner_topic", "planner_interface/planner_output", required=True),
-            wait_for_plan=_number(get, "wait_for_plan", 2.0, allow_zero=True))
+            wait_for_plan=_number(get, "wait_for_plan", 5.0, allow_zero=True))
 
 
 @dataclass
@@ -192,5 +192,5 @@ class DispatcherConfig:
             timeout_factor=tf if tf > 0 else None,
             timeout_slack=_number(get, "action_timeout_slack", 5.0, allow_zero=True),
             poll=_number(get, "poll", 0.05),
-            wait_for_plan=_number(get, "wait_for_plan", 2.0, allow_zero=True),
+            wait_for_plan=_number(get, "wait_for_plan", 5.0, allow_zero=True),
             service_timeout=_number(get, "service_timeout", 5.0))

@@ -3,7 +3,7 @@
 Parameters: ``~domain_path`` (required; action parameter names become the keys),
 ``~planner_topic`` (default ``planner_interface/planner_output``, resolved in the
 node's namespace), ``~data_path`` (relative plan paths), ``~wait_for_plan``
-(s, default 2: how long ``parse_plan`` waits for a plan not parsed yet, so a
+(s, default 5: how long ``parse_plan`` waits for a plan not parsed yet, so a
 call right after ``planning_server`` does not race the topic).
 
 Services: ``~parse_plan`` (std_srvs/Empty: parse the last planner output; an
