@@ -25,8 +25,10 @@ Parameters: ``~mission`` (required), ``~data_dir`` (default /tmp/dhrta/coordinat
 which the launch sets; ``~timeout`` here is recorded in the report), ``~domain_path``
 (default pddl/dhrta_auv.pddl), ``~robot_namespace`` (default ``/{robot}``),
 ``~wait_timeout`` (wall s to wait for every service, default 60),
-``~distance_time_budget`` (s per pair, 0 = the navigation node's default),
-``~replan_attempts`` (0), ``~exit_when_done`` (false: keep running after the report).
+``~distance_time_budget`` (s of sampling per pair that needs it, default 0.25; 0 = the navigation node's default),
+``~replan_attempts`` (0), ``~exit_when_done`` (true: the node exits after the report,
+status 0 when every goal was achieved, 3 otherwise; mission.launch marks it required,
+so the launch ends with the mission).  ``~domain`` is accepted for ``~domain_path``.
 """
 from __future__ import annotations
 
@@ -95,14 +97,14 @@ class CoordinatorConfig:
         ra = get("replan_attempts", 0)
         if isinstance(ra, bool) or not isinstance(ra, int) or ra < 0:
             raise CoordinatorConfigError("parameter ~replan_attempts must be an integer >= 0, got %r" % (ra,))
-        ex = get("exit_when_done", False)
+        ex = get("exit_when_done", True)
         if not isinstance(ex, bool):
             raise CoordinatorConfigError("parameter ~exit_when_done must be true or false, got %r" % (ex,))
         return CoordinatorConfig(mission=os.path.abspath(os.path.expanduser(mission)), data_dir=data,
                                  report_dir=report, planner=s("planner"), timeout=num("timeout", 0.0),
-                                 domain_path=s("domain_path") or default_domain_path(), robot_namespace=ns,
+                                 domain_path=s("domain_path") or s("domain") or default_domain_path(), robot_namespace=ns,
                                  wait_timeout=num("wait_timeout", 60.0, allow_zero=False),
-                                 distance_time_budget=num("distance_time_budget", 0.0),
+                                 distance_time_budget=num("distance_time_budget", 0.25),
                                  replan_attempts=ra, exit_when_done=ex)
 
 
