@@ -224,3 +224,17 @@ def test_failed_action_releases_only_its_locks():
     assert kb.value(("energy", "auv1")) == energy   # spent energy stays spent
     ups = ground_effects(kb.domain, "take_image", ["auv1", "poi2", "camera_auv1"], "failed", 10, kb)
     assert [(u.update_type, u.knowledge.attribute_name) for u in ups] == [(ADD_KNOWLEDGE, "available")]
+
+
+def test_from_files_names_file_and_line_of_a_domain_error():
+    from dhrta.pddl import PddlError
+    from dhrta.rosplan.kb import KnowledgeError
+    bad = os.path.join(HERE, "data", "rosplan", "bad_domain.pddl")
+    with pytest.raises(PddlError, match=r"bad_domain.pddl:8:33: undefined predicate 'moved'"):
+        KnowledgeBase.from_files(bad)
+    kb = KnowledgeBase.from_files(DOMAIN, PROBLEM)
+    assert kb.holds(("at", "auv1", "start"))
+    other = os.path.join(ROOT, "dhrta", "test", "python", "data", "rosplan", "auv2_small.pddl")
+    assert KnowledgeBase.from_files(DOMAIN, other).holds(("at", "auv2", "start"))
+    with pytest.raises((PddlError, KnowledgeError)):
+        KnowledgeBase.from_files(DOMAIN, bad)
