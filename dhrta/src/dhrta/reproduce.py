@@ -51,7 +51,7 @@ from .planning.plan import PlanParseError, parse_plan
 
 DHRTA_LABEL = "DHRTA+TP"
 DEFAULT_PLANNERS = "kairos,kairos-fast,lpg"
-FULL_TIMEOUT_S = 40.0
+FULL_TIMEOUT_S = 60.0
 QUICK_TIMEOUT_S = 8.0
 #: the problems --quick runs of Experiment 2 (every other one, small to large)
 QUICK_PROBLEMS = ("p01", "p03", "p05", "p07", "p09", "p11")
@@ -575,9 +575,11 @@ def plot_experiment2(results: dict, path: str) -> None:
     fig, (ax_t, ax_m) = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
     xs = list(range(len(probs)))
     width = 0.6 / max(1, len(aps))
+    unsolved = []  # (x, colour, marker) drawn once the axis limits are fixed
     for i, a in enumerate(aps):
         off = (i - (len(aps) - 1) / 2.0) * width
-        tx, ty, mx, my, ux = [], [], [], [], []
+        tx, ty, mx, my = [], [], [], []
+        ux = []
         for x, p in zip(xs, probs):
             run = runs.get(p["name"], {}).get(a)
             if run is None:
@@ -593,25 +595,34 @@ def plot_experiment2(results: dict, path: str) -> None:
         mk = SERIES_MARKERS[i % len(SERIES_MARKERS)]
         line = ax_t.plot(tx, ty, marker=mk, ls="-", lw=0.8, label=a)[0]
         ax_m.plot(mx, my, marker=mk, ls="-", lw=0.8, color=line.get_color(), label=a)
-        for ax in (ax_t, ax_m):
-            ax.plot(ux, [1.0] * len(ux), marker="x", ls="", color=line.get_color(), ms=8, mew=2,
-                    transform=ax.get_xaxis_transform(), clip_on=False)
+        unsolved.extend((x, line.get_color()) for x in ux)
     lim = _num(e2.get("timeout_s"))
     ax_t.set_yscale("log")
     if lim:
         ax_t.axhline(lim, color="#888888", ls="--", lw=0.8)
         ax_t.text(len(probs) - 0.5, lim, " budget %g s" % lim, va="bottom", ha="right", fontsize=7, color="#555555")
+    for ax in (ax_t, ax_m):
+        ax.set_xlim(-0.6, len(probs) - 0.4)
+        lo, hi = ax.get_ylim()
+        ax.set_ylim(lo, hi * 1.8 if ax is ax_t else hi + 0.12 * (hi - lo))  # room for the crosses
+        ax.autoscale(False)
+        for x, c in unsolved:
+            ax.plot([x], [0.96], marker="x", ls="", color=c, ms=8, mew=2, transform=ax.get_xaxis_transform())
     ax_t.set_ylabel("planning time (s, log)")
     ax_m.set_ylabel("makespan (s)")
     ax_m.set_xticks(xs)
     ax_m.set_xticklabels(["%s\n%s g" % (p["name"], p.get("goals", "?")) for p in probs], fontsize=8)
     ax_m.set_xlabel("problem (goals)")
-    ax_t.legend(fontsize=8, ncol=min(len(aps), 5), loc="upper left")
-    ax_t.set_title("Experiment 2: planning time (top) and makespan (bottom); x on the top edge = unsolved "
-                   "(no valid plan within the budget)", fontsize=9)
+    from matplotlib.lines import Line2D
+    handles, labels = ax_t.get_legend_handles_labels()
+    handles.append(Line2D([], [], marker="x", ls="", color="k", mew=2))
+    labels.append("unsolved (no valid plan)")
+    fig.legend(handles, labels, fontsize=8, ncol=min(len(labels), 6), loc="lower center", frameon=False)
+    ax_t.set_title("Experiment 2: planning time (top) and makespan (bottom) per problem; "
+                   "x at the top = unsolved", fontsize=9)
     ax_t.grid(alpha=0.3)
     ax_m.grid(alpha=0.3)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.05, 1, 1))
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110)
     plt.close(fig)
@@ -790,6 +801,8 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--problems", help="comma-separated subset of the suite (e.g. p01,p02); default all "
                                        "(--quick: %s)" % ",".join(QUICK_PROBLEMS))
     ap.add_argument("--experiments", default="1,2", help="which experiments to run (default 1,2)")
+    ap.add_argument("--report-only", action="store_true",
+                    help="only re-render the tables, figures and report from DIR/results.json")
     ap.add_argument("--resume", action="store_true",
                     help="keep the runs already in DIR/results.json (same budget and seed) and do the rest")
     return ap
@@ -817,6 +830,16 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool, v
     except OSError as exc:
         stderr.write("reproduce: cannot write %s: %s\n" % (out, exc))
         return 2
+    if args.report_only:
+        try:
+            with open(os.path.join(out, "results.json")) as fh:
+                results = json.load(fh)
+        except (OSError, ValueError) as exc:
+            stderr.write("reproduce: cannot read %s: %s\n" % (os.path.join(out, "results.json"), exc))
+            return 2
+        write_outputs(results, out)
+        stdout.write("report: %s\n" % os.path.join(out, "report.md"))
+        return 0
     problems = ([p.strip() for p in args.problems.split(",") if p.strip()] if args.problems else
                 (list(QUICK_PROBLEMS) if args.quick else None))
     approaches = make_approaches(args.planners.split(","), args.planner_cmd, args.dhrta_planner)
