@@ -67,7 +67,8 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
                   starts: Mapping[str, Optional[str]], speeds: Mapping[str, float],
                   travel_names: Optional[Sequence[str]] = None,
                   travel_distance: Optional[Sequence[Sequence[Optional[float]]]] = None,
-                  gamma: float = 0.45, improve: bool = True, energy=None, data=None):
+                  gamma: float = 0.45, improve: bool = True, energy=None, data=None,
+                  improve_budget_s: Optional[float] = None):
     """The dhrta_allocate input for the goals of ``caps`` (dependent goals grouped
     into one allocation goal, named after its last member).
 
@@ -158,6 +159,8 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
     mission = {"robots": robots, "goals": goals,
                "waypoints": {n: [float(v) for v in p] for n, p in positions.items()},
                "settings": {"gamma": float(gamma), "improve": bool(improve)}}
+    if improve_budget_s is not None:
+        mission["settings"]["improve_time_budget_s"] = float(improve_budget_s)
     if energy is not None:
         points = [dict(p) for p in energy.recharge_points if p["waypoint"] in positions]
         if points:

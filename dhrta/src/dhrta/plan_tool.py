@@ -103,6 +103,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--gamma", type=float, default=0.45, help="DHRTA weight of makespan vs distance")
     p.add_argument("--seed", type=int, default=1, help="allocation (k-means) seed")
     p.add_argument("--no-improve", action="store_true", help="skip the allocation improvement phase")
+    p.add_argument("--improve-budget", type=float, default=1.0,
+                   help="wall-clock safety net of the allocation improvement, s (default 1; the "
+                        "phase normally stops earlier at a local optimum or its move cap, so the "
+                        "result does not depend on machine load)")
     p.add_argument("--no-energy", action="store_true",
                    help="do not give the allocation the battery model read from the domain")
     p.add_argument("--no-data", action="store_true",
@@ -294,7 +298,8 @@ class Run:
         mission, groups, skipped = build_mission(caps, pos, starts, speeds,
                                                  names if matrix is not None else None, matrix,
                                                  gamma=args.gamma, improve=not args.no_improve,
-                                                 energy=energy, data=data)
+                                                 energy=energy, data=data,
+                                                 improve_budget_s=args.improve_budget)
         binary = find_allocator(self.env)
         if binary is None:
             raise ToolError("dhrta_allocate is not built: run `make build` (or set DHRTA_ALLOCATE, "
@@ -305,6 +310,14 @@ class Run:
         except AllocationError as exc:
             raise ToolError(str(exc)) from exc
         allocation_s = time.monotonic() - t_alloc
+        # the estimate is a target for the per-robot plans only when the goal
+        # durations were not inflated by the data-offload share
+        inflated = False
+        for mg in mission["goals"]:
+            members = [caps.goal(m) for m in groups[mg["name"]]]
+            common = set(members[-1].robots)
+            base = sum(min(g.durations[r] for r in common) for g in members)
+            inflated = inflated or mg["duration"] > base + 1e-6
         unallocated = [dict(u, literal=_lit(caps.goal(u["goal"]).literal)) for u in skipped]
         for u in alloc.unallocated:
             for m in groups.get(u["goal"], [u["goal"]]):
@@ -359,8 +372,9 @@ class Run:
                                           self.planner, args.timeout, batch=max(1, args.batch),
                                           log=self.log, pruning=pruning,
                                           also_whole=args.strategy == "best",
-                                          targets={r: ra.makespan for r, ra in alloc.robots.items()
-                                                   if ra.makespan > 0})
+                                          targets=None if inflated else
+                                          {r: ra.makespan for r, ra in alloc.robots.items()
+                                           if ra.makespan > 0})
         else:
             results = plan_many(jobs, self.planner, args.timeout)
         planning = time.monotonic() - t_plan
