@@ -856,7 +856,12 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool, v
         except (OSError, ValueError) as exc:
             log("cannot resume (%s): starting afresh" % exc)
             results = {}
-    prog = "rosrun dhrta reproduce" if argv is None else "reproduce"
+    if argv is not None:
+        prog = "reproduce"
+    elif os.path.basename(sys.argv[0]) == "reproduce":
+        prog = "rosrun dhrta reproduce"
+    else:
+        prog = "python -m dhrta.reproduce"
     results.update(
         command=" ".join([prog] + [shlex.quote(a) for a in raw]),
         started=datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M:%S UTC"),
