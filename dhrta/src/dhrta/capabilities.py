@@ -36,13 +36,14 @@ one robot, in dependency order.
 """
 from __future__ import annotations
 
-import itertools
 from dataclasses import dataclass, field
 from typing import Dict, Iterable, List, Optional, Sequence, Set, Tuple
 
 from .pddl.model import (COMPARATORS, TIME_SPECS, Action, Domain, Problem, atoms_in,
                          conjuncts, effect_literals, is_number, is_var, strip_time,
                          substitute)
+
+Tree = object  # str | tuple of Tree (see dhrta.pddl.model)
 
 MAX_SOLUTIONS = 16
 RECURSION_DEPTH = 2
@@ -124,9 +125,6 @@ class Capabilities:
             if f[0] == self.at_predicate and len(f) > max(ri, li) and f[1 + ri] in out:
                 out[f[1 + ri]] = f[1 + li]
         return out
-
-
-Tree = object
 
 
 def _topo(names: List[str], deps: Dict[str, List[str]]) -> List[str]:
@@ -235,8 +233,6 @@ class Analyzer:
             if not isinstance(lit, tuple) or lit[0] not in self.domain.predicates:
                 continue
             for a, _ in self._achievers(lit, {}):
-                for i, t in enumerate(sorted({t for _, t in a.params})):
-                    pass
                 seen = set()
                 for i, (_, t) in enumerate(a.params):
                     c = counts.setdefault(t, [0, 0])
