@@ -47,35 +47,35 @@ waypoints:
   - {name: deploy3, x: 0, y: 0, z: -10}   # start of auv3
   - {name: deploy4, x: 0, y: 15, z: -10}   # start of auv4
   - {name: deploy5, x: 0, y: 30, z: -10}   # start of auv5
-  - {name: bop1_v1, x: 2041.2, y: 133.1, z: -81}   # beside bop1, valve bop1_1
-  - {name: bop1_id, x: 2048.7, y: 125.6, z: -81}   # beside bop1
+  - {name: bop1_v1, x: 2041.2, y: 133.1, z: -82.5}   # beside bop1, valve bop1_1
+  - {name: bop1_id, x: 2048.7, y: 125.6, z: -82.5}   # beside bop1
   - {name: pipe1, x: 2084.4, y: -22.5, z: -95}   # pipeline, region 1
   - {name: rock1, x: 2032.8, y: -6.4, z: -97}   # seabed, region 1
   - {name: soil1, x: 2126.3, y: 141.3, z: -97}   # seabed, region 1
-  - {name: bop2_v1, x: 591.6, y: 1906.9, z: -81}   # beside bop2, valve bop2_1
-  - {name: bop2_id, x: 599.1, y: 1899.4, z: -81}   # beside bop2
+  - {name: bop2_v1, x: 591.6, y: 1906.9, z: -82.5}   # beside bop2, valve bop2_1
+  - {name: bop2_id, x: 599.1, y: 1899.4, z: -82.5}   # beside bop2
   - {name: pipe2, x: 649.5, y: 1857.8, z: -95}   # pipeline, region 2
   - {name: rock2, x: 528.2, y: 1911.9, z: -97}   # seabed, region 2
   - {name: soil2, x: 497.9, y: 1873.0, z: -97}   # seabed, region 2
-  - {name: bop3_v1, x: -478.4, y: 1670.1, z: -81}   # beside bop3, valve bop3_1
-  - {name: bop3_v2, x: -478.4, y: 1655.1, z: -81}   # beside bop3, valve bop3_2
-  - {name: bop3_id, x: -470.9, y: 1662.6, z: -81}   # beside bop3
+  - {name: bop3_v1, x: -478.4, y: 1670.1, z: -82.5}   # beside bop3, valve bop3_1
+  - {name: bop3_v2, x: -478.4, y: 1655.1, z: -82.5}   # beside bop3, valve bop3_2
+  - {name: bop3_id, x: -470.9, y: 1662.6, z: -82.5}   # beside bop3
   - {name: pipe3, x: -506.3, y: 1811.6, z: -95}   # pipeline, region 3
   - {name: rock3, x: -472.9, y: 1606.9, z: -97}   # seabed, region 3
   - {name: soil3, x: -462.7, y: 1611.1, z: -97}   # seabed, region 3
-  - {name: bop4_v1, x: -1673.1, y: -90.9, z: -81}   # beside bop4, valve bop4_1
-  - {name: bop4_id, x: -1665.6, y: -98.4, z: -81}   # beside bop4
+  - {name: bop4_v1, x: -1673.1, y: -90.9, z: -82.5}   # beside bop4, valve bop4_1
+  - {name: bop4_id, x: -1665.6, y: -98.4, z: -82.5}   # beside bop4
   - {name: pipe4, x: -1526.0, y: -96.8, z: -95}   # pipeline, region 4
   - {name: rock4, x: -1657.6, y: -38.8, z: -97}   # seabed, region 4
   - {name: soil4, x: -1546.6, y: -112.4, z: -97}   # seabed, region 4
-  - {name: bop5_v1, x: -1280.6, y: -1752.8, z: -81}   # beside bop5, valve bop5_1
-  - {name: bop5_id, x: -1273.1, y: -1760.3, z: -81}   # beside bop5
+  - {name: bop5_v1, x: -1280.6, y: -1752.8, z: -82.5}   # beside bop5, valve bop5_1
+  - {name: bop5_id, x: -1273.1, y: -1760.3, z: -82.5}   # beside bop5
   - {name: pipe5, x: -1404.5, y: -1791.5, z: -95}   # pipeline, region 5
   - {name: rock5, x: -1243.0, y: -1631.6, z: -97}   # seabed, region 5
   - {name: soil5, x: -1330.4, y: -1887.6, z: -97}   # seabed, region 5
-  - {name: bop6_v1, x: 1173.9, y: -1329.6, z: -81}   # beside bop6, valve bop6_1
-  - {name: bop6_v2, x: 1173.9, y: -1344.6, z: -81}   # beside bop6, valve bop6_2
-  - {name: bop6_id, x: 1181.4, y: -1337.1, z: -81}   # beside bop6
+  - {name: bop6_v1, x: 1173.9, y: -1329.6, z: -82.5}   # beside bop6, valve bop6_1
+  - {name: bop6_v2, x: 1173.9, y: -1344.6, z: -82.5}   # beside bop6, valve bop6_2
+  - {name: bop6_id, x: 1181.4, y: -1337.1, z: -82.5}   # beside bop6
   - {name: pipe6, x: 1124.6, y: -1278.4, z: -95}   # pipeline, region 6
   - {name: rock6, x: 1202.2, y: -1300.2, z: -97}   # seabed, region 6
   - {name: soil6, x: 1142.1, y: -1242.0, z: -97}   # seabed, region 6

@@ -30,9 +30,9 @@ waypoints:
   - {name: deploy1, x: 0, y: 0, z: -10}       # starts
   - {name: deploy2, x: 0, y: 12, z: -10}
   - {name: deploy3, x: 0, y: -12, z: -10}
-  - {name: bop1_n, x: 100, y: 47.5, z: -44}   # beside bop1 (4 m above its top), valve v1
-  - {name: bop1_s, x: 100, y: 32.5, z: -44}   # beside bop1, valve v2
-  - {name: bop1_e, x: 107.5, y: 40, z: -44}   # beside bop1
+  - {name: bop1_n, x: 100, y: 47.5, z: -45.5}   # beside bop1 (2.5 m above its top), valve v1
+  - {name: bop1_s, x: 100, y: 32.5, z: -45.5}   # beside bop1, valve v2
+  - {name: bop1_e, x: 107.5, y: 40, z: -45.5}   # beside bop1
   - {name: pipe1, x: 60, y: 70, z: -25}
   - {name: rock1, x: 80, y: -25, z: -55}
   - {name: soil1, x: 140, y: 5, z: -55}

@@ -1,0 +1,223 @@
+"""``run_mission``: run one mission headless from start to report (no rospy).
+
+    rosrun dhrta run_mission --mission FILE [--speed-factor F] [--fast] [--out DIR]
+                             [--timeout WALL_S] [--planner NAME]
+
+1. validates the mission file (a bad field: exit 2 before anything starts);
+2. starts its own ``roscore`` on a free loopback port (ROS_IP=127.0.0.1,
+   ROS_HOSTNAME=localhost), so it never touches another master;
+3. runs ``roslaunch <repo>/launch/mission.launch mission:=FILE headless:=true ...``
+   (simulator, navigation, allocation, one stack per AUV, the mission coordinator,
+   which ends the launch when the mission is over), echoing the coordinator's
+   ``[mission]`` progress lines; everything else goes to ``OUT/launch.log``;
+4. reads ``OUT/report/report.json``, prints the summary and the report's path.
+
+Exit status: 0 only when every goal was achieved; 1 when the mission ran but
+some goal was not achieved (or no report came); 2 for a bad mission file or
+arguments; 124 on the wall-clock timeout.  Every child (roscore, roslaunch) runs
+in its own process group and is stopped (SIGINT, then SIGTERM, then SIGKILL) on
+every exit path, including SIGINT/SIGTERM of the runner.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import threading
+import time
+import xmlrpc.client
+from typing import List, Optional, Sequence, TextIO
+
+EXIT_OK, EXIT_INCOMPLETE, EXIT_BAD_INPUT, EXIT_TIMEOUT = 0, 1, 2, 124
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.normpath(os.path.join(HERE, "..", "..", ".."))
+
+
+def free_port(host: str = "127.0.0.1") -> int:
+    """A TCP port free on loopback right now."""
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind((host, 0))
+        return s.getsockname()[1]
+
+
+def ros_env(port: int, base: Optional[dict] = None) -> dict:
+    """The children's environment: loopback master on ``port``, the repo's venv first on PATH."""
+    env = dict(os.environ if base is None else base)
+    env.update({"ROS_MASTER_URI": "http://localhost:%d" % port, "ROS_IP": "127.0.0.1",
+                "ROS_HOSTNAME": "localhost", "PYTHONUNBUFFERED": "1"})
+    venv_bin = os.path.join(REPO, ".venv", "bin")
+    if os.path.isdir(venv_bin):
+        env["PATH"] = venv_bin + os.pathsep + env.get("PATH", "")
+    return env
+
+
+def launch_argv(launch_file: str, mission: str, out: str, speed_factor: float, fast: bool,
+                planner: str = "") -> List[str]:
+    argv = ["roslaunch", launch_file, "mission:=%s" % mission, "headless:=true",
+            "speed_factor:=%g" % speed_factor, "fast:=%s" % ("true" if fast else "false"),
+            "data_dir:=%s" % os.path.join(out, "data"), "report_dir:=%s" % os.path.join(out, "report")]
+    if planner:
+        argv.append("planner:=%s" % planner)
+    return argv
+
+
+class Children:
+    """Child processes, each in its own process group; :meth:`stop_all` ends them."""
+
+    def __init__(self):
+        self.procs: List[subprocess.Popen] = []
+
+    def start(self, argv: Sequence[str], env: dict, stdout, stderr=subprocess.STDOUT) -> subprocess.Popen:
+        p = subprocess.Popen(list(argv), env=env, stdout=stdout, stderr=stderr, stdin=subprocess.DEVNULL,
+                             start_new_session=True)
+        self.procs.append(p)
+        return p
+
+    @staticmethod
+    def stop(p: subprocess.Popen, grace: float = 15.0) -> None:
+        for sig, wait in ((signal.SIGINT, grace), (signal.SIGTERM, 5.0), (signal.SIGKILL, 5.0)):
+            try:
+                os.killpg(p.pid, sig)
+            except ProcessLookupError:
+                pass
+            try:
+                p.wait(timeout=wait)
+                # the leader is gone; make sure nothing of its group stays
+                try:
+                    os.killpg(p.pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
+                return
+            except subprocess.TimeoutExpired:
+                continue
+
+    def stop_all(self) -> None:
+        for p in reversed(self.procs):
+            self.stop(p)
+        self.procs.clear()
+
+
+def wait_for_master(uri: str, deadline: float, proc: subprocess.Popen) -> bool:
+    while time.monotonic() < deadline:
+        if proc.poll() is not None:
+            return False
+        try:
+            code, _, _ = xmlrpc.client.ServerProxy(uri).getPid("/run_mission")
+            if code == 1:
+                return True
+        except (OSError, xmlrpc.client.Error):
+            pass
+        time.sleep(0.2)
+    return False
+
+
+def _pump(stream, log: TextIO, echo: TextIO) -> None:
+    for raw in iter(stream.readline, b""):
+        line = raw.decode("utf-8", "replace")
+        log.write(line)
+        log.flush()
+        if line.startswith("[mission]") or "mission_coordinator:" in line:
+            echo.write(line)
+            echo.flush()
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="run_mission", description=(
+        "Run a mission headless (own roscore on a free loopback port, launch/mission.launch), "
+        "print the summary and the report's path; exit 0 only when every goal was achieved."))
+    p.add_argument("--mission", required=True, help="mission YAML file")
+    p.add_argument("--speed-factor", type=float, default=200.0,
+                   help="simulated seconds per wall second (default 200)")
+    p.add_argument("--fast", action="store_true", help="simulator as fast as possible")
+    p.add_argument("--out", default="", help="output directory (default /tmp/dhrta_run/<mission>)")
+    p.add_argument("--timeout", type=float, default=300.0, help="wall-clock limit, s (default 300)")
+    p.add_argument("--planner", default="", help="planner for every AUV (default: the mission's)")
+    return p
+
+
+def main(argv: Optional[Sequence[str]] = None, stdout: TextIO = sys.stdout, stderr: TextIO = sys.stderr) -> int:
+    args = build_parser().parse_args([a for a in (sys.argv[1:] if argv is None else argv)
+                                      if not a.startswith("__")])
+    t_start = time.monotonic()
+    mission_path = os.path.abspath(args.mission)
+    if args.speed_factor <= 0 or args.timeout <= 0:
+        stderr.write("run_mission: --speed-factor and --timeout must be > 0\n")
+        return EXIT_BAD_INPUT
+    from .mission import MissionError, load_mission
+    try:
+        mission = load_mission(mission_path)
+    except MissionError as exc:
+        stderr.write("run_mission: %s\n" % exc)
+        return EXIT_BAD_INPUT
+    out = os.path.abspath(args.out or os.path.join("/tmp", "dhrta_run", mission.name))
+    report = os.path.join(out, "report", "report.json")
+    try:
+        os.makedirs(os.path.join(out, "report"), exist_ok=True)
+        if os.path.exists(report):
+            os.unlink(report)
+    except OSError as exc:
+        stderr.write("run_mission: cannot use %s: %s\n" % (out, exc.strerror))
+        return EXIT_BAD_INPUT
+    launch_file = os.path.join(REPO, "launch", "mission.launch")
+    if not os.path.isfile(launch_file):
+        stderr.write("run_mission: %s not found\n" % launch_file)
+        return EXIT_BAD_INPUT
+
+    children = Children()
+
+    def on_signal(signum, _frame):
+        raise KeyboardInterrupt("signal %d" % signum)
+
+    old = {s: signal.signal(s, on_signal) for s in (signal.SIGTERM, signal.SIGINT)}
+    code = EXIT_INCOMPLETE
+    try:
+        port = free_port()
+        env = ros_env(port)
+        stdout.write("run_mission: %s (%d vehicles, %d goals), master on localhost:%d, speed factor %g%s, out %s\n"
+                     % (mission.name, len(mission.vehicles), len(mission.goals), port, args.speed_factor,
+                        ", fast" if args.fast else "", out))
+        stdout.flush()
+        deadline = time.monotonic() + args.timeout
+        core_log = open(os.path.join(out, "roscore.log"), "wb")
+        core = children.start(["roscore", "-p", str(port)], env, core_log)
+        if not wait_for_master(env["ROS_MASTER_URI"], min(deadline, time.monotonic() + 30.0), core):
+            stderr.write("run_mission: roscore did not come up (see %s)\n" % core_log.name)
+            return EXIT_INCOMPLETE
+        log = open(os.path.join(out, "launch.log"), "w", encoding="utf-8")
+        launch = children.start(launch_argv(launch_file, mission_path, out, args.speed_factor, args.fast,
+                                            args.planner), env, subprocess.PIPE)
+        pump = threading.Thread(target=_pump, args=(launch.stdout, log, stdout), daemon=True)
+        pump.start()
+        while launch.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.2)
+        if launch.poll() is None:
+            stderr.write("run_mission: wall-clock timeout (%g s); see %s\n" % (args.timeout, log.name))
+            code = EXIT_TIMEOUT
+        children.stop_all()
+        pump.join(timeout=5.0)
+        if code == EXIT_TIMEOUT:
+            return code
+        if not os.path.isfile(report):
+            stderr.write("run_mission: no report was written (see %s)\n" % log.name)
+            return EXIT_INCOMPLETE
+        with open(report, encoding="utf-8") as f:
+            data = json.load(f)
+        from .report import summary_lines
+        stdout.write("\n".join(summary_lines(data)) + "\n")
+        stdout.write("wall time of the run: %.1f s\n" % (time.monotonic() - t_start))
+        stdout.write("report: %s\n" % report)
+        stdout.flush()
+        code = EXIT_OK if data.get("complete") else EXIT_INCOMPLETE
+        return code
+    except KeyboardInterrupt as exc:
+        stderr.write("run_mission: interrupted (%s), stopping\n" % (exc or "SIGINT"))
+        return 130
+    finally:
+        children.stop_all()
+        for s, h in old.items():
+            signal.signal(s, h)
