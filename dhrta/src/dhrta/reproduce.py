@@ -435,7 +435,9 @@ def md_table(header: Sequence[str], rows: Sequence[Sequence]) -> str:
 def exp1_markdown(results: dict) -> str:
     rows = exp1_rows(results)
     robots = (results.get("experiment1") or {}).get("robots") or []
-    head = (["approach", "valid", "distance (m)", "makespan (s)"] + ["goals %s" % r for r in robots] +
+    classes = (results.get("experiment1") or {}).get("classes") or {}
+    head = (["approach", "valid", "distance (m)", "makespan (s)"] +
+            ["goals %s%s" % (r, " (%s)" % classes[r] if r in classes else "") for r in robots] +
             ["AUVs used", "planning time (s)", "note"])
     body = []
     for r in rows:
@@ -476,6 +478,61 @@ def exp2_markdown(results: dict) -> str:
     if reasons:
         text += "\nWhy unsolved:\n\n" + "\n".join(reasons) + "\n"
     return text
+
+
+def _geomean(values: Sequence[float]) -> Optional[float]:
+    vals = [v for v in values if v is not None and v > 0]
+    if not vals:
+        return None
+    return math.exp(sum(math.log(v) for v in vals) / len(vals))
+
+
+def comparison(results: dict) -> List[dict]:
+    """DHRTA+TP against every centralised approach on the suite problems both solved validly:
+    geometric means of the makespan and planning-time ratios (DHRTA+TP / centralised)."""
+    e2 = results.get("experiment2") or {}
+    runs = e2.get("runs") or {}
+    out = []
+    for ap in results.get("approaches", []):
+        if ap["mode"] != "centralised":
+            continue
+        ms, ts = [], []
+        for p in e2.get("problems", []):
+            d = runs.get(p["name"], {}).get(DHRTA_LABEL)
+            c = runs.get(p["name"], {}).get(ap["label"])
+            dm, cm, dt, ct = (reported(d, "makespan"), reported(c, "makespan"), reported(d, "time_s"),
+                              reported(c, "time_s"))
+            if None in (dm, cm, dt, ct) or cm <= 0 or ct <= 0:
+                continue
+            ms.append(dm / cm)
+            ts.append(dt / ct)
+        out.append({"centralised": ap["label"], "both_solved": len(ms), "geomean_makespan_ratio": _geomean(ms),
+                    "geomean_time_ratio": _geomean(ts)})
+    return out
+
+
+def comparison_markdown(results: dict) -> str:
+    rows = comparison(results)
+    if not rows:
+        return ""
+    text = ("DHRTA+TP / centralised, geometric means over the suite problems both solved with a valid plan "
+            "(< 1: DHRTA+TP shorter or faster):\n\n")
+    text += md_table(["centralised approach", "problems both solved", "makespan ratio", "planning time ratio"],
+                     [[r["centralised"], r["both_solved"], _fmt(r["geomean_makespan_ratio"], "%.3f"),
+                       _fmt(r["geomean_time_ratio"], "%.3f")] for r in rows])
+    return text
+
+
+PAPER_TEXT = (
+    "The paper (OPTIC as the per-robot planner of DHRTA+TP; benchmarks POPF, OPTIC, TFLAP; 30 CPU-minutes, "
+    "8 GB, 150 attempts each, a 4 GHz machine) reports for Experiment 1 that DHRTA+TP distributes the goals "
+    "over the AUVs by region and capability while POPF and OPTIC travel more (forcing recharges), and for "
+    "Experiment 2 that DHRTA+TP solves all 12 problems in under 5 minutes, with the shortest planning time on "
+    "every problem and the smallest makespan in most, while TFLAP solves 6, POPF 7 and OPTIC 8 of the 12. "
+    "POPF, OPTIC and TFLAP are not installed on this machine; the centralised baselines here are the "
+    "planners that install from PyPI (Kairos, LPG-td), and `--planner-cmd` adds any other. The suite is our "
+    "own generator's (same shape: 5 AUVs of Table 1, 2-10 regions, 15-90 goals), not the paper's problem "
+    "files, and a single seeded run is reported, not a mean of 150.")
 
 
 # ---------------------------------------------------------------------------
@@ -655,7 +712,8 @@ def report_markdown(results: dict, img_prefix: str = "") -> str:
               "independent `kairos validate` accepted; an invalid, missing or late plan is *unsolved*, "
               "never a number. Planning time is the tool's end-to-end time (`time_s.total`: parsing, "
               "allocation, planning and validation inside the tool). Kairos' default search is anytime: "
-              "it spends the whole budget improving, so its time is the budget.", ""]
+              "it spends the whole budget improving, so its time is the budget; the tool's time can exceed the "
+              "budget by its own parsing, grounding and validation, the planner itself is stopped at the budget.", ""]
     if results.get("experiment1"):
         e1 = results["experiment1"]
         lines += ["## Experiment 1 (Figure 5)", "",
@@ -669,10 +727,33 @@ def report_markdown(results: dict, img_prefix: str = "") -> str:
                   "The 12-problem 5-AUV suite of `make_problems --seed %s`%s." % (
                       cfg.get("seed"), " (quick: %s)" % " ".join(p["name"] for p in results["experiment2"].get("problems", []))
                       if cfg.get("quick") else ""), "",
-                  "![Experiment 2](%sexperiment2.png)" % img_prefix, "", exp2_markdown(results)]
+                  "![Experiment 2](%sexperiment2.png)" % img_prefix, "", exp2_markdown(results),
+                  comparison_markdown(results)]
+    lines += ["## Against the paper", "", PAPER_TEXT, ""]
     if results.get("notes"):
         lines += ["## Notes", ""] + ["- " + n for n in results["notes"]] + [""]
     return "\n".join(lines).rstrip() + "\n"
+
+
+def publish(results: dict, out: str, docs: str) -> List[str]:
+    """Copy the figures and tables of ``out`` to ``docs/results/`` and write ``docs/results.md``
+    (the report, pictures linked as ``results/*.png``)."""
+    rdir = os.path.join(docs, "results")
+    os.makedirs(rdir, exist_ok=True)
+    copied = []
+    for name in ("experiment1.png", "experiment1.csv", "experiment1.md", "experiment2.png", "experiment2.csv",
+                 "experiment2.md", "results.json"):
+        src = os.path.join(out, name)
+        if os.path.isfile(src):
+            with open(src, "rb") as fh:
+                atomic_write(os.path.join(rdir, name), fh.read(), binary=True)
+            copied.append(os.path.join(rdir, name))
+    text = report_markdown(results, img_prefix="results/")
+    text += ("\nPublished from `%s` with `reproduce --out %s --report-only --publish %s`; the CSVs and "
+             "`results/results.json` (every run, with its reason when unsolved) are next to the pictures.\n"
+             % (out, out, docs))
+    atomic_write(os.path.join(docs, "results.md"), text)
+    return copied + [os.path.join(docs, "results.md")]
 
 
 def write_outputs(results: dict, out: str) -> List[str]:
@@ -803,6 +884,8 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--experiments", default="1,2", help="which experiments to run (default 1,2)")
     ap.add_argument("--report-only", action="store_true",
                     help="only re-render the tables, figures and report from DIR/results.json")
+    ap.add_argument("--publish", metavar="DOCS",
+                    help="also write DOCS/results.md and DOCS/results/ (figures, CSVs) from the results")
     ap.add_argument("--resume", action="store_true",
                     help="keep the runs already in DIR/results.json (same budget and seed) and do the rest")
     return ap
@@ -838,6 +921,8 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool, v
             stderr.write("reproduce: cannot read %s: %s\n" % (os.path.join(out, "results.json"), exc))
             return 2
         write_outputs(results, out)
+        if args.publish:
+            publish(results, out, os.path.abspath(args.publish))
         stdout.write("report: %s\n" % os.path.join(out, "report.md"))
         return 0
     problems = ([p.strip() for p in args.problems.split(",") if p.strip()] if args.problems else
@@ -906,6 +991,8 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool, v
         counts = solved_counts(results)
         stdout.write("experiment 2 solved (valid) within %g s: %s\n" % (
             timeout_s, ", ".join("%s %d/%d" % (a, c["solved_valid"], c["run"]) for a, c in counts.items())))
+    if args.publish:
+        publish(results, out, os.path.abspath(args.publish))
     stdout.write("report: %s\n" % os.path.join(out, "report.md"))
     return 0
 

@@ -190,3 +190,23 @@ def test_quick_real_run_experiment1(tmp_path, monkeypatch):
     assert (out / "experiment1.png").read_bytes()[:4] == b"\x89PNG"
     rows = list(csv.DictReader(io.StringIO((out / "experiment1.csv").read_text())))
     assert [r["approach"] for r in rows] == ["kairos-fast", rp.DHRTA_LABEL]
+
+
+def test_comparison_only_over_problems_both_solved_validly():
+    res = _synthetic()
+    rows = {r["centralised"]: r for r in rp.comparison(res)}
+    assert rows["kairos"]["both_solved"] == 0 and rows["kairos"]["geomean_makespan_ratio"] is None
+    assert rows["kairos-fast"]["both_solved"] == 2
+    assert rows["kairos-fast"]["geomean_makespan_ratio"] == pytest.approx(1.0)
+
+
+def test_publish_writes_docs(tmp_path):
+    res = _synthetic()
+    out, docs = tmp_path / "out", tmp_path / "docs"
+    out.mkdir()
+    rp.write_outputs(res, str(out))
+    rp.publish(res, str(out), str(docs))
+    text = (docs / "results.md").read_text()
+    assert "![Experiment 1](results/experiment1.png)" in text and "![Experiment 2](results/experiment2.png)" in text
+    for name in ("experiment1.png", "experiment2.png", "experiment1.csv", "experiment2.csv"):
+        assert (docs / "results" / name).read_bytes() == (out / name).read_bytes()
