@@ -39,7 +39,7 @@ from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Seque
 
 __all__ = ["MappingError", "ActionRule", "ActionTable", "NavigateRequest", "PerformRequest",
            "DEFAULT_RULES", "SIM_ACTION_TYPES", "VALVE_STATES", "waypoints_from_mission", "goal_yaw",
-           "yaw_of_quaternion", "DispatchLedger", "wall_bound", "feedback_info", "ExecutorConfig",
+           "yaw_of_quaternion", "DispatchLedger", "wall_bound", "out_of_reach", "feedback_info", "ExecutorConfig",
            "load_mission_waypoints", "load_mission", "valves_from_mission"]
 
 #: Action types auv_sim's ``perform_action`` server knows (dhrta_msgs/PerformAction.action).
@@ -163,12 +163,19 @@ class NavigateRequest:
 
 @dataclass(frozen=True)
 class PerformRequest:
-    """auv_sim PerformAction goal for ``robot``; ``duration`` <= 0 = until full (recharge)."""
+    """auv_sim PerformAction goal for ``robot``; ``duration`` <= 0 = until full (recharge).
+
+    ``approach``: for a valve named through the waypoint beside it, that waypoint
+    and its position -- the simulator checks a valve action against the
+    structure (within the action radius of its surface and top), and a vehicle
+    that arrived within the acceptance radius of a waypoint near the limit may be
+    just out of reach; the executor then closes in on the waypoint and retries."""
     robot: str
     action_type: str
     target: str
     argument: str
     duration: float
+    approach: Optional[Tuple[str, Position]] = None
 
 
 Request = Union[NavigateRequest, PerformRequest]
@@ -245,8 +252,11 @@ class ActionTable:
                                    % (name, dest))
             return NavigateRequest(robot, dest, pos, max(0.0, float(planned_duration)))
         target = need(rule.target, "the target") if rule.target else ""
-        if rule.valve_target:
-            target = self.valves.get(target.lower(), target)
+        approach = None
+        if rule.valve_target and target.lower() in self.valves:
+            if target.lower() in self.waypoints:
+                approach = (target, self.waypoints[target.lower()])
+            target = self.valves[target.lower()]
         argument = ""
         if rule.argument.startswith("="):
             argument = rule.argument[1:]
@@ -268,7 +278,7 @@ class ActionTable:
             duration = 0.0
         else:
             duration = float(rule.duration)
-        return PerformRequest(robot, rule.action_type, target, argument, duration)
+        return PerformRequest(robot, rule.action_type, target, argument, duration, approach)
 
 
 def waypoints_from_mission(data: Any, source: str = "mission") -> Dict[str, Position]:
@@ -314,6 +324,13 @@ def goal_yaw(start: Position, goal: Position, current_yaw: float, min_distance: 
     if math.hypot(dx, dy) < min_distance:
         return current_yaw
     return math.atan2(dy, dx)
+
+
+def out_of_reach(message: str) -> bool:
+    """A simulator refusal because the vehicle is not close enough to the target
+    (auv_sim's World::checkReach messages start with "not at")."""
+    m = message.split(": ", 1)[-1] if message.startswith("perform_action: ") else message
+    return m.startswith("not at ")
 
 
 def wall_bound(sim_seconds: float, speed_factor: float, factor: float, slack: float) -> float:
@@ -418,6 +435,7 @@ class ExecutorConfig:
     server_timeout: float = 30.0     # wall s to wait for a service, action server or first pose
     plan_time_budget: float = 0.0    # plan_path time_budget (0: the node's default)
     acceptance_radius: float = 0.0   # follow_path acceptance radius (<= 0: the simulator's)
+    close_acceptance: float = 0.5    # acceptance radius when closing in on a valve's waypoint
     action_map: Optional[Mapping[str, Any]] = None
 
     @staticmethod
@@ -470,4 +488,5 @@ class ExecutorConfig:
             server_timeout=number("server_timeout", 30.0),
             plan_time_budget=number("plan_time_budget", 0.0, allow_zero=True),
             acceptance_radius=number("acceptance_radius", 0.0, allow_zero=True),
+            close_acceptance=number("close_acceptance", 0.5),
             action_map=amap)

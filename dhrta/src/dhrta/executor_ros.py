@@ -11,7 +11,8 @@ over the defaults for pddl/dhrta_auv.pddl, see :mod:`dhrta.executor`),
 to the namespace), ``~plan_path_service`` (``/navigation/plan_path``),
 ``~speed_factor`` (sim s per wall s, to bound waits), ``~timeout_factor``,
 ``~timeout_slack``, ``~server_timeout`` (wall s), ``~plan_time_budget``,
-``~acceptance_radius``.
+``~acceptance_radius``, ``~close_acceptance`` (acceptance radius of the second,
+closer approach when a valve is just out of reach at its waypoint; default 0.5 m).
 
 Feedback: ACTION_ENABLED once the simulator runs the task, ACTION_ACHIEVED when it
 succeeded, ACTION_FAILED with ``information`` ``reason=...`` (simulator refusal or
@@ -28,7 +29,7 @@ import queue
 import sys
 import threading
 import time
-from typing import Optional
+from typing import Optional, Tuple
 
 import actionlib
 import rospy
@@ -40,8 +41,8 @@ from dhrta_msgs.srv import PlanPath, PlanPathRequest
 from geometry_msgs.msg import Pose
 from nav_msgs.msg import Odometry
 
-from .executor import (ActionTable, DispatchLedger, ExecutorConfig, MappingError, NavigateRequest, feedback_info,
-                       goal_yaw, load_mission, wall_bound, yaw_of_quaternion)
+from .executor import (ActionTable, DispatchLedger, ExecutorConfig, MappingError, NavigateRequest, PerformRequest,
+                       feedback_info, goal_yaw, load_mission, out_of_reach, wall_bound, yaw_of_quaternion)
 
 POLL = 0.02  # wall s
 FRESH_WAIT = 2.0  # wall s to wait for a pose newer than the action
@@ -188,13 +189,30 @@ class ActionExecutorNode:
             return
         rospy.loginfo("execute %s -> %s", job.describe(), req)
         if isinstance(req, NavigateRequest):
-            self.navigate(job, req)
+            ok, msg = self.go_to(job, req.destination, req.position, req.planned_duration,
+                                 self.cfg.acceptance_radius)
         else:
-            goal = PerformActionGoal(action_type=req.action_type, target=req.target, argument=req.argument,
-                                     duration=req.duration)
-            # recharge until full (duration 0): no planned time to bound it by; the domain's 60 s
-            expected = req.duration if req.duration > 0 else max(float(m.duration), 60.0)
-            self.drive(job, req, self.perform, self.cfg.perform_action_action, goal, expected)
+            ok, msg = self.act(job, req)
+            if not ok and req.approach is not None and out_of_reach(msg) and not job.stop.is_set():
+                # arrived within the acceptance radius but just out of the structure's reach
+                wp, pos = req.approach
+                rospy.loginfo("%s: %s; closing in on %s and trying again", job.describe(), msg, wp)
+                ok2, msg2 = self.go_to(job, wp, pos, 0.0, self.cfg.close_acceptance)
+                if ok2:
+                    ok, msg = self.act(job, req)
+                else:
+                    msg = "%s (closing in on %s failed: %s)" % (msg, wp, msg2)
+        if ok:
+            self.achieve(job, msg, req)
+        else:
+            self.fail(job, msg, req)
+
+    def act(self, job: Job, req: PerformRequest) -> Tuple[bool, str]:
+        goal = PerformActionGoal(action_type=req.action_type, target=req.target, argument=req.argument,
+                                 duration=req.duration)
+        # recharge until full (duration 0): no planned time to bound it by; the domain's 60 s
+        expected = req.duration if req.duration > 0 else max(float(job.msg.duration), 60.0)
+        return self.drive(job, self.perform, self.cfg.perform_action_action, goal, expected)
 
     def wait_pose(self, job: Job) -> Optional[Odometry]:
         """A pose published after now: pose_gt comes at ~10 wall Hz, which at a high
@@ -210,43 +228,38 @@ class ActionExecutorNode:
             time.sleep(POLL)
         return self.pose
 
-    def navigate(self, job: Job, req: NavigateRequest) -> None:
+    def go_to(self, job: Job, name: str, position, planned: float, acceptance: float) -> Tuple[bool, str]:
+        """Plan a path from the current pose to ``position`` and follow it."""
         odom = self.wait_pose(job)
         if job.stop.is_set():
-            self.fail(job, job.stop_reason, req)
-            return
+            return False, job.stop_reason
         if odom is None:
-            self.fail(job, "no pose of %s on %s within %.0f s" % (self.cfg.robot, self.cfg.pose_topic,
-                                                                   self.cfg.server_timeout), req)
-            return
+            return False, "no pose of %s on %s within %.0f s" % (self.cfg.robot, self.cfg.pose_topic,
+                                                                  self.cfg.server_timeout)
         start = odom.pose.pose
         q = start.orientation
-        yaw = goal_yaw((start.position.x, start.position.y, start.position.z), req.position,
+        yaw = goal_yaw((start.position.x, start.position.y, start.position.z), position,
                        yaw_of_quaternion(q.x, q.y, q.z, q.w))
         goal = Pose()
-        goal.position.x, goal.position.y, goal.position.z = req.position
+        goal.position.x, goal.position.y, goal.position.z = position
         goal.orientation.z, goal.orientation.w = math.sin(yaw / 2.0), math.cos(yaw / 2.0)
         try:
             rospy.wait_for_service(self.cfg.plan_path_service, timeout=self.cfg.server_timeout)  # wall time
             res = rospy.ServiceProxy(self.cfg.plan_path_service, PlanPath)(PlanPathRequest(
                 vehicle=self.cfg.robot, start=start, goal=goal, time_budget=self.cfg.plan_time_budget))
         except rospy.ROSException as exc:
-            self.fail(job, "navigation service %s unavailable: %s" % (self.cfg.plan_path_service, exc), req)
-            return
+            return False, "navigation service %s unavailable: %s" % (self.cfg.plan_path_service, exc)
         except rospy.ServiceException as exc:
-            self.fail(job, "navigation service %s failed: %s" % (self.cfg.plan_path_service, exc), req)
-            return
+            return False, "navigation service %s failed: %s" % (self.cfg.plan_path_service, exc)
         if not res.success:
-            self.fail(job, "no path to %s: %s" % (req.destination, res.message), req)
-            return
+            return False, "no path to %s: %s" % (name, res.message)
         if job.stop.is_set():
-            self.fail(job, job.stop_reason, req)
-            return
-        expected = max(req.planned_duration, res.duration if res.duration > 0 else 0.0)
-        self.drive(job, req, self.follow, self.cfg.follow_path_action,
-                   FollowPathGoal(path=res.path, acceptance_radius=self.cfg.acceptance_radius), expected)
+            return False, job.stop_reason
+        expected = max(planned, res.duration if res.duration > 0 else 0.0)
+        return self.drive(job, self.follow, self.cfg.follow_path_action,
+                          FollowPathGoal(path=res.path, acceptance_radius=acceptance), expected)
 
-    def wait_server(self, client, name: str) -> bool:
+    def wait_server(self, client) -> bool:
         deadline = time.monotonic() + self.cfg.server_timeout
         # a sim-time timeout may pass in ms (fast simulator): poll, bounded by wall time
         while not rospy.is_shutdown():
@@ -257,11 +270,11 @@ class ActionExecutorNode:
             time.sleep(POLL)
         return False
 
-    def drive(self, job: Job, req, client, name: str, goal, expected: float) -> None:
-        if not self.wait_server(client, name):
-            self.fail(job, "simulator action server %s not available within %.0f s" % (name, self.cfg.server_timeout),
-                      req)
-            return
+    def drive(self, job: Job, client, name: str, goal, expected: float) -> Tuple[bool, str]:
+        """Send one goal to a simulator action server and wait (bounded by wall time)
+        for its result; ACTION_ENABLED goes out when the simulator runs it."""
+        if not self.wait_server(client):
+            return False, "simulator action server %s not available within %.0f s" % (name, self.cfg.server_timeout)
         done = threading.Event()
         out = {}
 
@@ -286,15 +299,13 @@ class ActionExecutorNode:
             if why:
                 client.cancel_goal()
                 done.wait(min(5.0, self.cfg.server_timeout))
-                self.fail(job, why, req)
-                return
+                return False, why
         state, result = out["state"], out.get("result")
         if state == GoalStatus.SUCCEEDED and result is not None and result.success:
-            self.achieve(job, result.message, req)
-            return
+            return True, result.message
         msg = (result.message if result is not None and result.message else
                "goal %s by the simulator" % STATE_NAMES.get(state, str(state)))
-        self.fail(job, "%s: %s" % (name.rsplit("/", 1)[-1], msg), req)
+        return False, "%s: %s" % (name.rsplit("/", 1)[-1], msg)
 
 
 def main() -> None:

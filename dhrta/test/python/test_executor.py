@@ -259,3 +259,19 @@ def test_a_waypoint_beside_two_valves_is_not_resolved():
     data = {"structures": [{"name": "s", "valves": [{"name": "a", "waypoint": "w"}, {"name": "b", "waypoint": "w"},
                                                     {"name": "c"}]}]}
     assert valves_from_mission(data) == {}
+
+
+def test_valve_requests_carry_the_waypoint_to_close_in_on():
+    wps, valves = load_mission(SMALL_MISSION)
+    t = ActionTable.from_config(None, wps, valves)
+    r = t.request("valve_inspection", {"auv": "auv1", "poi": "bop1_n"}, 25)
+    assert r.approach == ("bop1_n", wps["bop1_n"])
+    assert t.request("take_image", {"auv": "auv1", "poi": "bop1_n"}, 10).approach is None
+
+
+def test_out_of_reach_messages():
+    from dhrta.executor import out_of_reach
+    assert out_of_reach("perform_action: not at bop1: 5.0 m above its top")
+    assert out_of_reach("not at wp3: 7.2 m away (action radius 5.0 m)")
+    assert not out_of_reach("perform_action: auv1 lacks the capability take-rock-sample")
+    assert not out_of_reach("perform_action: battery empty")

@@ -10,3 +10,7 @@ waypoints:
   - {name: wp5, x: 0, y: -20, z: -10}
   - {name: wp6, x: 30, y: 30, z: 0}
   - {name: in_bop1, x: 100, y: 40, z: -55}
+  - {name: v1wp, x: 100, y: 47.5, z: -44}   # beside bop1 4 m above its top: valve v1
+# the valve beside v1wp (auv_sim's bop1 has v1 and v2): valve actions there act on v1 only
+structures:
+  - {name: bop1, valves: [{name: v1, waypoint: v1wp}]}

@@ -2,7 +2,8 @@
 """rostest (executor_sim.test): dispatches actions to auv1's action_executor and
 checks its ActionFeedback, the vehicle's final pose and the simulator's world.
 
-navigation to wp1 and take_image there: ENABLED then ACHIEVED; navigation into
+navigation to wp1 and take_image there, then to the waypoint beside valve v1 and
+valve_inspection (only v1 inspected): ENABLED then ACHIEVED; navigation into
 bop1 (no path) and a rock sample auv1 has no sampler for: FAILED with a reason;
 an action of auv2 and a repeated action id: no feedback at all; an unknown action
 of auv1: FAILED naming it. Waits are bounded by wall time; no timing is asserted."""
@@ -97,6 +98,16 @@ class ExecutorSim(unittest.TestCase):
         self.assertEqual([s for s, _ in fb], [E, A], fb)
         self.assertIn("wp1", self.world().state.imaged)
 
+        # 2b. to the waypoint beside valve v1 and inspect it: only v1 (not bop1's v2) is inspected
+        fb = self.run_action(dispatch(6, "navigation", [("auv", "auv1"), ("from", "wp1"), ("to", "v1wp")], 40.0))
+        self.assertEqual([s for s, _ in fb], [E, A], fb)
+        fb = self.run_action(dispatch(7, "valve_inspection", [("auv", "auv1"), ("poi", "v1wp"), ("cad_model", "m")],
+                                      25.0))
+        self.assertEqual(fb[-1][0], A, fb)
+        world = self.world().state
+        self.assertIn("v1", world.inspected)
+        self.assertNotIn("v2", world.inspected)
+
         # 3. navigation into a structure: no path, FAILED with the reason, never enabled
         fb = self.run_action(dispatch(2, "navigation", [("auv", "auv1"), ("from", "wp1"), ("to", "in_bop1")], 30.0))
         self.assertEqual([s for s, _ in fb], [F], fb)
@@ -117,7 +128,6 @@ class ExecutorSim(unittest.TestCase):
         # the executor handles dispatches in order, so 4 and the repeat of 1 were seen before 5
         self.assertEqual(self.statuses(4), [])
         self.assertEqual([s for s, _ in self.statuses(1)], [E, A])
-        self.assert_near_wp1()
 
 
 if __name__ == "__main__":
