@@ -260,6 +260,11 @@ def _failure_reason(row: dict, summary: dict, out_dir: str) -> str:
            if isinstance(e, dict) and e.get("status") not in ("solved", "idle", None)]
     if bad and summary.get("mode") == "dhrta":
         parts.append("robots: " + ", ".join(bad))
+    msg = summary.get("message")
+    if isinstance(msg, str) and msg.strip() and summary.get("mode") != "dhrta":
+        last = [l.strip() for l in msg.splitlines() if l.strip()]
+        if last and (status or "") not in ("timeout",):
+            parts.append(last[-1][:200])
     if summary.get("unallocated"):
         parts.append("%d goal(s) unallocated" % len(summary["unallocated"]))
     if summary.get("_exit") not in (0, 3, None) or summary.get("error"):
