@@ -4,4 +4,5 @@
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/executor_sim.test)
+  add_rostest(test/executor_fleet.test)
 endif()

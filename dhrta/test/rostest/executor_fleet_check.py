@@ -1,0 +1,91 @@
+#!/usr/bin/env python3
+"""rostest (executor_fleet.test): mission.launch minus the coordinator brings up
+every AUV's stack under /<auv>/; parameters resolve inside the group; a per-AUV
+node that dies is respawned. Waits are bounded by wall time; no timing is asserted."""
+import os
+import signal
+import time
+import unittest
+import xmlrpc.client
+
+import rosgraph
+import rosnode
+import rospy
+import rostest
+
+WAIT = 120.0  # wall s
+AUVS = ("auv1", "auv2", "auv3")
+NODES = ("knowledge_base", "problem_interface", "planner_interface", "parsing_interface", "plan_dispatcher",
+         "action_executor")
+SERVICES = ("knowledge_base/update_array", "problem_interface/problem_generation_server",
+            "planner_interface/planning_server", "parsing_interface/parse_plan", "plan_dispatcher/dispatch_plan")
+
+
+def node_pid(name):
+    """pid of a node, or None (it is not up)."""
+    master = rosgraph.Master("/executor_fleet_check")
+    try:
+        uri = master.lookupNode(name)
+        code, _, pid = xmlrpc.client.ServerProxy(uri).getPid("/executor_fleet_check")
+        return pid if code == 1 else None
+    except (rosgraph.MasterError, OSError, xmlrpc.client.Error):
+        return None
+
+
+def wait_for(what, pred):
+    deadline = time.monotonic() + WAIT
+    while time.monotonic() < deadline and not rospy.is_shutdown():
+        v = pred()
+        if v:
+            return v
+        time.sleep(0.1)
+    raise AssertionError("timed out waiting for %s" % what)
+
+
+class FleetUp(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("executor_fleet_check")
+        cls.data_dir = rospy.get_param("~data_dir")
+        # every test starts with the whole fleet up (so none depends on another's order)
+        expected = {"/%s/%s" % (a, n) for a in AUVS for n in NODES}
+        wait_for("the per-AUV nodes", lambda: expected <= set(rosnode.get_node_names()))
+
+    def wait_for(self, what, pred):
+        return wait_for(what, pred)
+
+    def test_every_auv_stack_is_up_in_its_namespace(self):
+        for a in AUVS:
+            for s in SERVICES:
+                rospy.wait_for_service("/%s/%s" % (a, s), timeout=WAIT)  # wall time
+        for s in ("/navigation/plan_path", "/navigation/distance_matrix", "/dhrta/goal_allocation",
+                  "/sim/get_world_state"):
+            rospy.wait_for_service(s, timeout=WAIT)
+        # no per-AUV node outside the AUV namespaces
+        stray = [n for n in rosnode.get_node_names() if n.split("/")[-1] in NODES and n.split("/")[1] not in AUVS]
+        self.assertEqual(stray, [])
+
+    def test_parameters_resolve_inside_the_group(self):
+        for a in AUVS:
+            self.assertEqual(rospy.get_param("/%s/action_executor/robot" % a), a)
+            self.assertEqual(rospy.get_param("/%s/planner_interface/data_path" % a), os.path.join(self.data_dir, a))
+            self.assertEqual(rospy.get_param("/%s/problem_interface/data_path" % a), os.path.join(self.data_dir, a))
+            self.assertTrue(rospy.get_param("/%s/plan_dispatcher/domain_path" % a).endswith("dhrta_auv.pddl"))
+            # the mission's planning section reaches every AUV's planner
+            self.assertEqual(rospy.get_param("/%s/planner_interface/planner" % a), "kairos-fast")
+        # the executors subscribe to their own dispatcher
+        pubs, subs, _ = rosgraph.Master("/executor_fleet_check").getSystemState()
+        subs = dict(subs)
+        for a in AUVS:
+            self.assertIn("/%s/action_executor" % a, subs.get("/%s/plan_dispatcher/action_dispatch" % a, []))
+
+    def test_a_crashed_node_respawns(self):
+        name = "/auv2/action_executor"
+        pid = self.wait_for("the pid of " + name, lambda: node_pid(name))
+        os.kill(pid, signal.SIGKILL)  # a crash: no clean shutdown
+        new = self.wait_for("%s to respawn" % name, lambda: (lambda p: p if p and p != pid else None)(node_pid(name)))
+        self.assertNotEqual(new, pid)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("dhrta", "executor_fleet", FleetUp)
