@@ -12,35 +12,35 @@ vehicles:
     speed: 1.5
     turning_radius: 8.0
     energy: {capacity: 1000, initial: 1000, per_metre: 0.05, per_action_second: 0.05}
-    data_capacity: 12
+    data_capacity: 20
   - name: auv2   # R2
     capabilities: [take-image, identify-structure, inspect-valve, manipulate-valve]
     start: {x: 0, y: -15, z: -10, yaw: 0}
     speed: 1.4
     turning_radius: 8.0
     energy: {capacity: 1000, initial: 1000, per_metre: 0.05, per_action_second: 0.05}
-    data_capacity: 12
+    data_capacity: 20
   - name: auv3   # R3
     capabilities: [take-image, take-soil-sample, inspect-valve, manipulate-valve]
     start: {x: 0, y: 0, z: -10, yaw: 0}
     speed: 1.3
     turning_radius: 8.0
     energy: {capacity: 1000, initial: 1000, per_metre: 0.05, per_action_second: 0.05}
-    data_capacity: 12
+    data_capacity: 20
   - name: auv4   # R4
     capabilities: [take-rock-sample, take-soil-sample, inspect-valve]
     start: {x: 0, y: 15, z: -10, yaw: 0}
     speed: 1.2
     turning_radius: 8.0
     energy: {capacity: 1000, initial: 1000, per_metre: 0.05, per_action_second: 0.05}
-    data_capacity: 12
+    data_capacity: 20
   - name: auv5   # R5
     capabilities: [take-rock-sample, take-soil-sample, identify-structure]
     start: {x: 0, y: 30, z: -10, yaw: 0}
     speed: 1.2
     turning_radius: 8.0
     energy: {capacity: 1000, initial: 1000, per_metre: 0.05, per_action_second: 0.05}
-    data_capacity: 12
+    data_capacity: 20
 waypoints:
   - {name: deploy1, x: 0, y: -30, z: -10}   # start of auv1
   - {name: deploy2, x: 0, y: -15, z: -10}   # start of auv2

@@ -51,6 +51,7 @@ def atomic_write_json(path: str, data) -> None:
             f.write("\n")
             f.flush()
             os.fsync(f.fileno())
+        os.chmod(tmp, 0o644)
         os.replace(tmp, path)
     except BaseException:
         try:
@@ -130,6 +131,9 @@ class MissionTracker:
         self.allocation: Dict[str, object] = {}
         self.unreachable: Dict[str, List[List[str]]] = {}
         self.finished_at: Optional[float] = None
+        # feedback that arrived before its dispatch (two topics, two callbacks):
+        # (robot, plan_id, action_id) -> [(status, info, time)], replayed on the dispatch
+        self._early: Dict[Tuple[str, int, int], List[Tuple[int, str, float]]] = {}
         self._persist()
 
     # -- time ------------------------------------------------------------------
@@ -206,28 +210,33 @@ class MissionTracker:
         with self.lock:
             self.robots[robot].actions[(plan_id, action_id)] = ExecutedAction(
                 action_id, plan_id, name, [v for _, v in params], dispatch_time, duration, params=dict(params))
+            for status, info, t in self._early.pop((robot, plan_id, action_id), []):
+                self._feedback(robot, action_id, plan_id, status, info, t)
 
     def on_feedback(self, robot: str, action_id: int, plan_id: int, status: int, info: str = "") -> None:
         with self.lock:
-            a = self.robots[robot].actions.get((plan_id, action_id))
-            if a is None:
+            if (plan_id, action_id) not in self.robots[robot].actions:
+                self._early.setdefault((robot, plan_id, action_id), []).append((status, info, self.now()))
                 return
-            t = self.now()
-            if status == ENABLED:
-                if a.start is None:
-                    a.start, a.status = t, "running"
-            elif status == ACHIEVED:
-                if a.start is None:
-                    a.start = t
-                a.end, a.status = t, "achieved"
-                self._achieved_by(robot, a, t)
-            elif status in (FAILED, PRECONDITION_FALSE):
-                if a.start is None:
-                    a.start = t
-                a.end, a.status, a.info = t, "failed", info
-                self.emit("[mission] %s robot %s: action %s(%s) FAILED%s  %s"
-                          % (_fmt_time(t), robot, a.name, " ".join(a.args), (": " + info) if info else "",
-                             self._tally()))
+            self._feedback(robot, action_id, plan_id, status, info, self.now())
+
+    def _feedback(self, robot: str, action_id: int, plan_id: int, status: int, info: str, t: float) -> None:
+        a = self.robots[robot].actions[(plan_id, action_id)]
+        if status == ENABLED:
+            if a.start is None:
+                a.start, a.status = t, "running"
+        elif status == ACHIEVED:
+            if a.start is None:
+                a.start = t
+            a.end, a.status = t, "achieved"
+            self._achieved_by(robot, a, t)
+        elif status in (FAILED, PRECONDITION_FALSE):
+            if a.start is None:
+                a.start = t
+            a.end, a.status, a.info = t, "failed", info
+            self.emit("[mission] %s robot %s: action %s(%s) FAILED%s  %s"
+                      % (_fmt_time(t), robot, a.name, " ".join(a.args), (": " + info) if info else "",
+                         self._tally()))
 
     def _achieved_by(self, robot: str, a: ExecutedAction, t: float) -> None:
         pred = PREDICATE_OF_ACTION.get(a.name)
@@ -299,6 +308,8 @@ class MissionTracker:
     # -- samples -----------------------------------------------------------------
     def on_pose(self, robot: str, t: float, x: float, y: float, z: float) -> None:
         with self.lock:
+            if self.finished_at is not None:
+                return
             p = self.robots[robot].poses
             if p and ((p[-1][1] - x) ** 2 + (p[-1][2] - y) ** 2 + (p[-1][3] - z) ** 2) < self.min_pose_step ** 2:
                 return
@@ -306,6 +317,8 @@ class MissionTracker:
 
     def on_status(self, robot: str, t: float, battery: float, odometer: float) -> None:
         with self.lock:
+            if self.finished_at is not None:
+                return
             r = self.robots[robot]
             if r.energy_start is None:
                 r.energy_start, r.odometer_start = battery, odometer

@@ -131,8 +131,9 @@ def build_parser() -> argparse.ArgumentParser:
         "Run a mission headless (own roscore on a free loopback port, launch/mission.launch), "
         "print the summary and the report's path; exit 0 only when every goal was achieved."))
     p.add_argument("--mission", required=True, help="mission YAML file")
-    p.add_argument("--speed-factor", type=float, default=200.0,
-                   help="simulated seconds per wall second (default 200)")
+    p.add_argument("--speed-factor", type=float, default=400.0,
+                   help="simulated seconds per wall second (default 400: the default mission, "
+                        "~6000 s simulated, runs in under 60 s of wall time)")
     p.add_argument("--fast", action="store_true", help="simulator as fast as possible")
     p.add_argument("--out", default="", help="output directory (default /tmp/dhrta_run/<mission>)")
     p.add_argument("--timeout", type=float, default=300.0, help="wall-clock limit, s (default 300)")

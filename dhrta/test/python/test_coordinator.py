@@ -211,3 +211,27 @@ def test_kairos_checks_fleet_problem_and_solves_robot_problem(tmp_path):
     v = subprocess.run([_kairos(), "validate", DOMAIN, str(one), str(plan)], capture_output=True, text=True,
                        timeout=60)
     assert v.returncode == 0 and "plan valid" in v.stdout + v.stderr, v.stdout + v.stderr
+
+
+def test_feedback_before_its_dispatch_is_kept(tmp_path):
+    m, tr, clock, lines = _tracker(tmp_path)
+    tr.set_allocation({"auv1": ["g1"], "auv2": [], "auv3": []}, {})
+    tr.start()
+    clock.t += 5.0
+    tr.on_feedback("auv1", 3, 2, ENABLED)           # the dispatch callback has not run yet
+    clock.t += 10.0
+    tr.on_dispatch("auv1", 3, 2, "take_image", [("auv", "auv1"), ("poi", "pipe1"), ("camera", "c")], 10.0, 0.0)
+    tr.on_feedback("auv1", 3, 2, ACHIEVED)
+    a = tr.robots["auv1"].actions[(2, 3)]
+    assert (a.start, a.end, a.status) == (5.0, 15.0, "achieved")
+    assert tr.goals["g1"].status == "achieved"
+
+
+def test_samples_after_finish_are_dropped(tmp_path):
+    m, tr, clock, lines = _tracker(tmp_path)
+    tr.start()
+    tr.on_status("auv1", 0.0, 100.0, 0.0)
+    tr.finish()
+    tr.on_status("auv1", 50.0, 90.0, 10.0)
+    tr.on_pose("auv1", 50.0, 10.0, 0.0, -5.0)
+    assert tr.robots["auv1"].energy == [[0.0, 100.0]] and tr.robots["auv1"].poses == []
