@@ -121,3 +121,42 @@ def test_stop_escalates_when_sigint_is_ignored(tmp_path):
         time.sleep(0.02)
     codes = fleet.stop(sigint_wait=0.3, sigterm_wait=10)
     assert codes["auv1"] is not None and codes["auv1"] < 0  # ended by a signal after SIGINT was ignored
+
+
+LAUNCH = os.path.join(ROOT, "launch")
+
+
+def _load_launch(path, argv):
+    roslaunch_config = pytest.importorskip("roslaunch.config")
+    xmlloader = pytest.importorskip("roslaunch.xmlloader")
+    cfg = roslaunch_config.ROSLaunchConfig()
+    xmlloader.XmlLoader().load(path, cfg, argv=argv, verbose=False)
+    return cfg
+
+
+def test_auv_launch_puts_six_respawning_nodes_in_the_auv_namespace():
+    cfg = _load_launch(os.path.join(LAUNCH, "auv.launch"),
+                       ["auv:=auv7", "mission:=/m.yaml", "domain:=/d.pddl", "data_dir:=/data", "planner:=lpg",
+                        "timeout:=12"])
+    names = sorted(n.namespace + n.name for n in cfg.nodes)
+    assert names == ["/auv7/" + n for n in sorted(["knowledge_base", "problem_interface", "planner_interface",
+                                                    "parsing_interface", "plan_dispatcher", "action_executor"])]
+    assert all(n.respawn for n in cfg.nodes)
+    p = cfg.params
+    assert p["/auv7/planner_interface/data_path"].value == "/data/auv7"
+    assert p["/auv7/planner_interface/planner"].value == "lpg"
+    assert p["/auv7/planner_interface/timeout"].value == 12
+    assert p["/auv7/action_executor/mission"].value == "/m.yaml"
+    assert p["/auv7/action_executor/robot"].value == "auv7"
+    assert p["/auv7/knowledge_base/domain_path"].value == "/d.pddl"
+    cfg.assign_machines()
+    assert all(n.machine.address == "localhost" for n in cfg.nodes)  # no machine: local
+
+
+def test_auv_launch_runs_on_a_named_machine():
+    cfg = _load_launch(os.path.join(LAUNCH, "auv.launch"),
+                       ["auv:=auv1", "mission:=/m.yaml", "domain:=/d.pddl", "machine:=vehicle1",
+                        "machine_address:=127.0.0.1", "env_loader:=/opt/dhrta/env.sh"])
+    cfg.assign_machines()
+    assert {(n.machine.name, n.machine.address, n.machine.env_loader) for n in cfg.nodes} == {
+        ("vehicle1", "127.0.0.1", "/opt/dhrta/env.sh")}
