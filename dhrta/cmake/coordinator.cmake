@@ -1,0 +1,9 @@
+# Mission coordinator, report and demo runner (issue 5): scripts/mission_coordinator
+# and scripts/run_mission over src/dhrta/{mission,mission_pddl,coordinator,
+# coordinator_ros,report,run_mission}.py (installed with the other scripts by
+# dhrta/CMakeLists.txt); their pytest lives in test/python (test_mission*,
+# test_coordinator*, test_report*).  Here: the rostest of a whole small mission.
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  add_rostest(test/mission_small.test)
+endif()
