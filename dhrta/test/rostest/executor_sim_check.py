@@ -2,8 +2,9 @@
 """rostest (executor_sim.test): dispatches actions to auv1's action_executor and
 checks its ActionFeedback, the vehicle's final pose and the simulator's world.
 
-navigation to wp1 and take_image there, then to the waypoint beside valve v1 and
-valve_inspection (only v1 inspected): ENABLED then ACHIEVED; navigation into
+navigation to wp1, a long take_image there cancelled (ENABLED then FAILED, nothing
+imaged), take_image, then to the waypoint beside valve v1 and valve_inspection
+(only v1 inspected): ENABLED then ACHIEVED; navigation into
 bop1 (no path) and a rock sample auv1 has no sampler for: FAILED with a reason;
 an action of auv2 and a repeated action id: no feedback at all; an unknown action
 of auv1: FAILED naming it. Waits are bounded by wall time; no timing is asserted."""
@@ -92,6 +93,19 @@ class ExecutorSim(unittest.TestCase):
         fb = self.run_action(dispatch(0, "navigation", [("auv", "auv1"), ("from", "wp0"), ("to", "wp1")], 40.6))
         self.assertEqual([s for s, _ in fb], [E, A], fb)
         self.assert_near_wp1()
+
+        # 1b. a long action cancelled by the dispatcher (ROSPlan's "cancel_action"): FAILED, no effect
+        long_image = dispatch(8, "take_image", [("auv", "auv1"), ("poi", "wp1"), ("camera", "cam1")], 4000.0)
+        self.pub.publish(long_image)
+        deadline = time.monotonic() + WAIT
+        while not self.statuses(8) and time.monotonic() < deadline:
+            time.sleep(0.01)
+        self.assertEqual([s for s, _ in self.statuses(8)], [E])
+        cancel = dispatch(8, "cancel_action", [], 0.0)
+        fb = self.run_action(cancel)
+        self.assertEqual([s for s, _ in fb], [E, F], fb)
+        self.assertIn("cancelled", fb[-1][1].get("reason", ""))
+        self.assertNotIn("wp1", self.world().state.imaged)
 
         # 2. take_image there: recorded in the world
         fb = self.run_action(dispatch(1, "take_image", [("auv", "auv1"), ("poi", "wp1"), ("camera", "cam1")], 10.0))
