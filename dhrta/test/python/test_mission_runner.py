@@ -1,0 +1,74 @@
+"""run_mission (dhrta.run_mission) without ROS: a bad mission file stops it before
+anything starts; children run on loopback in their own process groups and are
+stopped with everything they started."""
+import io
+import os
+import signal
+import subprocess
+import sys
+import time
+
+from dhrta import run_mission as rm
+
+ROOT = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
+BAD = os.path.join(ROOT, "pddl", "missions", "bad", "bad_goal_waypoint.yaml")
+
+
+def test_bad_mission_exits_2_naming_the_field(tmp_path):
+    out, err = io.StringIO(), io.StringIO()
+    code = rm.main(["--mission", BAD, "--out", str(tmp_path / "o")], stdout=out, stderr=err)
+    assert code == rm.EXIT_BAD_INPUT
+    assert "goals[2].waypoint: unknown waypoint 'wp99'" in err.getvalue()
+    assert not (tmp_path / "o").exists()      # nothing started, nothing written
+
+
+def test_bad_arguments(tmp_path):
+    err = io.StringIO()
+    assert rm.main(["--mission", BAD, "--speed-factor", "0"], stdout=io.StringIO(), stderr=err) == 2
+
+
+def test_loopback_environment_and_launch_args():
+    env = rm.ros_env(12345, base={"PATH": "/usr/bin", "ROS_MASTER_URI": "http://elsewhere:11311"})
+    assert env["ROS_MASTER_URI"] == "http://localhost:12345"
+    assert env["ROS_IP"] == "127.0.0.1" and env["ROS_HOSTNAME"] == "localhost"
+    argv = rm.launch_argv("/r/launch/mission.launch", "/m.yaml", "/out", 400.0, True, "kairos-fast")
+    assert argv[:3] == ["roslaunch", "/r/launch/mission.launch", "mission:=/m.yaml"]
+    assert {"headless:=true", "speed_factor:=400", "fast:=true", "data_dir:=/out/data",
+            "report_dir:=/out/report", "planner:=kairos-fast"} <= set(argv)
+    p = rm.free_port()
+    assert 0 < p < 65536
+
+
+def _alive(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    # a zombie is gone for our purposes
+    try:
+        with open("/proc/%d/stat" % pid) as f:
+            return f.read().split()[2] != "Z"
+    except OSError:
+        return False
+
+
+def test_children_stopped_with_their_process_group(tmp_path):
+    # a parent that ignores SIGINT and starts a grandchild in the same group
+    script = ("import signal, subprocess, sys, time\n"
+              "signal.signal(signal.SIGINT, signal.SIG_IGN)\n"
+              "c = subprocess.Popen([sys.executable, '-c', 'import time; time.sleep(600)'])\n"
+              "print(c.pid, flush=True)\n"
+              "time.sleep(600)\n")
+    kids = rm.Children()
+    p = kids.start([sys.executable, "-c", script], dict(os.environ), subprocess.PIPE)
+    grandchild = int(p.stdout.readline())
+    assert os.getpgid(p.pid) == p.pid != os.getpgid(0)     # its own group
+    rm.Children.stop(p, grace=0.5)
+    assert p.poll() is not None
+    for _ in range(50):
+        if not _alive(grandchild):
+            break
+        time.sleep(0.1)
+    assert not _alive(grandchild)
+    kids.stop_all()
+    assert kids.procs == []
