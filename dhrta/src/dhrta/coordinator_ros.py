@@ -255,10 +255,16 @@ class MissionCoordinatorNode:
         self.allocation = {a.robot: list(a.goals) for a in res.allocations}
         for v in self.mission.vehicles:
             self.allocation.setdefault(v.name, [])
+        import rospy
+        node_gamma = rospy.get_param("/dhrta/allocation/gamma", None)
+        if isinstance(node_gamma, (int, float)) and abs(node_gamma - self.mission.planning.gamma) > 1e-9:
+            _emit("[mission] note: the allocation node uses gamma %g (its allocation.yaml); the mission file "
+                  "says %g" % (node_gamma, self.mission.planning.gamma))
         unalloc = {u.goal: u.reason for u in res.unallocated}
         regions = {g.name: int(r) for g, r in zip(goals, res.goal_region)}
         self.tracker.set_allocation(self.allocation, unalloc, {
             "gamma_mission": self.mission.planning.gamma,
+            "gamma_allocation_node": node_gamma,
             "estimated_makespan": res.makespan,
             "estimated_makespan_before_improvement": res.makespan_before_improvement,
             "goal_region": regions,
