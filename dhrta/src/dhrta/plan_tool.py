@@ -440,10 +440,28 @@ class Run:
 SEQ_GAP_S = 0.01  # seconds between the end of one batch's plan and the next one's start
 
 
+def _chunks(goals, batch: int, problem: Problem, location_type: Optional[str]):
+    """Consecutive batches of ``batch`` goals; consecutive goals at one same location
+    (an argument of the location type) always share a batch: no order is lost and
+    the planner is called fewer times."""
+    def place(g):
+        if location_type is None:
+            return None
+        return next((a for a in g[1:] if problem.objects.get(a) == location_type), None)
+
+    out: List[List] = []
+    for g in goals:
+        if out and (len(out[-1]) < batch or (place(g) is not None and place(g) == place(out[-1][-1]))):
+            out[-1].append(g)
+        else:
+            out.append([g])
+    return out
+
+
 def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: float,
                    batch: int = 1, log=None, pruning=None):
     """Plan a robot's goals in the order listed in ``rproblem`` (the allocation's
-    visiting order), ``batch`` goals at a time: each batch is planned from the end
+    visiting order), ``batch`` goals at a time (goals at one location together): each batch is planned from the end
     state of the previous ones (simulated, timed initial literals shifted), and
     the plans are concatenated.  When a batch fails it is retried together with
     the previous batch; when that fails too, all the goals are planned at once
@@ -457,7 +475,7 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
     t0 = time.monotonic()
     deadline = t0 + timeout_s
     goals = [tuple(g) for g in conjuncts(rproblem.goal)]
-    chunks = [goals[i:i + batch] for i in range(0, len(goals), batch)]
+    chunks = _chunks(goals, batch, rproblem, pruning.location_type if pruning else None)
     seq_dir = os.path.join(job.out_dir, "sequenced")
     os.makedirs(seq_dir, exist_ok=True)
     history = []  # per done chunk: (actions so far, offset) before it

@@ -196,3 +196,14 @@ def test_sequenced_keeps_order_and_recovers_from_failed_batches(tmp_path, fail_c
     else:
         # the retry failed too: all goals planned at once from the initial state
         assert planner.calls[-1] == str(path)
+
+
+def test_goals_at_one_location_share_a_batch():
+    from dhrta.pddl import read_domain, read_problem
+    d = read_domain(DOMAIN)
+    p = read_problem(os.path.join(EX, "small.pddl"), d)
+    goals = [("image_taken", "poi2"), ("structure_identified", "poi2"), ("rock_sampled", "poi3"),
+             ("valve_inspected", "poi1"), ("valve_turned", "poi1"), ("image_taken", "poi2")]
+    assert plan_tool._chunks(goals, 1, p, "waypoint") == [goals[0:2], goals[2:3], goals[3:5], goals[5:6]]
+    assert plan_tool._chunks(goals, 1, p, None) == [[g] for g in goals]
+    assert plan_tool._chunks(goals, 2, p, None) == [goals[0:2], goals[2:4], goals[4:6]]
