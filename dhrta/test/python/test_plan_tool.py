@@ -207,3 +207,23 @@ def test_goals_at_one_location_share_a_batch():
     assert plan_tool._chunks(goals, 1, p, "waypoint") == [goals[0:2], goals[2:3], goals[3:5], goals[5:6]]
     assert plan_tool._chunks(goals, 1, p, None) == [[g] for g in goals]
     assert plan_tool._chunks(goals, 2, p, None) == [goals[0:2], goals[2:4], goals[4:6]]
+
+
+@needs_allocator
+def test_another_style_domain_end_to_end_with_an_impossible_goal(tmp_path):
+    data = os.path.join(HERE, "data", "pddl")
+    dom, prob = os.path.join(data, "survey_domain.pddl"), os.path.join(data, "survey_problem.pddl")
+    out = tmp_path / "o"
+    code, summary, err = run("--domain", dom, "--problem", prob, "--out", str(out),
+                             "--planner", "kairos-fast", "--timeout", "30", "--json")
+    assert code == 3                      # partial: (drilled base) has no capable robot
+    assert [u["literal"] for u in summary["unallocated"]] == ["(drilled base)"]
+    assert summary["solved"] is True and summary["valid"] is False
+    assert summary["positions"] == "mds"  # a bare problem: positions from (dist a b)
+    robots = summary["robots"]
+    assert sorted(robots["r2"]["goals"]) == ["(drilled p1)", "(drilled p2)", "(drilled p3)"]
+    assert robots["r3"]["status"] == "idle" or not set(robots["r3"]["goals"]) & set(robots["r2"]["goals"])
+    for r, v in robots.items():
+        if v["goals"]:
+            assert v["status"] == "solved" and v["valid"]
+            assert validate_plan(dom, str(out / r / "problem.pddl"), str(out / r / "plan.txt")).valid
