@@ -67,8 +67,10 @@ Status loadMissionFile(const std::string& path, MissionFile* out);
 /// The travel-time function the file describes: its matrix, else Euclidean / speed.
 TravelTimeFn makeTravelTime(const MissionFile& file);
 
-/// The allocation as one line of JSON (the `dhrta_allocate --json` contract).
-std::string allocationToJson(const Mission& mission, const Allocation& allocation, double allocation_s);
+/// The allocation as one line of JSON (the `dhrta_allocate --json` contract);
+/// with `config`, also the settings used ("settings": {gamma, k, seed, ...}).
+std::string allocationToJson(const Mission& mission, const Allocation& allocation, double allocation_s,
+                             const AllocationConfig* config = nullptr);
 
 /// The allocation as an aligned, human-readable table.
 std::string allocationTable(const Mission& mission, const Allocation& allocation);

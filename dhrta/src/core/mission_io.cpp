@@ -599,7 +599,8 @@ std::string jsonString(const std::string& s)
   return out + "\"";
 }
 
-std::string allocationToJson(const Mission& mission, const Allocation& a, double allocation_s)
+std::string allocationToJson(const Mission& mission, const Allocation& a, double allocation_s,
+                             const AllocationConfig* config)
 {
   std::ostringstream os;
   const Distribution& d = a.distribution;
@@ -650,7 +651,14 @@ std::string allocationToJson(const Mission& mission, const Allocation& a, double
      << im.iterations << ", \"relocations\": " << im.relocations << ", \"swaps\": " << im.swaps
      << ", \"reversals\": " << im.reversals << ", \"local_optimum\": " << (im.local_optimum ? "true" : "false")
      << ", \"budget_exhausted\": " << (im.budget_exhausted ? "true" : "false")
-     << ", \"seconds\": " << jsonNumber(im.seconds) << "}, \"allocation_s\": " << jsonNumber(allocation_s) << "}";
+     << ", \"seconds\": " << jsonNumber(im.seconds) << "}";
+  if (config)
+    os << ", \"settings\": {\"gamma\": " << jsonNumber(config->gamma) << ", \"k\": " << config->k
+       << ", \"regions\": " << d.centroids.size() << ", \"seed\": " << config->seed
+       << ", \"improve\": " << (config->improve ? "true" : "false")
+       << ", \"improve_time_budget_s\": " << jsonNumber(config->improve_time_budget_s)
+       << ", \"improve_max_iterations\": " << config->improve_max_iterations << "}";
+  os << ", \"allocation_s\": " << jsonNumber(allocation_s) << "}";
   return os.str();
 }
 

@@ -169,7 +169,7 @@ int main(int argc, char** argv)
     std::cerr << mission_path << ": " << st.message << "\n";
     return 2;
   }
-  const std::string out_json = dhrta::allocationToJson(file.mission, alloc, seconds);
+  const std::string out_json = dhrta::allocationToJson(file.mission, alloc, seconds, &cfg);
   if (!out_path.empty())
   {
     const std::string tmp = out_path + ".tmp";

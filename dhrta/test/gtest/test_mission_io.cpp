@@ -283,6 +283,9 @@ TEST(Cli, JsonIsTheLastLineAndBadInputExitsTwo)
   const std::string last = out.substr(out.rfind('\n', out.size() - 2) + 1);
   EXPECT_EQ(last.rfind("{\"robots\": [", 0), 0u) << last;
   EXPECT_NE(last.find("\"improvement\": {\"ran\": false"), std::string::npos);
+  EXPECT_NE(last.find("\"settings\": {\"gamma\": 0.5, \"k\": 2, \"regions\": 2, \"seed\": 7, \"improve\": false"),
+            std::string::npos)
+      << last;
   EXPECT_NE(out.find("est. makespan"), std::string::npos);  // the table came first
   std::ifstream written(out_json);
   std::string file_json;
