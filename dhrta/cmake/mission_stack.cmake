@@ -4,5 +4,6 @@
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/executor_sim.test)
+  add_rostest(test/executor_sim_fast.test)
   add_rostest(test/executor_fleet.test)
 endif()

@@ -31,8 +31,8 @@ import threading
 import time
 from typing import Optional, Tuple
 
-import actionlib
 import rospy
+from actionlib.action_client import ActionClient, CommState
 from actionlib_msgs.msg import GoalStatus
 from diagnostic_msgs.msg import KeyValue
 from dhrta_msgs.msg import (ActionDispatch, ActionFeedback, FollowPathAction, FollowPathGoal, PerformActionAction,
@@ -88,8 +88,11 @@ class ActionExecutorNode:
     # -- set-up --------------------------------------------------------------------
     def start(self) -> None:
         self.pub = rospy.Publisher(self.cfg.feedback_topic, ActionFeedback, queue_size=100)
-        self.follow = actionlib.SimpleActionClient(self.cfg.follow_path_action, FollowPathAction)
-        self.perform = actionlib.SimpleActionClient(self.cfg.perform_action_action, PerformActionAction)
+        # actionlib's ActionClient, not SimpleActionClient: the simple client drops a
+        # result that arrives before send_goal returns ("a goal handle that we're not
+        # tracking"), which a fast-as-possible simulator does
+        self.follow = ActionClient(self.cfg.follow_path_action, FollowPathAction)
+        self.perform = ActionClient(self.cfg.perform_action_action, PerformActionAction)
         self.pose_sub = rospy.Subscriber(self.cfg.pose_topic, Odometry, self.on_pose, queue_size=1)
         self.worker = threading.Thread(target=self.work, name="action_executor", daemon=True)
         self.worker.start()
@@ -278,14 +281,15 @@ class ActionExecutorNode:
         done = threading.Event()
         out = {}
 
-        def on_active():
-            self.enable(job)
+        def on_transition(handle):  # runs on actionlib's threads, maybe before send_goal returns
+            st = handle.get_comm_state()
+            if st in (CommState.ACTIVE, CommState.PREEMPTING):
+                self.enable(job)
+            elif st == CommState.DONE and not done.is_set():
+                out["state"], out["result"] = handle.get_goal_status(), handle.get_result()
+                done.set()
 
-        def on_done(state, result):
-            out["state"], out["result"] = state, result
-            done.set()
-
-        client.send_goal(goal, done_cb=on_done, active_cb=on_active)
+        gh = client.send_goal(goal, transition_cb=on_transition)  # held: actionlib keeps a weak reference
         bound = wall_bound(expected, self.cfg.speed_factor, self.cfg.timeout_factor, self.cfg.timeout_slack)
         deadline = time.monotonic() + bound
         why = ""
@@ -297,7 +301,7 @@ class ActionExecutorNode:
             elif time.monotonic() >= deadline:
                 why = "no result from %s within %.1f s (wall)" % (name, bound)
             if why:
-                client.cancel_goal()
+                gh.cancel()
                 done.wait(min(5.0, self.cfg.server_timeout))
                 return False, why
         state, result = out["state"], out.get("result")

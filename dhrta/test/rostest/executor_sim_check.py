@@ -36,6 +36,7 @@ class ExecutorSim(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("executor_sim_check")
+        cls.check_cancel = rospy.get_param("~check_cancel", True)
         cls.lock = threading.Lock()
         cls.feedback = {}  # action_id -> [(status, {key: value})]
         cls.pose = None
@@ -95,17 +96,18 @@ class ExecutorSim(unittest.TestCase):
         self.assert_near_wp1()
 
         # 1b. a long action cancelled by the dispatcher (ROSPlan's "cancel_action"): FAILED, no effect
-        long_image = dispatch(8, "take_image", [("auv", "auv1"), ("poi", "wp1"), ("camera", "cam1")], 4000.0)
-        self.pub.publish(long_image)
-        deadline = time.monotonic() + WAIT
-        while not self.statuses(8) and time.monotonic() < deadline:
-            time.sleep(0.01)
-        self.assertEqual([s for s, _ in self.statuses(8)], [E])
-        cancel = dispatch(8, "cancel_action", [], 0.0)
-        fb = self.run_action(cancel)
-        self.assertEqual([s for s, _ in fb], [E, F], fb)
-        self.assertIn("cancelled", fb[-1][1].get("reason", ""))
-        self.assertNotIn("wp1", self.world().state.imaged)
+        if self.check_cancel:
+            long_image = dispatch(8, "take_image", [("auv", "auv1"), ("poi", "wp1"), ("camera", "cam1")], 4000.0)
+            self.pub.publish(long_image)
+            deadline = time.monotonic() + WAIT
+            while not self.statuses(8) and time.monotonic() < deadline:
+                time.sleep(0.01)
+            self.assertEqual([s for s, _ in self.statuses(8)], [E])
+            cancel = dispatch(8, "cancel_action", [], 0.0)
+            fb = self.run_action(cancel)
+            self.assertEqual([s for s, _ in fb], [E, F], fb)
+            self.assertIn("cancelled", fb[-1][1].get("reason", ""))
+            self.assertNotIn("wp1", self.world().state.imaged)
 
         # 2. take_image there: recorded in the world
         fb = self.run_action(dispatch(1, "take_image", [("auv", "auv1"), ("poi", "wp1"), ("camera", "cam1")], 10.0))
