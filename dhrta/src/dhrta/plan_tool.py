@@ -24,10 +24,13 @@ search does not keep the order goals are listed in (it goes nearest-next, see
 batch at a time in the allocation's order, each batch from the simulated end
 state of the previous ones (time windows shifted), with only the locations that
 matter to that batch; ``best`` (default) also plans all the robot's goals in
-one call and keeps the shorter plan.  Measured (seed-1 ``make_problems`` suite,
-kairos-fast, 60 s, this 2-core machine; geometric means over the 9 problems the
-centralised planner solved): sequenced 0.71x centralised makespan, 0.22x time;
-best 0.64x makespan, 0.33x time; dhrta solved and validated 12/12 both ways.
+one call and keeps the shorter plan.  Measured with kairos-fast, 60 s, on this
+2-core machine (dhrta / centralised, geometric means over the 9 problems of the
+seed-1 ``make_problems`` suite that centralised planning solved; dhrta solved
+and validated 12/12 with each strategy): best 0.64x makespan, 0.42x time
+(``plan_bench``); whole 0.66x, sequenced 0.67x.  On experiment1.pddl the order
+matters: whole 2249, sequenced and best 1876 (the allocation's estimate),
+centralised 2117.
 """
 from __future__ import annotations
 
