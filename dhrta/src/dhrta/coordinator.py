@@ -71,6 +71,7 @@ class GoalState:
     status: str = PENDING
     time: Optional[float] = None       # mission time when achieved / failed
     reason: str = ""
+    confirmed: Optional[bool] = None   # the simulator's world state records it (None: not checked)
 
 
 @dataclass
@@ -305,6 +306,40 @@ class MissionTracker:
                       % (_fmt_time(self.finished_at), self.mission.name, self._tally(),
                          "  COMPLETE" if self.count(ACHIEVED_S) == len(self.goals) else "  INCOMPLETE"))
 
+    def confirm_with_world(self, world: Mapping[str, object]) -> List[str]:
+        """Check every goal against the simulator's world state (``imaged``,
+        ``rock_sampled``, ``soil_sampled``, ``identified``, ``inspected``,
+        ``manipulated``: the targets as the executors sent them, i.e. waypoints,
+        structures or valves; ``valves``: valve -> state).
+        Sets each goal's ``confirmed``; returns the achieved goals the world does
+        not confirm (a warning line each)."""
+        rec = {k: set(world.get(k) or ()) for k in ("imaged", "rock_sampled", "soil_sampled", "identified",
+                                                     "inspected", "manipulated")}
+        states = dict(world.get("valves") or {})
+        bad = []
+        with self.lock:
+            for g in self.goals.values():
+                mg = self.mission.goal(g.name)
+                if g.type == "take-image":
+                    ok = mg.waypoint in rec["imaged"]
+                elif g.type == "take-rock-sample":
+                    ok = mg.waypoint in rec["rock_sampled"]
+                elif g.type == "take-soil-sample":
+                    ok = mg.waypoint in rec["soil_sampled"]
+                elif g.type == "identify-structure":   # records hold the target as sent
+                    ok = bool({mg.structure, mg.waypoint} & rec["identified"])
+                elif g.type == "inspect-valve":
+                    ok = bool({mg.valve, mg.waypoint} & rec["inspected"])
+                else:
+                    ok = (bool({mg.valve, mg.waypoint} & rec["manipulated"])
+                          and states.get(mg.valve, mg.state) == mg.state)
+                g.confirmed = ok
+                if g.status == ACHIEVED_S and ok is False:
+                    bad.append(g.name)
+                    self.emit("[mission] WARNING: goal %s (%s at %s) achieved by the plan, but the simulator's "
+                              "world state does not record it" % (g.name, g.type, g.waypoint))
+        return bad
+
     # -- samples -----------------------------------------------------------------
     def on_pose(self, robot: str, t: float, x: float, y: float, z: float) -> None:
         with self.lock:
@@ -379,12 +414,14 @@ class MissionTracker:
                 }
             goals = {g.name: {"type": g.type, "waypoint": g.waypoint, "robot": g.robot, "status": g.status,
                               "time_achieved": g.time if g.status == ACHIEVED_S else None,
-                              "time": g.time, "reason": g.reason} for g in self.goals.values()}
+                              "time": g.time, "reason": g.reason, "confirmed_by_sim": g.confirmed}
+                     for g in self.goals.values()}
             n_ach = self.count(ACHIEVED_S)
             dist = [x["distance"] for x in robots.values() if x["distance"] is not None]
             energy = [x["energy_used"] for x in robots.values() if x["energy_used"] is not None]
             totals = {"goals": len(goals), "achieved": n_ach, "failed": self.count(FAILED_S),
                       "unallocated": self.count(UNALLOCATED),
+                      "confirmed_by_sim": sum(1 for g in self.goals.values() if g.confirmed),
                       "open": len(goals) - n_ach - self.count(FAILED_S) - self.count(UNALLOCATED),
                       "makespan": max([x["makespan"] for x in robots.values()], default=0.0),
                       "distance": round(sum(dist), 2), "energy_used": round(sum(energy), 3)}

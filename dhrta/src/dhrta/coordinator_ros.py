@@ -167,6 +167,7 @@ class MissionCoordinatorNode:
             for g in tr.open_goals():
                 tr.goal_failed(g, tr.goals[g].robot, "coordinator error: %s" % exc)
         tr.finish()
+        self.confirm_with_world()
         tr.timing["total_wall_s"] = round(time.monotonic() - self.wall0, 3)
         tr.timing["execution_sim_s"] = tr.finished_at
         data = tr.report_data()
@@ -365,6 +366,21 @@ class MissionCoordinatorNode:
                 msg = "replanning failed: %s" % pmsg
                 break
         self.tracker.robot_finished(robot, ok, msg, self.kb_facts(robot))
+
+    def confirm_with_world(self) -> None:
+        """Cross-check the goals with ``/sim/get_world_state`` (skipped when absent)."""
+        import rospy
+        from dhrta_msgs.srv import SimGetWorldState
+        try:
+            rospy.wait_for_service("/sim/get_world_state", timeout=5.0)
+            st = rospy.ServiceProxy("/sim/get_world_state", SimGetWorldState)().state
+        except (rospy.ROSException, rospy.ServiceException) as exc:
+            _emit("[mission] world state not checked: %s" % exc)
+            return
+        self.tracker.confirm_with_world({
+            "imaged": list(st.imaged), "rock_sampled": list(st.rock_sampled), "soil_sampled": list(st.soil_sampled),
+            "identified": list(st.identified), "inspected": list(st.inspected), "manipulated": list(st.manipulated),
+            "valves": {v.name: v.state for v in st.valves}})
 
     def replan_robot(self, robot: str) -> Tuple[bool, str, List[dict], float]:
         """Replan one robot from its knowledge base (its current state and the goals

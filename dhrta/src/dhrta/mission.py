@@ -337,6 +337,17 @@ class _Reader:
         return v
 
 
+def _structure_beside(structures: List[Structure], w: Waypoint, margin: float, reach: float = 5.0) -> str:
+    """The structure nearest to waypoint ``w`` within the simulator's reach
+    (``margin + reach`` of its surface), as auv_sim's World::structureOf; "" if none."""
+    best, gap_best = "", margin + reach
+    for s in structures:
+        gap = math.hypot(w.x - s.x, w.y - s.y) - s.radius
+        if gap <= gap_best:
+            best, gap_best = s.name, gap
+    return best
+
+
 def _sub(path: str, key: str) -> str:
     return "%s.%s" % (path, key) if path else key
 
@@ -587,6 +598,8 @@ def _build(root: _Node, source: str) -> Mission:
                 g.structure = r.string(n, "structure")
                 if g.structure not in struct_names:
                     r.fail(r.get(n, "structure"), "unknown structure '%s'" % g.structure)
+            elif gtype == "identify-structure":
+                g.structure = _structure_beside(structures, waypoints[g.waypoint], margin)
         if g.atom in atoms:
             r.fail(n, "same goal as %s (%s at %s)" % (atoms[g.atom], gtype, g.waypoint))
         atoms[g.atom] = gname

@@ -181,6 +181,8 @@ def summary_lines(data: dict) -> List[str]:
              % (data["mission"], t["achieved"], t["goals"],
                 "" if t["achieved"] == t["goals"] else " (%d failed, %d unallocated)" % (t["failed"], t["unallocated"]),
                 t["makespan"], t["distance"], t["energy_used"])]
+    if t.get("confirmed_by_sim") is not None:
+        lines[0] += ", %d/%d confirmed by the simulator's world state" % (t["confirmed_by_sim"], t["goals"])
     parts = []
     for key, lab in (("distance_matrix_s", "distance matrices"), ("allocation_s", "allocation"),
                      ("planning_s", "planning"), ("execution_wall_s", "execution"), ("total_wall_s", "total")):

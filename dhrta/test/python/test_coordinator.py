@@ -235,3 +235,19 @@ def test_samples_after_finish_are_dropped(tmp_path):
     tr.on_status("auv1", 50.0, 90.0, 10.0)
     tr.on_pose("auv1", 50.0, 10.0, 0.0, -5.0)
     assert tr.robots["auv1"].energy == [[0.0, 100.0]] and tr.robots["auv1"].poses == []
+
+
+def test_confirm_with_world(tmp_path):
+    m, tr, clock, lines = _tracker(tmp_path)
+    assert m.goal("g2").structure == "bop1"
+    tr.set_allocation({"auv1": ["g1", "g2", "g3", "g4"], "auv2": ["g5", "g6", "g7"], "auv3": ["g8"]}, {})
+    for g in ("g1", "g2", "g3", "g4"):
+        tr.goal_achieved(g, "auv1")
+    world = {"imaged": ["pipe1"], "identified": ["bop1"], "inspected": ["v1"], "manipulated": ["v1"],
+             "valves": {"v1": "closed", "v2": "open"}}          # v1 turned, but not to "open"
+    bad = tr.confirm_with_world(world)
+    assert bad == ["g4"]
+    assert [tr.goals[g].confirmed for g in ("g1", "g2", "g3", "g4", "g5")] == [True, True, True, False, False]
+    assert any("WARNING: goal g4" in l for l in lines)
+    d = tr.report_data()
+    assert d["goals"]["g1"]["confirmed_by_sim"] is True and d["totals"]["confirmed_by_sim"] == 3
