@@ -210,3 +210,28 @@ def test_publish_writes_docs(tmp_path):
     assert "![Experiment 1](results/experiment1.png)" in text and "![Experiment 2](results/experiment2.png)" in text
     for name in ("experiment1.png", "experiment2.png", "experiment1.csv", "experiment2.csv"):
         assert (docs / "results" / name).read_bytes() == (out / name).read_bytes()
+
+
+def test_resume_keeps_finished_runs(tmp_path):
+    """--resume plans only what results.json does not have yet (same budget and seed)."""
+    calls = []
+
+    def runner(domain, problem, waypoints, mode, planner, timeout_s, out_dir):
+        calls.append((os.path.basename(problem), planner))
+        return {"solved": False, "valid": False, "status": "timeout", "_exit": 3, "_wall_s": 0.0}
+
+    args = ["--out", str(tmp_path), "--experiments", "2", "--planners", "kairos-fast", "--timeout", "1",
+            "--problems", "p01,p02"]
+    assert rp.main(args, runner=runner, validator=None, stdout=io.StringIO(), stderr=io.StringIO()) == 0
+    assert len(calls) == 4
+    res = json.loads((tmp_path / "results.json").read_text())
+    del res["experiment2"]["runs"]["p02"]
+    rp.atomic_write(str(tmp_path / "results.json"), json.dumps(res))
+    calls.clear()
+    assert rp.main(args + ["--resume"], runner=runner, validator=None, stdout=io.StringIO(),
+                   stderr=io.StringIO()) == 0
+    assert sorted(calls) == [("p02.pddl", "kairos-fast"), ("p02.pddl", "portfolio")]
+    res = json.loads((tmp_path / "results.json").read_text())
+    assert set(res["experiment2"]["runs"]) == {"p01", "p02"}
+    assert all(r["valid"] is False and r["makespan"] is None
+               for runs in res["experiment2"]["runs"].values() for r in runs.values())
