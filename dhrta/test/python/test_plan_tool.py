@@ -227,3 +227,25 @@ def test_another_style_domain_end_to_end_with_an_impossible_goal(tmp_path):
         if v["goals"]:
             assert v["status"] == "solved" and v["valid"]
             assert validate_plan(dom, str(out / r / "problem.pddl"), str(out / r / "plan.txt")).valid
+
+
+def test_find_allocator_search_order(tmp_path):
+    exe = tmp_path / "devel" / "lib" / "dhrta" / "dhrta_allocate"
+    exe.parent.mkdir(parents=True)
+    exe.write_text("#!/bin/sh\n")
+    exe.chmod(0o755)
+    assert find_allocator({"CMAKE_PREFIX_PATH": str(tmp_path / "devel") + ":/opt/none"}) == str(exe)
+    other = tmp_path / "mine"
+    other.write_text("#!/bin/sh\n")
+    other.chmod(0o755)
+    assert find_allocator({"DHRTA_ALLOCATE": str(other), "CMAKE_PREFIX_PATH": str(tmp_path / "devel")}) == str(other)
+
+
+def test_missing_allocator_is_a_clear_error(tmp_path, monkeypatch):
+    from dhrta import allocation
+    monkeypatch.setattr(allocation, "_WORKSPACE", str(tmp_path))
+    err = io.StringIO()
+    code = plan_tool.main(["--domain", DOMAIN, "--problem", os.path.join(EX, "small.pddl"),
+                           "--out", str(tmp_path / "o"), "--planner", "kairos-fast"],
+                          stdout=io.StringIO(), stderr=err, env={})
+    assert code == 1 and "dhrta_allocate is not built" in err.getvalue()
