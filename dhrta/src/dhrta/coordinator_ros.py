@@ -161,8 +161,9 @@ class MissionCoordinatorNode:
             t = time.monotonic()
             self.dispatch_all(planned)
             tr.timing["execution_wall_s"] = round(time.monotonic() - t, 3)
-        except (rospy.ROSException, rospy.ServiceException, RuntimeError) as exc:
-            _emit("[mission] ERROR: %s" % exc)
+        except (rospy.ROSException, rospy.ServiceException, RuntimeError, ValueError, KeyError) as exc:
+            # reported, the goals still open failed, and the report written all the same
+            _emit("[mission] ERROR: %s: %s" % (type(exc).__name__, exc))
             rospy.logerr("mission coordinator: %s", exc)
             for g in tr.open_goals():
                 tr.goal_failed(g, tr.goals[g].robot, "coordinator error: %s" % exc)
@@ -386,7 +387,8 @@ class MissionCoordinatorNode:
         """Replan one robot from its knowledge base (its current state and the goals
         still in it): the same generate -> plan -> parse cycle; the plan is recorded."""
         good, msg, plan, dt = self.plan_robot(robot)
-        self.tracker.set_plan(robot, plan, dt, good, msg) if good else None
+        if good:
+            self.tracker.set_plan(robot, plan, round(dt, 3), True, "replanned: " + msg)
         return good, msg, plan, dt
 
     def dispatch_all(self, robots: List[str]) -> None:
