@@ -32,6 +32,12 @@ def node_pid(name):
         return None
 
 
+def executor_subscribed(auv):
+    """/<auv>/action_executor subscribes to /<auv>/plan_dispatcher/action_dispatch."""
+    _, subs, _ = rosgraph.Master("/executor_fleet_check").getSystemState()
+    return "/%s/action_executor" % auv in dict(subs).get("/%s/plan_dispatcher/action_dispatch" % auv, [])
+
+
 def wait_for(what, pred):
     deadline = time.monotonic() + WAIT
     while time.monotonic() < deadline and not rospy.is_shutdown():
@@ -74,10 +80,8 @@ class FleetUp(unittest.TestCase):
             # the mission's planning section reaches every AUV's planner
             self.assertEqual(rospy.get_param("/%s/planner_interface/planner" % a), "kairos-fast")
         # the executors subscribe to their own dispatcher
-        pubs, subs, _ = rosgraph.Master("/executor_fleet_check").getSystemState()
-        subs = dict(subs)
         for a in AUVS:
-            self.assertIn("/%s/action_executor" % a, subs.get("/%s/plan_dispatcher/action_dispatch" % a, []))
+            self.wait_for("/%s/action_executor on its dispatcher's topic" % a, lambda: executor_subscribed(a))
 
     def test_a_crashed_node_respawns(self):
         name = "/auv2/action_executor"
@@ -85,6 +89,7 @@ class FleetUp(unittest.TestCase):
         os.kill(pid, signal.SIGKILL)  # a crash: no clean shutdown
         new = self.wait_for("%s to respawn" % name, lambda: (lambda p: p if p and p != pid else None)(node_pid(name)))
         self.assertNotEqual(new, pid)
+        self.wait_for("the respawned executor to subscribe again", lambda: executor_subscribed("auv2"))
 
 
 if __name__ == "__main__":
