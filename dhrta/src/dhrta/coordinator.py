@@ -106,6 +106,7 @@ class RobotState:
     odometer: Optional[float] = None
     odometer_start: Optional[float] = None
     energy_start: Optional[float] = None
+    problem_path: str = ""         # the PDDL problem its knowledge base was loaded from
 
 
 def _fmt_time(t: Optional[float]) -> str:
@@ -397,6 +398,7 @@ class MissionTracker:
                     "goals_achieved": [g.name for g in self.goals.values()
                                        if g.robot == r.name and g.status == ACHIEVED_S],
                     "plan": r.plan,
+                    "problem": r.problem_path,
                     "plan_status": r.plan_status,
                     "plan_message": r.plan_message,
                     "plan_makespan": max([a["start"] + a["duration"] for a in r.plan], default=0.0),

@@ -26,7 +26,9 @@ which the launch sets; ``~timeout`` here is recorded in the report), ``~domain_p
 (default pddl/dhrta_auv.pddl), ``~robot_namespace`` (default ``/{robot}``),
 ``~wait_timeout`` (wall s to wait for every service, default 60),
 ``~distance_time_budget`` (s of sampling per pair that needs it, default 0.25; 0 = the navigation node's default),
-``~replan_attempts`` (0), ``~exit_when_done`` (true: the node exits after the report,
+``~speed_factor`` (mission seconds per ROS-clock second: 1 on the simulator's
+/clock, the simulator's speed factor on wall time; mission.launch passes its
+clock_factor), ``~replan_attempts`` (0), ``~exit_when_done`` (true: the node exits after the report,
 status 0 when every goal was achieved, 3 otherwise; mission.launch marks it required,
 so the launch ends with the mission).  ``~domain`` is accepted for ``~domain_path``.
 """
@@ -68,6 +70,7 @@ class CoordinatorConfig:
     distance_time_budget: float
     replan_attempts: int
     exit_when_done: bool
+    speed_factor: float = 1.0
 
     @staticmethod
     def from_params(get: Callable[[str, Any], Any]) -> "CoordinatorConfig":
@@ -105,7 +108,8 @@ class CoordinatorConfig:
                                  domain_path=s("domain_path") or s("domain") or default_domain_path(), robot_namespace=ns,
                                  wait_timeout=num("wait_timeout", 60.0, allow_zero=False),
                                  distance_time_budget=num("distance_time_budget", 0.25),
-                                 replan_attempts=ra, exit_when_done=ex)
+                                 replan_attempts=ra, exit_when_done=ex,
+                                 speed_factor=num("speed_factor", 1.0, allow_zero=False))
 
 
 def _emit(line: str) -> None:
@@ -140,7 +144,8 @@ class MissionCoordinatorNode:
     def run(self) -> int:
         import rospy
         os.makedirs(self.cfg.data_dir, exist_ok=True)
-        self.tracker = tr = MissionTracker(self.mission, rospy.get_time, _emit,
+        sf = self.cfg.speed_factor
+        self.tracker = tr = MissionTracker(self.mission, lambda: rospy.get_time() * sf, _emit,
                                            os.path.join(self.cfg.data_dir, "goal_status.json"))
         tr.timing["planner"] = self.cfg.planner or self.mission.planning.planner
         tr.timing["planner_timeout_s"] = self.cfg.timeout or self.mission.planning.timeout
@@ -184,8 +189,10 @@ class MissionCoordinatorNode:
         from nav_msgs.msg import Odometry
         tr = self.tracker
 
+        sf = self.cfg.speed_factor
+
         def rel(stamp) -> float:
-            t = stamp.to_sec()
+            t = stamp.to_sec() * sf
             return 0.0 if tr.t0 is None else max(0.0, t - tr.t0)
 
         for v in self.mission.vehicles:
@@ -288,6 +295,7 @@ class MissionCoordinatorNode:
             d = os.path.join(self.cfg.data_dir, robot)
             os.makedirs(d, exist_ok=True)
             atomic_write(os.path.join(d, "initial_problem.pddl"), problem_text(prob))
+            self.tracker.robots[robot].problem_path = os.path.join(d, "initial_problem.pddl")
             ups = updates_from_problem(self.domain, prob)
             kb = self.ns(robot) + "/knowledge_base"
             self.call(kb + "/clear", Empty)

@@ -251,3 +251,18 @@ def test_confirm_with_world(tmp_path):
     assert any("WARNING: goal g4" in l for l in lines)
     d = tr.report_data()
     assert d["goals"]["g1"]["confirmed_by_sim"] is True and d["totals"]["confirmed_by_sim"] == 3
+
+
+def test_coordinator_config_checked():
+    from dhrta.coordinator_ros import CoordinatorConfig, CoordinatorConfigError
+    cfg = CoordinatorConfig.from_params({"mission": SMALL, "data_dir": "/tmp/x", "timeout": 0, "planner": ""}.get)
+    assert cfg.mission == SMALL and cfg.report_dir == "/tmp/x/report" and cfg.robot_namespace == "/{robot}"
+    assert cfg.exit_when_done and cfg.speed_factor == 1.0 and cfg.replan_attempts == 0
+    assert os.path.basename(cfg.domain_path) == "dhrta_auv.pddl"
+    assert CoordinatorConfig.from_params({"mission": SMALL, "domain": "/d.pddl"}.get).domain_path == "/d.pddl"
+    for bad, word in (({}, "~mission"), ({"mission": SMALL, "timeout": -1}, "~timeout"),
+                      ({"mission": SMALL, "robot_namespace": "/fleet"}, "~robot_namespace"),
+                      ({"mission": SMALL, "exit_when_done": "yes"}, "~exit_when_done"),
+                      ({"mission": SMALL, "speed_factor": 0}, "~speed_factor")):
+        with pytest.raises(CoordinatorConfigError, match=word.replace("~", "~")):
+            CoordinatorConfig.from_params(bad.get)
