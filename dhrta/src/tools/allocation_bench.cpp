@@ -22,7 +22,7 @@ const char* kUsage =
     "usage: allocation_bench --goals G --robots R [--seed S] [--clusters C]\n"
     "                        [--improve-budget SECONDS] [--improve-iterations N]\n"
     "Times RD+GA (improvement off) on a seeded random mission (Table 1 fleet,\n"
-    "clustered goals; median of >= 3 runs), the naive\n"
+    "clustered goals; median and min of >= 3 runs), the naive\n"
     "O(G^2 R) GA for G <= 2000 (must give the same allocation), then the\n"
     "improvement phase separately.  Last line: one JSON object.\n"
     "Exit status 1 if the naive and incremental GA disagree, 2 on bad usage.\n";
@@ -30,7 +30,8 @@ const char* kUsage =
 /// Median wall time of fn() over adaptive repetitions (>= 3 runs, up to
 /// `max_runs`, stopping once `total_s` has been spent): one slow sample on a
 /// shared machine does not decide the figure.
-double medianSeconds(const std::function<void()>& fn, int max_runs = 200, double total_s = 0.3)
+double medianSeconds(const std::function<void()>& fn, int max_runs = 200, double total_s = 0.3,
+                     double* min_out = nullptr)
 {
   const int min_runs = std::min(3, max_runs);
   std::vector<double> t;
@@ -44,6 +45,8 @@ double medianSeconds(const std::function<void()>& fn, int max_runs = 200, double
            (static_cast<int>(t.size()) < max_runs &&
             std::chrono::duration<double>(Clock::now() - start).count() < total_s));
   std::sort(t.begin(), t.end());
+  if (min_out)
+    *min_out = t.front();
   return t[t.size() / 2];
 }
 
@@ -135,7 +138,9 @@ int main(int argc, char** argv)
 
   dhrta::Allocation alloc;
   dhrta::Status st;
-  const double allocation_s = medianSeconds([&] { st = dhrta::allocate(mission, cfg, travel, &alloc); });
+  double allocation_min_s = 0.0;
+  const double allocation_s =
+      medianSeconds([&] { st = dhrta::allocate(mission, cfg, travel, &alloc); }, 200, 0.3, &allocation_min_s);
   if (!st.ok)
   {
     std::cerr << "allocation_bench: " << st.message << "\n";
@@ -170,7 +175,8 @@ int main(int argc, char** argv)
   dhrta::improveAllocation(mission, cfg, travel, &improved, &im);
 
   std::cout << "mission: " << goals << " goals, " << robots << " robots, seed " << seed << "\n"
-            << "RD+GA (allocate, improvement off): " << allocation_s * 1e3 << " ms  (RD " << rd_s * 1e3
+            << "RD+GA (allocate, improvement off): " << allocation_s * 1e3 << " ms median, "
+            << allocation_min_s * 1e3 << " ms min  (RD " << rd_s * 1e3
             << " ms, incremental GA " << ga_s * 1e3 << " ms)\n";
   if (run_naive)
     std::cout << "naive O(G^2 R) GA: " << naive_s * 1e3 << " ms, same allocation: " << (same ? "yes" : "NO") << "\n";
@@ -179,7 +185,8 @@ int main(int argc, char** argv)
             << (im.local_optimum ? "local optimum" : im.budget_exhausted ? "time budget reached" : "iteration cap")
             << ")\n";
   std::cout << "{\"goals\": " << goals << ", \"robots\": " << robots << ", \"seed\": " << seed
-            << ", \"allocation_s\": " << allocation_s << ", \"rd_s\": " << rd_s << ", \"ga_s\": " << ga_s;
+            << ", \"allocation_s\": " << allocation_s << ", \"allocation_min_s\": " << allocation_min_s
+            << ", \"rd_s\": " << rd_s << ", \"ga_s\": " << ga_s;
   if (run_naive)
     std::cout << ", \"naive_s\": " << naive_s << ", \"same_allocation\": " << (same ? "true" : "false");
   std::cout << ", \"unallocated\": " << alloc.unallocated.size()
