@@ -102,6 +102,23 @@ TEST(MissionIo, ParsesAGoodMission)
   EXPECT_NE(table.find("unallocated goals: none"), std::string::npos);
 }
 
+TEST(MissionIo, JsonIsAcceptedToo)
+{
+  const std::string json =
+      R"({"robots": [{"name": "auv1", "capabilities": ["a"], "start": [0.0, 0.0, 0.0], "speed": 1.5}],)"
+      R"( "goals": [{"name": "g1", "type": "t", "waypoint": "w1", "position": [3.0, 4.0, 0.0],)"
+      R"( "capability": "", "duration": 10.0}], "settings": {"gamma": 0.45, "improve": true}})";
+  MissionFile f;
+  const Status s = parseMissionYaml(json, "m.json", &f);
+  ASSERT_TRUE(s.ok) << s.message;
+  EXPECT_EQ(f.mission.goals[0].capability, "");
+  EXPECT_DOUBLE_EQ(makeTravelTime(f)(0, {Location::Kind::kStart, 0}, {Location::Kind::kGoal, 0}), 5.0 / 1.5);
+  EXPECT_EQ(errorOf(R"({"robots": [{"name": "auv1", "capabilities": ["a"], "start": [0, 0, 0]}],)"
+                    "\n"
+                    R"( "goals": [{"name": "g1", "position": [1, 1, 1], "duration": -1}]})"),
+            "m.yaml:2: goals[0].duration: must be >= 0");
+}
+
 TEST(MissionIo, TravelMatrix)
 {
   const std::string text = std::string(kGood) + R"(travel:
