@@ -27,6 +27,8 @@
   <arg name="allocation_config" default="$(find dhrta)/config/allocation.yaml"/>
   <arg name="coordinator" default="true"/>
   <arg name="respawn" default="true"/>
+  <!-- dispatchers fail an action overrunning factor * duration + slack (0 = off) -->
+  <arg name="action_timeout_factor" default="0.0"/>
   <arg name="auv_output" default="log"/>
   <!-- plan s per ROS-clock s for the KBs and dispatchers: 1 on sim time -->
   <arg name="clock_factor" default="$(eval 1.0 if arg('use_sim_time') else float(arg('speed_factor')))"/>
@@ -60,6 +62,7 @@
       speed_factor: $(arg speed_factor)
       clock_factor: $(arg clock_factor)
       respawn: $(arg respawn)
+      action_timeout_factor: $(arg action_timeout_factor)
       output: "$(arg auv_output)"
     </rosparam>
   </node>
