@@ -78,6 +78,10 @@ outputs (DIR):
   experiment1.png/.csv/.md    Figure 5 and the per-approach table
   experiment2.png/.csv/.md    Figure 6, per problem and approach; solved counts
   experiment1/, suite/        the problems planned; runs/ the tool outputs
+
+The report records the git revision of the sources (or $DHRTA_REVISION when they
+are a snapshot without .git) and the dhrta_allocate used ($DHRTA_ALLOCATE, else
+the devel space). Run it with the venv's python (or rosrun after make build).
 """ % (DEFAULT_PLANNERS, QUICK_TEXT)
 
 #: runner(domain, problem, waypoints, mode, planner, timeout_s, out_dir) -> tool summary dict
@@ -139,6 +143,14 @@ def machine_info() -> dict:
     except OSError:
         pass
     return info
+
+
+def _allocator_path() -> Optional[str]:
+    try:
+        from .allocation import find_allocator
+        return find_allocator()
+    except Exception:  # only recorded in the report
+        return None
 
 
 def git_revision(path: str) -> Optional[str]:
@@ -707,7 +719,11 @@ def report_markdown(results: dict, img_prefix: str = "") -> str:
                                                             results.get("finished") or "-", status),
               "- machine: %s CPUs (nproc), %s, %s GB RAM, load average at start %s; %s" % (
                   m.get("nproc"), m.get("cpu"), m.get("memory_gb"), m.get("load_avg"), m.get("os")),
-              "- git revision: %s" % (results.get("git") or "?"),
+              "- git revision: %s; dhrta_allocate: `%s`" % (results.get("git") or "?", results.get("allocator"))]
+    for h in results.get("history") or []:
+        lines.append("- runs kept from an earlier invocation (see results.json): `%s`, started %s, finished %s, "
+                     "git %s" % (h.get("command"), h.get("started"), h.get("finished"), h.get("git") or "?"))
+    lines += [
               "- budget: %s s wall clock per run (DHRTA+TP: per robot), no memory limit; the paper gave "
               "30 CPU-minutes and 8 GB per planner run" % _fmt(cfg.get("timeout_s"), "%g"),
               "- suite seed: %s" % cfg.get("seed"), ""]
@@ -891,6 +907,8 @@ def build_parser() -> argparse.ArgumentParser:
                     help="only re-render the tables, figures and report from DIR/results.json")
     ap.add_argument("--publish", metavar="DOCS",
                     help="also write DOCS/results.md and DOCS/results/ (figures, CSVs) from the results")
+    ap.add_argument("--rerun", metavar="LABELS",
+                    help="with --resume: plan these approaches again (comma-separated labels, e.g. DHRTA+TP)")
     ap.add_argument("--resume", action="store_true",
                     help="keep the runs already in DIR/results.json (same budget and seed) and do the rest")
     return ap
@@ -939,6 +957,9 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool, v
         stderr.flush()
 
     results: dict = {}
+    if args.rerun and not args.resume:
+        stderr.write("reproduce: --rerun needs --resume\n")
+        return 2
     if args.resume and os.path.isfile(os.path.join(out, "results.json")):
         try:
             with open(os.path.join(out, "results.json")) as fh:
@@ -946,6 +967,19 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool, v
         except (OSError, ValueError) as exc:
             log("cannot resume (%s): starting afresh" % exc)
             results = {}
+    if results:
+        # the earlier run(s) whose results are kept
+        results.setdefault("history", []).append(
+            {k: results.get(k) for k in ("command", "started", "finished", "status", "git", "machine")})
+        drop = {x.strip() for x in (args.rerun or "").split(",") if x.strip()}
+        for exp in ("experiment1", "experiment2"):
+            runs = (results.get(exp) or {}).get("runs") or {}
+            for key in list(runs):
+                if exp == "experiment1" and key in drop:
+                    del runs[key]
+                elif exp == "experiment2" and isinstance(runs[key], dict):
+                    for label in drop & set(runs[key]):
+                        del runs[key][label]
     if argv is not None:
         prog = "reproduce"
     elif os.path.basename(sys.argv[0]) == "reproduce":
@@ -956,7 +990,8 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool, v
         command=" ".join([prog] + [shlex.quote(a) for a in raw]),
         started=datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M:%S UTC"),
         finished=None, status="running", machine=machine_info(),
-        git=git_revision(os.path.dirname(os.path.abspath(__file__))),
+        git=git_revision(os.path.dirname(os.path.abspath(__file__))) or os.environ.get("DHRTA_REVISION"),
+        allocator=_allocator_path(),
         config={"quick": args.quick, "timeout_s": timeout_s, "seed": args.seed, "problems": problems,
                 "planners": args.planners, "planner_cmd": args.planner_cmd, "dhrta_planner": args.dhrta_planner,
                 "experiments": sorted(exps)},

@@ -233,5 +233,11 @@ def test_resume_keeps_finished_runs(tmp_path):
     assert sorted(calls) == [("p02.pddl", "kairos-fast"), ("p02.pddl", "portfolio")]
     res = json.loads((tmp_path / "results.json").read_text())
     assert set(res["experiment2"]["runs"]) == {"p01", "p02"}
+    assert len(res["history"]) == 1
+    calls.clear()
+    assert rp.main(args + ["--resume", "--rerun", "kairos-fast"], runner=runner, validator=None,
+                   stdout=io.StringIO(), stderr=io.StringIO()) == 0
+    assert sorted(calls) == [("p01.pddl", "kairos-fast"), ("p02.pddl", "kairos-fast")]
+    res = json.loads((tmp_path / "results.json").read_text())
     assert all(r["valid"] is False and r["makespan"] is None
                for runs in res["experiment2"]["runs"].values() for r in runs.values())
