@@ -135,7 +135,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="simulated seconds per wall second (default 400: the default mission, "
                         "~6000 s simulated, runs in under 60 s of wall time)")
     p.add_argument("--fast", action="store_true", help="simulator as fast as possible")
-    p.add_argument("--out", default="", help="output directory (default /tmp/dhrta_run/<mission>)")
+    p.add_argument("--out", default="", help="output directory (default /tmp/dhrta_run/<mission>-<time>-<pid>)")
     p.add_argument("--timeout", type=float, default=300.0, help="wall-clock limit, s (default 300)")
     p.add_argument("--planner", default="", help="planner for every AUV (default: the mission's)")
     return p
@@ -155,7 +155,9 @@ def main(argv: Optional[Sequence[str]] = None, stdout: TextIO = sys.stdout, stde
     except MissionError as exc:
         stderr.write("run_mission: %s\n" % exc)
         return EXIT_BAD_INPUT
-    out = os.path.abspath(args.out or os.path.join("/tmp", "dhrta_run", mission.name))
+    # default: a fresh directory per run, so two runs never share a file
+    out = os.path.abspath(args.out or os.path.join(
+        "/tmp", "dhrta_run", "%s-%s-%d" % (mission.name, time.strftime("%Y%m%d-%H%M%S"), os.getpid())))
     report = os.path.join(out, "report", "report.json")
     try:
         os.makedirs(os.path.join(out, "report"), exist_ok=True)
