@@ -426,6 +426,7 @@ class MissionTracker:
                       "confirmed_by_sim": sum(1 for g in self.goals.values() if g.confirmed),
                       "open": len(goals) - n_ach - self.count(FAILED_S) - self.count(UNALLOCATED),
                       "makespan": max([x["makespan"] for x in robots.values()], default=0.0),
+                      "plan_makespan": max([x["plan_makespan"] for x in robots.values()], default=0.0),
                       "distance": round(sum(dist), 2), "energy_used": round(sum(energy), 3)}
             world = {
                 "waypoints": {w.name: [w.x, w.y, w.z] for w in m.waypoints.values()},

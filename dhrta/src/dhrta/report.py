@@ -122,6 +122,7 @@ def plot_gantt(data: dict, path: str) -> None:
             ax.barh(i, max(end - a["start"], 0.5), left=a["start"], height=0.6, color=c,
                     edgecolor="red" if a["status"] == "failed" else "black", linewidth=0.4,
                     hatch="//" if a["status"] == "failed" else None, label=lab)
+    ax.set_xlim(left=0.0)
     ax.set_yticks(range(len(robots)))
     ax.set_yticklabels(robots)
     ax.invert_yaxis()
@@ -181,6 +182,8 @@ def summary_lines(data: dict) -> List[str]:
              % (data["mission"], t["achieved"], t["goals"],
                 "" if t["achieved"] == t["goals"] else " (%d failed, %d unallocated)" % (t["failed"], t["unallocated"]),
                 t["makespan"], t["distance"], t["energy_used"])]
+    if t.get("plan_makespan"):
+        lines[0] += " (planned %.1f s)" % t["plan_makespan"]
     if t.get("confirmed_by_sim") is not None:
         lines[0] += ", %d/%d confirmed by the simulator's world state" % (t["confirmed_by_sim"], t["goals"])
     parts = []
