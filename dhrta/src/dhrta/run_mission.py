@@ -134,7 +134,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--speed-factor", type=float, default=400.0,
                    help="simulated seconds per wall second (default 400: the default mission, "
                         "~6000 s simulated, runs in under 60 s of wall time)")
-    p.add_argument("--fast", action="store_true", help="simulator as fast as possible")
+    p.add_argument("--fast", action="store_true",
+                   help="simulator as fast as possible (the goals are still achieved, but simulated time "
+                        "runs on while vehicles wait for their next dispatch, so makespans are not meaningful: "
+                        "the default mission reported ~2e6 s)")
     p.add_argument("--out", default="", help="output directory (default /tmp/dhrta_run/<mission>-<time>-<pid>)")
     p.add_argument("--timeout", type=float, default=300.0, help="wall-clock limit, s (default 300)")
     p.add_argument("--planner", default="", help="planner for every AUV (default: the mission's)")
