@@ -374,6 +374,13 @@ def analyse_plan(world: World, plan: Sequence[Sequence]) -> dict:
 # tables
 
 
+def _count_steps(run: dict, words: Sequence[str]) -> Optional[int]:
+    plan = run.get("plan")
+    if not isinstance(plan, list):
+        return None
+    return sum(1 for step in plan if any(w in str(step[1]) for w in words))
+
+
 def exp1_rows(results: dict) -> List[dict]:
     """Flat table rows of Experiment 1 (numbers only for valid plans)."""
     e1 = results.get("experiment1") or {}
@@ -389,6 +396,8 @@ def exp1_rows(results: dict) -> List[dict]:
                "distance_m": an["distance_m"] if an else None,
                "makespan_s": reported(run, "makespan"),
                "auvs_used": an["auvs_used"] if an else None,
+               "recharges": _count_steps(run, ("refuel", "recharge")) if an else None,
+               "broadcasts": _count_steps(run, ("broadcast",)) if an else None,
                "planning_time_s": reported(run, "time_s"),
                "wall_s": _num(run.get("wall_s")),
                "message": "" if run.get("valid") is True else (run.get("message") or "no valid plan")}
@@ -455,12 +464,13 @@ def exp1_markdown(results: dict) -> str:
     classes = (results.get("experiment1") or {}).get("classes") or {}
     head = (["approach", "valid", "distance (m)", "makespan (s)"] +
             ["goals %s%s" % (r, " (%s)" % classes[r] if r in classes else "") for r in robots] +
-            ["AUVs used", "planning time (s)", "note"])
+            ["AUVs used", "recharges", "broadcasts", "planning time (s)", "note"])
     body = []
     for r in rows:
         body.append([r["approach"], "yes" if r["valid"] else "**no (unsolved)**", _fmt(r["distance_m"]),
                      _fmt(r["makespan_s"])] + [_fmt(r["goals_" + x], "%d") for x in robots] +
-                    [_fmt(r["auvs_used"], "%d"), _fmt(r["planning_time_s"], "%.2f"),
+                    [_fmt(r["auvs_used"], "%d"), _fmt(r["recharges"], "%d"), _fmt(r["broadcasts"], "%d"),
+                     _fmt(r["planning_time_s"], "%.2f"),
                      (r["message"][:120] + ("..." if len(r["message"]) > 120 else ""))])
     return md_table(head, body)
 
