@@ -5,7 +5,7 @@
 #                --system-site-packages) with the pinned pip packages; idempotent
 #   make build   catkin_make of the repository root into build/ and devel/
 #   make test    every test (gtest, rostest, pytest); last line "N passed, N failed"
-#   make demo    the default mission (see README)
+#   make demo    the default 5-AUV mission, simulated headless to completion
 #
 # BUILD_DIR / DEVEL_DIR may be overridden to build out of tree.
 SHELL := /bin/bash
@@ -39,7 +39,7 @@ test: build
 
 demo: build
 	source $(DEVEL_DIR)/setup.bash && ROS_IP=127.0.0.1 ROS_HOSTNAME=localhost \
-	  rosrun dhrta dhrta_allocate --mission $(ROOT)/dhrta/config/experiment1.yaml --table
+	  rosrun dhrta run_mission --mission $(ROOT)/pddl/missions/default.yaml
 
 clean:
 	rm -rf $(BUILD_DIR) $(DEVEL_DIR)
