@@ -158,10 +158,10 @@ class MissionCoordinatorNode:
             self.allocate()
             tr.timing["allocation_s"] = round(time.monotonic() - t, 3)
             t = time.monotonic()
-            self.load_knowledge_bases()
-            tr.timing["kb_load_s"] = round(time.monotonic() - t, 3)
+            loaded = self.load_knowledge_bases()
+            tr.timing["kb_load_s"] = round(time.monotonic() - t, 3)   # includes waiting for the stacks
             t = time.monotonic()
-            planned = self.plan_all()
+            planned = self.plan_all(loaded)
             tr.timing["planning_s"] = round(time.monotonic() - t, 3)
             t = time.monotonic()
             self.dispatch_all(planned)
@@ -283,11 +283,15 @@ class MissionCoordinatorNode:
         for r, gs in self.allocation.items():
             _emit("[mission] allocation: %s <- %s" % (r, " ".join(gs) or "(nothing)"))
 
-    def load_knowledge_bases(self) -> None:
+    def load_knowledge_bases(self) -> List[str]:
+        """Load every AUV with goals; returns those loaded.  An AUV whose knowledge
+        base is missing or refuses the state fails its own goals only."""
+        import rospy
         from dhrta_msgs.srv import KnowledgeUpdateServiceArray
         from std_srvs.srv import Empty
         from .rosplan.convert_ros import knowledge_to_msg
         from .rosplan.kb import updates_from_problem
+        loaded = []
         for robot, goals in self.allocation.items():
             if not goals:
                 continue
@@ -298,12 +302,19 @@ class MissionCoordinatorNode:
             self.tracker.robots[robot].problem_path = os.path.join(d, "initial_problem.pddl")
             ups = updates_from_problem(self.domain, prob)
             kb = self.ns(robot) + "/knowledge_base"
-            self.call(kb + "/clear", Empty)
-            res = self.call(kb + "/update_array", KnowledgeUpdateServiceArray,
-                            update_type=[u.update_type for u in ups],
-                            knowledge=[knowledge_to_msg(u.knowledge) for u in ups])
-            if not res.success:
-                raise RuntimeError("knowledge base of %s refused the mission state: %s" % (robot, res.message))
+            try:
+                self.call(kb + "/clear", Empty)
+                res = self.call(kb + "/update_array", KnowledgeUpdateServiceArray,
+                                update_type=[u.update_type for u in ups],
+                                knowledge=[knowledge_to_msg(u.knowledge) for u in ups])
+                why = "" if res.success else "refused the mission state: %s" % res.message
+            except (rospy.ROSException, rospy.ServiceException) as exc:
+                why = str(exc)
+            if why:
+                self.tracker.set_plan(robot, [], None, False, "knowledge base %s: %s" % (kb, why))
+            else:
+                loaded.append(robot)
+        return loaded
 
     def plan_robot(self, robot: str) -> Tuple[bool, str, List[dict], float]:
         """Problem generation -> planning -> parsing on one AUV; (ok, message, plan, wall s)."""
@@ -329,8 +340,8 @@ class MissionCoordinatorNode:
                  "duration": round(a.duration, 6)} for a in msg.plan]
         return True, "%d actions" % len(plan), plan, time.monotonic() - t
 
-    def plan_all(self) -> List[str]:
-        robots = [r for r, g in self.allocation.items() if g]
+    def plan_all(self, robots: List[str]) -> List[str]:
+        """Plan ``robots`` in parallel (a thread each); returns those with a plan."""
         results: Dict[str, Tuple] = {}
         threads = [threading.Thread(target=lambda r=r: results.__setitem__(r, self.plan_robot(r)),
                                     name="plan-" + r, daemon=True) for r in robots]
