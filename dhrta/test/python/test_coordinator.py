@@ -266,3 +266,35 @@ def test_coordinator_config_checked():
                       ({"mission": SMALL, "speed_factor": 0}, "~speed_factor")):
         with pytest.raises(CoordinatorConfigError, match=word.replace("~", "~")):
             CoordinatorConfig.from_params(bad.get)
+
+
+#: the allocation the DHRTA services gave the default mission (measured run)
+DEFAULT_ALLOCATION = {
+    "auv1": ["g19", "g20", "g14", "g16", "g17", "g18", "g15", "g13", "g12", "g9", "g7", "g10", "g11", "g8",
+             "g1", "g34"],
+    "auv2": ["g30", "g29", "g27", "g31", "g28", "g22", "g23", "g24"],
+    "auv3": ["g40", "g35", "g36", "g37", "g38", "g2", "g4"],
+    "auv4": ["g5", "g3", "g6", "g39"],
+    "auv5": ["g26", "g21", "g25", "g32", "g33"],
+}
+
+
+@pytest.mark.skipif(_kairos() is None, reason="kairos not installed")
+def test_default_mission_robot_problems_solve(tmp_path):
+    m = load_mission(os.path.join(ROOT, "pddl", "missions", "default.yaml"))
+    assert sorted(g for gs in DEFAULT_ALLOCATION.values() for g in gs) == sorted(g.name for g in m.goals)
+    mx = {v.name: euclidean_matrix(m) for v in m.vehicles}
+    spans = {}
+    for robot, goals in DEFAULT_ALLOCATION.items():
+        path = tmp_path / ("%s.pddl" % robot)
+        path.write_text(problem_text(robot_problem(m, robot, goals, mx)))
+        r = subprocess.run([_kairos(), "solve", DOMAIN, str(path), "--search", "goals", "--no-anytime",
+                            "--timeout", "20"], capture_output=True, text=True, timeout=60)
+        assert r.returncode == 0, robot + r.stdout + r.stderr
+        plan = tmp_path / ("%s.plan" % robot)
+        plan.write_text(r.stdout)
+        v = subprocess.run([_kairos(), "validate", DOMAIN, str(path), str(plan)], capture_output=True,
+                           text=True, timeout=60)
+        assert "plan valid" in v.stdout + v.stderr, robot + v.stdout + v.stderr
+        spans[robot] = float([l for l in r.stdout.splitlines() if l.startswith("; makespan")][0].split("=")[1])
+    assert max(spans.values()) > 3600.0     # the default mission runs over an hour (simulated)
