@@ -16,6 +16,11 @@ mission coordinator needs:
 * per valve (optional): ``waypoint``, the waypoint beside the valve where a
   vehicle inspects and turns it (needed when a goal refers to the valve).
 * ``planning`` (optional): ``{planner: portfolio, timeout: 30, gamma: 0.45}``.
+* ``coordination`` (optional): ``decentralised`` (default, DHRTA: each AUV
+  plans its own goals) or ``centralised`` (one plan for the whole fleet).
+* ``failures`` (optional, see pddl/missions/README.md "Failures"): seeded
+  failure injection -- action failures, lost vehicles, replanning success
+  probability, central-node failure probability.
 
 Every wrong or missing field raises :class:`MissionError`, whose message is
 ``FILE:LINE: FIELD: problem`` like auv_sim's loader, with the field's path
@@ -45,7 +50,8 @@ VALVE_GOALS = ("inspect-valve", "manipulate-valve")
 DEFAULT_DATA_CAPACITY = 20
 
 __all__ = ["MissionError", "Mission", "Vehicle", "Waypoint", "Structure", "Valve", "Dock",
-           "SurfacePoint", "Goal", "Planning", "TASK_TYPES", "load_mission", "parse_mission",
+           "SurfacePoint", "Goal", "Planning", "Failures", "FailureEvent", "RandomFailures",
+           "COORDINATION_MODES", "TASK_TYPES", "load_mission", "parse_mission",
            "is_pddl_identifier"]
 
 
@@ -173,6 +179,45 @@ class Planning:
     gamma: float = 0.45
 
 
+COORDINATION_MODES = ("decentralised", "centralised")
+
+
+@dataclass
+class FailureEvent:
+    """One scheduled failure of ``robot`` (``""``: a robot chosen with the
+    seed).  Exactly one of ``at`` (simulated seconds since the start of
+    execution) and ``fraction`` (of the planned makespan) is set."""
+    kind: str                       # "action" | "vehicle"
+    robot: str = ""
+    at: Optional[float] = None
+    fraction: Optional[float] = None
+
+
+@dataclass
+class RandomFailures:
+    """``count`` action failures at uniform random times within ``window``
+    (fractions of the planned makespan), each of a robot drawn from
+    ``robots`` (empty: every vehicle), drawn with the failures' seed."""
+    count: int = 0
+    window: Tuple[float, float] = (0.2, 0.8)
+    robots: List[str] = field(default_factory=list)
+
+
+@dataclass
+class Failures:
+    seed: int = 0
+    actions: List[FailureEvent] = field(default_factory=list)
+    random_actions: RandomFailures = field(default_factory=RandomFailures)
+    vehicles_lost: List[FailureEvent] = field(default_factory=list)
+    replan_success: float = 1.0                 # P(a replanning attempt succeeds)
+    central_failure_probability: float = 0.0    # P(the central node fails), per (re)planning
+
+    @property
+    def any(self) -> bool:
+        return bool(self.actions or self.random_actions.count or self.vehicles_lost
+                    or self.replan_success < 1.0 or self.central_failure_probability > 0.0)
+
+
 @dataclass
 class Mission:
     name: str
@@ -186,6 +231,8 @@ class Mission:
     surface_points: List[SurfacePoint]
     goals: List[Goal]
     planning: Planning
+    coordination: str = "decentralised"
+    failures: Failures = field(default_factory=Failures)
 
     def vehicle(self, name: str) -> Vehicle:
         for v in self.vehicles:
@@ -609,5 +656,86 @@ def _build(root: _Node, source: str) -> Mission:
     if not goals:
         r.fail(gseq, "at least one goal is required")
 
+    # coordination and failures ------------------------------------------------
+    coordination = "decentralised"
+    cn = r.get(root, "coordination", required=False)
+    if cn is not None:
+        coordination = r.string(root, "coordination")
+        if coordination not in COORDINATION_MODES:
+            r.fail(cn, "must be one of %s, got %r" % (", ".join(COORDINATION_MODES), coordination))
+    failures = _failures(r, root, [v.name for v in vehicles])
+
     return Mission(name, source, seabed, margin, vehicles, waypoints, structures, docks, surface,
-                   goals, planning)
+                   goals, planning, coordination, failures)
+
+
+def _probability(r: _Reader, parent: _Node, key: str, default: float) -> float:
+    p = r.number(parent, key, default)
+    if not 0.0 <= p <= 1.0:
+        r.fail(r.get(parent, key), "must be a probability in [0, 1], got %g" % p)
+    return p
+
+
+def _failure_event(r: _Reader, n: _Node, kind: str, robots: List[str]) -> FailureEvent:
+    r.mapping(n)
+    ev = FailureEvent(kind)
+    rn = r.get(n, "robot", required=False)
+    if rn is not None:
+        ev.robot = r.string(n, "robot")
+        if ev.robot not in robots:
+            r.fail(rn, "unknown vehicle '%s'" % ev.robot)
+    has_at = r.get(n, "at", required=False) is not None
+    has_fr = r.get(n, "fraction", required=False) is not None
+    if has_at == has_fr:
+        r.fail(n, "give exactly one of 'at' (simulated s) and 'fraction' (of the planned makespan)")
+    if has_at:
+        ev.at = r.number(n, "at", non_negative=True)
+    else:
+        ev.fraction = r.number(n, "fraction")
+        if not 0.0 <= ev.fraction <= 1.0:
+            r.fail(r.get(n, "fraction"), "must be in [0, 1], got %g" % ev.fraction)
+    return ev
+
+
+def _failures(r: _Reader, root: _Node, robots: List[str]) -> Failures:
+    fn = r.get(root, "failures", required=False)
+    f = Failures()
+    if fn is None:
+        return f
+    r.mapping(fn)
+    f.seed = r.integer(fn, "seed", 0)
+    an = r.get(fn, "actions", required=False)
+    if an is not None and isinstance(an.value, list):
+        f.actions = [_failure_event(r, e, "action", robots) for e in an.value]
+    elif an is not None:
+        r.mapping(an)
+        f.random_actions.count = r.integer(an, "count", 0)
+        wn = r.get(an, "window", required=False)
+        if wn is not None:
+            w = r.sequence(wn)
+            vals = []
+            for x in w:
+                if isinstance(x.value, bool) or not isinstance(x.value, (int, float)):
+                    r.fail(x, "must be a number, got %r" % (x.value,))
+                vals.append(float(x.value))
+            if len(vals) != 2 or not 0.0 <= vals[0] <= vals[1] <= 1.0:
+                r.fail(wn, "must be [lo, hi] with 0 <= lo <= hi <= 1")
+            f.random_actions.window = (vals[0], vals[1])
+        rs = r.get(an, "robots", required=False)
+        for x in (r.sequence(rs) if rs is not None else []):
+            if x.value not in robots:
+                r.fail(x, "unknown vehicle %r" % (x.value,))
+            f.random_actions.robots.append(x.value)
+    vn = r.get(fn, "vehicles_lost", required=False)
+    for e in (r.sequence(vn) if vn is not None else []):
+        ev = _failure_event(r, e, "vehicle", robots)
+        f.vehicles_lost.append(ev)
+    pn = r.get(fn, "planner", required=False)
+    if pn is not None:
+        r.mapping(pn)
+        f.replan_success = _probability(r, pn, "replan_success", 1.0)
+    cn = r.get(fn, "central_node", required=False)
+    if cn is not None:
+        r.mapping(cn)
+        f.central_failure_probability = _probability(r, cn, "failure_probability", 0.0)
+    return f
