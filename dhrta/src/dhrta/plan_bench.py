@@ -46,6 +46,7 @@ import tempfile
 import time
 from typing import Callable, Dict, List, Optional, Sequence
 
+from .fsutil import atomic_write
 from .planning.plan import PlanParseError, parse_plan, plan_makespan
 from .planning.process import run_child, tail
 from .planning.validate import validate_plan
@@ -283,13 +284,6 @@ def run_bench(suite_dir: str, planner: str = "portfolio", timeout_s: float = 60.
     return result
 
 
-def _write_atomic(path: str, text: str) -> None:
-    tmp = path + ".tmp"
-    with open(tmp, "w", encoding="utf-8") as f:
-        f.write(text)
-    os.replace(tmp, path)
-
-
 def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool,
          validator: Validator = _default_validator, stdout=None, stderr=None) -> int:
     stdout = stdout or sys.stdout
@@ -338,7 +332,7 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool,
                      _fmt(result["geomean_time_ratio"], "%.3f"), result["both_valid"]))
     text = json.dumps(result, sort_keys=True)
     if args.out:
-        _write_atomic(args.out, json.dumps(result, indent=2, sort_keys=True) + "\n")
+        atomic_write(args.out, json.dumps(result, indent=2, sort_keys=True) + "\n")
     stdout.write(text + "\n")
     stdout.flush()
     return 0

@@ -27,6 +27,8 @@ import shutil
 import sys
 from dataclasses import dataclass, field
 
+from .fsutil import atomic_write
+
 # ---------------------------------------------------------------------------
 # Table 1 of the paper: task types, durations, robot capability sets.
 
@@ -240,20 +242,13 @@ def capable_robots(pb, pred):
     return [r.name for r in pb.robots if task in r.capabilities]
 
 
-def _write(path, text):
-    tmp = path + ".tmp"
-    with open(tmp, "w", encoding="utf-8", newline="\n") as f:
-        f.write(text)
-    os.replace(tmp, path)
-
-
 def save_problem(pb, out_dir, stem=None):
     """Write ``<stem>.pddl`` and ``<stem>_waypoints.csv``; returns the two paths."""
     stem = stem or pb.name
     p = os.path.join(out_dir, stem + ".pddl")
     c = os.path.join(out_dir, stem + "_waypoints.csv")
-    _write(p, write_problem(pb))
-    _write(c, waypoints_csv(pb))
+    atomic_write(p, write_problem(pb))
+    atomic_write(c, waypoints_csv(pb))
     return p, c
 
 
@@ -449,7 +444,7 @@ def generate_suite(out_dir, seed):
             "small_data_capacity": small_data,
         })
     suite = {"seed": seed, "domain": "domain.pddl", "problems": entries}
-    _write(os.path.join(out_dir, "suite.json"), json.dumps(suite, indent=2, sort_keys=True) + "\n")
+    atomic_write(os.path.join(out_dir, "suite.json"), json.dumps(suite, indent=2, sort_keys=True) + "\n")
     return suite
 
 

@@ -4,10 +4,9 @@ valid PDDL identifiers before anything is written (ValueError otherwise).
 """
 from __future__ import annotations
 
-import os
-import tempfile
 from typing import Dict, Iterable, List, Tuple
 
+from ..fsutil import atomic_write  # noqa: F401  (re-exported: dhrta.pddl.atomic_write)
 from .model import Domain, Problem, check_name, is_var
 
 _WIDTH = 88
@@ -150,17 +149,3 @@ def write_problem(prob: Problem) -> str:
     return "\n".join(lines) + "\n"
 
 
-def atomic_write(path: str, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file and a rename."""
-    d = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", dir=d)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise

@@ -70,6 +70,7 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence, Tuple
 
+from ..fsutil import atomic_write
 from .plan import PlanParseError, TimedAction, format_plan, parse_last_plan, parse_plan, plan_makespan
 from .process import ChildResult, run_child, tail
 from .validate import kairos_binary
@@ -126,16 +127,9 @@ class Planner(ABC):
         """
 
 
-def _write_atomic(path: str, text: str) -> None:
-    tmp = path + ".tmp"
-    with open(tmp, "w", encoding="utf-8") as f:
-        f.write(text)
-    os.replace(tmp, path)
-
-
 def _solved(actions: List[TimedAction], out_dir: str, elapsed: float, planner: str, message: str = "") -> PlanResult:
     path = os.path.join(out_dir, "plan.txt")
-    _write_atomic(path, format_plan(actions))
+    atomic_write(path, format_plan(actions))
     return PlanResult(SOLVED, list(actions), path, plan_makespan(actions), elapsed, planner, message)
 
 
