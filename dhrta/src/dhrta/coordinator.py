@@ -8,9 +8,11 @@ from an injected ``clock()`` (simulated seconds; the mission starts at
 :meth:`MissionTracker.start`), output goes to an injected ``emit(line)``.
 
 Goal statuses: ``pending`` (not allocated yet), ``allocated``, ``achieved``,
-``failed``, ``unallocated`` (no robot was given it).  Every change is written
-at once, atomically (temporary file + rename), to the goal status file
-(issue 6 resumes from it).
+``failed``, ``unallocated`` (no robot was given it), ``unachievable`` (its
+robot was lost and no robot left can achieve it).  Every change is written
+at once, atomically (temporary file + rename, fsync), to the goal status file,
+with what a restart needs (per robot: assigned goals, plan id, achieved goals,
+lost; the failure events): :func:`dhrta.failures.resume_state` reads it back.
 """
 from __future__ import annotations
 
@@ -33,7 +35,8 @@ PREDICATE_OF_ACTION = {
 ENABLED, ACHIEVED, FAILED, PRECONDITION_FALSE = 0, 3, 4, 5
 
 PENDING, ALLOCATED, ACHIEVED_S, FAILED_S, UNALLOCATED = "pending", "allocated", "achieved", "failed", "unallocated"
-FINAL = (ACHIEVED_S, FAILED_S, UNALLOCATED)
+UNACHIEVABLE = "unachievable"
+FINAL = (ACHIEVED_S, FAILED_S, UNALLOCATED, UNACHIEVABLE)
 
 REPORT_KEYS = ("mission", "mission_file", "complete", "goals", "robots", "totals", "timing",
                "allocation", "unreachable", "world", "traces")
@@ -107,6 +110,10 @@ class RobotState:
     odometer_start: Optional[float] = None
     energy_start: Optional[float] = None
     problem_path: str = ""         # the PDDL problem its knowledge base was loaded from
+    plan_id: int = -1              # the plan it executes (from its dispatches)
+    plan_ids: List[int] = field(default_factory=list)
+    lost: bool = False
+    replans: int = 0
 
 
 def _fmt_time(t: Optional[float]) -> str:
@@ -133,6 +140,9 @@ class MissionTracker:
         self.allocation: Dict[str, object] = {}
         self.unreachable: Dict[str, List[List[str]]] = {}
         self.finished_at: Optional[float] = None
+        self.events: List[dict] = []          # failures, replans, reallocations
+        self.coordination = getattr(mission, "coordination", "decentralised")
+        self.restarts = 0
         # feedback that arrived before its dispatch (two topics, two callbacks):
         # (robot, plan_id, action_id) -> [(status, info, time)], replayed on the dispatch
         self._early: Dict[Tuple[str, int, int], List[Tuple[int, str, float]]] = {}
@@ -167,7 +177,7 @@ class MissionTracker:
     def _tally(self) -> str:
         total = len(self.goals)
         s = "%d/%d achieved" % (self.count(ACHIEVED_S), total)
-        bad = self.count(FAILED_S) + self.count(UNALLOCATED)
+        bad = self.count(FAILED_S) + self.count(UNALLOCATED) + self.count(UNACHIEVABLE)
         return s + (", %d failed" % bad if bad else "")
 
     # -- allocation and planning --------------------------------------------------
@@ -210,7 +220,13 @@ class MissionTracker:
         if name == "cancel_action":
             return
         with self.lock:
-            self.robots[robot].actions[(plan_id, action_id)] = ExecutedAction(
+            r = self.robots[robot]
+            if r.plan_id != plan_id:
+                r.plan_id = plan_id
+                if plan_id not in r.plan_ids:
+                    r.plan_ids.append(plan_id)
+                self._persist()
+            r.actions[(plan_id, action_id)] = ExecutedAction(
                 action_id, plan_id, name, [v for _, v in params], dispatch_time, duration, params=dict(params))
             for status, info, t in self._early.pop((robot, plan_id, action_id), []):
                 self._feedback(robot, action_id, plan_id, status, info, t)
@@ -298,6 +314,79 @@ class MissionTracker:
                          "" if success else " (%s)" % message, self._tally()))
             return left
 
+    # -- failures, reallocation, restart -------------------------------------------
+    def event(self, kind: str, robot: str, info: str = "") -> None:
+        """Record a failure / replan / reallocation event (persisted, one line out)."""
+        with self.lock:
+            self.events.append({"time": round(self.now(), 3), "kind": kind, "robot": robot, "info": info})
+            self._persist()
+            self.emit("[mission] %s robot %s: %s%s" % (_fmt_time(self.now()), robot or "-", kind,
+                                                        (": " + info) if info else ""))
+
+    def robot_lost(self, robot: str, reason: str) -> None:
+        with self.lock:
+            r = self.robots[robot]
+            if r.lost:
+                return
+            r.lost = True
+            self.event("vehicle-lost", robot, reason)
+
+    def reassign(self, goals: Sequence[str], robot: str) -> None:
+        """Give open ``goals`` to ``robot`` (a reallocation)."""
+        with self.lock:
+            r = self.robots[robot]
+            for g in goals:
+                gs = self.goals[g]
+                if gs.status == ACHIEVED_S:
+                    continue
+                old = gs.robot
+                if old and old in self.robots and g in self.robots[old].goals:
+                    self.robots[old].goals.remove(g)
+                gs.robot, gs.status, gs.reason = robot, ALLOCATED, "reallocated from %s" % (old or "-")
+                if g not in r.goals:
+                    r.goals.append(g)
+            self._persist()
+
+    def goal_unachievable(self, goal: str, reason: str) -> None:
+        with self.lock:
+            g = self.goals[goal]
+            if g.status in FINAL:
+                return
+            g.status, g.time, g.reason = UNACHIEVABLE, self.now(), reason
+            self._persist()
+            self.emit("[mission] %s goal %s UNACHIEVABLE: %s  %s" % (_fmt_time(g.time), goal, reason,
+                                                                      self._tally()))
+
+    def restore(self, achieved: Mapping[str, str], open_goals: Mapping[str, Sequence[str]],
+                final: Mapping[str, Tuple[str, str]], lost: Sequence[str], plan_ids: Mapping[str, int],
+                events: Sequence[dict]) -> None:
+        """Continue from a status file (a restarted coordinator): achieved goals
+        stay achieved and are never given out again."""
+        with self.lock:
+            self.restarts += 1
+            self.events = list(events)
+            for g, robot in achieved.items():
+                gs = self.goals[g]
+                gs.status, gs.robot, gs.reason = ACHIEVED_S, robot, "achieved before the restart"
+            for g, (status, reason) in final.items():
+                gs = self.goals[g]
+                gs.status, gs.reason = status, reason
+            for robot, goals in open_goals.items():
+                r = self.robots[robot]
+                r.goals = list(goals) + [g for g, rb in achieved.items() if rb == robot]
+                for g in goals:
+                    gs = self.goals[g]
+                    gs.robot, gs.status = robot, ALLOCATED
+            for robot in lost:
+                if robot in self.robots:
+                    self.robots[robot].lost = True
+            for robot, pid in plan_ids.items():
+                if robot in self.robots:
+                    self.robots[robot].plan_id = pid
+            self.events.append({"time": 0.0, "kind": "coordinator-restart", "robot": "",
+                                "info": "%d achieved goals kept" % len(achieved)})
+            self._persist()
+
     def finish(self) -> None:
         with self.lock:
             self.finished_at = self.now()
@@ -364,10 +453,17 @@ class MissionTracker:
 
     # -- persistence and report -------------------------------------------------
     def status_data(self) -> dict:
-        return {"mission": self.mission.name, "time": self.now(),
+        return {"mission": self.mission.name, "time": self.now(), "coordination": self.coordination,
+                "finished": self.finished_at is not None,
                 "goals": {g.name: {"robot": g.robot, "status": g.status, "time": g.time, "reason": g.reason,
                                    "type": g.type, "waypoint": g.waypoint}
-                          for g in self.goals.values()}}
+                          for g in self.goals.values()},
+                "robots": {r.name: {"goals": list(r.goals), "plan_id": r.plan_id, "plan_ids": list(r.plan_ids),
+                                    "lost": r.lost, "replans": r.replans,
+                                    "achieved": [g.name for g in self.goals.values()
+                                                 if g.robot == r.name and g.status == ACHIEVED_S]}
+                           for r in self.robots.values()},
+                "events": list(self.events)}
 
     def _persist(self) -> None:
         if self.status_path:
@@ -409,6 +505,7 @@ class MissionTracker:
                     "distance": (None if r.odometer is None else round(r.odometer - (r.odometer_start or 0.0), 2)),
                     "energy_used": None if e_used is None else round(e_used, 3),
                     "energy_capacity": v.energy.capacity,
+                    "lost": r.lost, "replans": r.replans, "plan_ids": list(r.plan_ids),
                     "executed": [{"name": a.name, "args": a.args, "start": a.start, "end": a.end,
                                   "planned_start": a.planned_start, "duration": a.duration,
                                   "status": a.status, "info": a.info, "plan_id": a.plan_id,
@@ -422,9 +519,10 @@ class MissionTracker:
             dist = [x["distance"] for x in robots.values() if x["distance"] is not None]
             energy = [x["energy_used"] for x in robots.values() if x["energy_used"] is not None]
             totals = {"goals": len(goals), "achieved": n_ach, "failed": self.count(FAILED_S),
-                      "unallocated": self.count(UNALLOCATED),
+                      "unallocated": self.count(UNALLOCATED), "unachievable": self.count(UNACHIEVABLE),
                       "confirmed_by_sim": sum(1 for g in self.goals.values() if g.confirmed),
-                      "open": len(goals) - n_ach - self.count(FAILED_S) - self.count(UNALLOCATED),
+                      "open": len(goals) - n_ach - self.count(FAILED_S) - self.count(UNALLOCATED)
+                      - self.count(UNACHIEVABLE),
                       "makespan": max([x["makespan"] for x in robots.values()], default=0.0),
                       "plan_makespan": max([x["plan_makespan"] for x in robots.values()], default=0.0),
                       "distance": round(sum(dist), 2), "energy_used": round(sum(energy), 3)}
@@ -441,5 +539,6 @@ class MissionTracker:
                 "complete": n_ach == len(goals),
                 "goals": goals, "robots": robots, "totals": totals, "timing": dict(self.timing),
                 "allocation": dict(self.allocation), "unreachable": dict(self.unreachable), "world": world,
+                "coordination": self.coordination, "events": list(self.events), "restarts": self.restarts,
                 "traces": {r.name: {"pose": r.poses, "energy": r.energy} for r in self.robots.values()},
             }

@@ -1,0 +1,261 @@
+"""Failure handling cores (no ROS inside): the seeded failure schedule, the
+replanning dice, the reallocation of a lost robot's goals, and reading the
+goal status file back after a restart.
+
+* :func:`failure_schedule` turns a mission's ``failures`` section
+  (:class:`dhrta.mission.Failures`) and the planned makespan into a sorted list
+  of :class:`ScheduledFailure` (kind, robot, mission time), drawn with the seed.
+* :class:`Dice` draws "does this replanning attempt succeed" and "does the
+  central node fail" from its own seeded generator.
+* :func:`reallocation_request` builds the Goal Allocation request (plain data:
+  the ROS side turns it into ``dhrta_msgs``) that gives a lost robot's open
+  goals to the others, from their current positions, accumulated makespans and
+  remaining goals; goals no remaining robot can achieve come back as
+  unachievable with the reason.  :func:`new_goals_from_response` reads the
+  response back into per-robot lists of new goals.
+* :func:`load_status` reads ``goal_status.json`` (None when missing or not a
+  whole JSON document: the atomic writer never leaves a torn file, and its
+  temporary files are never read); :func:`resume_state` says, for a restart,
+  which goals are achieved and which each robot still has open.
+* :func:`extension_updates` picks, from the knowledge-base load of a robot's
+  extended problem, what its live knowledge base lacks (new waypoints, their
+  distances, the new goals), so new goals reach it without losing its state.
+"""
+from __future__ import annotations
+
+import json
+import random
+from dataclasses import dataclass, field
+from typing import Dict, Iterable, List, Mapping, Optional, Sequence, Set, Tuple
+
+from .mission import Failures, Mission
+
+__all__ = ["ScheduledFailure", "failure_schedule", "Dice", "RobotSnapshot", "ReallocationRequest",
+           "reallocation_request", "new_goals_from_response", "load_status", "resume_state",
+           "ResumeState", "extension_updates", "ACTION", "VEHICLE", "PLANNER", "KINDS"]
+
+ACTION, VEHICLE, PLANNER = "action", "vehicle", "planner"
+KINDS = (ACTION, VEHICLE, PLANNER)
+
+
+@dataclass(order=True)
+class ScheduledFailure:
+    at: float              # mission time (simulated s since execution started)
+    kind: str = ACTION     # action | vehicle
+    robot: str = ""
+
+
+def failure_schedule(failures: Failures, robots: Sequence[str], planned_makespan: float) -> List[ScheduledFailure]:
+    """The failures of ``failures`` at mission times, sorted; a robot left
+    unnamed and the random action failures are drawn with ``failures.seed``
+    (same seed, same schedule)."""
+    rng = random.Random(failures.seed)
+    robots = list(robots)
+    out: List[ScheduledFailure] = []
+    span = max(0.0, float(planned_makespan))
+
+    def when(ev) -> float:
+        return float(ev.at) if ev.at is not None else float(ev.fraction) * span
+
+    for ev in list(failures.actions) + list(failures.vehicles_lost):
+        robot = ev.robot or (rng.choice(robots) if robots else "")
+        out.append(ScheduledFailure(when(ev), ev.kind, robot))
+    ra = failures.random_actions
+    pool = list(ra.robots) or robots
+    for _ in range(ra.count):
+        if not pool:
+            break
+        t = rng.uniform(ra.window[0], ra.window[1]) * span
+        out.append(ScheduledFailure(t, ACTION, rng.choice(pool)))
+    out.sort()
+    return out
+
+
+class Dice:
+    """Seeded draws for the planner and the central node."""
+
+    def __init__(self, seed: int, replan_success: float = 1.0, central_failure: float = 0.0):
+        self.rng = random.Random(int(seed) * 7919 + 1)
+        self.replan_success = replan_success
+        self.central_failure = central_failure
+
+    def replan_succeeds(self) -> bool:
+        return self.replan_success >= 1.0 or self.rng.random() < self.replan_success
+
+    def central_node_fails(self) -> bool:
+        return self.central_failure > 0.0 and self.rng.random() < self.central_failure
+
+
+# ---------------------------------------------------------------------------
+# Reallocation
+
+
+@dataclass
+class RobotSnapshot:
+    """Where a robot is and what it has now (the coordinator's view)."""
+    name: str
+    position: Tuple[float, float, float]
+    waypoint: str = ""             # its current waypoint, if at one
+    makespan: float = 0.0          # accumulated makespan, s (mission time so far + what is left)
+    travel: float = 0.0
+    goals: List[str] = field(default_factory=list)   # its open goals, in order
+    lost: bool = False
+
+
+@dataclass
+class ReallocationRequest:
+    """Plain mirror of a GoalAllocation request (GA only, from ``initial_state``)."""
+    robots: List[str]                                   # the capable robots still running
+    goals: List[str]                                    # request goals: every robot's open goals + the lost ones
+    to_reallocate: List[str]                            # the lost robot's open goals that someone can achieve
+    initial_state: List[RobotSnapshot]
+    unachievable: Dict[str, str] = field(default_factory=dict)   # goal -> reason
+
+    @property
+    def empty(self) -> bool:
+        return not self.to_reallocate
+
+
+def reallocation_request(mission: Mission, statuses: Mapping[str, str], robots: Mapping[str, RobotSnapshot],
+                         lost: str) -> ReallocationRequest:
+    """The Goal Allocation request for the open goals of ``lost``.
+
+    ``statuses``: goal -> status (``achieved`` goals are never reallocated);
+    ``robots``: every robot's snapshot (``lost=True`` for those out of the
+    mission).  Every other robot keeps its own open goals (they go in its
+    initial state, so GA continues from its accumulated makespan); the lost
+    robot's open goals that no remaining robot has the capability for are
+    unachievable."""
+    gone = {n for n, s in robots.items() if s.lost} | {lost}
+    alive = [v.name for v in mission.vehicles if v.name not in gone and v.name in robots]
+    lost_goals = [g for g in robots[lost].goals if statuses.get(g) != "achieved"] if lost in robots else []
+    unach: Dict[str, str] = {}
+    movable: List[str] = []
+    for g in lost_goals:
+        gt = mission.goal(g).type
+        if any(gt in mission.vehicle(r).capabilities for r in alive):
+            movable.append(g)
+        else:
+            unach[g] = ("robot %s was lost and no other robot still running has the capability '%s'"
+                        % (lost, gt) if alive else "robot %s was lost and no robot is left" % lost)
+    init = []
+    req_goals: List[str] = []
+    for r in alive:
+        s = robots[r]
+        keep = [g for g in s.goals if statuses.get(g) != "achieved"]
+        init.append(RobotSnapshot(r, s.position, s.waypoint, s.makespan, s.travel, keep))
+        req_goals += keep
+    req_goals += movable
+    return ReallocationRequest(alive, req_goals, movable, init, unach)
+
+
+def new_goals_from_response(request: ReallocationRequest, allocations: Mapping[str, Sequence[str]],
+                            unallocated: Mapping[str, str]) -> Tuple[Dict[str, List[str]], Dict[str, str]]:
+    """``allocations``: robot -> its goals in the response (GA keeps the initial
+    goals first).  Returns (robot -> the reallocated goals it gains, only robots
+    that gain some; goal -> reason for the goals nobody got: the request's
+    unachievable ones plus the response's unallocated)."""
+    moving = set(request.to_reallocate)
+    gains: Dict[str, List[str]] = {}
+    given: Set[str] = set()
+    for r, goals in allocations.items():
+        new = [g for g in goals if g in moving and g not in given]
+        if new:
+            gains[r] = new
+            given.update(new)
+    unach = dict(request.unachievable)
+    for g in request.to_reallocate:
+        if g not in given:
+            unach[g] = unallocated.get(g) or "the reallocation gave it to no robot"
+    return gains, unach
+
+
+# ---------------------------------------------------------------------------
+# Restart
+
+
+def load_status(path: str) -> Optional[dict]:
+    """The goal status file ``path`` as a dict, or None when it is missing, not
+    a whole JSON object, or has no ``goals`` mapping (a torn write can only
+    happen to a temporary file, which is never read)."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            data = json.load(f)
+    except (OSError, ValueError):
+        return None
+    if not isinstance(data, dict) or not isinstance(data.get("goals"), dict):
+        return None
+    return data
+
+
+@dataclass
+class ResumeState:
+    achieved: Dict[str, str]                 # goal -> robot that achieved it
+    open_goals: Dict[str, List[str]]         # robot -> its open goals (assigned, not achieved)
+    final: Dict[str, Tuple[str, str]]        # goal -> (status, reason) for failed/unachievable/unallocated
+    lost: List[str]                          # robots lost before the restart
+    plan_ids: Dict[str, int]                 # robot -> plan id it was executing
+    events: List[dict]
+
+
+def resume_state(mission: Mission, status: Mapping) -> Optional[ResumeState]:
+    """What a restarted coordinator continues from, or None when ``status`` is
+    not a status file of ``mission`` with an allocation (then start afresh)."""
+    if status.get("mission") != mission.name:
+        return None
+    goals = status.get("goals") or {}
+    names = {g.name for g in mission.goals}
+    if set(goals) != names:
+        return None
+    if not any(isinstance(s, dict) and s.get("status") in ("allocated", "achieved") for s in goals.values()):
+        return None
+    achieved = {g: str(s.get("robot") or "") for g, s in goals.items() if s.get("status") == "achieved"}
+    final = {g: (s["status"], str(s.get("reason") or "")) for g, s in goals.items()
+             if s.get("status") in ("failed", "unachievable", "unallocated")}
+    robots = status.get("robots") or {}
+    lost = [r for r, d in robots.items() if isinstance(d, dict) and d.get("lost")]
+    open_goals: Dict[str, List[str]] = {v.name: [] for v in mission.vehicles}
+    for g in mission.goals:
+        s = goals[g.name]
+        if s.get("status") in ("allocated", "pending") and s.get("robot") in open_goals:
+            open_goals[s["robot"]].append(g.name)
+    # keep each robot's own goal order when the file has it
+    for r, d in robots.items():
+        if r in open_goals and isinstance(d, dict) and isinstance(d.get("goals"), list):
+            order = [g for g in d["goals"] if g in open_goals[r]]
+            open_goals[r] = order + [g for g in open_goals[r] if g not in order]
+    plan_ids = {r: int(d.get("plan_id") or 0) for r, d in robots.items() if isinstance(d, dict)}
+    return ResumeState(achieved, open_goals, final, lost, plan_ids, list(status.get("events") or []))
+
+
+# ---------------------------------------------------------------------------
+# New goals into a live knowledge base
+
+
+def extension_updates(updates: Iterable, known_instances: Iterable[str], new_goal_atoms: Iterable[Tuple[str, ...]],
+                      add_goal: int = 1, add_knowledge: int = 0) -> List:
+    """From ``updates`` (the knowledge-base load of a robot's problem extended
+    with new goals, :func:`dhrta.rosplan.kb.updates_from_problem`), the ones its
+    live knowledge base lacks: the new objects, every fact or function value
+    naming one of them, and the new goals.  What the robot already knows (its
+    position, energy, data, achieved goals) is left alone."""
+    known = set(known_instances)
+    wanted_goals = {tuple(a) for a in new_goal_atoms}
+    new_objs = set()
+    for u in updates:
+        k = u.knowledge
+        if u.update_type == add_knowledge and k.instance_name and k.instance_name not in known:
+            new_objs.add(k.instance_name)
+    out = []
+    for u in updates:
+        k = u.knowledge
+        if u.update_type == add_goal:
+            if (k.attribute_name,) + tuple(k.args()) in wanted_goals:
+                out.append(u)
+        elif u.update_type == add_knowledge:
+            if k.instance_name:
+                if k.instance_name in new_objs:
+                    out.append(u)
+            elif new_objs & set(k.args()):
+                out.append(u)
+    return out
