@@ -1,0 +1,559 @@
+"""``experiment_failures``: Experiment 3 of Carreno et al. (ICAPS 2020), Figure 7 (no rospy).
+
+    rosrun dhrta experiment_failures [--sets 12] [--runs N] [--seed S] [--replan-success 0.2]
+                                     [--speed-factor F] [--jobs J] --out DIR [--resume]
+
+Goals achieved when task execution fails at random times and a replanning
+attempt succeeds with probability ``--replan-success`` (0.2 in the paper),
+decentralised (DHRTA: only the failing AUV replans) against centralised (one
+plan for the whole fleet; any failure replans everything).
+
+1. ``--sets`` goal sets (seeded) over the world and fleet of
+   ``pddl/missions/default.yaml`` (5 AUVs of Table 1, 6 BOP regions): set k has
+   between ``--min-goals`` and ``--max-goals`` goals drawn from 2-4 regions,
+   written to ``DIR/missions/setKK.yaml``;
+2. for every set, run and mode a mission file
+   ``DIR/missions/setKK-MODE-rR.yaml`` = the set + ``coordination: MODE`` +
+   ``failures:`` (``--failures`` action failures at uniform random times within
+   ``--window`` of the planned makespan, seeded per (set, run) and the same for
+   both modes, so the two modes meet the same failures; ``planner:
+   {replan_success}``; ``central_node: {failure_probability}``), the schema of
+   ``pddl/missions/README.md``;
+3. runs each one as a real headless mission through ``run_mission`` (its own
+   roscore; at most ``--jobs`` at a time) and reads goals achieved from its
+   ``report.json``; a run that crashes or times out is recorded as such (goals
+   achieved = what its report says, or 0 with the reason), never dropped;
+4. after every run writes ``DIR/runs.json`` (atomic), ``DIR/results.csv``
+   (per set and mode: mean and sample standard deviation of goals achieved over
+   the runs, total goals, centralised whole-plan failures) and at the end
+   ``DIR/figure7.png``; ``--resume`` keeps the runs ``runs.json`` has;
+5. prints a one-line JSON summary last.
+
+A *whole-plan failure* is a centralised run that ended with goals not
+achieved (the single fleet plan was not recovered: a replanning that did not
+succeed, a central-node failure, a crash or a timeout).  The same count for
+the decentralised runs is reported as ``incomplete``.
+
+The paper did 150 runs; the defaults here (1 run per set and mode, 12 sets
+of 10-21 goals, speed factor 1000, 2 jobs) are sized to finish within 10
+minutes on this 2-core machine.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import json
+import math
+import os
+import random
+import signal
+import statistics
+import subprocess
+import sys
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
+from typing import Callable, Dict, List, Optional, Sequence, TextIO, Tuple
+
+import yaml
+
+from .fsutil import atomic_write
+
+MODES = ("decentralised", "centralised")
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.normpath(os.path.join(HERE, "..", "..", ".."))
+DEFAULT_BASE = os.path.join(REPO, "pddl", "missions", "default.yaml")
+
+#: keys of the configuration that must match for ``--resume`` to keep earlier runs
+CONFIG_KEYS = ("base_mission", "sets", "seed", "min_goals", "max_goals", "failures", "window",
+               "replan_success", "central_failure", "speed_factor", "modes")
+
+
+# -- goal sets -----------------------------------------------------------------------------
+
+def region_of(name: str) -> Optional[int]:
+    """Region number of a default-mission waypoint (``bop3_v2``, ``rock3``: 3), else None."""
+    digits = "".join(c for c in name.split("_")[0] if c.isdigit())
+    if not digits or not any(name.startswith(p) for p in ("bop", "pipe", "rock", "soil")):
+        return None
+    return int(digits)
+
+
+def goal_pool(base: dict) -> Dict[int, List[dict]]:
+    """Every goal the base world allows, per region: a take-image at every region
+    waypoint, identify-structure beside each BOP, inspect and manipulate (to the
+    other state) each valve, rock and soil samples at the seabed points."""
+    pool: Dict[int, List[dict]] = {}
+    for w in base["waypoints"]:
+        reg = region_of(w["name"])
+        if reg is None:
+            continue
+        goals = pool.setdefault(reg, [])
+        goals.append({"type": "take-image", "waypoint": w["name"]})
+        if w["name"].startswith("rock"):
+            goals.append({"type": "take-rock-sample", "waypoint": w["name"]})
+        if w["name"].startswith("soil"):
+            goals.append({"type": "take-soil-sample", "waypoint": w["name"]})
+    for s in base["structures"]:
+        reg = region_of(s["name"])
+        if reg is None:
+            continue
+        goals = pool.setdefault(reg, [])
+        goals.append({"type": "identify-structure", "waypoint": "%s_id" % s["name"], "structure": s["name"]})
+        for v in s.get("valves", []):
+            goals.append({"type": "inspect-valve", "valve": v["name"]})
+            goals.append({"type": "manipulate-valve", "valve": v["name"],
+                          "state": "open" if v["state"] == "closed" else "closed"})
+    return pool
+
+
+def set_size(index: int, sets: int, min_goals: int, max_goals: int) -> Tuple[int, int]:
+    """(goals, regions) of goal set ``index`` (0-based): goals grow linearly from
+    ``min_goals`` to ``max_goals`` over the sets; about 6 goals per region, 2 to 4 regions."""
+    n = min_goals if sets <= 1 else int(round(min_goals + (max_goals - min_goals) * index / (sets - 1)))
+    return n, max(2, min(4, int(math.ceil(n / 6.0))))
+
+
+def make_goal_set(base: dict, index: int, sets: int, seed: int, min_goals: int, max_goals: int) -> List[dict]:
+    """The goals of set ``index``: seeded choice of regions, then of goals among theirs
+    (regions added while the pool is too small)."""
+    rng = random.Random(seed * 7919 + index)
+    pool = goal_pool(base)
+    n, k = set_size(index, sets, min_goals, max_goals)
+    order = sorted(pool)
+    rng.shuffle(order)
+    chosen = order[:k]
+    while sum(len(pool[r]) for r in chosen) < n and len(chosen) < len(order):
+        chosen.append(order[len(chosen)])
+    cands = [g for r in sorted(chosen) for g in pool[r]]
+    if len(cands) < n:
+        raise ValueError("goal set %d: %d goals asked, the world offers %d" % (index + 1, n, len(cands)))
+    picked = sorted(rng.sample(range(len(cands)), n))
+    return [dict(cands[i], name="g%d" % (j + 1)) for j, i in enumerate(picked)]
+
+
+def set_name(index: int) -> str:
+    return "set%02d" % (index + 1)
+
+
+def write_goal_sets(base_path: str, out_dir: str, sets: int, seed: int, min_goals: int,
+                    max_goals: int) -> List[str]:
+    """Write ``out_dir/setKK.yaml`` for every set (base world and fleet, new goals,
+    mission name ``exp3_setKK``); returns the paths.  Each is checked with
+    :func:`dhrta.mission.load_mission`."""
+    from .mission import load_mission
+    with open(base_path, encoding="utf-8") as fh:
+        base = yaml.safe_load(fh)
+    os.makedirs(out_dir, exist_ok=True)
+    paths = []
+    for i in range(sets):
+        doc = dict(base)
+        doc["mission"] = dict(base["mission"], name="exp3_%s" % set_name(i))
+        doc["goals"] = make_goal_set(base, i, sets, seed, min_goals, max_goals)
+        for k in ("coordination", "failures"):
+            doc.pop(k, None)
+        path = os.path.join(out_dir, "%s.yaml" % set_name(i))
+        atomic_write(path, "# Experiment 3 goal set %d (seed %d), world and fleet of %s\n%s"
+                     % (i + 1, seed, os.path.relpath(base_path, REPO),
+                        yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=120)))
+        load_mission(path)
+        paths.append(path)
+    return paths
+
+
+def run_seed(seed: int, index: int, run: int) -> int:
+    """Failure seed of run ``run`` of set ``index``: the same for both modes."""
+    return (seed * 1000003 + index * 1009 + run) % (2 ** 31)
+
+
+def run_mission_text(set_path: str, mode: str, failure_seed: int, failures: int, window: Tuple[float, float],
+                     replan_success: float, central_failure: float) -> str:
+    """The set's mission with ``coordination`` and ``failures`` (pddl/missions/README.md)."""
+    with open(set_path, encoding="utf-8") as fh:
+        doc = yaml.safe_load(fh)
+    doc["coordination"] = mode
+    doc["failures"] = {"seed": int(failure_seed),
+                       "actions": {"count": int(failures), "window": [float(window[0]), float(window[1])]},
+                       "planner": {"replan_success": float(replan_success)},
+                       "central_node": {"failure_probability": float(central_failure)}}
+    return yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=120)
+
+
+# -- one run -------------------------------------------------------------------------------
+
+def run_key(index: int, mode: str, run: int) -> str:
+    return "%s/%s/r%d" % (set_name(index), mode, run)
+
+
+#: runner(mission_path, out_dir, speed_factor, timeout_s) -> (exit_code, wall_s, message)
+Runner = Callable[[str, str, float, float], Tuple[int, float, str]]
+
+
+class _Active:
+    """Child processes of :func:`run_mission_subprocess` running now (to stop them on a signal)."""
+    lock = threading.Lock()
+    procs: set = set()
+
+
+def run_mission_subprocess(mission: str, out: str, speed_factor: float, timeout_s: float) -> Tuple[int, float, str]:
+    """Run ``run_mission`` as a child process (its own session); its own
+    ``--timeout`` is ``timeout_s``; it is stopped (SIGTERM, then SIGKILL of its
+    group) when it overruns that by 60 s.  Returns (exit code, wall s, last stderr line)."""
+    os.makedirs(out, exist_ok=True)
+    argv = [sys.executable, "-c", "import sys; from dhrta.run_mission import main; sys.exit(main())",
+            "--mission", mission, "--out", out, "--speed-factor", "%g" % speed_factor, "--timeout", "%g" % timeout_s]
+    t0 = time.monotonic()
+    with open(os.path.join(out, "run_mission.log"), "wb") as log:
+        p = subprocess.Popen(argv, stdout=log, stderr=subprocess.PIPE, stdin=subprocess.DEVNULL,
+                             start_new_session=True)
+        with _Active.lock:
+            _Active.procs.add(p)
+        try:
+            try:
+                _, err = p.communicate(timeout=timeout_s + 60.0)
+            except subprocess.TimeoutExpired:
+                for sig, wait in ((signal.SIGTERM, 30.0), (signal.SIGKILL, 10.0)):
+                    try:
+                        os.killpg(p.pid, sig)
+                    except ProcessLookupError:
+                        pass
+                    try:
+                        _, err = p.communicate(timeout=wait)
+                        break
+                    except subprocess.TimeoutExpired:
+                        err = b""
+                return 124, time.monotonic() - t0, "killed after %g s wall" % (timeout_s + 60.0)
+        finally:
+            with _Active.lock:
+                _Active.procs.discard(p)
+    lines = [ln for ln in err.decode("utf-8", "replace").splitlines() if ln.strip()]
+    if lines:
+        log_err = os.path.join(out, "run_mission.stderr")
+        with open(log_err, "w", encoding="utf-8") as fh:
+            fh.write("\n".join(lines) + "\n")
+    return p.returncode, time.monotonic() - t0, lines[-1] if lines else ""
+
+
+def stop_active(sig: int = signal.SIGTERM) -> None:
+    with _Active.lock:
+        procs = list(_Active.procs)
+    for p in procs:
+        try:
+            os.kill(p.pid, sig)   # run_mission stops its roscore and roslaunch itself
+        except ProcessLookupError:
+            pass
+
+
+def read_report(out: str) -> Optional[dict]:
+    path = os.path.join(out, "report", "report.json")
+    try:
+        with open(path, encoding="utf-8") as fh:
+            return json.load(fh)
+    except (OSError, ValueError):
+        return None
+
+
+def make_record(index: int, mode: str, run: int, failure_seed: int, goals_total: int, exit_code: int,
+                wall_s: float, message: str, report: Optional[dict]) -> dict:
+    """What one run leaves in ``runs.json``: goals achieved from the report (0 with
+    a reason when there is none), its status and the failure events it reports."""
+    rec = {"set": index + 1, "mode": mode, "run": run, "failure_seed": failure_seed, "goals": goals_total,
+           "exit_code": exit_code, "wall_s": round(wall_s, 2), "achieved": 0, "complete": False,
+           "status": "", "reason": "", "events": {}}
+    if report is not None:
+        totals = report.get("totals", {})
+        rec["achieved"] = int(totals.get("achieved", 0))
+        rec["goals"] = int(totals.get("goals", goals_total))
+        rec["complete"] = bool(report.get("complete")) and rec["achieved"] == rec["goals"]
+        rec["failed_goals"] = int(totals.get("failed", 0))
+        rec["unachievable_goals"] = int(totals.get("unachievable", 0))
+        kinds: Dict[str, int] = {}
+        for ev in report.get("events", []) or []:
+            k = str(ev.get("kind", "?"))
+            kinds[k] = kinds.get(k, 0) + 1
+        rec["events"] = kinds
+        rec["coordination_reported"] = report.get("coordination", "")
+    if exit_code == 124:
+        rec["status"], rec["reason"] = "timeout", message or "wall-clock timeout"
+    elif report is None:
+        rec["status"], rec["reason"] = "crashed", message or ("no report (exit %d)" % exit_code)
+    elif rec["complete"]:
+        rec["status"] = "complete"
+    else:
+        rec["status"] = "incomplete"
+        rec["reason"] = message
+    return rec
+
+
+def is_whole_plan_failure(rec: dict) -> bool:
+    """A centralised run whose single fleet plan was not carried to the end."""
+    return rec["mode"] == "centralised" and not rec["complete"]
+
+
+# -- aggregation ---------------------------------------------------------------------------
+
+def _mean(xs: Sequence[float]) -> Optional[float]:
+    return statistics.fmean(xs) if xs else None
+
+
+def _std(xs: Sequence[float]) -> Optional[float]:
+    """Sample standard deviation; None for fewer than 2 runs."""
+    return statistics.stdev(xs) if len(xs) >= 2 else None
+
+
+def aggregate(records: Sequence[dict]) -> List[dict]:
+    """One row per (set, mode) present in ``records``, in set then mode order."""
+    groups: Dict[Tuple[int, str], List[dict]] = {}
+    for r in records:
+        groups.setdefault((r["set"], r["mode"]), []).append(r)
+    rows = []
+    for (s, mode) in sorted(groups, key=lambda k: (k[0], MODES.index(k[1]) if k[1] in MODES else 9)):
+        rs = sorted(groups[(s, mode)], key=lambda r: r["run"])
+        ach = [float(r["achieved"]) for r in rs]
+        rows.append({"set": s, "mode": mode, "goals": max(r["goals"] for r in rs), "runs": len(rs),
+                     "mean_achieved": _mean(ach), "std_achieved": _std(ach),
+                     "min_achieved": min(ach), "max_achieved": max(ach),
+                     "complete_runs": sum(1 for r in rs if r["complete"]),
+                     "whole_plan_failures": sum(1 for r in rs if is_whole_plan_failure(r)),
+                     "crashed_or_timeout": sum(1 for r in rs if r["status"] in ("crashed", "timeout")),
+                     "mean_wall_s": _mean([float(r["wall_s"]) for r in rs])})
+    return rows
+
+
+CSV_FIELDS = ("set", "mode", "goals", "runs", "mean_achieved", "std_achieved", "min_achieved", "max_achieved",
+              "complete_runs", "whole_plan_failures", "crashed_or_timeout", "mean_wall_s")
+
+
+def to_csv(rows: Sequence[dict]) -> str:
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(CSV_FIELDS)
+    for r in rows:
+        w.writerow(["" if r[k] is None else ("%.3f" % r[k] if isinstance(r[k], float) else r[k])
+                    for k in CSV_FIELDS])
+    return buf.getvalue()
+
+
+def summary(records: Sequence[dict], sets: int, runs: int) -> dict:
+    """The one-line JSON: mean goals achieved per mode (over every run), the
+    centralised whole-plan failure rate, runs, sets."""
+    out = {"experiment": 3, "sets": sets, "runs": runs, "missions": len(records),
+           "mean_goals": _mean([float(r["goals"]) for r in records if r["mode"] == MODES[0]]),
+           "mean_goals_achieved": {}, "complete_rate": {}}
+    for m in MODES:
+        rs = [r for r in records if r["mode"] == m]
+        out["mean_goals_achieved"][m] = None if not rs else round(_mean([float(r["achieved"]) for r in rs]), 3)
+        out["complete_rate"][m] = None if not rs else round(sum(r["complete"] for r in rs) / len(rs), 3)
+    cen = [r for r in records if r["mode"] == "centralised"]
+    out["centralised_whole_plan_failure_rate"] = (
+        None if not cen else round(sum(is_whole_plan_failure(r) for r in cen) / len(cen), 3))
+    out["crashed_or_timeout"] = sum(1 for r in records if r["status"] in ("crashed", "timeout"))
+    return out
+
+
+def plot_figure7(rows: Sequence[dict], path: str, title: str = "") -> None:
+    """Goals achieved per goal set, both modes: bars of the mean, standard deviation
+    error bars, total goals as a black tick (like Figure 7 of the paper)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    sets = sorted({r["set"] for r in rows})
+    fig, ax = plt.subplots(figsize=(9, 4.2))
+    width = 0.38
+    colours = {"decentralised": "#1f77b4", "centralised": "#d62728"}
+    labels = {"decentralised": "decentralised (DHRTA+TP)", "centralised": "centralised"}
+    for j, mode in enumerate(MODES):
+        by = {r["set"]: r for r in rows if r["mode"] == mode}
+        xs = [s + (j - 0.5) * width for s in sets if s in by]
+        ys = [by[s]["mean_achieved"] for s in sets if s in by]
+        es = [by[s]["std_achieved"] or 0.0 for s in sets if s in by]
+        if xs:
+            ax.bar(xs, ys, width, yerr=es, capsize=3, color=colours[mode], label=labels[mode])
+    totals = {r["set"]: r["goals"] for r in rows}
+    ax.scatter(sets, [totals[s] for s in sets], marker="_", s=400, color="black", label="goals in the set", zorder=3)
+    ax.set_xticks(sets)
+    ax.set_xlabel("goal set")
+    ax.set_ylabel("goals achieved")
+    ax.set_title(title or "Goals achieved with task failures at random times")
+    ax.legend(fontsize=8, loc="upper left")
+    ax.grid(axis="y", alpha=0.3)
+    fig.tight_layout()
+    tmp = path + ".tmp.png"
+    fig.savefig(tmp, dpi=120)
+    plt.close(fig)
+    os.replace(tmp, path)
+
+
+# -- the experiment ------------------------------------------------------------------------
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="experiment_failures", description=(
+        "Experiment 3 of Carreno et al. (ICAPS 2020), Figure 7: goals achieved with task failures at random "
+        "times, decentralised vs centralised, every run a real headless mission (run_mission). Writes "
+        "DIR/missions/, DIR/runs.json, DIR/results.csv, DIR/figure7.png and prints a one-line JSON summary last. "
+        "The defaults (12 sets of 10-21 goals, 1 run per set and mode = 24 missions, speed factor 1000, "
+        "2 jobs) finish within 10 minutes on a 2-core machine; the paper did 150 runs."))
+    p.add_argument("--out", required=True, help="output directory")
+    p.add_argument("--sets", type=int, default=12, help="goal sets (default 12, as the paper)")
+    p.add_argument("--runs", type=int, default=1, help="runs per set and mode (default 1; the paper: 150 in all)")
+    p.add_argument("--seed", type=int, default=1, help="seed of the goal sets and the failures (default 1)")
+    p.add_argument("--replan-success", type=float, default=0.2,
+                   help="P(a replanning attempt succeeds) (default 0.2, the paper; 1.0: real replanning always)")
+    p.add_argument("--central-failure", type=float, default=0.0,
+                   help="centralised only: P(the central planning node fails) per (re)planning (default 0)")
+    p.add_argument("--failures", type=int, default=1, help="action failures per run (default 1)")
+    p.add_argument("--window", type=float, nargs=2, default=(0.2, 0.8), metavar=("LO", "HI"),
+                   help="failure times: uniform within this fraction of the planned makespan (default 0.2 0.8)")
+    p.add_argument("--min-goals", type=int, default=10, help="goals of the first set (default 10)")
+    p.add_argument("--max-goals", type=int, default=21, help="goals of the last set (default 21)")
+    p.add_argument("--speed-factor", type=float, default=1000.0, help="simulated s per wall s (default 1000)")
+    p.add_argument("--jobs", type=int, default=2, help="missions at a time, each with its own roscore (default 2)")
+    p.add_argument("--run-timeout", type=float, default=240.0, help="wall-clock limit of one mission, s (default 240)")
+    p.add_argument("--modes", default=",".join(MODES), help="comma list (default decentralised,centralised)")
+    p.add_argument("--base-mission", default=DEFAULT_BASE, help="world and fleet (default pddl/missions/default.yaml)")
+    p.add_argument("--resume", action="store_true", help="keep the runs DIR/runs.json has; run the rest")
+    return p
+
+
+def _config(args) -> dict:
+    return {"base_mission": os.path.relpath(os.path.abspath(args.base_mission), REPO), "sets": args.sets,
+            "seed": args.seed, "min_goals": args.min_goals, "max_goals": args.max_goals,
+            "failures": args.failures, "window": [float(x) for x in args.window],
+            "replan_success": args.replan_success, "central_failure": args.central_failure,
+            "speed_factor": args.speed_factor, "modes": list(args.modes)}
+
+
+def load_runs(path: str) -> Optional[dict]:
+    try:
+        with open(path, encoding="utf-8") as fh:
+            data = json.load(fh)
+    except (OSError, ValueError):
+        return None
+    return data if isinstance(data, dict) and isinstance(data.get("runs"), dict) else None
+
+
+def pending_runs(sets: int, runs: int, modes: Sequence[str], done: Dict[str, dict]) -> List[Tuple[int, str, int]]:
+    """(set index, mode, run) not in ``done``, run-major so an interrupted
+    experiment has every set at some runs rather than some sets at every run."""
+    return [(i, m, r) for r in range(runs) for i in range(sets) for m in modes if run_key(i, m, r) not in done]
+
+
+def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_mission_subprocess,
+         stdout: TextIO = sys.stdout, stderr: TextIO = sys.stderr) -> int:
+    args = build_parser().parse_args([a for a in (sys.argv[1:] if argv is None else argv)
+                                      if not a.startswith("__")])
+    args.modes = [m.strip() for m in args.modes.split(",") if m.strip()]
+    bad = [m for m in args.modes if m not in MODES]
+    if (bad or not args.modes or args.sets < 1 or args.runs < 1 or args.jobs < 1 or args.failures < 0
+            or not 0.0 <= args.replan_success <= 1.0 or not 0.0 <= args.central_failure <= 1.0
+            or not 0.0 <= args.window[0] <= args.window[1] <= 1.0 or args.speed_factor <= 0
+            or not 1 <= args.min_goals <= args.max_goals or args.run_timeout <= 0):
+        stderr.write("experiment_failures: bad arguments (modes %s, probabilities in [0, 1], "
+                     "0 <= window lo <= hi <= 1, counts >= 1)\n" % ",".join(MODES))
+        return 2
+    out = os.path.abspath(args.out)
+    os.makedirs(out, exist_ok=True)
+    runs_path = os.path.join(out, "runs.json")
+    config = _config(args)
+    done: Dict[str, dict] = {}
+    old = load_runs(runs_path)
+    if old is not None and not args.resume:
+        stderr.write("experiment_failures: %s exists; --resume to keep its runs, or another --out\n" % runs_path)
+        return 2
+    if old is not None:
+        if {k: old.get("config", {}).get(k) for k in CONFIG_KEYS} != {k: config[k] for k in CONFIG_KEYS}:
+            stderr.write("experiment_failures: --resume: %s was made with other settings %s\n"
+                         % (runs_path, json.dumps(old.get("config"), sort_keys=True)))
+            return 2
+        done = dict(old["runs"])
+    try:
+        set_paths = write_goal_sets(args.base_mission, os.path.join(out, "missions"), args.sets, args.seed,
+                                    args.min_goals, args.max_goals)
+    except (OSError, ValueError) as exc:
+        stderr.write("experiment_failures: goal sets: %s\n" % exc)
+        return 2
+    from .mission import load_mission
+    totals = [len(load_mission(p).goals) for p in set_paths]
+    todo = pending_runs(args.sets, args.runs, args.modes, done)
+    stdout.write("experiment_failures: %d sets (%s goals), %d run(s) x %d mode(s): %d mission(s) to run, "
+                 "%d kept; replan success %g, %d failure(s) per run, speed factor %g, %d job(s); out %s\n"
+                 % (args.sets, "-".join(str(x) for x in (min(totals), max(totals))), args.runs, len(args.modes),
+                    len(todo), len(done), args.replan_success, args.failures, args.speed_factor, args.jobs, out))
+    stdout.flush()
+    lock = threading.Lock()
+    t0 = time.monotonic()
+    wall_before = float(old.get("wall_s", 0.0)) if old else 0.0
+
+    def save() -> None:
+        records = [done[k] for k in sorted(done)]
+        atomic_write(runs_path, json.dumps({"config": config, "wall_s": round(wall_before + time.monotonic() - t0, 1),
+                                            "runs": done}, indent=1, sort_keys=True) + "\n")
+        atomic_write(os.path.join(out, "results.csv"), to_csv(aggregate(records)))
+
+    stopping = threading.Event()
+
+    def one(job: Tuple[int, str, int]) -> None:
+        i, mode, r = job
+        if stopping.is_set():
+            return
+        seed = run_seed(args.seed, i, r)
+        name = "%s-%s-r%d" % (set_name(i), mode, r)
+        mpath = os.path.join(out, "missions", name + ".yaml")
+        atomic_write(mpath, run_mission_text(set_paths[i], mode, seed, args.failures, tuple(args.window),
+                                             args.replan_success, args.central_failure))
+        rdir = os.path.join(out, "runs", name)
+        try:
+            code, wall, msg = runner(mpath, rdir, args.speed_factor, args.run_timeout)
+        except Exception as exc:   # a runner bug is recorded like a crash, never dropped
+            code, wall, msg = -1, 0.0, "runner error: %r" % (exc,)
+        if stopping.is_set() and code in (130, -signal.SIGTERM, -signal.SIGINT):
+            return   # interrupted by us: not a result, --resume runs it again
+        rec = make_record(i, mode, r, seed, totals[i], code, wall, msg, read_report(rdir))
+        with lock:
+            done[run_key(i, mode, r)] = rec
+            save()
+            stdout.write("  %-26s %-10s %2d/%2d goals  %5.1f s wall%s\n"
+                         % (name, rec["status"], rec["achieved"], rec["goals"], rec["wall_s"],
+                            ("  (%s)" % rec["reason"]) if rec["reason"] else ""))
+            stdout.flush()
+
+    def on_signal(signum, _frame):
+        raise KeyboardInterrupt("signal %d" % signum)
+
+    handlers = {}
+    if threading.current_thread() is threading.main_thread():
+        handlers = {s: signal.signal(s, on_signal) for s in (signal.SIGTERM, signal.SIGINT)}
+    interrupted = False
+    pool = ThreadPoolExecutor(max_workers=args.jobs)
+    try:
+        futures = [pool.submit(one, j) for j in todo]
+        for f in futures:
+            while not f.done():
+                time.sleep(0.2)
+            f.result()
+    except KeyboardInterrupt:
+        interrupted = True
+        stopping.set()
+        stderr.write("experiment_failures: interrupted; stopping the missions running, keeping what is recorded\n")
+        stop_active()
+    finally:
+        pool.shutdown(wait=True)
+        for s, h in handlers.items():
+            signal.signal(s, h)
+    with lock:
+        save()
+    records = [done[k] for k in sorted(done)]
+    rows = aggregate(records)
+    if rows:
+        plot_figure7(rows, os.path.join(out, "figure7.png"),
+                     "Goals achieved, %d action failure(s) per run at random times, replan success %g "
+                     "(%d run(s) per set)" % (args.failures, args.replan_success, args.runs))
+    summ = summary(records, args.sets, args.runs)
+    summ["replan_success"] = args.replan_success
+    summ["wall_s"] = round(wall_before + time.monotonic() - t0, 1)
+    summ["complete_experiment"] = not interrupted and len(records) == args.sets * args.runs * len(args.modes)
+    stdout.write("results: %s\n" % os.path.join(out, "results.csv"))
+    stdout.write(json.dumps(summ, sort_keys=True) + "\n")
+    stdout.flush()
+    return 130 if interrupted else 0

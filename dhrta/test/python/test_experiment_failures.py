@@ -1,0 +1,203 @@
+"""Experiment 3 harness (dhrta.experiment_failures) on synthetic runs: no ROS, no roscore.
+
+The runner is injected: a fake that writes the report.json a mission would.
+"""
+import csv
+import io
+import json
+import os
+
+import pytest
+import yaml
+
+from dhrta import experiment_failures as ef
+from dhrta.mission import load_mission
+
+
+def rec(s, mode, run, achieved, goals=10, status=None):
+    complete = achieved == goals
+    return {"set": s, "mode": mode, "run": run, "goals": goals, "achieved": achieved, "complete": complete,
+            "status": status or ("complete" if complete else "incomplete"), "wall_s": 10.0, "reason": ""}
+
+
+# -- goal sets -------------------------------------------------------------------------------
+
+def test_goal_sets_are_deterministic_valid_and_sized(tmp_path):
+    a = ef.write_goal_sets(ef.DEFAULT_BASE, str(tmp_path / "a"), 12, 3, 10, 21)
+    b = ef.write_goal_sets(ef.DEFAULT_BASE, str(tmp_path / "b"), 12, 3, 10, 21)
+    c = ef.write_goal_sets(ef.DEFAULT_BASE, str(tmp_path / "c"), 12, 4, 10, 21)
+    assert [os.path.basename(p) for p in a] == ["set%02d.yaml" % k for k in range(1, 13)]
+    texts_a = [open(p).read() for p in a]
+    assert texts_a == [open(p).read() for p in b]
+    assert texts_a != [open(p).read() for p in c]
+    base = load_mission(ef.DEFAULT_BASE)
+    for k, p in enumerate(a):
+        m = load_mission(p)          # the validator of every mission file
+        assert len(m.goals) == ef.set_size(k, 12, 10, 21)[0]
+        assert m.name == "exp3_set%02d" % (k + 1)
+        assert [v.name for v in m.vehicles] == [v.name for v in base.vehicles]
+        assert set(m.waypoints) == set(base.waypoints)
+        assert m.coordination == "decentralised" and not m.failures.any
+    assert len(load_mission(a[0]).goals) == 10 and len(load_mission(a[-1]).goals) == 21
+
+
+def test_set_size_grows_and_uses_few_regions():
+    sizes = [ef.set_size(i, 12, 10, 25) for i in range(12)]
+    assert sizes[0] == (10, 2) and sizes[-1][0] == 25
+    assert all(2 <= k <= 4 for _, k in sizes)
+    assert [n for n, _ in sizes] == sorted(n for n, _ in sizes)
+
+
+def test_run_mission_adds_coordination_and_failures(tmp_path):
+    p = ef.write_goal_sets(ef.DEFAULT_BASE, str(tmp_path), 2, 1, 10, 12)[1]
+    for mode in ef.MODES:
+        path = tmp_path / ("run-%s.yaml" % mode)
+        path.write_text(ef.run_mission_text(p, mode, 77, 2, (0.3, 0.7), 0.2, 0.1))
+        m = load_mission(str(path))
+        assert m.coordination == mode
+        assert m.failures.seed == 77
+        assert m.failures.random_actions.count == 2 and m.failures.random_actions.window == (0.3, 0.7)
+        assert m.failures.replan_success == pytest.approx(0.2)
+        assert m.failures.central_failure_probability == pytest.approx(0.1)
+        assert [g.atom for g in m.goals] == [g.atom for g in load_mission(p).goals]
+
+
+def test_run_seed_same_for_both_modes_and_differs_per_run_and_set():
+    seeds = {(i, r): ef.run_seed(1, i, r) for i in range(12) for r in range(5)}
+    assert len(set(seeds.values())) == len(seeds)
+    assert ef.run_seed(1, 0, 0) != ef.run_seed(2, 0, 0)
+
+
+# -- records and aggregation -----------------------------------------------------------------
+
+def test_record_from_report_crash_and_timeout():
+    report = {"complete": False, "coordination": "centralised",
+              "totals": {"achieved": 4, "goals": 10, "failed": 6, "unachievable": 0},
+              "events": [{"kind": "action-failed"}, {"kind": "replan-failed"}, {"kind": "action-failed"}]}
+    r = ef.make_record(0, "centralised", 0, 5, 10, 1, 12.3, "", report)
+    assert (r["achieved"], r["goals"], r["status"], r["complete"]) == (4, 10, "incomplete", False)
+    assert r["events"] == {"action-failed": 2, "replan-failed": 1}
+    assert ef.is_whole_plan_failure(r)
+    crashed = ef.make_record(0, "decentralised", 0, 5, 10, 1, 3.0, "run_mission: no report", None)
+    assert (crashed["achieved"], crashed["status"], crashed["reason"]) == (0, "crashed", "run_mission: no report")
+    late = ef.make_record(0, "decentralised", 0, 5, 10, 124, 300.0, "", dict(report, complete=False))
+    assert (late["status"], late["achieved"]) == ("timeout", 4)      # what its report says
+    ok = ef.make_record(0, "centralised", 0, 5, 10, 0, 9.0, "",
+                        {"complete": True, "totals": {"achieved": 10, "goals": 10}})
+    assert ok["status"] == "complete" and not ef.is_whole_plan_failure(ok)
+
+
+def test_aggregate_mean_std_and_failures():
+    records = [rec(1, "centralised", 0, 2), rec(1, "centralised", 1, 10), rec(1, "centralised", 2, 3),
+               rec(1, "decentralised", 0, 9), rec(1, "decentralised", 1, 10), rec(2, "decentralised", 0, 7)]
+    rows = ef.aggregate(records)
+    assert [(r["set"], r["mode"]) for r in rows] == [(1, "decentralised"), (1, "centralised"), (2, "decentralised")]
+    d1, c1, d2 = rows
+    assert d1["mean_achieved"] == pytest.approx(9.5) and d1["std_achieved"] == pytest.approx(0.7071, abs=1e-4)
+    assert c1["mean_achieved"] == pytest.approx(5.0) and c1["std_achieved"] == pytest.approx(4.3589, abs=1e-4)
+    assert c1["whole_plan_failures"] == 2 and d1["whole_plan_failures"] == 0
+    assert c1["complete_runs"] == 1 and d1["complete_runs"] == 1
+    assert d2["std_achieved"] is None            # one run: no standard deviation
+    table = list(csv.DictReader(io.StringIO(ef.to_csv(rows))))
+    assert table[2]["std_achieved"] == "" and table[1]["mean_achieved"] == "5.000"
+    assert list(table[0]) == list(ef.CSV_FIELDS)
+
+
+def test_summary_failure_rate():
+    records = [rec(1, "centralised", 0, 2), rec(2, "centralised", 0, 10), rec(3, "centralised", 0, 0, status="crashed"),
+               rec(4, "centralised", 0, 5), rec(1, "decentralised", 0, 9), rec(2, "decentralised", 0, 10),
+               rec(3, "decentralised", 0, 10), rec(4, "decentralised", 0, 8)]
+    s = ef.summary(records, 4, 1)
+    assert s["centralised_whole_plan_failure_rate"] == pytest.approx(0.75)
+    assert s["mean_goals_achieved"] == {"decentralised": pytest.approx(9.25), "centralised": pytest.approx(4.25)}
+    assert s["complete_rate"]["decentralised"] == pytest.approx(0.5)
+    assert (s["sets"], s["runs"], s["missions"], s["crashed_or_timeout"]) == (4, 1, 8, 1)
+
+
+def test_pending_runs_is_run_major_and_skips_done():
+    done = {ef.run_key(0, "decentralised", 0): {}}
+    todo = ef.pending_runs(2, 2, ef.MODES, done)
+    assert todo[0] == (0, "centralised", 0) and len(todo) == 7
+    assert [r for _, _, r in todo] == [0, 0, 0, 1, 1, 1, 1]
+
+
+# -- the whole harness with a fake runner ----------------------------------------------------
+
+class FakeRunner:
+    """Writes the report a mission would: decentralised loses one goal, centralised
+    loses all but two; set 2 centralised crashes without a report."""
+
+    def __init__(self):
+        self.calls = []
+
+    def __call__(self, mission, out, speed_factor, timeout_s):
+        self.calls.append(os.path.basename(mission))
+        m = load_mission(mission)
+        assert m.failures.random_actions.count == 1 and m.failures.replan_success == pytest.approx(0.2)
+        if m.name == "exp3_set02" and m.coordination == "centralised":
+            return 1, 2.0, "run_mission: no report was written"
+        n = len(m.goals)
+        achieved = n - 1 if m.coordination == "decentralised" else 2
+        os.makedirs(os.path.join(out, "report"), exist_ok=True)
+        with open(os.path.join(out, "report", "report.json"), "w") as fh:
+            json.dump({"complete": achieved == n, "coordination": m.coordination,
+                       "totals": {"achieved": achieved, "goals": n, "failed": n - achieved},
+                       "events": [{"kind": "action-failed"}]}, fh)
+        return 1, 5.0, ""
+
+
+def run_main(argv):
+    out, err = io.StringIO(), io.StringIO()
+    runner = FakeRunner()
+    code = ef.main(argv, runner=runner, stdout=out, stderr=err)
+    return code, out.getvalue(), err.getvalue(), runner
+
+
+def test_main_writes_csv_png_runs_and_json_last(tmp_path):
+    d = str(tmp_path / "exp")
+    code, out, err, runner = run_main(["--out", d, "--sets", "3", "--runs", "2", "--jobs", "2"])
+    assert code == 0, err
+    assert len(runner.calls) == 3 * 2 * 2
+    summ = json.loads(out.strip().splitlines()[-1])
+    assert (summ["sets"], summ["runs"], summ["missions"], summ["crashed_or_timeout"]) == (3, 2, 12, 2)
+    assert summ["centralised_whole_plan_failure_rate"] == 1.0
+    assert summ["complete_experiment"] is True
+    rows = list(csv.DictReader(open(os.path.join(d, "results.csv"))))
+    assert len(rows) == 6
+    c2 = [r for r in rows if r["set"] == "2" and r["mode"] == "centralised"][0]
+    assert (c2["mean_achieved"], c2["crashed_or_timeout"], c2["whole_plan_failures"]) == ("0.000", "2", "2")
+    d1 = [r for r in rows if r["set"] == "1" and r["mode"] == "decentralised"][0]
+    assert d1["mean_achieved"] == "9.000" and d1["std_achieved"] == "0.000" and d1["goals"] == "10"
+    assert os.path.getsize(os.path.join(d, "figure7.png")) > 1000
+    runs = json.load(open(os.path.join(d, "runs.json")))
+    crashed = runs["runs"]["set02/centralised/r0"]
+    assert crashed["status"] == "crashed" and "no report" in crashed["reason"]
+    assert sorted(os.listdir(os.path.join(d, "missions")))[:2] == ["set01-centralised-r0.yaml",
+                                                                  "set01-centralised-r1.yaml"]
+    # an existing experiment is not overwritten without --resume
+    code2, _, err2, _ = run_main(["--out", d, "--sets", "3", "--runs", "2"])
+    assert code2 == 2 and "--resume" in err2
+
+
+def test_resume_runs_only_what_is_missing_and_refuses_other_settings(tmp_path):
+    d = str(tmp_path / "exp")
+    code, _, _, first = run_main(["--out", d, "--sets", "2", "--runs", "1"])
+    assert code == 0 and len(first.calls) == 4
+    runs_path = os.path.join(d, "runs.json")
+    data = json.load(open(runs_path))
+    del data["runs"]["set02/decentralised/r0"]       # as if interrupted before it
+    with open(runs_path, "w") as fh:
+        json.dump(data, fh)
+    code, out, _, again = run_main(["--out", d, "--sets", "2", "--runs", "1", "--resume"])
+    assert code == 0 and again.calls == ["set02-decentralised-r0.yaml"]
+    assert json.loads(out.strip().splitlines()[-1])["missions"] == 4
+    code, _, _, more = run_main(["--out", d, "--sets", "2", "--runs", "2", "--resume"])
+    assert code == 0 and len(more.calls) == 4   # --runs is not a setting that must match: run 1 is added
+    code, _, err, none = run_main(["--out", d, "--sets", "2", "--runs", "1", "--resume", "--replan-success", "1"])
+    assert code == 2 and "other settings" in err and none.calls == []
+
+
+def test_bad_arguments(tmp_path):
+    for argv in (["--replan-success", "1.5"], ["--modes", "both"], ["--sets", "0"], ["--window", "0.8", "0.2"]):
+        code, _, err, runner = run_main(["--out", str(tmp_path / "x")] + argv)
+        assert code == 2 and runner.calls == [], argv
