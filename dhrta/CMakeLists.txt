@@ -28,6 +28,7 @@ include(cmake/rosplan_stack.cmake OPTIONAL)
 # The running mission: action executors, fleet launcher, launch files.
 include(cmake/mission_stack.cmake OPTIONAL)
 include(cmake/coordinator.cmake OPTIONAL)
+include(cmake/failures.cmake OPTIONAL)
 
 # Python entry points: every file in scripts/ is a thin wrapper over a module in
 # src/dhrta (kept non-executable in git so rosrun finds only the devel relay).

@@ -14,9 +14,20 @@
    printed as it goes; goal status goes to ``~data_dir/goal_status.json``;
 7. the report (``~report_dir``: report.json + plots) is written.
 
-An AUV whose plan fails does not stop the others.  :meth:`replan_robot` replans
-one robot from its knowledge base (which holds what it achieved); it is used
-``~replan_attempts`` times (default 0; issue 6 builds the failure handling on it).
+An AUV whose plan fails does not stop the others.  Failures (issue 6, see
+pddl/missions/README.md "Failures"): the mission file's ``failures`` schedule
+and the ``~inject_failure`` service (dhrta_msgs/InjectFailure) break an
+action (the robot's dispatch is cancelled; only that robot replans from its
+knowledge base, which holds what it achieved, up to ``~replan_attempts``
+times, each succeeding with the mission's ``replan_success``), a vehicle
+(``/sim/fail_vehicle``; its open goals are reallocated with GoalAllocation from
+the others' current state, and only the robots that gain goals replan) or a
+planner run.  A vehicle the simulator fails by itself is detected from its
+failed action ("vehicle failed") and handled the same way.  Restart: when
+``~data_dir/goal_status.json`` holds an unfinished run of the same mission, the
+node resumes it (``~resume``, default true): achieved goals are kept, each
+running robot's dispatch is cancelled, its knowledge base keeps only its open
+goals, and it replans from its current state.
 
 Parameters: ``~mission`` (required), ``~data_dir`` (default /tmp/dhrta/coordinator),
 ``~report_dir`` (default ``<data_dir>/report``), ``~planner`` and ``~timeout``
@@ -28,12 +39,13 @@ which the launch sets; ``~timeout`` here is recorded in the report), ``~domain_p
 ``~distance_time_budget`` (s of sampling per pair that needs it, default 0.25; 0 = the navigation node's default),
 ``~speed_factor`` (mission seconds per ROS-clock second: 1 on the simulator's
 /clock, the simulator's speed factor on wall time; mission.launch passes its
-clock_factor), ``~replan_attempts`` (0), ``~exit_when_done`` (true: the node exits after the report,
+clock_factor), ``~replan_attempts`` (3), ``~resume`` (true), ``~exit_when_done`` (true: the node exits after the report,
 status 0 when every goal was achieved, 3 otherwise; mission.launch marks it required,
 so the launch ends with the mission).  ``~domain`` is accepted for ``~domain_path``.
 """
 from __future__ import annotations
 
+import math
 import os
 import sys
 import threading
@@ -41,7 +53,9 @@ import time
 from dataclasses import dataclass
 from typing import Any, Callable, Dict, List, Optional, Tuple
 
-from .coordinator import MissionTracker
+from .coordinator import ACHIEVED_S, MissionTracker
+from .failures import (ACTION, KINDS, PLANNER, VEHICLE, Dice, RobotSnapshot, extension_updates, failure_schedule,
+                       load_status, new_goals_from_response, reallocation_request, resume_state)
 from .mission import Mission, MissionError, load_mission
 from .mission_pddl import TravelMatrix, problem_text, robot_problem
 from .pddl.parser import read_domain
@@ -71,6 +85,7 @@ class CoordinatorConfig:
     replan_attempts: int
     exit_when_done: bool
     speed_factor: float = 1.0
+    resume: bool = True
 
     @staticmethod
     def from_params(get: Callable[[str, Any], Any]) -> "CoordinatorConfig":
@@ -97,13 +112,16 @@ class CoordinatorConfig:
         ns = s("robot_namespace", "/{robot}") or "/{robot}"
         if "{robot}" not in ns:
             raise CoordinatorConfigError("parameter ~robot_namespace must contain {robot}, got %r" % ns)
-        ra = get("replan_attempts", 0)
+        ra = get("replan_attempts", 3)
         if isinstance(ra, bool) or not isinstance(ra, int) or ra < 0:
             raise CoordinatorConfigError("parameter ~replan_attempts must be an integer >= 0, got %r" % (ra,))
         ex = get("exit_when_done", True)
         if not isinstance(ex, bool):
             raise CoordinatorConfigError("parameter ~exit_when_done must be true or false, got %r" % (ex,))
-        return CoordinatorConfig(mission=os.path.abspath(os.path.expanduser(mission)), data_dir=data,
+        rs = get("resume", True)
+        if not isinstance(rs, bool):
+            raise CoordinatorConfigError("parameter ~resume must be true or false, got %r" % (rs,))
+        return CoordinatorConfig(resume=rs, mission=os.path.abspath(os.path.expanduser(mission)), data_dir=data,
                                  report_dir=report, planner=s("planner"), timeout=num("timeout", 0.0),
                                  domain_path=s("domain_path") or s("domain") or default_domain_path(), robot_namespace=ns,
                                  wait_timeout=num("wait_timeout", 60.0, allow_zero=False),
@@ -130,6 +148,17 @@ class MissionCoordinatorNode:
         self.allocation: Dict[str, List[str]] = {}
         self.subs: List[Any] = []
         self.wall0 = time.monotonic()
+        f = mission.failures
+        self.dice = Dice(f.seed, f.replan_success, f.central_failure_probability)
+        self.flock = threading.RLock()
+        self.dispatching: Dict[str, bool] = {}      # robot -> its dispatch_plan call is running
+        self.active: Dict[str, bool] = {}           # robot -> its dispatch thread is running
+        self.replan_wanted: Dict[str, str] = {}     # robot -> why it must replan (not a failure of its own)
+        self.planner_failures: Dict[str, int] = {}  # robot -> injected planner-run failures pending
+        self.handled_lost: set = set()
+        self.threads: List[threading.Thread] = []
+        self.schedule: List[Any] = []
+        self.services: List[Any] = []
 
     # -- helpers -------------------------------------------------------------------
     def ns(self, robot: str) -> str:
@@ -145,8 +174,12 @@ class MissionCoordinatorNode:
         import rospy
         os.makedirs(self.cfg.data_dir, exist_ok=True)
         sf = self.cfg.speed_factor
-        self.tracker = tr = MissionTracker(self.mission, lambda: rospy.get_time() * sf, _emit,
-                                           os.path.join(self.cfg.data_dir, "goal_status.json"))
+        status_path = os.path.join(self.cfg.data_dir, "goal_status.json")
+        previous = load_status(status_path) if self.cfg.resume else None   # before the tracker rewrites it
+        resume = None
+        if previous is not None and not previous.get("finished"):
+            resume = resume_state(self.mission, previous)
+        self.tracker = tr = MissionTracker(self.mission, lambda: rospy.get_time() * sf, _emit, status_path)
         tr.timing["planner"] = self.cfg.planner or self.mission.planning.planner
         tr.timing["planner_timeout_s"] = self.cfg.timeout or self.mission.planning.timeout
         self.subscribe()
@@ -154,15 +187,20 @@ class MissionCoordinatorNode:
             t = time.monotonic()
             self.distance_matrices()
             tr.timing["distance_matrix_s"] = round(time.monotonic() - t, 3)
-            t = time.monotonic()
-            self.allocate()
-            tr.timing["allocation_s"] = round(time.monotonic() - t, 3)
-            t = time.monotonic()
-            loaded = self.load_knowledge_bases()
-            tr.timing["kb_load_s"] = round(time.monotonic() - t, 3)   # includes waiting for the stacks
-            t = time.monotonic()
-            planned = self.plan_all(loaded)
-            tr.timing["planning_s"] = round(time.monotonic() - t, 3)
+            self.advertise()
+            if resume is not None:
+                planned = self.resume(resume)
+            else:
+                t = time.monotonic()
+                self.allocate()
+                tr.timing["allocation_s"] = round(time.monotonic() - t, 3)
+                t = time.monotonic()
+                loaded = self.load_knowledge_bases()
+                tr.timing["kb_load_s"] = round(time.monotonic() - t, 3)   # includes waiting for the stacks
+                t = time.monotonic()
+                planned = self.plan_all(loaded)
+                tr.timing["planning_s"] = round(time.monotonic() - t, 3)
+            self.schedule_failures()
             t = time.monotonic()
             self.dispatch_all(planned)
             tr.timing["execution_wall_s"] = round(time.monotonic() - t, 3)
@@ -367,25 +405,347 @@ class MissionCoordinatorNode:
         except KnowledgeBaseUnavailable:
             return None
 
-    def dispatch_robot(self, robot: str) -> None:
+    def dispatch_robot(self, robot: str, replan_first: bool = False) -> None:
         import rospy
         from dhrta_msgs.srv import DispatchService
+        tr = self.tracker
         attempts = 0
-        while True:
+        ok, msg = False, ""
+        with self.flock:
+            self.active[robot] = True
+        while not rospy.is_shutdown():
+            if replan_first:
+                replan_first = False
+                good, pmsg, _, _ = self.replan_robot(robot)
+                if not good:
+                    ok, msg = False, "replanning failed: %s" % pmsg
+                    if not self.planner_failed(robot, attempts):
+                        if self.finish_robot(robot, ok, msg):
+                            return
+                        replan_first = True
+                        continue
+                    attempts += 1
+                    replan_first = True
+                    continue
+            with self.flock:
+                self.dispatching[robot] = True
+                self.replan_wanted.pop(robot, None)
             try:
                 res = self.call(self.ns(robot) + "/plan_dispatcher/dispatch_plan", DispatchService)
                 ok, msg = bool(res.success), res.message
             except (rospy.ROSException, rospy.ServiceException) as exc:
                 ok, msg = False, str(exc)
-            if ok or attempts >= self.cfg.replan_attempts or rospy.is_shutdown():
-                break
+            with self.flock:
+                self.dispatching[robot] = False
+                wanted = self.replan_wanted.pop(robot, None)
+            if self.is_lost(robot, msg):
+                self.handle_lost(robot, msg)
+                self.finish_robot(robot, False, msg, lost=True)
+                return
+            if wanted is not None:                 # new goals (a reallocation): not its own failure
+                _emit("[mission] robot %s: replanning: %s" % (robot, wanted))
+                replan_first = True
+                continue
+            if ok or attempts >= self.cfg.replan_attempts:
+                if self.finish_robot(robot, ok, msg):
+                    return
+                replan_first = True                # it gained goals meanwhile
+                continue
             attempts += 1
-            _emit("[mission] robot %s: %s; replanning (attempt %d)" % (robot, msg, attempts))
-            good, pmsg, plan, dt = self.replan_robot(robot)
-            if not good:
-                msg = "replanning failed: %s" % pmsg
-                break
-        self.tracker.robot_finished(robot, ok, msg, self.kb_facts(robot))
+            tr.robots[robot].replans += 1
+            tr.event("replan", robot, "attempt %d after: %s" % (attempts, msg))
+            replan_first = True
+        self.finish_robot(robot, ok, msg, lost=True)
+
+    def finish_robot(self, robot: str, ok: bool, msg: str, lost: bool = False) -> bool:
+        """End the robot's thread unless a reallocation gave it goals meanwhile
+        (then False: replan).  Atomic with :meth:`handle_lost`'s check."""
+        facts = self.kb_facts(robot)
+        with self.flock:
+            if not lost and self.replan_wanted.pop(robot, None) is not None and not self.tracker.robots[robot].lost:
+                return False
+            self.active[robot] = False
+            self.tracker.robot_finished(robot, ok, msg, facts)
+            return True
+
+    def planner_failed(self, robot: str, attempts: int) -> bool:
+        """A replanning attempt failed: True when another attempt is allowed."""
+        return attempts < self.cfg.replan_attempts
+
+    # -- failures -------------------------------------------------------------------
+    def advertise(self) -> None:
+        import rospy
+        from dhrta_msgs.srv import InjectFailure, InjectFailureResponse
+
+        def handle(req):
+            ok, msg = self.inject(req.robot.strip(), req.kind.strip(), req.reason.strip() or "injected")
+            return InjectFailureResponse(success=ok, message=msg)
+        self.services.append(rospy.Service("~inject_failure", InjectFailure, handle))
+
+    def inject(self, robot: str, kind: str, reason: str) -> Tuple[bool, str]:
+        """Break something on purpose (the service and the mission's schedule)."""
+        tr = self.tracker
+        if robot not in tr.robots:
+            return False, "unknown robot %r" % robot
+        if kind not in KINDS:
+            return False, "kind must be one of %s, got %r" % (", ".join(KINDS), kind)
+        if tr.robots[robot].lost:
+            return False, "robot %s is lost already" % robot
+        if kind == PLANNER:
+            with self.flock:
+                self.planner_failures[robot] = self.planner_failures.get(robot, 0) + 1
+            tr.event("planner-failure-injected", robot, reason)
+            return True, "the next planner run of %s fails" % robot
+        if kind == ACTION:
+            with self.flock:
+                running = self.dispatching.get(robot, False)
+            if not running:
+                tr.event("action-failure-ignored", robot, "not executing a plan (%s)" % reason)
+                return False, "robot %s is not executing a plan" % robot
+            tr.event("action-failure", robot, reason)
+            self.cancel_dispatch(robot)
+            return True, "the running action of %s fails" % robot
+        return self.lose_vehicle(robot, reason)
+
+    def lose_vehicle(self, robot: str, reason: str) -> Tuple[bool, str]:
+        import rospy
+        from dhrta_msgs.srv import SimFailVehicle
+        try:
+            res = self.call("/sim/fail_vehicle", SimFailVehicle, vehicle=robot, reason=reason)
+            if not res.success:
+                return False, "/sim/fail_vehicle: %s" % res.message
+        except (rospy.ROSException, rospy.ServiceException) as exc:
+            return False, "/sim/fail_vehicle: %s" % exc
+        self.tracker.robot_lost(robot, reason)
+        with self.flock:
+            running = self.dispatching.get(robot, False)
+        if running:
+            self.cancel_dispatch(robot)     # its thread reallocates when the dispatch returns
+        else:
+            threading.Thread(target=self.handle_lost, args=(robot, reason), daemon=True).start()
+        return True, "vehicle %s lost" % robot
+
+    def cancel_dispatch(self, robot: str) -> None:
+        import rospy
+        from std_srvs.srv import Empty
+        try:
+            self.call(self.ns(robot) + "/plan_dispatcher/cancel_dispatch", Empty)
+        except (rospy.ROSException, rospy.ServiceException) as exc:
+            _emit("[mission] robot %s: cancel_dispatch failed: %s" % (robot, exc))
+
+    def is_lost(self, robot: str, message: str) -> bool:
+        r = self.tracker.robots[robot]
+        if r.lost:
+            return True
+        texts = [message] + [a.info for a in r.actions.values() if a.status == "failed"]
+        if any("vehicle failed" in (t or "") for t in texts):
+            self.tracker.robot_lost(robot, message)
+            return True
+        return False
+
+    def schedule_failures(self) -> None:
+        tr = self.tracker
+        span = max([max([a["start"] + a["duration"] for a in r.plan], default=0.0) for r in tr.robots.values()],
+                   default=0.0)
+        self.schedule = failure_schedule(self.mission.failures, [v.name for v in self.mission.vehicles], span)
+        if not self.schedule:
+            return
+        tr.allocation["failure_schedule"] = [{"at": round(f.at, 3), "kind": f.kind, "robot": f.robot}
+                                             for f in self.schedule]
+        _emit("[mission] failure schedule: %s" % ", ".join("%s %s at %.1f s" % (f.kind, f.robot, f.at)
+                                                           for f in self.schedule))
+
+        def fire():
+            import rospy
+            for f in self.schedule:
+                while not rospy.is_shutdown() and not tr.done() and (tr.t0 is None or tr.now() < f.at):
+                    time.sleep(0.02)
+                if rospy.is_shutdown() or tr.done():
+                    return
+                ok, msg = self.inject(f.robot, f.kind, "scheduled %s failure at %.1f s" % (f.kind, f.at))
+                _emit("[mission] scheduled %s failure of %s: %s" % (f.kind, f.robot, msg))
+        threading.Thread(target=fire, name="failures", daemon=True).start()
+
+    # -- state of a robot now ----------------------------------------------------------
+    def last_pose(self, robot: str) -> Tuple[float, float, float]:
+        p = self.tracker.robots[robot].poses
+        if p:
+            return (p[-1][1], p[-1][2], p[-1][3])
+        return self.mission.vehicle(robot).position
+
+    def nearest_waypoint(self, robot: str, among) -> str:
+        pos = self.last_pose(robot)
+        return min(among, key=lambda w: math.dist(self.mission.waypoints[w].position, pos))
+
+    def prepare_replan(self, robot: str) -> None:
+        """Before replanning after a cancelled or failed action: wait until the
+        failed action's effects are back in the knowledge base (the robot is
+        ``available``); a navigation cut short leaves the robot at no waypoint,
+        so it is put at the waypoint nearest to its real pose (its executor
+        plans the next leg from the real pose)."""
+        import rospy
+        from .rosplan.kb import ADD_KNOWLEDGE, Knowledge, Update
+        from .rosplan.kb_client_ros import KnowledgeBaseClient, KnowledgeBaseUnavailable
+        try:
+            c = KnowledgeBaseClient(self.ns(robot) + "/knowledge_base", timeout=5.0)
+            end = time.monotonic() + 5.0
+            while True:
+                props = [(k.attribute_name,) + tuple(k.args()) for k in c.propositions()]
+                if ("available", robot) in props or time.monotonic() > end or rospy.is_shutdown():
+                    break
+                time.sleep(0.1)
+            ups = []
+            if ("available", robot) not in props:
+                ups.append(Update(ADD_KNOWLEDGE, Knowledge.fact("available", [robot])))
+            if not any(p[0] == "at" and len(p) == 3 and p[1] == robot for p in props):
+                wps = [n for n, t in c.instances("waypoint")]
+                if wps:
+                    w = self.nearest_waypoint(robot, wps)
+                    ups.append(Update(ADD_KNOWLEDGE, Knowledge.fact("at", [robot, w])))
+                    self.tracker.event("position", robot, "navigation cut short: now at %s (nearest)" % w)
+            if ups:
+                ok, msg = c.update_array(ups)
+                if not ok:
+                    _emit("[mission] robot %s: knowledge base refused its state: %s" % (robot, msg))
+        except KnowledgeBaseUnavailable as exc:
+            _emit("[mission] robot %s: knowledge base unavailable: %s" % (robot, exc))
+
+    def snapshot(self, robot: str) -> RobotSnapshot:
+        tr = self.tracker
+        r = tr.robots[robot]
+        open_goals = tr.open_goals(robot)
+        known = self.mission.relevant_waypoints()
+        if open_goals:       # GA continues from where the robot will be after its own goals
+            wp = self.mission.goal(open_goals[-1]).waypoint
+        else:
+            wp = self.nearest_waypoint(robot, known)
+        rest = sum(self.mission.goal(g).duration for g in open_goals)
+        return RobotSnapshot(robot, self.mission.waypoints[wp].position, wp, tr.now() + rest, 0.0,
+                             open_goals, r.lost)
+
+    def handle_lost(self, robot: str, why: str) -> None:
+        """Reallocate the lost robot's open goals (GoalAllocation, GA from the
+        others' current state); the robots that gain goals replan."""
+        import rospy
+        from dhrta_msgs.msg import RobotAllocationState
+        from dhrta_msgs.srv import GoalAllocation
+        from geometry_msgs.msg import Point
+        tr = self.tracker
+        with self.flock:
+            if robot in self.handled_lost:
+                return
+            self.handled_lost.add(robot)
+        tr.robot_lost(robot, why)
+        with tr.lock:
+            snaps = {v.name: self.snapshot(v.name) for v in self.mission.vehicles}
+            statuses = {g: s.status for g, s in tr.goals.items()}
+        req = reallocation_request(self.mission, statuses, snaps, robot)
+        allocations: Dict[str, List[str]] = {}
+        unalloc: Dict[str, str] = {}
+        if req.to_reallocate:
+            robots, goals, dist, docks = self.allocation_request()
+            robots = [r for r in robots if r.name in req.robots]
+            goals = [g for g in goals if g.name in req.goals]
+            init = [RobotAllocationState(robot=s.name, position=Point(*s.position), waypoint=s.waypoint,
+                                         makespan=s.makespan, travel=s.travel, goals=s.goals)
+                    for s in req.initial_state]
+            try:
+                res = self.call("/dhrta/goal_allocation", GoalAllocation, robots=robots, goals=goals,
+                                distances=dist, initial_state=init, recharge_points=docks)
+                if res.success:
+                    allocations = {a.robot: list(a.goals) for a in res.allocations}
+                    unalloc = {u.goal: u.reason for u in res.unallocated}
+                else:
+                    unalloc = {g: "reallocation failed: %s" % res.message for g in req.to_reallocate}
+            except (rospy.ROSException, rospy.ServiceException) as exc:
+                unalloc = {g: "reallocation failed: %s" % exc for g in req.to_reallocate}
+        gains, unach = new_goals_from_response(req, allocations, unalloc)
+        tr.event("reallocation", robot, "; ".join("%s <- %s" % (r, " ".join(g)) for r, g in gains.items())
+                 or "nothing to reallocate")
+        for g, reason in unach.items():
+            tr.goal_unachievable(g, reason)
+        for r, goals in gains.items():
+            tr.reassign(goals, r)
+            if not self.add_goals(r, goals):
+                continue
+            with self.flock:
+                running = self.dispatching.get(r, False)
+                active = self.active.get(r, False)
+                if active:
+                    self.replan_wanted[r] = "gained %s from %s" % (" ".join(goals), robot)
+            if running:
+                self.cancel_dispatch(r)
+            elif not active:
+                th = threading.Thread(target=self.dispatch_robot, args=(r, True), name="dispatch-" + r,
+                                      daemon=True)
+                with self.flock:
+                    self.threads.append(th)
+                th.start()
+
+    def add_goals(self, robot: str, goals: List[str]) -> bool:
+        """Add ``goals`` (and the waypoints they need) to the robot's live KB."""
+        import rospy
+        from dhrta_msgs.srv import KnowledgeUpdateServiceArray
+        from .rosplan.convert_ros import knowledge_to_msg
+        from .rosplan.kb import ADD_GOAL, ADD_KNOWLEDGE, updates_from_problem
+        from .rosplan.kb_client_ros import KnowledgeBaseClient, KnowledgeBaseUnavailable
+        tr = self.tracker
+        try:
+            c = KnowledgeBaseClient(self.ns(robot) + "/knowledge_base", timeout=5.0)
+            known = [n for n, _ in c.instances()]
+            prob = robot_problem(self.mission, robot, list(tr.robots[robot].goals), self.matrices)
+            ups = extension_updates(updates_from_problem(self.domain, prob), known,
+                                    [self.mission.goal(g).atom for g in goals], ADD_GOAL, ADD_KNOWLEDGE)
+            res = self.call(self.ns(robot) + "/knowledge_base/update_array", KnowledgeUpdateServiceArray,
+                            update_type=[u.update_type for u in ups],
+                            knowledge=[knowledge_to_msg(u.knowledge) for u in ups])
+            if not res.success:
+                raise RuntimeError(res.message)
+            return True
+        except (KnowledgeBaseUnavailable, rospy.ROSException, rospy.ServiceException, RuntimeError,
+                ValueError, KeyError) as exc:
+            for g in goals:
+                tr.goal_failed(g, robot, "could not give it to %s: %s" % (robot, exc))
+            return False
+
+    # -- restart ---------------------------------------------------------------------
+    def resume(self, rs) -> List[str]:
+        """Continue an unfinished run from its goal status file."""
+        import rospy
+        from .rosplan.kb import ADD_GOAL, REMOVE_GOAL, Update
+        from .rosplan.kb_client_ros import KnowledgeBaseClient, KnowledgeBaseUnavailable
+        tr = self.tracker
+        tr.restore(rs.achieved, rs.open_goals, rs.final, rs.lost, rs.plan_ids, rs.events)
+        _emit("[mission] resuming from %s: %d goals achieved before the restart"
+              % (tr.status_path, len(rs.achieved)))
+        self.handled_lost.update(rs.lost)
+        todo = []
+        for v in self.mission.vehicles:
+            r = v.name
+            goals = tr.open_goals(r)
+            if tr.robots[r].lost or not goals:
+                continue
+            self.cancel_dispatch(r)
+            try:
+                c = KnowledgeBaseClient(self.ns(r) + "/knowledge_base", timeout=self.cfg.wait_timeout)
+                ups = [Update(REMOVE_GOAL, k) for k in c.goals()]
+                from .rosplan.kb import Knowledge
+                ups += [Update(ADD_GOAL, Knowledge.fact(*self._atom(g))) for g in goals]
+                ok, msg = c.update_array(ups)
+                if not ok:
+                    raise RuntimeError(msg)
+            except (KnowledgeBaseUnavailable, RuntimeError, rospy.ROSException) as exc:
+                for g in goals:
+                    tr.goal_failed(g, r, "resume: knowledge base: %s" % exc)
+                continue
+            todo.append(r)
+        for r in todo:
+            self.prepare_replan(r)
+        return self.plan_all(todo)
+
+    def _atom(self, goal: str):
+        pred, wp = self.mission.goal(goal).atom
+        return pred, [wp]
 
     def confirm_with_world(self) -> None:
         """Cross-check the goals with ``/sim/get_world_state`` (skipped when absent)."""
@@ -405,19 +765,38 @@ class MissionCoordinatorNode:
     def replan_robot(self, robot: str) -> Tuple[bool, str, List[dict], float]:
         """Replan one robot from its knowledge base (its current state and the goals
         still in it): the same generate -> plan -> parse cycle; the plan is recorded."""
+        self.prepare_replan(robot)
+        with self.flock:
+            injected = self.planner_failures.get(robot, 0) > 0
+            if injected:
+                self.planner_failures[robot] -= 1
+        if injected or not self.dice.replan_succeeds():
+            why = "planner run failed (%s)" % ("injected" if injected else "replan_success %g"
+                                               % self.mission.failures.replan_success)
+            self.tracker.event("planner-failure", robot, why)
+            return False, why, [], 0.0
         good, msg, plan, dt = self.plan_robot(robot)
         if good:
             self.tracker.set_plan(robot, plan, round(dt, 3), True, "replanned: " + msg)
+        else:
+            self.tracker.event("planner-failure", robot, msg)
         return good, msg, plan, dt
 
     def dispatch_all(self, robots: List[str]) -> None:
         self.tracker.start()
         threads = [threading.Thread(target=self.dispatch_robot, args=(r,), name="dispatch-" + r, daemon=True)
                    for r in robots]
+        with self.flock:
+            self.threads.extend(threads)
         for th in threads:
             th.start()
-        for th in threads:
-            th.join()
+        while True:       # reallocations start more threads while others run
+            with self.flock:
+                alive = [th for th in self.threads if th.is_alive()]
+            if not alive:
+                break
+            for th in alive:
+                th.join()
 
 
 def main(argv=None) -> None:

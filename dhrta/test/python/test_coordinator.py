@@ -257,7 +257,7 @@ def test_coordinator_config_checked():
     from dhrta.coordinator_ros import CoordinatorConfig, CoordinatorConfigError
     cfg = CoordinatorConfig.from_params({"mission": SMALL, "data_dir": "/tmp/x", "timeout": 0, "planner": ""}.get)
     assert cfg.mission == SMALL and cfg.report_dir == "/tmp/x/report" and cfg.robot_namespace == "/{robot}"
-    assert cfg.exit_when_done and cfg.speed_factor == 1.0 and cfg.replan_attempts == 0
+    assert cfg.exit_when_done and cfg.speed_factor == 1.0 and cfg.replan_attempts == 3 and cfg.resume
     assert os.path.basename(cfg.domain_path) == "dhrta_auv.pddl"
     assert CoordinatorConfig.from_params({"mission": SMALL, "domain": "/d.pddl"}.get).domain_path == "/d.pddl"
     for bad, word in (({}, "~mission"), ({"mission": SMALL, "timeout": -1}, "~timeout"),

@@ -1,0 +1,9 @@
+# Failures (issue 6): per-robot replanning after an action failure, reallocation
+# of a lost AUV's goals, coordinator restart.  Code: src/dhrta/failures.py (plain)
+# + coordinator{,_ros}.py; pytest: test/python/test_reallocation.py,
+# test_goal_status.py; rostests here (small mission, high speed factor).
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  add_rostest(test/failure_action.test)
+  add_rostest(test/failure_restart.test)
+endif()
