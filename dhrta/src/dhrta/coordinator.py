@@ -75,6 +75,7 @@ class GoalState:
     time: Optional[float] = None       # mission time when achieved / failed
     reason: str = ""
     confirmed: Optional[bool] = None   # the simulator's world state records it (None: not checked)
+    reallocated_from: List[str] = field(default_factory=list)   # robots it was taken from (lost)
 
 
 @dataclass
@@ -343,6 +344,8 @@ class MissionTracker:
                 if old and old in self.robots and g in self.robots[old].goals:
                     self.robots[old].goals.remove(g)
                 gs.robot, gs.status, gs.reason = robot, ALLOCATED, "reallocated from %s" % (old or "-")
+                if old:
+                    gs.reallocated_from.append(old)
                 if g not in r.goals:
                     r.goals.append(g)
             self._persist()
@@ -455,8 +458,10 @@ class MissionTracker:
     def status_data(self) -> dict:
         return {"mission": self.mission.name, "time": self.now(), "coordination": self.coordination,
                 "finished": self.finished_at is not None,
-                "goals": {g.name: {"robot": g.robot, "status": g.status, "time": g.time, "reason": g.reason,
-                                   "type": g.type, "waypoint": g.waypoint}
+                "goals": {g.name: dict({"robot": g.robot, "status": g.status, "time": g.time, "reason": g.reason,
+                                        "type": g.type, "waypoint": g.waypoint},
+                                       **({"reallocated_from": list(g.reallocated_from)} if g.reallocated_from
+                                          else {}))
                           for g in self.goals.values()},
                 "robots": {r.name: {"goals": list(r.goals), "plan_id": r.plan_id, "plan_ids": list(r.plan_ids),
                                     "lost": r.lost, "replans": r.replans,
@@ -513,7 +518,8 @@ class MissionTracker:
                 }
             goals = {g.name: {"type": g.type, "waypoint": g.waypoint, "robot": g.robot, "status": g.status,
                               "time_achieved": g.time if g.status == ACHIEVED_S else None,
-                              "time": g.time, "reason": g.reason, "confirmed_by_sim": g.confirmed}
+                              "time": g.time, "reason": g.reason, "confirmed_by_sim": g.confirmed,
+                              "reallocated_from": list(g.reallocated_from)}
                      for g in self.goals.values()}
             n_ach = self.count(ACHIEVED_S)
             dist = [x["distance"] for x in robots.values() if x["distance"] is not None]
