@@ -183,6 +183,12 @@ class MissionCoordinatorNode:
         tr.timing["planner"] = self.cfg.planner or self.mission.planning.planner
         tr.timing["planner_timeout_s"] = self.cfg.timeout or self.mission.planning.timeout
         self.subscribe()
+        if resume is not None:
+            # stop what the previous coordinator left running before anything else: every
+            # robot then waits, in the state its knowledge base records, for its new plan
+            for v in self.mission.vehicles:
+                if v.name not in resume.lost and resume.open_goals.get(v.name):
+                    self.cancel_dispatch(v.name)
         try:
             t = time.monotonic()
             self.distance_matrices()
@@ -417,6 +423,11 @@ class MissionCoordinatorNode:
             if replan_first:
                 replan_first = False
                 good, pmsg, _, _ = self.replan_robot(robot)
+                if good and not tr.open_goals(robot):     # nothing left to do
+                    if self.finish_robot(robot, True, pmsg):
+                        return
+                    replan_first = True
+                    continue
                 if not good:
                     ok, msg = False, "replanning failed: %s" % pmsg
                     if not self.planner_failed(robot, attempts):
@@ -610,6 +621,18 @@ class MissionCoordinatorNode:
         except KnowledgeBaseUnavailable as exc:
             _emit("[mission] robot %s: knowledge base unavailable: %s" % (robot, exc))
 
+    def achieved_in_kb(self, robot: str) -> List[str]:
+        """Goals of the robot whose atom already holds in its knowledge base are
+        achieved (e.g. while the coordinator was down); returns those still open."""
+        tr = self.tracker
+        facts = self.kb_facts(robot)
+        if facts is not None:
+            held = set(tuple(f) for f in facts)
+            for g in tr.open_goals(robot):
+                if tr.goals[g].atom in held:
+                    tr.goal_achieved(g, robot)
+        return tr.open_goals(robot)
+
     def snapshot(self, robot: str) -> RobotSnapshot:
         tr = self.tracker
         r = tr.robots[robot]
@@ -726,6 +749,9 @@ class MissionCoordinatorNode:
             if tr.robots[r].lost or not goals:
                 continue
             self.cancel_dispatch(r)
+            goals = self.achieved_in_kb(r)
+            if not goals:
+                continue
             try:
                 c = KnowledgeBaseClient(self.ns(r) + "/knowledge_base", timeout=self.cfg.wait_timeout)
                 ups = [Update(REMOVE_GOAL, k) for k in c.goals()]
@@ -766,6 +792,8 @@ class MissionCoordinatorNode:
         """Replan one robot from its knowledge base (its current state and the goals
         still in it): the same generate -> plan -> parse cycle; the plan is recorded."""
         self.prepare_replan(robot)
+        if not self.achieved_in_kb(robot):
+            return True, "every goal already holds", [], 0.0
         with self.flock:
             injected = self.planner_failures.get(robot, 0) > 0
             if injected:
