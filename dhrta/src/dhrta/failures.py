@@ -259,3 +259,36 @@ def extension_updates(updates: Iterable, known_instances: Iterable[str], new_goa
             elif new_objs & set(k.args()):
                 out.append(u)
     return out
+
+
+# ---------------------------------------------------------------------------
+# Centralised baseline: one plan for the fleet, split per robot
+
+
+def split_fleet_plan(actions: Sequence, robots: Sequence[str]) -> Dict[str, List]:
+    """``actions`` (TimedAction of a whole-fleet plan) per robot: an action
+    belongs to the robot its first argument names (every action of the domain
+    takes the AUV first).  Robots without actions get an empty list."""
+    parts: Dict[str, List] = {r: [] for r in robots}
+    for a in actions:
+        if a.args and a.args[0] in parts:
+            parts[a.args[0]].append(a)
+        else:
+            raise ValueError("action %s of the fleet plan names no robot of %s" % (a.pddl(), list(robots)))
+    return parts
+
+
+def goals_of_parts(mission: Mission, parts: Mapping[str, Sequence], goal_names: Sequence[str],
+                   action_of_predicate: Mapping[str, str]) -> Dict[str, List[str]]:
+    """Which robot's part achieves each of ``goal_names`` (the action achieving
+    its atom, ``?poi`` = second argument); robot -> goals, in plan order."""
+    wanted = {(action_of_predicate[mission.goal(g).predicate], mission.goal(g).waypoint): g for g in goal_names}
+    out: Dict[str, List[str]] = {r: [] for r in parts}
+    taken: Set[str] = set()
+    for r, acts in parts.items():
+        for a in sorted(acts, key=lambda x: x.start):
+            g = wanted.get((a.name, a.args[1] if len(a.args) > 1 else ""))
+            if g is not None and g not in taken:
+                out[r].append(g)
+                taken.add(g)
+    return out

@@ -19,7 +19,7 @@ from .pddl.model import Problem as PddlProblem
 from .pddl.parser import parse_problem
 from .pddl.writer import write_problem as write_pddl
 
-__all__ = ["TravelMatrix", "euclidean_matrix", "robot_problem", "fleet_problem", "problem_text",
+__all__ = ["TravelMatrix", "euclidean_matrix", "robot_problem", "fleet_problem", "fleet_state_problem", "problem_text",
            "goal_atoms", "ACTION_OF_PREDICATE"]
 
 #: goal predicate -> the domain action that achieves it
@@ -189,3 +189,28 @@ def fleet_problem(mission: Mission, matrices: Mapping[str, TravelMatrix],
 
 def problem_text(prob: PddlProblem) -> str:
     return write_pddl(prob)
+
+
+def fleet_state_problem(mission: Mission, vehicles: Sequence[Vehicle], goal_names: Sequence[str],
+                        matrices: Mapping[str, TravelMatrix], data: Optional[Mapping[str, float]] = None,
+                        valve_states: Optional[Mapping[str, str]] = None,
+                        name: Optional[str] = None) -> PddlProblem:
+    """The fleet problem from a state reached during execution (the centralised
+    baseline's replanning): ``vehicles`` carry their current waypoint as
+    ``start_waypoint`` and their current energy as ``energy.initial`` (copies of
+    the mission's); ``data`` (robot -> data sets held) and ``valve_states``
+    (valve waypoint -> ``valve_open``/``valve_closed``) override the mission's."""
+    prob = _problem(mission, vehicles, goal_names, matrices, name or "%s_fleet" % mission.name)
+    data = dict(data or {})
+    valve_states = dict(valve_states or {})
+    init = []
+    for e in prob.init:
+        if (isinstance(e, tuple) and len(e) == 3 and e[0] == "=" and isinstance(e[1], tuple)
+                and e[1][0] == "data" and len(e[1]) == 2 and e[1][1] in data):
+            init.append(("=", e[1], _fmt(float(data[e[1][1]]))))
+        elif (isinstance(e, tuple) and len(e) == 3 and e[0] == "valve_in_state" and e[1] in valve_states):
+            init.append(("valve_in_state", e[1], valve_states[e[1]]))
+        else:
+            init.append(e)
+    return PddlProblem(name=prob.name, domain_name=prob.domain_name, requirements=prob.requirements,
+                       objects=dict(prob.objects), init=tuple(init), goal=prob.goal, metric=prob.metric)

@@ -142,3 +142,31 @@ def test_extension_updates_add_only_new_objects_their_facts_and_new_goals():
     got = [(u.update_type, u.knowledge.instance_name or (u.knowledge.attribute_name,) + u.knowledge.args())
            for u in out]
     assert got == [(0, "wp9"), (0, ("distance", "wp1", "wp9")), (1, ("image_taken", "wp9"))]
+
+
+def test_centralised_fleet_plan_split_per_robot_and_state_problem():
+    from dhrta.mission_pddl import ACTION_OF_PREDICATE, euclidean_matrix, fleet_state_problem
+    from dhrta.failures import goals_of_parts, split_fleet_plan
+    from dhrta.planning import TimedAction
+    import dataclasses
+    m = load_mission(SMALL)
+    acts = [TimedAction(0.0, "navigation", ("auv1", "deploy1", "pipe1"), 50.0),
+            TimedAction(50.0, "take_image", ("auv1", "pipe1", "camera_auv1"), 10.0),
+            TimedAction(0.0, "navigation", ("auv2", "deploy2", "rock1"), 80.0),
+            TimedAction(80.0, "rock_inspection", ("auv2", "rock1", "rock_auv2"), 30.0)]
+    parts = split_fleet_plan(acts, ["auv1", "auv2", "auv3"])
+    assert [len(parts[r]) for r in ("auv1", "auv2", "auv3")] == [2, 2, 0]
+    assert goals_of_parts(m, parts, ["g1", "g6", "g7"], ACTION_OF_PREDICATE) == {"auv1": ["g1"], "auv2": ["g6"],
+                                                                                 "auv3": []}
+    with pytest.raises(ValueError):
+        split_fleet_plan([TimedAction(0.0, "navigation", ("auv9", "a", "b"), 1.0)], ["auv1"])
+    e = euclidean_matrix(m)
+    mx = {v.name: e for v in m.vehicles}
+    v1 = dataclasses.replace(m.vehicle("auv1"), start_waypoint="pipe1")
+    v3 = m.vehicle("auv3")
+    prob = fleet_state_problem(m, [v1, v3], ["g4", "g7"], mx, data={"auv1": 3}, valve_states={"bop1_n": "valve_open"})
+    init = set(e for e in prob.init if isinstance(e, tuple))
+    assert ("at", "auv1", "pipe1") in init
+    assert ("=", ("data", "auv1"), "3") in init
+    assert ("valve_in_state", "bop1_n", "valve_open") in init
+    assert "auv2" not in prob.objects
