@@ -159,6 +159,14 @@ class MissionCoordinatorNode:
         self.threads: List[threading.Thread] = []
         self.schedule: List[Any] = []
         self.services: List[Any] = []
+        # centralised baseline
+        self.central = mission.coordination == "centralised"
+        self.fleet_stop = threading.Event()
+        self.central_dead = False
+        self.plan_pubs: Dict[str, Any] = {}
+        self.next_plan_id = 100000          # apart from the parsing interfaces' ids
+        self.central_round = 0
+        self.extra_wps: Dict[str, Tuple[float, float, float]] = {}   # positions where navigations were cut short
 
     # -- helpers -------------------------------------------------------------------
     def ns(self, robot: str) -> str:
@@ -194,7 +202,9 @@ class MissionCoordinatorNode:
             self.distance_matrices()
             tr.timing["distance_matrix_s"] = round(time.monotonic() - t, 3)
             self.advertise()
-            if resume is not None:
+            if self.mission.coordination == "centralised":
+                self.run_centralised()
+            elif resume is not None:
                 planned = self.resume(resume)
             else:
                 t = time.monotonic()
@@ -206,10 +216,11 @@ class MissionCoordinatorNode:
                 t = time.monotonic()
                 planned = self.plan_all(loaded)
                 tr.timing["planning_s"] = round(time.monotonic() - t, 3)
-            self.schedule_failures()
-            t = time.monotonic()
-            self.dispatch_all(planned)
-            tr.timing["execution_wall_s"] = round(time.monotonic() - t, 3)
+            if self.mission.coordination != "centralised":
+                self.schedule_failures()
+                t = time.monotonic()
+                self.dispatch_all(planned)
+                tr.timing["execution_wall_s"] = round(time.monotonic() - t, 3)
         except (rospy.ROSException, rospy.ServiceException, RuntimeError, ValueError, KeyError) as exc:
             # reported, the goals still open failed, and the report written all the same
             _emit("[mission] ERROR: %s: %s" % (type(exc).__name__, exc))
@@ -514,7 +525,10 @@ class MissionCoordinatorNode:
                 tr.event("action-failure-ignored", robot, "not executing a plan (%s)" % reason)
                 return False, "robot %s is not executing a plan" % robot
             tr.event("action-failure", robot, reason)
-            self.cancel_dispatch(robot)
+            if self.central:
+                self.stop_fleet(robot, "action failure of %s" % robot)
+            else:
+                self.cancel_dispatch(robot)
             return True, "the running action of %s fails" % robot
         return self.lose_vehicle(robot, reason)
 
@@ -530,7 +544,9 @@ class MissionCoordinatorNode:
         self.tracker.robot_lost(robot, reason)
         with self.flock:
             running = self.dispatching.get(robot, False)
-        if running:
+        if self.central:
+            self.stop_fleet(robot, "vehicle %s lost" % robot)
+        elif running:
             self.cancel_dispatch(robot)     # its thread reallocates when the dispatch returns
         else:
             threading.Thread(target=self.handle_lost, args=(robot, reason), daemon=True).start()
@@ -609,11 +625,9 @@ class MissionCoordinatorNode:
             if ("available", robot) not in props:
                 ups.append(Update(ADD_KNOWLEDGE, Knowledge.fact("available", [robot])))
             if not any(p[0] == "at" and len(p) == 3 and p[1] == robot for p in props):
-                wps = [n for n, t in c.instances("waypoint")]
+                wps = [n for n, t in c.instances("waypoint") if n in self.positions()]
                 if wps:
-                    w = self.nearest_waypoint(robot, wps)
-                    ups.append(Update(ADD_KNOWLEDGE, Knowledge.fact("at", [robot, w])))
-                    self.tracker.event("position", robot, "navigation cut short: now at %s (nearest)" % w)
+                    ups += self.position_updates(robot, wps, props)
             if ups:
                 ok, msg = c.update_array(ups)
                 if not ok:
@@ -632,6 +646,38 @@ class MissionCoordinatorNode:
                 if tr.goals[g].atom in held:
                     tr.goal_achieved(g, robot)
         return tr.open_goals(robot)
+
+    def positions(self) -> Dict[str, Tuple[float, float, float]]:
+        out = {n: w.position for n, w in self.mission.waypoints.items()}
+        out.update(self.extra_wps)
+        return out
+
+    def position_updates(self, robot: str, wps: List[str], props) -> list:
+        """Where a navigation cut short left the robot: the waypoint there when it
+        is within reach of one (5 m), else a new waypoint at its real pose with
+        straight-line distances to the others."""
+        from .rosplan.kb import ADD_KNOWLEDGE, Knowledge, Update
+        pos = self.last_pose(robot)
+        where = self.positions()
+        near = min(wps, key=lambda w: math.dist(where[w], pos))
+        if math.dist(where[near], pos) <= 5.0:
+            self.tracker.event("position", robot, "navigation cut short at %s" % near)
+            return [Update(ADD_KNOWLEDGE, Knowledge.fact("at", [robot, near]))]
+        with self.flock:
+            name = "%s_here%d" % (robot, len(self.extra_wps) + 1)
+            self.extra_wps[name] = tuple(round(x, 2) for x in pos)
+        ups = [Update(ADD_KNOWLEDGE, Knowledge.instance(name, "waypoint")),
+               Update(ADD_KNOWLEDGE, Knowledge.fact("at", [robot, name]))]
+        docks = [p[1] for p in props if p[0] == "recharge_at" and len(p) == 2 and p[1] in where]
+        for w in wps:
+            d = max(0.1, round(math.dist(where[w], pos), 1))
+            ups.append(Update(ADD_KNOWLEDGE, Knowledge.function("distance", [name, w], d)))
+            ups.append(Update(ADD_KNOWLEDGE, Knowledge.function("distance", [w, name], d)))
+        ups.append(Update(ADD_KNOWLEDGE, Knowledge.function(
+            "dock_distance", [name], min([round(math.dist(where[w], pos), 1) for w in docks], default=0.0))))
+        self.tracker.event("position", robot, "navigation cut short: new waypoint %s at (%.1f, %.1f, %.1f)"
+                           % ((name,) + tuple(pos)))
+        return ups
 
     def snapshot(self, robot: str) -> RobotSnapshot:
         tr = self.tracker
@@ -730,6 +776,212 @@ class MissionCoordinatorNode:
             for g in goals:
                 tr.goal_failed(g, robot, "could not give it to %s: %s" % (robot, exc))
             return False
+
+    # -- centralised baseline -----------------------------------------------------------
+    def stop_fleet(self, robot: str, why: str) -> None:
+        """Centralised: any failure stops every AUV (cancel every dispatch)."""
+        if self.fleet_stop.is_set():
+            return
+        self.fleet_stop.set()
+        self.tracker.event("fleet-stop", robot, why)
+        for v in self.mission.vehicles:
+            self.cancel_dispatch(v.name)
+
+    def run_centralised(self) -> None:
+        """One planner for the whole fleet (the coordinator is the central node):
+        plan every open goal together, give each AUV its part, dispatch; any
+        failure stops all and replans all remaining goals from the current state."""
+        tr = self.tracker
+        t = time.monotonic()
+        parts = self.central_plan(first=True)
+        tr.timing["planning_s"] = round(time.monotonic() - t, 3)
+        self.schedule_failures()
+        attempts = 0
+        t = time.monotonic()
+        started = False
+        while parts is not None or not self.central_dead:
+            if parts:
+                if not started:
+                    tr.start()
+                    started = True
+                self.fleet_stop.clear()
+                threads = [threading.Thread(target=self.central_dispatch, args=(r,), daemon=True) for r in parts]
+                for th in threads:
+                    th.start()
+                for th in threads:
+                    th.join()
+            if self.central_dead or not tr.open_goals():
+                break
+            if parts is not None and not self.fleet_stop.is_set():
+                break                                  # every plan ended without a failure
+            if attempts >= self.cfg.replan_attempts:
+                break
+            attempts += 1
+            tr.event("fleet-replan", "", "attempt %d" % attempts)
+            parts = self.central_plan(first=False)
+        tr.timing["execution_wall_s"] = round(time.monotonic() - t, 3)
+        why = ("central planning node failed" if self.central_dead else
+               "centralised replanning gave up after %d attempts" % attempts)
+        for v in self.mission.vehicles:
+            facts = self.kb_facts(v.name)
+            tr.robot_finished(v.name, not tr.open_goals(v.name), "" if not tr.open_goals(v.name) else why, facts)
+        for g in tr.open_goals():
+            tr.goal_failed(g, tr.goals[g].robot, why)
+
+    def central_dispatch(self, robot: str) -> None:
+        import rospy
+        from dhrta_msgs.srv import DispatchService
+        with self.flock:
+            self.dispatching[robot] = True
+        try:
+            res = self.call(self.ns(robot) + "/plan_dispatcher/dispatch_plan", DispatchService)
+            ok, msg = bool(res.success), res.message
+        except (rospy.ROSException, rospy.ServiceException) as exc:
+            ok, msg = False, str(exc)
+        with self.flock:
+            self.dispatching[robot] = False
+        self.achieved_in_kb(robot)
+        if not ok:
+            self.is_lost(robot, msg)
+            self.stop_fleet(robot, "%s: %s" % (robot, msg))
+
+    def robot_kb_state(self, robot: str):
+        """(waypoint, energy, data, valve states) from the robot's knowledge base."""
+        from .rosplan.kb_client_ros import KnowledgeBaseClient
+        c = KnowledgeBaseClient(self.ns(robot) + "/knowledge_base", timeout=5.0)
+        props = [(k.attribute_name,) + tuple(k.args()) for k in c.propositions()]
+        at = [p[2] for p in props if p[0] == "at" and len(p) == 3 and p[1] == robot]
+        fl = {(k.attribute_name,) + tuple(k.args()): k.function_value for k in c.functions()}
+        valves = {p[1]: p[2] for p in props if p[0] == "valve_in_state" and len(p) == 3}
+        return (at[0] if at else ""), fl.get(("energy", robot)), fl.get(("data", robot)), valves
+
+    def central_plan(self, first: bool):
+        """Plan the whole fleet's open goals; returns the robots given a part
+        ([] = nothing to do) or None when this (re)planning failed."""
+        import dataclasses
+        import rospy
+        from dhrta_msgs.msg import CompletePlan
+        from dhrta_msgs.srv import KnowledgeUpdateServiceArray
+        from std_srvs.srv import Empty
+        from .failures import goals_of_parts, split_fleet_plan
+        from .mission import Energy
+        from .mission_pddl import ACTION_OF_PREDICATE, fleet_state_problem
+        from .planning import make_planner
+        from .rosplan.convert_ros import dispatch_to_msg, knowledge_to_msg
+        from .rosplan.kb import ADD_GOAL, ADD_KNOWLEDGE, REMOVE_GOAL, Update, updates_from_problem
+        from .rosplan.kb_client_ros import KnowledgeBaseClient, KnowledgeBaseUnavailable
+        from .rosplan.plan_parser import dispatches_from_actions
+        tr = self.tracker
+        self.central_round += 1
+        if self.dice.central_node_fails():
+            self.central_dead = True
+            tr.event("central-node-failure", "", "the central planning node failed (round %d)" % self.central_round)
+            return None
+        if not first and not self.dice.replan_succeeds():
+            tr.event("planner-failure", "", "central replanning failed (replan_success %g)"
+                     % self.mission.failures.replan_success)
+            return None
+        alive = [v for v in self.mission.vehicles if not tr.robots[v.name].lost]
+        goals = [g.name for g in self.mission.goals if tr.goals[g.name].status in ("pending", "allocated")]
+        for g in goals:
+            if not any(self.mission.goal(g).type in v.capabilities for v in alive):
+                tr.goal_unachievable(g, "no robot still running has the capability '%s'" % self.mission.goal(g).type)
+        goals = [g for g in goals if tr.goals[g].status in ("pending", "allocated")]
+        if not goals:
+            return []
+        vehicles, data, valves = [], {}, {}
+        if first:
+            vehicles = list(alive)
+        else:
+            for v in alive:
+                self.prepare_replan(v.name)
+                try:
+                    wp, energy, d, vs = self.robot_kb_state(v.name)
+                except KnowledgeBaseUnavailable as exc:
+                    _emit("[mission] robot %s: knowledge base unavailable, left out: %s" % (v.name, exc))
+                    continue
+                en = v.energy if energy is None else Energy(v.energy.capacity, min(v.energy.capacity, energy),
+                                                            v.energy.per_metre, v.energy.per_action_second)
+                vehicles.append(dataclasses.replace(v, start_waypoint=wp or v.start_waypoint, energy=en))
+                if d is not None:
+                    data[v.name] = d
+                for w, st in vs.items():     # a valve another robot turned: its KB has the new state
+                    mv = [x for x in self.mission.valves() if x.waypoint == w]
+                    init = ("valve_open" if mv and mv[0].state == "open" else "valve_closed")
+                    if st != init or w not in valves:
+                        valves[w] = st
+        d = os.path.join(self.cfg.data_dir, "central")
+        os.makedirs(d, exist_ok=True)
+        from .mission_pddl import with_position_waypoints
+        extra = {v.start_waypoint: self.extra_wps[v.start_waypoint] for v in vehicles
+                 if v.start_waypoint in self.extra_wps}
+        mission, matrices = with_position_waypoints(self.mission, self.matrices, extra)
+        prob = fleet_state_problem(mission, vehicles, goals, matrices, data, valves,
+                                   name="%s_fleet_%d" % (self.mission.name, self.central_round))
+        path = os.path.join(d, "problem_%d.pddl" % self.central_round)
+        atomic_write(path, problem_text(prob))
+        planner_name = self.cfg.planner or self.mission.planning.planner
+        timeout = self.cfg.timeout or self.mission.planning.timeout
+        t = time.monotonic()
+        res = make_planner(planner_name).solve(self.cfg.domain_path, path, d, timeout)
+        dt = time.monotonic() - t
+        _emit("[mission] central planning (round %d, %d robots, %d goals): %s in %.2f s"
+              % (self.central_round, len(vehicles), len(goals), res.status, dt))
+        if not res.solved:
+            tr.event("planner-failure", "", "central planner: %s %s" % (res.status, res.message))
+            return None
+        parts = split_fleet_plan(res.actions, [v.name for v in vehicles])
+        vs_by_name = {v.name: v for v in vehicles}
+        goals_of = goals_of_parts(self.mission, parts, goals, ACTION_OF_PREDICATE)
+        tr.set_allocation(goals_of, {}, {"mode": "centralised"} if first else None)
+        out = []
+        for r, acts in parts.items():
+            if not acts:
+                continue
+            try:
+                if first:
+                    rp = robot_problem(mission, r, goals_of[r], matrices)
+                    ups = updates_from_problem(self.domain, rp)
+                    self.call(self.ns(r) + "/knowledge_base/clear", Empty)
+                else:
+                    c = KnowledgeBaseClient(self.ns(r) + "/knowledge_base", timeout=5.0)
+                    known = [n for n, _ in c.instances()]
+                    # its problem from where it is (so new waypoints get distances from there too)
+                    rp = fleet_state_problem(mission, [vs_by_name[r]], goals_of[r], matrices)
+                    ups = [Update(REMOVE_GOAL, k) for k in c.goals()]
+                    ups += extension_updates(updates_from_problem(self.domain, rp), known,
+                                             [self.mission.goal(g).atom for g in goals_of[r]], -1, ADD_KNOWLEDGE)
+                    ups += [u for u in updates_from_problem(self.domain, rp) if u.update_type == ADD_GOAL]
+                kr = self.call(self.ns(r) + "/knowledge_base/update_array", KnowledgeUpdateServiceArray,
+                               update_type=[u.update_type for u in ups],
+                               knowledge=[knowledge_to_msg(u.knowledge) for u in ups])
+                if not kr.success:
+                    raise RuntimeError(kr.message)
+            except (KnowledgeBaseUnavailable, rospy.ROSException, rospy.ServiceException, RuntimeError) as exc:
+                _emit("[mission] robot %s: knowledge base: %s" % (r, exc))
+                continue
+            self.next_plan_id += 1
+            disp = dispatches_from_actions(acts, self.domain, plan_id=self.next_plan_id)
+            pub = self.plan_pub(r)
+            pub.publish(CompletePlan(plan=[dispatch_to_msg(x) for x in disp]))
+            tr.set_plan(r, [{"start": round(a.start, 6), "name": a.name, "args": list(a.args),
+                             "duration": round(a.duration, 6)} for a in acts], round(dt, 3), True,
+                        "central plan round %d" % self.central_round)
+            out.append(r)
+        return out
+
+    def plan_pub(self, robot: str):
+        import rospy
+        from dhrta_msgs.msg import CompletePlan
+        if robot not in self.plan_pubs:
+            self.plan_pubs[robot] = rospy.Publisher(self.ns(robot) + "/parsing_interface/complete_plan",
+                                                    CompletePlan, queue_size=1)
+        pub = self.plan_pubs[robot]
+        end = time.monotonic() + self.cfg.wait_timeout
+        while pub.get_num_connections() < 1 and time.monotonic() < end and not rospy.is_shutdown():
+            time.sleep(0.05)
+        time.sleep(0.2)    # the connection's handshake
+        return pub
 
     # -- restart ---------------------------------------------------------------------
     def resume(self, rs) -> List[str]:

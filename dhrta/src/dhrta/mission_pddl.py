@@ -214,3 +214,33 @@ def fleet_state_problem(mission: Mission, vehicles: Sequence[Vehicle], goal_name
             init.append(e)
     return PddlProblem(name=prob.name, domain_name=prob.domain_name, requirements=prob.requirements,
                        objects=dict(prob.objects), init=tuple(init), goal=prob.goal, metric=prob.metric)
+
+
+def with_position_waypoints(mission: Mission, matrices: Mapping[str, TravelMatrix],
+                            points: Mapping[str, Tuple[float, float, float]]):
+    """Copies of ``mission`` and ``matrices`` with extra waypoints ``points``
+    (name -> position, e.g. where a navigation cut short left a robot), at
+    straight-line lengths from every other point (the executor plans the real
+    path from the real pose)."""
+    import dataclasses
+    from .mission import Waypoint
+    if not points:
+        return mission, dict(matrices)
+    wps = dict(mission.waypoints)
+    for n, p in points.items():
+        wps[n] = Waypoint(n, float(p[0]), float(p[1]), float(p[2]), synthetic=True)
+    out = {}
+    for robot, m in matrices.items():
+        names = list(m.names) + [n for n in points if n not in m.names]
+        ix = m.index()
+        rows = []
+        for a in names:
+            row = []
+            for b in names:
+                if a in ix and b in ix:
+                    row.append(m.lengths[ix[a]][ix[b]])
+                else:
+                    row.append(round(math.dist(wps[a].position, wps[b].position), 1))
+            rows.append(row)
+        out[robot] = TravelMatrix(names, rows)
+    return dataclasses.replace(mission, waypoints=wps), out
