@@ -725,8 +725,9 @@ def report_markdown(results: dict, img_prefix: str = "") -> str:
         lines += ["**This is a --quick run** (%s)." % QUICK_TEXT, ""]
     status = results.get("status", "running")
     lines += ["- command: `%s`" % results.get("command", "?"),
-              "- started: %s, finished: %s (status: %s)" % (results.get("started", "?"),
-                                                            results.get("finished") or "-", status),
+              "- started: %s, finished: %s (status: %s%s)" % (
+                  results.get("started", "?"), results.get("finished") or "-", status,
+                  ", %.1f min" % (results["duration_s"] / 60.0) if _num(results.get("duration_s")) else ""),
               "- machine: %s CPUs (nproc), %s, %s GB RAM, load average at start %s; %s" % (
                   m.get("nproc"), m.get("cpu"), m.get("memory_gb"), m.get("load_avg"), m.get("os")),
               "- git revision: %s; dhrta_allocate: `%s`" % (results.get("git") or "?", results.get("allocator"))]
