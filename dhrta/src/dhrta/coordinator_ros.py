@@ -29,6 +29,14 @@ node resumes it (``~resume``, default true): achieved goals are kept, each
 running robot's dispatch is cancelled, its knowledge base keeps only its open
 goals, and it replans from its current state.
 
+``coordination: centralised`` in the mission file runs the paper's baseline
+instead (:meth:`run_centralised`): the coordinator is the central node, plans
+the whole-fleet problem with the same planner, publishes each AUV's part on
+its ``parsing_interface/complete_plan`` (plan ids from 100000) and dispatches
+it; any failure cancels every dispatch and replans all remaining goals
+together from the state in the KBs; ``central_node.failure_probability`` per
+(re)planning fails the whole mission.
+
 Parameters: ``~mission`` (required), ``~data_dir`` (default /tmp/dhrta/coordinator),
 ``~report_dir`` (default ``<data_dir>/report``), ``~planner`` and ``~timeout``
 (default: the mission's ``planning``; the planner goes to each AUV's
