@@ -158,6 +158,7 @@ class MissionCoordinatorNode:
         self.wall0 = time.monotonic()
         f = mission.failures
         self.dice = Dice(f.seed, f.replan_success, f.central_failure_probability)
+        self.replan_attempts = cfg.replan_attempts if f.replan_attempts is None else f.replan_attempts
         self.flock = threading.RLock()
         self.dispatching: Dict[str, bool] = {}      # robot -> its dispatch_plan call is running
         self.active: Dict[str, bool] = {}           # robot -> its dispatch thread is running
@@ -476,7 +477,7 @@ class MissionCoordinatorNode:
                 _emit("[mission] robot %s: replanning: %s" % (robot, wanted))
                 replan_first = True
                 continue
-            if ok or attempts >= self.cfg.replan_attempts:
+            if ok or attempts >= self.replan_attempts:
                 if self.finish_robot(robot, ok, msg):
                     return
                 replan_first = True                # it gained goals meanwhile
@@ -500,7 +501,7 @@ class MissionCoordinatorNode:
 
     def planner_failed(self, robot: str, attempts: int) -> bool:
         """A replanning attempt failed: True when another attempt is allowed."""
-        return attempts < self.cfg.replan_attempts
+        return attempts < self.replan_attempts
 
     # -- failures -------------------------------------------------------------------
     def advertise(self) -> None:
@@ -822,7 +823,7 @@ class MissionCoordinatorNode:
                 break
             if parts is not None and not self.fleet_stop.is_set():
                 break                                  # every plan ended without a failure
-            if attempts >= self.cfg.replan_attempts:
+            if attempts >= self.replan_attempts:
                 break
             attempts += 1
             tr.event("fleet-replan", "", "attempt %d" % attempts)

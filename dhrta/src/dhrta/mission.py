@@ -210,6 +210,7 @@ class Failures:
     random_actions: RandomFailures = field(default_factory=RandomFailures)
     vehicles_lost: List[FailureEvent] = field(default_factory=list)
     replan_success: float = 1.0                 # P(a replanning attempt succeeds)
+    replan_attempts: Optional[int] = None       # attempts per failure (None: the coordinator's ~replan_attempts)
     central_failure_probability: float = 0.0    # P(the central node fails), per (re)planning
 
     @property
@@ -734,6 +735,8 @@ def _failures(r: _Reader, root: _Node, robots: List[str]) -> Failures:
     if pn is not None:
         r.mapping(pn)
         f.replan_success = _probability(r, pn, "replan_success", 1.0)
+        if r.get(pn, "attempts", required=False) is not None:
+            f.replan_attempts = r.integer(pn, "attempts", 0)
     cn = r.get(fn, "central_node", required=False)
     if cn is not None:
         r.mapping(cn)

@@ -170,3 +170,11 @@ def test_centralised_fleet_plan_split_per_robot_and_state_problem():
     assert ("=", ("data", "auv1"), "3") in init
     assert ("valve_in_state", "bop1_n", "valve_open") in init
     assert "auv2" not in prob.objects
+
+
+def test_replan_attempts_from_the_mission_file():
+    assert parse_mission(_small_text()).failures.replan_attempts is None
+    m = parse_mission(_small_text() + "failures: {planner: {replan_success: 0.2, attempts: 1}}\n")
+    assert m.failures.replan_attempts == 1
+    with pytest.raises(MissionError):
+        parse_mission(_small_text() + "failures: {planner: {attempts: -1}}\n")
