@@ -199,7 +199,7 @@ class _Active:
 def run_mission_subprocess(mission: str, out: str, speed_factor: float, timeout_s: float) -> Tuple[int, float, str]:
     """Run ``run_mission`` as a child process (its own session); its own
     ``--timeout`` is ``timeout_s``; it is stopped (SIGTERM, then SIGKILL of its
-    group) when it overruns that by 60 s.  Returns (exit code, wall s, last stderr line)."""
+    group) when it overruns that by 30 s.  Returns (exit code, wall s, last stderr line)."""
     os.makedirs(out, exist_ok=True)
     argv = [sys.executable, "-c", "import sys; from dhrta.run_mission import main; sys.exit(main())",
             "--mission", mission, "--out", out, "--speed-factor", "%g" % speed_factor, "--timeout", "%g" % timeout_s]
@@ -211,7 +211,7 @@ def run_mission_subprocess(mission: str, out: str, speed_factor: float, timeout_
             _Active.procs.add(p)
         try:
             try:
-                _, err = p.communicate(timeout=timeout_s + 60.0)
+                _, err = p.communicate(timeout=timeout_s + 30.0)
             except subprocess.TimeoutExpired:
                 for sig, wait in ((signal.SIGTERM, 30.0), (signal.SIGKILL, 10.0)):
                     try:
@@ -223,7 +223,7 @@ def run_mission_subprocess(mission: str, out: str, speed_factor: float, timeout_
                         break
                     except subprocess.TimeoutExpired:
                         err = b""
-                return 124, time.monotonic() - t0, "killed after %g s wall" % (timeout_s + 60.0)
+                return 124, time.monotonic() - t0, "killed after %g s wall" % (timeout_s + 30.0)
         finally:
             with _Active.lock:
                 _Active.procs.discard(p)
@@ -260,7 +260,7 @@ def make_record(index: int, mode: str, run: int, failure_seed: int, goals_total:
     a reason when there is none), its status and the failure events it reports."""
     rec = {"set": index + 1, "mode": mode, "run": run, "failure_seed": failure_seed, "goals": goals_total,
            "exit_code": exit_code, "wall_s": round(wall_s, 2), "achieved": 0, "complete": False,
-           "status": "", "reason": "", "events": {}}
+           "status": "", "reason": "", "events": {}, "failures_hit": 0, "failures_ignored": 0}
     if report is not None:
         totals = report.get("totals", {})
         rec["achieved"] = int(totals.get("achieved", 0))
@@ -273,6 +273,8 @@ def make_record(index: int, mode: str, run: int, failure_seed: int, goals_total:
             k = str(ev.get("kind", "?"))
             kinds[k] = kinds.get(k, 0) + 1
         rec["events"] = kinds
+        rec["failures_hit"] = kinds.get("action-failure", 0)        # hit a robot executing a plan
+        rec["failures_ignored"] = kinds.get("action-failure-ignored", 0)   # robot idle / done / no plan
         rec["coordination_reported"] = report.get("coordination", "")
     if exit_code == 124:
         rec["status"], rec["reason"] = "timeout", message or "wall-clock timeout"
@@ -317,12 +319,13 @@ def aggregate(records: Sequence[dict]) -> List[dict]:
                      "complete_runs": sum(1 for r in rs if r["complete"]),
                      "whole_plan_failures": sum(1 for r in rs if is_whole_plan_failure(r)),
                      "crashed_or_timeout": sum(1 for r in rs if r["status"] in ("crashed", "timeout")),
+                     "runs_failure_hit": sum(1 for r in rs if r.get("failures_hit", 0) > 0),
                      "mean_wall_s": _mean([float(r["wall_s"]) for r in rs])})
     return rows
 
 
 CSV_FIELDS = ("set", "mode", "goals", "runs", "mean_achieved", "std_achieved", "min_achieved", "max_achieved",
-              "complete_runs", "whole_plan_failures", "crashed_or_timeout", "mean_wall_s")
+              "complete_runs", "whole_plan_failures", "crashed_or_timeout", "runs_failure_hit", "mean_wall_s")
 
 
 def to_csv(rows: Sequence[dict]) -> str:
@@ -349,6 +352,9 @@ def summary(records: Sequence[dict], sets: int, runs: int) -> dict:
     out["centralised_whole_plan_failure_rate"] = (
         None if not cen else round(sum(is_whole_plan_failure(r) for r in cen) / len(cen), 3))
     out["crashed_or_timeout"] = sum(1 for r in records if r["status"] in ("crashed", "timeout"))
+    out["failure_hit_rate"] = {m: (None if not [r for r in records if r["mode"] == m] else round(
+        sum(1 for r in records if r["mode"] == m and r.get("failures_hit", 0) > 0)
+        / len([r for r in records if r["mode"] == m]), 3)) for m in MODES}
     return out
 
 
@@ -409,7 +415,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--max-goals", type=int, default=21, help="goals of the last set (default 21)")
     p.add_argument("--speed-factor", type=float, default=1000.0, help="simulated s per wall s (default 1000)")
     p.add_argument("--jobs", type=int, default=2, help="missions at a time, each with its own roscore (default 2)")
-    p.add_argument("--run-timeout", type=float, default=240.0, help="wall-clock limit of one mission, s (default 240)")
+    p.add_argument("--run-timeout", type=float, default=150.0,
+                   help="wall-clock limit of one mission, s (default 150; a mission takes 20-60 s here)")
     p.add_argument("--modes", default=",".join(MODES), help="comma list (default decentralised,centralised)")
     p.add_argument("--base-mission", default=DEFAULT_BASE, help="world and fleet (default pddl/missions/default.yaml)")
     p.add_argument("--resume", action="store_true", help="keep the runs DIR/runs.json has; run the rest")

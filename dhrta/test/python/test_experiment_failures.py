@@ -77,6 +77,9 @@ def test_record_from_report_crash_and_timeout():
     r = ef.make_record(0, "centralised", 0, 5, 10, 1, 12.3, "", report)
     assert (r["achieved"], r["goals"], r["status"], r["complete"]) == (4, 10, "incomplete", False)
     assert r["events"] == {"action-failed": 2, "replan-failed": 1}
+    hit = ef.make_record(0, "centralised", 0, 5, 10, 1, 1.0, "", dict(report, events=[
+        {"kind": "action-failure"}, {"kind": "fleet-stop"}, {"kind": "action-failure-ignored"}]))
+    assert (hit["failures_hit"], hit["failures_ignored"]) == (1, 1)
     assert ef.is_whole_plan_failure(r)
     crashed = ef.make_record(0, "decentralised", 0, 5, 10, 1, 3.0, "run_mission: no report", None)
     assert (crashed["achieved"], crashed["status"], crashed["reason"]) == (0, "crashed", "run_mission: no report")
@@ -112,6 +115,7 @@ def test_summary_failure_rate():
     assert s["mean_goals_achieved"] == {"decentralised": pytest.approx(9.25), "centralised": pytest.approx(4.25)}
     assert s["complete_rate"]["decentralised"] == pytest.approx(0.5)
     assert (s["sets"], s["runs"], s["missions"], s["crashed_or_timeout"]) == (4, 1, 8, 1)
+    assert s["failure_hit_rate"] == {"decentralised": 0.0, "centralised": 0.0}   # no failure events
 
 
 def test_pending_runs_is_run_major_and_skips_done():
@@ -142,7 +146,7 @@ class FakeRunner:
         with open(os.path.join(out, "report", "report.json"), "w") as fh:
             json.dump({"complete": achieved == n, "coordination": m.coordination,
                        "totals": {"achieved": achieved, "goals": n, "failed": n - achieved},
-                       "events": [{"kind": "action-failed"}]}, fh)
+                       "events": [{"kind": "action-failure"}]}, fh)
         return 1, 5.0, ""
 
 
@@ -162,6 +166,7 @@ def test_main_writes_csv_png_runs_and_json_last(tmp_path):
     assert (summ["sets"], summ["runs"], summ["missions"], summ["crashed_or_timeout"]) == (3, 2, 12, 2)
     assert summ["centralised_whole_plan_failure_rate"] == 1.0
     assert summ["complete_experiment"] is True
+    assert summ["failure_hit_rate"] == {"decentralised": 1.0, "centralised": 0.667}
     rows = list(csv.DictReader(open(os.path.join(d, "results.csv"))))
     assert len(rows) == 6
     c2 = [r for r in rows if r["set"] == "2" and r["mode"] == "centralised"][0]
