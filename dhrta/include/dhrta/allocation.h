@@ -46,6 +46,25 @@ struct RechargePoint
   double rate = 1.0;  ///< > 0
 };
 
+/// Optional data-buffer model of a robot (ours, beyond the paper): goals add
+/// Goal::data units to a buffer of `capacity` units, which the robot empties
+/// at a surface point (a broadcast).  capacity 0 = no limit.  Like the energy
+/// model it only changes the makespan estimate (and so the improvement phase).
+struct DataModel
+{
+  double capacity = 0.0;  ///< buffer capacity, units; 0 = unlimited
+  double initial = 0.0;   ///< units in the buffer at the start (>= 0)
+  bool enabled() const { return capacity > 0.0; }
+};
+
+/// A place where robots empty their data buffer, taking `duration` seconds.
+struct SurfacePoint
+{
+  std::string name;
+  Point position;
+  double duration = 0.0;  ///< broadcast time, s (>= 0)
+};
+
 /// A robot of the fleet.
 struct Robot
 {
@@ -55,6 +74,7 @@ struct Robot
   std::string start_waypoint;             ///< optional: start waypoint name (for distance matrices)
   double speed = 1.0;                     ///< cruise speed, m/s (> 0)
   EnergyModel energy;                     ///< optional energy limit (ours)
+  DataModel data;                         ///< optional data-buffer limit (ours)
 };
 
 /// A mission goal: one task at one waypoint needing one capability.
@@ -66,6 +86,7 @@ struct Goal
   Point position;          ///< position of that waypoint
   std::string capability;  ///< required capability; empty = every robot can do it
   double duration = 0.0;   ///< execution time of the task, s (>= 0)
+  double data = 0.0;       ///< data units it records (robots with a DataModel), >= 0
 };
 
 /// The allocation input.
@@ -74,6 +95,7 @@ struct Mission
   std::vector<Robot> robots;
   std::vector<Goal> goals;
   std::vector<RechargePoint> recharge_points;  ///< used by robots with an energy model
+  std::vector<SurfacePoint> surface_points;    ///< used by robots with a data model
 };
 
 /// A place a robot can be: its start, or the waypoint of a goal.
@@ -112,6 +134,10 @@ struct AllocationConfig
   /// after this many moves, so (budget permitting) the result does not depend
   /// on machine speed.  The time budget is only a safety net.
   int improve_max_iterations = 1000;
+  /// Iterated local search after the descent: stop after this many kicks in
+  /// a row that do not improve the best allocation (0 = descent only).  The
+  /// kicks use a std::mt19937 seeded with `seed`: deterministic.
+  int improve_kicks = 60;
 };
 
 /// Outcome of a call: ok, or an error message naming the offending item.
@@ -150,6 +176,8 @@ struct RobotAllocation
   int recharges = 0;               ///< recharge detours of the estimate (energy model only)
   double recharge_time = 0.0;      ///< time spent recharging in the estimate, s
   bool energy_feasible = true;     ///< false: some goal cannot be reached even after recharging
+  int broadcasts = 0;              ///< data-offload detours of the estimate (data model only)
+  double broadcast_time = 0.0;     ///< time spent broadcasting in the estimate, s
 };
 
 /// What the improvement phase did.
@@ -161,6 +189,8 @@ struct ImprovementStats
   int relocations = 0;           ///< 1-3 consecutive goals moved to another robot, or one goal within a robot
   int swaps = 0;                 ///< goals exchanged between two robots
   int reversals = 0;             ///< 2-opt segment reversals within a robot
+  int kicks = 0;                 ///< iterated-local-search perturbations tried
+  int kicks_improved = 0;        ///< ... that led to a better allocation
   bool local_optimum = false;    ///< stopped because no move improves
   bool budget_exhausted = false; ///< stopped by the wall-clock budget
   double seconds = 0.0;          ///< wall-clock time spent
@@ -262,10 +292,16 @@ double routeMakespan(const Mission& mission, const TravelTimeFn& travel, std::si
 /// (when enabled): before a goal whose travel + execution energy plus the
 /// reserve to reach the nearest recharge point afterwards exceeds what is left,
 /// the robot detours via the recharge point minimising the detour (reachable
-/// with the energy left), recharges to full and continues.  Detour legs are
-/// Euclidean / speed; energy per metre uses travel time x speed.  A goal that
-/// cannot be reached even from a full recharge makes the estimate infeasible
-/// (makespan +infinity).  Without an energy model this equals routeMakespan().
+/// with the energy left), recharges to full and continues.  With a data model
+/// (and surface points), before a goal whose data would overflow the buffer
+/// the robot detours via the surface point minimising the detour, broadcasts
+/// (SurfacePoint::duration) and empties the buffer; a recharge, when also
+/// needed, comes first.  Detour legs are Euclidean scaled by the tortuosity
+/// of the leg they replace (travel-function length over straight-line
+/// length, >= 1), so a detour is never shorter than the direct leg; energy
+/// per metre uses travel time x speed.  A goal that cannot be reached even
+/// from a full recharge makes the estimate infeasible (makespan +infinity).
+/// Without energy and data models this equals routeMakespan().
 struct RouteEstimate
 {
   double makespan = 0.0;
@@ -273,6 +309,8 @@ struct RouteEstimate
   double recharge_time = 0.0;
   int recharges = 0;
   bool feasible = true;
+  int broadcasts = 0;
+  double broadcast_time = 0.0;
 };
 RouteEstimate estimateRoute(const Mission& mission, const TravelTimeFn& travel, std::size_t robot,
                             const std::vector<std::size_t>& goals);

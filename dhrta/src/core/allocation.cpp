@@ -486,9 +486,10 @@ Status allocate(const Mission& mission, const AllocationConfig& config, const Tr
   st = gaIncrementalImpl(mission, config, travel, cap, &a.robots, &a.unallocated);
   if (!st.ok)
     return st;
-  // With energy models the estimate counts recharge detours (GA is unchanged).
+  // With energy or data models the estimate counts recharge and broadcast
+  // detours (GA is unchanged).
   for (std::size_t r = 0; r < a.robots.size(); ++r)
-    if (mission.robots[r].energy.enabled())
+    if (mission.robots[r].energy.enabled() || (mission.robots[r].data.enabled() && !mission.surface_points.empty()))
     {
       const RouteEstimate est = estimateRoute(mission, travel, r, a.robots[r].goals);
       a.robots[r].makespan = est.makespan;
@@ -496,6 +497,8 @@ Status allocate(const Mission& mission, const AllocationConfig& config, const Tr
       a.robots[r].recharges = est.recharges;
       a.robots[r].recharge_time = est.recharge_time;
       a.robots[r].energy_feasible = est.feasible;
+      a.robots[r].broadcasts = est.broadcasts;
+      a.robots[r].broadcast_time = est.broadcast_time;
     }
   a.makespan_before_improvement = 0.0;
   for (const RobotAllocation& r : a.robots)

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <random>
 
 namespace dhrta
 {
@@ -19,6 +20,11 @@ const double kInf = std::numeric_limits<double>::infinity();
 constexpr long kStartNode = -1;
 constexpr std::size_t kMaxCache = std::size_t(1) << 21;  // 16 MB of memoised travel times
 constexpr std::size_t kMaxSegment = 3;                   // goals moved together between robots
+// Work cap of the iterated local search, in candidates tried plus goals of
+// exact route evaluations (about 0.06 s on an idle core for a 90-goal,
+// 5-robot low-energy problem): bounds its time deterministically, so the
+// wall-clock budget stays a safety net.
+constexpr unsigned long kMaxKickWork = 2000000UL;
 
 class Improver
 {
@@ -38,10 +44,14 @@ public:
     const std::size_t ng = mission_.goals.size(), entries = routes_.size() * (ng + 1) * ng;
     if (entries <= kMaxCache)
       cache_.assign(entries, std::numeric_limits<double>::quiet_NaN());
-    for (const Robot& r : mission_.robots)
-      energy_ = energy_ || r.energy.enabled();
+    for (std::size_t r = 0; r < mission_.robots.size(); ++r)
+      energy_ = energy_ || detours(r);
+    pl_.resize(routes_.size());
     for (std::size_t r = 0; r < routes_.size(); ++r)
+    {
       mk_[r] = eval(r, routes_[r]);
+      pl_[r] = plain(r, routes_[r]);
+    }
   }
 
   double maxMakespan() const { return mk_.empty() ? 0.0 : *std::max_element(mk_.begin(), mk_.end()); }
@@ -54,7 +64,7 @@ public:
   /// cost a full pass); on each robot the neighbourhoods are tried in order:
   /// relocate a segment, swap, or-opt, 2-opt.  Stops when a whole cycle finds
   /// nothing (local optimum), at the iteration cap or at the time budget.
-  void run(ImprovementStats* stats)
+  void descend(ImprovementStats* stats)
   {
     const std::size_t nr = routes_.size();
     prepareScan();
@@ -95,7 +105,136 @@ public:
     stats->budget_exhausted = out_of_time_;
   }
 
+  /// Descent, then iterated local search: from the best allocation found, a
+  /// kick (two goals moved to other capable robots at their cheapest
+  /// insertion, one of them off the critical robot, whatever that costs),
+  /// then a descent; the result replaces the best when its key (infeasible
+  /// robots, max, sum) is better.  Stops after config.improve_kicks kicks
+  /// in a row that improve nothing, or when the work cap kMaxKickWork (on
+  /// top of the first descent's) is spent.  The kicks draw from a std::mt19937
+  /// seeded with config.seed: deterministic for a given input.
+  void run(ImprovementStats* stats)
+  {
+    descend(stats);
+    if (config_.improve_kicks <= 0 || config_.improve_max_iterations <= 0 || out_of_time_ || routes_.size() < 2)
+      return;
+    std::mt19937 rng(config_.seed);
+    auto best_routes = routes_;
+    auto best_mk = mk_, best_pl = pl_;
+    int best_inf = 0;
+    double best_max = 0.0, best_sum = 0.0;
+    keyOf(mk_, &best_inf, &best_max, &best_sum);
+    int idle = 0;
+    const unsigned long work0 = work_;
+    while (idle < config_.improve_kicks && work_ - work0 < kMaxKickWork && !out_of_time_)
+    {
+      if (!kick(rng))
+        break;
+      ++stats->kicks;
+      ImprovementStats inner;
+      descend(&inner);
+      int inf = 0;
+      double mx = 0.0, sum = 0.0;
+      keyOf(mk_, &inf, &mx, &sum);
+      const double eps = 1e-9 * (1.0 + best_max);
+      if (inf < best_inf || (inf == best_inf && (mx < best_max - eps || (mx <= best_max && sum < best_sum - eps))))
+      {
+        best_routes = routes_;
+        best_mk = mk_;
+        best_pl = pl_;
+        best_inf = inf;
+        best_max = mx;
+        best_sum = sum;
+        ++stats->kicks_improved;
+        stats->iterations += inner.iterations;
+        stats->relocations += inner.relocations;
+        stats->swaps += inner.swaps;
+        stats->reversals += inner.reversals;
+        idle = 0;
+      }
+      else
+      {
+        routes_ = best_routes;
+        mk_ = best_mk;
+        pl_ = best_pl;
+        ++idle;
+      }
+    }
+    routes_ = std::move(best_routes);
+    mk_ = std::move(best_mk);
+    pl_ = std::move(best_pl);
+    stats->budget_exhausted = out_of_time_;
+  }
+
 private:
+  /// Move goal `pos` of robot `a` to a random capable robot other than a, at
+  /// the position of least added plain makespan; false when it has none.
+  bool kickGoal(std::mt19937& rng, std::size_t a, std::size_t pos)
+  {
+    const std::size_t g = routes_[a][pos];
+    std::vector<std::size_t> cands;
+    for (std::size_t b = 0; b < routes_.size(); ++b)
+      if (b != a && cap_.can(g, b))
+        cands.push_back(b);
+    if (cands.empty())
+      return false;
+    const std::size_t b = cands[rng() % cands.size()];
+    std::vector<std::size_t>& rb = routes_[b];
+    std::size_t best_j = rb.size();
+    double best = kInf;
+    for (std::size_t j = 0; j <= rb.size(); ++j)
+    {
+      const long p = j == 0 ? kStartNode : static_cast<long>(rb[j - 1]);
+      double ins = T(b, p, g);
+      if (j < rb.size())
+        ins += T(b, g, rb[j]) - T(b, p, rb[j]);
+      if (ins < best)
+      {
+        best = ins;
+        best_j = j;
+      }
+    }
+    routes_[a].erase(routes_[a].begin() + static_cast<std::ptrdiff_t>(pos));
+    rb.insert(rb.begin() + static_cast<std::ptrdiff_t>(best_j), g);
+    for (std::size_t r : {a, b})
+    {
+      mk_[r] = eval(r, routes_[r]);
+      pl_[r] = plain(r, routes_[r]);
+    }
+    return true;
+  }
+
+  /// The perturbation of run(): a goal off the critical robot, then one off
+  /// a random robot with goals.  False when no goal could move at all.
+  bool kick(std::mt19937& rng)
+  {
+    const std::size_t nr = routes_.size();
+    std::size_t crit = 0;
+    for (std::size_t r = 1; r < nr; ++r)
+      if (mk_[r] > mk_[crit])
+        crit = r;
+    bool moved = false;
+    for (int attempt = 0; attempt < 2; ++attempt)
+    {
+      std::size_t a = crit;
+      if (attempt == 1)
+      {
+        std::vector<std::size_t> busy;
+        for (std::size_t r = 0; r < nr; ++r)
+          if (!routes_[r].empty())
+            busy.push_back(r);
+        if (busy.empty())
+          break;
+        a = busy[rng() % busy.size()];
+      }
+      if (routes_[a].empty())
+        continue;
+      const std::size_t pos = rng() % routes_[a].size();
+      moved = kickGoal(rng, a, pos) || moved;
+    }
+    return moved;
+  }
+
   /// Travel time of robot r from node `from` (kStartNode or a goal) to goal
   /// `to`, memoised in a dense table when it fits (kMaxCache entries).
   double T(std::size_t r, long from, std::size_t to) const
@@ -121,14 +260,30 @@ private:
   /// The estimate of one robot's route: energy-aware when it has a model.
   double eval(std::size_t r, const std::vector<std::size_t>& route) const
   {
-    if (mission_.robots[r].energy.enabled())
+    work_ += route.size() + 1;
+    if (detours(r))
       return estimateRoute(mission_, travel_, r, route).makespan;
     return routeMakespan(mission_, travel_, r, route);
+  }
+
+  /// The estimate without energy detours: a lower bound of eval() (a
+  /// recharge detour is never shorter than the leg it replaces).
+  double plain(std::size_t r, const std::vector<std::size_t>& route) const
+  {
+    return detours(r) ? routeMakespan(mission_, travel_, r, route) : mk_[r];
+  }
+
+  /// Whether robot r's estimate counts detours (energy or data model).
+  bool detours(std::size_t r) const
+  {
+    const Robot& rb = mission_.robots[r];
+    return rb.energy.enabled() || (rb.data.enabled() && !mission_.surface_points.empty());
   }
 
   /// Time check every 256 candidate evaluations: the budget is a safety net.
   bool tick()
   {
+    ++work_;
     if ((++evaluations_ & 255u) == 0 && std::chrono::steady_clock::now() >= deadline_)
       out_of_time_ = true;
     return !out_of_time_;
@@ -142,7 +297,7 @@ private:
     std::stable_sort(order_.begin(), order_.end(), [this](std::size_t a, std::size_t b) { return mk_[a] > mk_[b]; });
     keyOf(mk_, &cur_inf_, &cur_max_, &cur_sum_);
     eps_ = 1e-9 * (1.0 + cur_max_);
-    exact_only_ = energy_ || cur_inf_ > 0;
+    exact_only_ = cur_inf_ > 0;
   }
 
   /// (robots with an infeasible estimate, max and sum of the finite ones).
@@ -177,14 +332,28 @@ private:
     return new_max < cur_max_ - eps_ || (new_max <= cur_max_ && new_sum < cur_sum_ - eps_);
   }
 
-  /// Cheap O(1) pre-filter by travel-time deltas; with energy models (or an
-  /// infeasible robot) every candidate goes to the exact check instead.
-  bool promising(double new_max, double new_sum) const
+  /// Cheap O(1) pre-filter of a move changing robot a's plain (energy-blind)
+  /// makespan by da and robot b's by db (b may equal a; db is then ignored).
+  /// With energy models the changed robots are bounded below by their plain
+  /// makespans (detours only add), so a move the bound rejects cannot pass
+  /// the exact check; with an infeasible robot every candidate goes to it.
+  bool promising(std::size_t a, double da, std::size_t b, double db) const
   {
     if (exact_only_)
       return true;
-    return new_max < kInf && better(new_max, new_sum);
+    if (!energy_)
+    {
+      if (a == b)
+        return promising(std::max(maxExcluding(a, a), mk_[a] + da), cur_sum_ + da);
+      return promising(std::max({maxExcluding(a, b), mk_[a] + da, mk_[b] + db}), cur_sum_ + da + db);
+    }
+    const double na = pl_[a] + da;
+    if (a == b)
+      return promising(std::max(maxExcluding(a, a), na), cur_sum_ - mk_[a] + na);
+    const double nb = pl_[b] + db;
+    return promising(std::max({maxExcluding(a, b), na, nb}), cur_sum_ - mk_[a] - mk_[b] + na + nb);
   }
+  bool promising(double new_max, double new_sum) const { return new_max < kInf && better(new_max, new_sum); }
 
   /// Replace the routes of robots a and b (a may equal b) if the exact
   /// re-evaluation confirms the estimate; returns whether it did.
@@ -203,10 +372,12 @@ private:
       return false;
     routes_[a] = std::move(ra);
     mk_[a] = ma;
+    pl_[a] = plain(a, routes_[a]);
     if (a != b)
     {
       routes_[b] = std::move(rb);
       mk_[b] = mb;
+      pl_[b] = plain(b, routes_[b]);
     }
     return true;
   }
@@ -258,8 +429,7 @@ private:
               double ins = T(b, bprev, first) + in_b + durs;
               if (j < rb.size())
                 ins += T(b, last, rb[j]) - T(b, bprev, rb[j]);
-              const double new_max = std::max({maxExcluding(a, b), mk_[a] + rem, mk_[b] + ins});
-              if (!promising(new_max, cur_sum_ + rem + ins))
+              if (!promising(a, rem, b, ins))
                 continue;
               std::vector<std::size_t> na = ra, nb = rb;
               na.erase(na.begin() + static_cast<std::ptrdiff_t>(i), na.begin() + static_cast<std::ptrdiff_t>(i + len));
@@ -302,8 +472,7 @@ private:
             if (!tick())
               return false;
             const double da = replaceDelta(a, i, gb), db = replaceDelta(b, j, ga);
-            const double new_max = std::max({maxExcluding(a, b), mk_[a] + da, mk_[b] + db});
-            if (!promising(new_max, cur_sum_ + da + db))
+            if (!promising(a, da, b, db))
               continue;
             std::vector<std::size_t> na = routes_[a], nb = routes_[b];
             na[i] = gb;
@@ -341,7 +510,7 @@ private:
           if (j < n - 1)
             ins += T(a, g, at(j)) - T(a, p, at(j));
           const double d = rem + ins;
-          if (!promising(std::max(maxExcluding(a, a), mk_[a] + d), cur_sum_ + d))
+          if (!promising(a, d, a, 0.0))
             continue;
           std::vector<std::size_t> na = ra;
           na.erase(na.begin() + static_cast<std::ptrdiff_t>(i));
@@ -374,7 +543,7 @@ private:
           double d = T(a, prev, ra[j]) - T(a, prev, ra[i]) + bwd - fwd;
           if (j + 1 < n)
             d += T(a, ra[i], ra[j + 1]) - T(a, ra[j], ra[j + 1]);
-          if (!promising(std::max(maxExcluding(a, a), mk_[a] + d), cur_sum_ + d))
+          if (!promising(a, d, a, 0.0))
             continue;
           std::vector<std::size_t> na = ra;
           std::reverse(na.begin() + static_cast<std::ptrdiff_t>(i), na.begin() + static_cast<std::ptrdiff_t>(j) + 1);
@@ -393,6 +562,7 @@ private:
   CapabilityMatrix cap_;
   std::vector<std::vector<std::size_t>> routes_;
   std::vector<double> mk_;
+  std::vector<double> pl_;  ///< plain (energy-blind) makespans, lower bounds of mk_
   std::vector<std::size_t> order_;
   double cur_max_ = 0.0, cur_sum_ = 0.0, eps_ = 0.0;
   int cur_inf_ = 0;
@@ -400,6 +570,7 @@ private:
   std::vector<double> scratch_;
   std::chrono::steady_clock::time_point deadline_;
   unsigned long evaluations_ = 0;
+  mutable unsigned long work_ = 0;  ///< candidates tried + goals of exact route evaluations
   bool out_of_time_ = false;
 };
 
@@ -436,6 +607,8 @@ Status improveAllocation(const Mission& mission, const AllocationConfig& config,
     ra.recharges = est.recharges;
     ra.recharge_time = est.recharge_time;
     ra.energy_feasible = est.feasible;
+    ra.broadcasts = est.broadcasts;
+    ra.broadcast_time = est.broadcast_time;
     ra.position = ra.goals.empty() ? Location{Location::Kind::kStart, r}
                                    : Location{Location::Kind::kGoal, ra.goals.back()};
   }

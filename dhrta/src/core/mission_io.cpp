@@ -205,6 +205,21 @@ public:
       }
       if (rn["energy"] && !rn["energy"].IsNull())
         r.energy = energy(rn["energy"], field + ".energy");
+      if (rn["data"] && !rn["data"].IsNull())
+      {
+        const YAML::Node dn = rn["data"];
+        if (!dn.IsMap() || !dn["capacity"])
+          fail(dn, field + ".data", "must be a mapping {capacity, initial}");
+        r.data.capacity = finite(dn["capacity"], field + ".data.capacity");
+        if (!(r.data.capacity > 0.0))
+          fail(dn["capacity"], field + ".data.capacity", "must be > 0");
+        if (dn["initial"])
+        {
+          r.data.initial = finite(dn["initial"], field + ".data.initial");
+          if (r.data.initial < 0.0)
+            fail(dn["initial"], field + ".data.initial", "must be >= 0");
+        }
+      }
       f.mission.robots.push_back(std::move(r));
     }
 
@@ -248,6 +263,12 @@ public:
       g.duration = finite(gn["duration"], field + ".duration");
       if (g.duration < 0.0)
         fail(gn["duration"], field + ".duration", "must be >= 0");
+      if (gn["data"] && !gn["data"].IsNull())
+      {
+        g.data = finite(gn["data"], field + ".data");
+        if (g.data < 0.0)
+          fail(gn["data"], field + ".data", "must be >= 0");
+      }
       f.mission.goals.push_back(std::move(g));
     }
 
@@ -283,6 +304,42 @@ public:
         if (!(c.rate > 0.0))
           fail(dn["rate"], field + ".rate", "must be > 0");
         f.mission.recharge_points.push_back(c);
+      }
+    }
+
+    const YAML::Node surf = root["surface_points"];
+    if (surf && !surf.IsNull())
+    {
+      if (!surf.IsSequence())
+        fail(surf, "surface_points", "must be a list of {name, position or waypoint, duration}");
+      for (std::size_t i = 0; i < surf.size(); ++i)
+      {
+        const YAML::Node sn = surf[i];
+        const std::string field = "surface_points[" + std::to_string(i) + "]";
+        if (!sn.IsMap())
+          fail(sn, field, "must be a mapping");
+        SurfacePoint c;
+        if (sn["name"])
+          c.name = string(sn["name"], field + ".name");
+        if (sn["position"])
+          c.position = point(sn["position"], field + ".position");
+        else
+        {
+          const std::string wp = sn["waypoint"] ? string(sn["waypoint"], field + ".waypoint") : "";
+          auto it = f.waypoints.find(wp);
+          if (it == f.waypoints.end())
+            fail(sn, field + ".position", "missing (give position or a waypoint listed in waypoints)");
+          c.position = it->second;
+          if (c.name.empty())
+            c.name = wp;
+        }
+        if (sn["duration"])
+        {
+          c.duration = finite(sn["duration"], field + ".duration");
+          if (c.duration < 0.0)
+            fail(sn["duration"], field + ".duration", "must be >= 0");
+        }
+        f.mission.surface_points.push_back(c);
       }
     }
 
@@ -358,6 +415,13 @@ private:
       if (n < 0 || n > 100000000)
         fail(s["improve_max_iterations"], "settings.improve_max_iterations", "must be >= 0");
       c->improve_max_iterations = static_cast<int>(n);
+    }
+    if (s["improve_kicks"])
+    {
+      const long n = integer(s["improve_kicks"], "settings.improve_kicks");
+      if (n < 0 || n > 100000000)
+        fail(s["improve_kicks"], "settings.improve_kicks", "must be >= 0");
+      c->improve_kicks = static_cast<int>(n);
     }
     if (s["kmeans_restarts"])
     {
@@ -623,6 +687,8 @@ std::string allocationToJson(const Mission& mission, const Allocation& a, double
     if (mission.robots[r].energy.enabled())
       os << ", \"recharges\": " << ra.recharges << ", \"recharge_s\": " << jsonNumber(ra.recharge_time)
          << ", \"energy_feasible\": " << (ra.energy_feasible ? "true" : "false");
+    if (mission.robots[r].data.enabled() && !mission.surface_points.empty())
+      os << ", \"broadcasts\": " << ra.broadcasts << ", \"broadcast_s\": " << jsonNumber(ra.broadcast_time);
     os << "}";
   }
   os << "], \"goal_region\": {";
@@ -649,7 +715,8 @@ std::string allocationToJson(const Mission& mission, const Allocation& a, double
      << ", \"estimated_makespan\": " << jsonNumber(a.makespan) << ", \"improvement\": {\"ran\": "
      << (a.improvement_ran ? "true" : "false") << ", \"iterations\": "
      << im.iterations << ", \"relocations\": " << im.relocations << ", \"swaps\": " << im.swaps
-     << ", \"reversals\": " << im.reversals << ", \"local_optimum\": " << (im.local_optimum ? "true" : "false")
+     << ", \"reversals\": " << im.reversals << ", \"kicks\": " << im.kicks
+     << ", \"kicks_improved\": " << im.kicks_improved << ", \"local_optimum\": " << (im.local_optimum ? "true" : "false")
      << ", \"budget_exhausted\": " << (im.budget_exhausted ? "true" : "false")
      << ", \"seconds\": " << jsonNumber(im.seconds) << "}";
   if (config)
@@ -657,7 +724,8 @@ std::string allocationToJson(const Mission& mission, const Allocation& a, double
        << ", \"regions\": " << d.centroids.size() << ", \"seed\": " << config->seed
        << ", \"improve\": " << (config->improve ? "true" : "false")
        << ", \"improve_time_budget_s\": " << jsonNumber(config->improve_time_budget_s)
-       << ", \"improve_max_iterations\": " << config->improve_max_iterations << "}";
+       << ", \"improve_max_iterations\": " << config->improve_max_iterations
+       << ", \"improve_kicks\": " << config->improve_kicks << "}";
   os << ", \"allocation_s\": " << jsonNumber(allocation_s) << "}";
   return os.str();
 }

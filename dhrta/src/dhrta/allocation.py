@@ -68,7 +68,8 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
                   travel_names: Optional[Sequence[str]] = None,
                   travel_distance: Optional[Sequence[Sequence[Optional[float]]]] = None,
                   gamma: float = 0.45, improve: bool = True, energy=None, data=None,
-                  improve_budget_s: Optional[float] = None):
+                  improve_budget_s: Optional[float] = None, data_model: bool = True,
+                  data_initial: Optional[Mapping[str, float]] = None):
     """The dhrta_allocate input for the goals of ``caps`` (dependent goals grouped
     into one allocation goal, named after its last member).
 
@@ -77,9 +78,12 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
     ``{"goal", "reason"}`` for goals that cannot be sent (no capable robot, no position).
     ``energy`` (a :class:`dhrta.capabilities.EnergyInfo`) adds the robots' battery
     model and the recharge points, which the core's makespan estimate counts.
-    ``data`` (a :class:`dhrta.capabilities.DataInfo`) adds to each goal's duration
-    its share of the detours a full data buffer forces (the core has no data
-    model): with ``U`` units of data over the ``n`` robots that record and mean
+    ``data`` (a :class:`dhrta.capabilities.DataInfo`) with ``data_model`` (the
+    default) gives the core the robots' buffers (capacity, ``data_initial``
+    units at the start), each goal's data units and the surface points (with
+    the emptying action's duration), so its estimate counts a broadcast detour
+    wherever a robot's route overflows its buffer.  Without ``data_model`` it
+    adds instead to each goal's duration its share of those detours: with ``U`` units of data over the ``n`` robots that record and mean
     capacity ``C``, a robot expects ``max(0, U/n/C - 1)`` offloads, each
     ``empty_duration + 2 * travel to the nearest emptying point`` (slowest capable
     robot), shared by its ``U/n`` units: 0 when the data fits in the buffers.
@@ -98,7 +102,7 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
     # expected offloads per robot: a robot's share of the data, U/n, over its
     # capacity, less the first buffer (it starts empty); 0 when the data fits
     per_unit = 0.0
-    if data is not None:
+    if data is not None and not data_model:
         users = [r for r in caps.robots
                  if any(data.usage.get(g.name) and r in g.robots for g in caps.goals)]
         total = sum(data.usage.get(g.name, 0.0) for g in caps.goals if g.robots)
@@ -156,9 +160,26 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
         if energy is not None and r in energy.robots:
             entry["energy"] = {k: float(v) for k, v in energy.robots[r].items()}
         robots.append(entry)
+    surf_points: List[dict] = []
+    if data is not None and data_model:
+        surf_points = [{"name": p, "waypoint": p, "duration": float(data.empty_duration)}
+                       for p in data.points if p in positions]
+        if surf_points:
+            usage = {name: sum(float(data.usage.get(m, 0.0)) for m in members)
+                     for name, members in groups.items()}
+            for gdict in goals:
+                if usage.get(gdict["name"], 0.0) > 0:
+                    gdict["data"] = usage[gdict["name"]]
+            for r in robots:
+                c = data.capacity.get(r["name"])
+                if c is not None and c > 0 and math.isfinite(c):
+                    r["data"] = {"capacity": float(c),
+                                 "initial": float(max(0.0, (data_initial or {}).get(r["name"], 0.0) or 0.0))}
     mission = {"robots": robots, "goals": goals,
                "waypoints": {n: [float(v) for v in p] for n, p in positions.items()},
                "settings": {"gamma": float(gamma), "improve": bool(improve)}}
+    if surf_points:
+        mission["surface_points"] = surf_points
     if improve_budget_s is not None:
         mission["settings"]["improve_time_budget_s"] = float(improve_budget_s)
     if energy is not None:

@@ -113,8 +113,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-energy", action="store_true",
                    help="do not give the allocation the battery model read from the domain")
     p.add_argument("--no-data", action="store_true",
-                   help="do not add to goal durations their share of the data-offload detours "
-                        "(the data-buffer model read from the domain)")
+                   help="do not give the allocation the data-buffer model read from the domain "
+                        "(buffer capacities, data per goal, surface points for the broadcast detours)")
     p.add_argument("--robot-type", help="the type of the robots (default: inferred)")
     p.add_argument("--capabilities", help="YAML overriding capabilities/durations per goal predicate")
     p.add_argument("--strategy", choices=("best", "sequenced", "whole"), default="best",
@@ -298,11 +298,14 @@ class Run:
         starts = caps.robot_start(prob)
         energy = None if args.no_energy else infer_energy(dom, prob, caps, dists)
         data = None if args.no_data else infer_data(dom, prob, caps)
+        fl = prob.fluents() if data is not None else {}
+        data_initial = {r: fl.get((data.function, r), 0.0) for r in caps.robots} if data is not None else None
         mission, groups, skipped = build_mission(caps, pos, starts, speeds,
                                                  names if matrix is not None else None, matrix,
                                                  gamma=args.gamma, improve=not args.no_improve,
                                                  energy=energy, data=data,
-                                                 improve_budget_s=args.improve_budget)
+                                                 improve_budget_s=args.improve_budget,
+                                                 data_initial=data_initial)
         binary = find_allocator(self.env)
         if binary is None:
             raise ToolError("dhrta_allocate is not built: run `make build` (or set DHRTA_ALLOCATE, "

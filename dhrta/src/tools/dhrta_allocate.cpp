@@ -16,7 +16,7 @@ namespace
 {
 const char* kUsage =
     "usage: dhrta_allocate --mission FILE [--gamma G] [--k K] [--seed S] [--no-improve]\n"
-    "                      [--improve-budget SECONDS] [--improve-iterations N]\n"
+    "                      [--improve-budget SECONDS] [--improve-iterations N] [--improve-kicks N]\n"
     "                      [--table] [--json] [--out OUT.json]\n"
     "\n"
     "Allocates the goals of a mission (YAML or JSON) to its robots with DHRTA\n"
@@ -31,6 +31,8 @@ const char* kUsage =
     "  --no-improve            skip the improvement phase\n"
     "  --improve-budget S      improvement wall-clock budget, s (default 0.05)\n"
     "  --improve-iterations N  cap on accepted improvement moves (default 1000)\n"
+    "  --improve-kicks N       iterated local search: stop after N kicks in a row without\n"
+    "                          improvement (default 60; 0 = descent only)\n"
     "  --table                 print a readable table (default when neither --json nor --out)\n"
     "  --json                  print the result as one JSON line, the last line of stdout\n"
     "  --out FILE              write the JSON result to FILE\n"
@@ -66,9 +68,9 @@ int main(int argc, char** argv)
 {
   std::string mission_path, out_path;
   bool table = false, json = false;
-  bool set_gamma = false, set_k = false, set_seed = false, no_improve = false, set_budget = false, set_iter = false;
+  bool set_gamma = false, set_k = false, set_seed = false, no_improve = false, set_budget = false, set_iter = false, set_kicks = false;
   double gamma = 0.0, budget = 0.0;
-  long k = 0, seed = 0, iterations = 0;
+  long k = 0, seed = 0, iterations = 0, kicks = 0;
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
@@ -124,6 +126,12 @@ int main(int argc, char** argv)
         return usageError("--improve-iterations needs an integer >= 0");
       set_iter = true;
     }
+    else if (a == "--improve-kicks")
+    {
+      if (!value(&v) || !parseLong(v, &kicks) || kicks < 0 || kicks > 100000000)
+        return usageError("--improve-kicks needs an integer >= 0");
+      set_kicks = true;
+    }
     else if (a == "--no-improve")
       no_improve = true;
     else if (a == "--table")
@@ -158,6 +166,8 @@ int main(int argc, char** argv)
     cfg.improve_time_budget_s = budget;
   if (set_iter)
     cfg.improve_max_iterations = static_cast<int>(iterations);
+  if (set_kicks)
+    cfg.improve_kicks = static_cast<int>(kicks);
 
   const dhrta::TravelTimeFn travel = dhrta::makeTravelTime(file);
   dhrta::Allocation alloc;

@@ -635,6 +635,80 @@ TEST(Energy, ImprovementNeverWorseWithRechargePoints)
   EXPECT_GT(fewer_or_faster, 5);
 }
 
+TEST(Energy, DetourIsNeverShorterThanTheTravelFunctionsLeg)
+{
+  // A travel function twice the straight line (obstacles): the recharge
+  // detour is scaled by the same tortuosity, so the energy-aware estimate is
+  // never below the plain one (the improvement phase's pre-filter relies on it).
+  Mission m;
+  m.robots = {robot("r", {"x"}, 0, 0)};
+  m.robots[0].energy.capacity = 50.0;
+  m.robots[0].energy.per_metre = 0.5;
+  m.goals = {goal("g0", 40, 0, "x", 0), goal("g1", 40, 30, "x", 0)};
+  m.recharge_points = {{"dock", {40, 0, 0}, 10.0}};  // at g0
+  const TravelTimeFn euclid = euclideanTravelTime(m);
+  const TravelTimeFn twice = [&](std::size_t r, const Location& a, const Location& b) { return 2.0 * euclid(r, a, b); };
+  const RouteEstimate e = estimateRoute(m, twice, 0, {0, 1});
+  ASSERT_TRUE(e.feasible);
+  EXPECT_EQ(e.recharges, 1);
+  EXPECT_GE(e.makespan, routeMakespan(m, twice, 0, {0, 1}));
+  // g0: 80 m by the function (40 energy, 10 left).  g1: 60 m by the function
+  // (30 m straight), more than is left: recharge at the dock (at g0, 4 s),
+  // then 30 m straight scaled by 2: 80 + 60 s of travel (unscaled: 80 + 30).
+  EXPECT_DOUBLE_EQ(e.travel, 80.0 + 60.0);
+  EXPECT_DOUBLE_EQ(e.makespan, 80.0 + 4.0 + 60.0);
+}
+
+TEST(Data, RouteEstimateCountsBroadcastDetours)
+{
+  // A buffer of one unit: the second goal's unit does not fit, so the robot
+  // detours via the surface point (2 x sqrt(800) m), broadcasts 5 s, goes on.
+  Mission m;
+  m.robots = {robot("r", {"x"}, 0, 0)};
+  m.robots[0].data.capacity = 1.0;
+  m.goals = {goal("g0", 40, 0, "x", 0), goal("g1", 80, 0, "x", 0)};
+  m.goals[0].data = m.goals[1].data = 1.0;
+  m.surface_points = {{"s", {60, 20, 0}, 5.0}};
+  const TravelTimeFn t = euclideanTravelTime(m);
+  RouteEstimate e = estimateRoute(m, t, 0, {0, 1});
+  EXPECT_TRUE(e.feasible);
+  EXPECT_EQ(e.broadcasts, 1);
+  EXPECT_DOUBLE_EQ(e.broadcast_time, 5.0);
+  EXPECT_NEAR(e.travel, 40.0 + 2.0 * std::sqrt(800.0), 1e-9);
+  EXPECT_NEAR(e.makespan, 40.0 + 2.0 * std::sqrt(800.0) + 5.0, 1e-9);
+  m.robots[0].data.capacity = 2.0;  // both fit: the plain estimate
+  e = estimateRoute(m, t, 0, {0, 1});
+  EXPECT_EQ(e.broadcasts, 0);
+  EXPECT_DOUBLE_EQ(e.makespan, routeMakespan(m, t, 0, {0, 1}));
+  m.robots[0].data.capacity = 1.0;
+  m.surface_points.clear();  // nowhere to broadcast: the data model is off
+  EXPECT_DOUBLE_EQ(estimateRoute(m, t, 0, {0, 1}).makespan, routeMakespan(m, t, 0, {0, 1}));
+}
+
+TEST(Improvement, IteratedLocalSearchIsDeterministicAndNoWorseThanTheDescent)
+{
+  int better = 0;
+  for (int trial = 0; trial < 12; ++trial)
+  {
+    Mission m = randomMission(20 + 5 * trial, 2 + trial % 4, 900 + trial);
+    AllocationConfig cfg;
+    cfg.improve_time_budget_s = 60.0;
+    cfg.improve_kicks = 0;
+    Allocation descent, ils1, ils2;
+    const TravelTimeFn t = euclideanTravelTime(m);
+    ASSERT_TRUE(allocate(m, cfg, t, &descent).ok);
+    cfg.improve_kicks = 30;
+    ASSERT_TRUE(allocate(m, cfg, t, &ils1).ok);
+    ASSERT_TRUE(allocate(m, cfg, t, &ils2).ok);
+    EXPECT_LE(ils1.makespan, descent.makespan + 1e-9) << "trial " << trial;
+    better += ils1.makespan < descent.makespan - 1e-9;
+    expectConsistent(m, ils1.robots, ils1.unallocated);
+    for (std::size_t r = 0; r < m.robots.size(); ++r)
+      EXPECT_EQ(ils1.robots[r].goals, ils2.robots[r].goals) << "not deterministic, trial " << trial;
+  }
+  EXPECT_GT(better, 3);
+}
+
 // ---------------------------------------------------------------- bad input
 
 namespace
