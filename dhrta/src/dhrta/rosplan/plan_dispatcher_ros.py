@@ -150,6 +150,7 @@ class PlanDispatcherNode:
                 rospy.logerr("dispatch_plan: %s", why)
                 return DispatchServiceResponse(success=False, goal_achieved=False, message=why)
             plan, self.fresh = self.plan, False
+        self.wait_for_executor()
         with self.lock:
             if self.core is not None and self.core.running():
                 self.old[self.core.plan_id] = self.core
@@ -173,6 +174,20 @@ class PlanDispatcherNode:
         res = core.result
         (rospy.loginfo if res.success else rospy.logerr)("plan %d: %s", core.plan_id, res.message)
         return DispatchServiceResponse(success=res.success, goal_achieved=res.goal_achieved, message=res.message)
+
+    def wait_for_executor(self, timeout: float = 5.0) -> None:
+        """Just after start-up the executor may not have connected to
+        ``~action_dispatch`` yet, and a dispatch published then is lost (the
+        action would never run): wait (wall ``timeout`` s at most) for a
+        subscriber named ``*action_executor``."""
+        import time
+        end = time.monotonic() + timeout
+        while time.monotonic() < end and not rospy.is_shutdown():
+            conns = getattr(self.pub.impl, "connections", [])
+            if any(str(getattr(c, "endpoint_id", "")).endswith("action_executor") for c in conns):
+                return
+            time.sleep(0.05)
+        rospy.logwarn("no action executor subscribed to %s yet; dispatching anyway", self.pub.resolved_name)
 
     def on_cancel(self, _req):
         with self.lock:
