@@ -206,3 +206,24 @@ def test_bad_arguments(tmp_path):
     for argv in (["--replan-success", "1.5"], ["--modes", "both"], ["--sets", "0"], ["--window", "0.8", "0.2"]):
         code, _, err, runner = run_main(["--out", str(tmp_path / "x")] + argv)
         assert code == 2 and runner.calls == [], argv
+
+
+def test_interrupted_run_keeps_what_it_had_and_resume_finishes(tmp_path):
+    d = str(tmp_path / "exp")
+
+    class Interrupting(FakeRunner):
+        def __call__(self, mission, out, speed_factor, timeout_s):
+            if len(self.calls) == 2:
+                raise KeyboardInterrupt("as SIGINT would")
+            return super().__call__(mission, out, speed_factor, timeout_s)
+
+    out, err = io.StringIO(), io.StringIO()
+    code = ef.main(["--out", d, "--sets", "2", "--jobs", "1"], runner=Interrupting(), stdout=out, stderr=err)
+    assert code == 130 and "interrupted" in err.getvalue()
+    summ = json.loads(out.getvalue().strip().splitlines()[-1])
+    assert summ["missions"] == 2 and summ["complete_experiment"] is False
+    assert len(json.load(open(os.path.join(d, "runs.json")))["runs"]) == 2
+    assert len(list(csv.DictReader(open(os.path.join(d, "results.csv"))))) == 2
+    code, out2, _, rest = run_main(["--out", d, "--sets", "2", "--jobs", "1", "--resume"])
+    assert code == 0 and rest.calls == ["set02-decentralised-r0.yaml", "set02-centralised-r0.yaml"]
+    assert json.loads(out2.strip().splitlines()[-1])["complete_experiment"] is True
