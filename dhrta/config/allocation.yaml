@@ -16,7 +16,7 @@ kmeans_max_iterations: 100
 # estimated mission makespan, never raises it.
 improve: true
 # Wall-clock budget of the improvement phase, s.  >= 0.
-improve_time_budget_s: 0.05
+improve_time_budget_s: 0.5
 # Cap on accepted improvement moves (the phase also stops at a local optimum),
 # so the result does not depend on machine speed.  >= 0.
 improve_max_iterations: 1000

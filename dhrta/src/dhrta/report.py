@@ -180,7 +180,8 @@ def summary_lines(data: dict) -> List[str]:
     tm = data.get("timing", {})
     lines = ["mission %s: %d/%d goals achieved%s, makespan %.1f s (sim), distance %.0f m, energy used %.1f"
              % (data["mission"], t["achieved"], t["goals"],
-                "" if t["achieved"] == t["goals"] else " (%d failed, %d unallocated)" % (t["failed"], t["unallocated"]),
+                "" if t["achieved"] == t["goals"] else " (%d failed, %d unallocated, %d unachievable)"
+                % (t["failed"], t["unallocated"], t.get("unachievable", 0)),
                 t["makespan"], t["distance"], t["energy_used"])]
     if t.get("plan_makespan"):
         lines[0] += " (planned %.1f s)" % t["plan_makespan"]
