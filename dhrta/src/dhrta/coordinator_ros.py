@@ -581,9 +581,10 @@ class MissionCoordinatorNode:
 
     def schedule_failures(self) -> None:
         tr = self.tracker
-        span = max([max([a["start"] + a["duration"] for a in r.plan], default=0.0) for r in tr.robots.values()],
-                   default=0.0)
-        self.schedule = failure_schedule(self.mission.failures, [v.name for v in self.mission.vehicles], span)
+        ends = {n: max([a["start"] + a["duration"] for a in r.plan], default=0.0) for n, r in tr.robots.items()}
+        span = max(ends.values(), default=0.0)
+        # random action failures hit only robots whose plan runs at that time (dhrta.failures.failure_schedule)
+        self.schedule = failure_schedule(self.mission.failures, [v.name for v in self.mission.vehicles], span, ends)
         if not self.schedule:
             return
         tr.allocation["failure_schedule"] = [{"at": round(f.at, 3), "kind": f.kind, "robot": f.robot}

@@ -1,6 +1,6 @@
 """``experiment_failures``: Experiment 3 of Carreno et al. (ICAPS 2020), Figure 7 (no rospy).
 
-    rosrun dhrta experiment_failures [--sets 12] [--runs N] [--seed S] [--replan-success 0.2]
+    rosrun dhrta experiment_failures [--sets 12] [--runs N] [--seed S] [--replan-success 0.2] [--replan-attempts 1]
                                      [--speed-factor F] [--jobs J] --out DIR [--resume]
 
 Goals achieved when task execution fails at random times and a replanning
@@ -17,8 +17,14 @@ plan for the whole fleet; any failure replans everything).
    ``failures:`` (``--failures`` action failures at uniform random times within
    ``--window`` of the planned makespan, seeded per (set, run) and the same for
    both modes, so the two modes meet the same failures; ``planner:
-   {replan_success}``; ``central_node: {failure_probability}``), the schema of
-   ``pddl/missions/README.md``;
+   {replan_success, attempts}`` with ``--replan-attempts`` (default 1: the
+   paper's "a replanning attempt succeeds with probability 0.2" read as one
+   attempt per failure; the coordinator's own default is 3);
+   ``central_node: {failure_probability}``), the schema of
+   ``pddl/missions/README.md``.  The coordinator draws the robot a random
+   action failure hits among the robots whose plan still runs at that time
+   (``dhrta.failures.failure_schedule``), so the failure is never wasted on an
+   idle robot;
 3. runs each one as a real headless mission through ``run_mission`` (its own
    roscore; at most ``--jobs`` at a time) and reads goals achieved from its
    ``report.json``; a run that crashes or times out is recorded as such (goals
@@ -67,7 +73,7 @@ DEFAULT_BASE = os.path.join(REPO, "pddl", "missions", "default.yaml")
 
 #: keys of the configuration that must match for ``--resume`` to keep earlier runs
 CONFIG_KEYS = ("base_mission", "sets", "seed", "min_goals", "max_goals", "failures", "window",
-               "replan_success", "central_failure", "speed_factor", "modes")
+               "replan_success", "replan_attempts", "central_failure", "speed_factor", "modes")
 
 
 # -- goal sets -----------------------------------------------------------------------------
@@ -168,14 +174,15 @@ def run_seed(seed: int, index: int, run: int) -> int:
 
 
 def run_mission_text(set_path: str, mode: str, failure_seed: int, failures: int, window: Tuple[float, float],
-                     replan_success: float, central_failure: float) -> str:
-    """The set's mission with ``coordination`` and ``failures`` (pddl/missions/README.md)."""
+                     replan_success: float, central_failure: float, replan_attempts: int = 1) -> str:
+    """The set's mission with ``coordination`` and ``failures`` (pddl/missions/README.md);
+    ``replan_attempts``: replanning attempts per failure (``planner: {attempts}``)."""
     with open(set_path, encoding="utf-8") as fh:
         doc = yaml.safe_load(fh)
     doc["coordination"] = mode
     doc["failures"] = {"seed": int(failure_seed),
                        "actions": {"count": int(failures), "window": [float(window[0]), float(window[1])]},
-                       "planner": {"replan_success": float(replan_success)},
+                       "planner": {"replan_success": float(replan_success), "attempts": int(replan_attempts)},
                        "central_node": {"failure_probability": float(central_failure)}}
     return yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=120)
 
@@ -406,6 +413,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=1, help="seed of the goal sets and the failures (default 1)")
     p.add_argument("--replan-success", type=float, default=0.2,
                    help="P(a replanning attempt succeeds) (default 0.2, the paper; 1.0: real replanning always)")
+    p.add_argument("--replan-attempts", type=int, default=1,
+                   help="replanning attempts per failure, written as planner: {attempts} (default 1: the paper's "
+                        "reading, one attempt that succeeds with --replan-success; the coordinator's default is 3)")
     p.add_argument("--central-failure", type=float, default=0.0,
                    help="centralised only: P(the central planning node fails) per (re)planning (default 0)")
     p.add_argument("--failures", type=int, default=1, help="action failures per run (default 1)")
@@ -427,7 +437,8 @@ def _config(args) -> dict:
     return {"base_mission": os.path.relpath(os.path.abspath(args.base_mission), REPO), "sets": args.sets,
             "seed": args.seed, "min_goals": args.min_goals, "max_goals": args.max_goals,
             "failures": args.failures, "window": [float(x) for x in args.window],
-            "replan_success": args.replan_success, "central_failure": args.central_failure,
+            "replan_success": args.replan_success, "replan_attempts": args.replan_attempts,
+            "central_failure": args.central_failure,
             "speed_factor": args.speed_factor, "modes": list(args.modes)}
 
 
@@ -453,6 +464,7 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_mission_subp
     args.modes = [m.strip() for m in args.modes.split(",") if m.strip()]
     bad = [m for m in args.modes if m not in MODES]
     if (bad or not args.modes or args.sets < 1 or args.runs < 1 or args.jobs < 1 or args.failures < 0
+            or args.replan_attempts < 1
             or not 0.0 <= args.replan_success <= 1.0 or not 0.0 <= args.central_failure <= 1.0
             or not 0.0 <= args.window[0] <= args.window[1] <= 1.0 or args.speed_factor <= 0
             or not 1 <= args.min_goals <= args.max_goals or args.run_timeout <= 0):
@@ -484,9 +496,11 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_mission_subp
     totals = [len(load_mission(p).goals) for p in set_paths]
     todo = pending_runs(args.sets, args.runs, args.modes, done)
     stdout.write("experiment_failures: %d sets (%s goals), %d run(s) x %d mode(s): %d mission(s) to run, "
-                 "%d kept; replan success %g, %d failure(s) per run, speed factor %g, %d job(s); out %s\n"
+                 "%d kept; replan success %g x %d attempt(s), %d failure(s) per run, speed factor %g, %d job(s); "
+                 "out %s\n"
                  % (args.sets, "-".join(str(x) for x in (min(totals), max(totals))), args.runs, len(args.modes),
-                    len(todo), len(done), args.replan_success, args.failures, args.speed_factor, args.jobs, out))
+                    len(todo), len(done), args.replan_success, args.replan_attempts, args.failures, args.speed_factor,
+                    args.jobs, out))
     stdout.flush()
     lock = threading.Lock()
     t0 = time.monotonic()
@@ -508,7 +522,7 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_mission_subp
         name = "%s-%s-r%d" % (set_name(i), mode, r)
         mpath = os.path.join(out, "missions", name + ".yaml")
         atomic_write(mpath, run_mission_text(set_paths[i], mode, seed, args.failures, tuple(args.window),
-                                             args.replan_success, args.central_failure))
+                                             args.replan_success, args.central_failure, args.replan_attempts))
         rdir = os.path.join(out, "runs", name)
         try:
             code, wall, msg = runner(mpath, rdir, args.speed_factor, args.run_timeout)
@@ -554,10 +568,12 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_mission_subp
     rows = aggregate(records)
     if rows:
         plot_figure7(rows, os.path.join(out, "figure7.png"),
-                     "Goals achieved, %d action failure(s) per run at random times, replan success %g "
-                     "(%d run(s) per set)" % (args.failures, args.replan_success, args.runs))
+                     "Goals achieved, %d action failure(s) per run at random times, replan success %g x %d "
+                     "attempt(s) (%d run(s) per set)" % (args.failures, args.replan_success, args.replan_attempts,
+                                                         args.runs))
     summ = summary(records, args.sets, args.runs)
     summ["replan_success"] = args.replan_success
+    summ["replan_attempts"] = args.replan_attempts
     summ["wall_s"] = round(wall_before + time.monotonic() - t0, 1)
     summ["complete_experiment"] = not interrupted and len(records) == args.sets * args.runs * len(args.modes)
     stdout.write("results: %s\n" % os.path.join(out, "results.csv"))

@@ -45,10 +45,20 @@ class ScheduledFailure:
     robot: str = ""
 
 
-def failure_schedule(failures: Failures, robots: Sequence[str], planned_makespan: float) -> List[ScheduledFailure]:
+def failure_schedule(failures: Failures, robots: Sequence[str], planned_makespan: float,
+                     plan_ends: Optional[Mapping[str, float]] = None) -> List[ScheduledFailure]:
     """The failures of ``failures`` at mission times, sorted; a robot left
     unnamed and the random action failures are drawn with ``failures.seed``
-    (same seed, same schedule)."""
+    (same seed, same schedule).
+
+    ``plan_ends``: robot -> planned end (mission time) of its current plan; a
+    robot missing or at 0 has no plan.  When given, a random action failure
+    (``actions: {count, window, robots}``) at time t picks its robot, sorted by
+    name, among the pool's robots whose plan is still running at t (planned
+    end > t); when none is, among those with a plan; when none has one, the
+    whole pool.  The pool is ``robots:`` of the section, else ``robots``.
+    Without ``plan_ends`` the draw is over the whole pool (a failure may then
+    hit an idle robot, which the coordinator ignores)."""
     rng = random.Random(failures.seed)
     robots = list(robots)
     out: List[ScheduledFailure] = []
@@ -66,9 +76,21 @@ def failure_schedule(failures: Failures, robots: Sequence[str], planned_makespan
         if not pool:
             break
         t = rng.uniform(ra.window[0], ra.window[1]) * span
-        out.append(ScheduledFailure(t, ACTION, rng.choice(pool)))
+        out.append(ScheduledFailure(t, ACTION, rng.choice(_busy(pool, plan_ends, t))))
     out.sort()
     return out
+
+
+def _busy(pool: Sequence[str], plan_ends: Optional[Mapping[str, float]], t: float) -> List[str]:
+    """The robots of ``pool`` a failure at ``t`` can hit (see :func:`failure_schedule`)."""
+    if plan_ends is None:
+        return list(pool)
+    ends = {r: float(plan_ends.get(r) or 0.0) for r in pool}
+    running = sorted(r for r in pool if ends[r] > t)
+    if running:
+        return running
+    with_plan = sorted(r for r in pool if ends[r] > 0.0)
+    return with_plan or sorted(pool)
 
 
 class Dice:

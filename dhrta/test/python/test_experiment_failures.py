@@ -59,6 +59,7 @@ def test_run_mission_adds_coordination_and_failures(tmp_path):
         assert m.failures.random_actions.count == 2 and m.failures.random_actions.window == (0.3, 0.7)
         assert m.failures.replan_success == pytest.approx(0.2)
         assert m.failures.central_failure_probability == pytest.approx(0.1)
+        assert m.failures.replan_attempts == 1       # the default: one attempt per failure (the paper's reading)
         assert [g.atom for g in m.goals] == [g.atom for g in load_mission(p).goals]
 
 
@@ -202,8 +203,24 @@ def test_resume_runs_only_what_is_missing_and_refuses_other_settings(tmp_path):
     assert code == 2 and "other settings" in err and none.calls == []
 
 
+def test_missions_get_one_replan_attempt_by_default_and_the_flag_sets_it(tmp_path):
+    for argv, want in (([], 1), (["--replan-attempts", "3"], 3)):
+        d = str(tmp_path / ("exp%d" % want))
+        code, out, err, _ = run_main(["--out", d, "--sets", "1", "--runs", "1"] + argv)
+        assert code == 0, err
+        for mode in ef.MODES:
+            m = load_mission(os.path.join(d, "missions", "set01-%s-r0.yaml" % mode))
+            assert m.failures.replan_attempts == want
+        assert json.loads(out.strip().splitlines()[-1])["replan_attempts"] == want
+        assert json.load(open(os.path.join(d, "runs.json")))["config"]["replan_attempts"] == want
+    # a different number of attempts is another experiment: --resume refuses it
+    code, _, err, none = run_main(["--out", str(tmp_path / "exp1"), "--sets", "1", "--runs", "1", "--resume",
+                                   "--replan-attempts", "2"])
+    assert code == 2 and "other settings" in err and none.calls == []
+
+
 def test_bad_arguments(tmp_path):
-    for argv in (["--replan-success", "1.5"], ["--modes", "both"], ["--sets", "0"], ["--window", "0.8", "0.2"]):
+    for argv in (["--replan-attempts", "0"], ["--replan-success", "1.5"], ["--modes", "both"], ["--sets", "0"], ["--window", "0.8", "0.2"]):
         code, _, err, runner = run_main(["--out", str(tmp_path / "x")] + argv)
         assert code == 2 and runner.calls == [], argv
 

@@ -93,6 +93,34 @@ failures:
     assert failure_schedule(f, ["auv1", "auv2", "auv3"], 1000.0) != a
 
 
+def test_random_action_failure_hits_only_a_robot_whose_plan_runs_then():
+    text = _small_text() + """
+failures:
+  seed: 3
+  actions: {count: 40, window: [0.2, 0.8]}
+"""
+    f = parse_mission(text).failures
+    robots = ["auv1", "auv2", "auv3"]
+    # auv1 has no plan, auv2's plan ends at 500 s, auv3's at 1000 s (the makespan)
+    ends = {"auv1": 0.0, "auv2": 500.0, "auv3": 1000.0}
+    a = failure_schedule(f, robots, 1000.0, ends)
+    assert a == failure_schedule(f, robots, 1000.0, dict(ends))       # seeded
+    assert len(a) == 40 and all(x.kind == "action" for x in a)
+    for x in a:
+        assert x.robot != "auv1"                                        # idle: never hit
+        assert x.robot == "auv3" or x.at < 500.0                        # auv2 only while its plan runs
+    assert {x.robot for x in a} == {"auv2", "auv3"}
+    # without the plans (the old draw), idle robots are hit too
+    assert "auv1" in {x.robot for x in failure_schedule(f, robots, 1000.0)}
+    # nobody's plan runs at that time: a robot with a plan; no plans at all: anyone of the pool
+    late = {"auv1": 0.0, "auv2": 100.0, "auv3": 0.0}
+    assert {x.robot for x in failure_schedule(f, robots, 1000.0, late)} == {"auv2"}
+    assert {x.robot for x in failure_schedule(f, robots, 1000.0, {})} == set(robots)
+    # an explicit robots: list is still the pool
+    f.random_actions.robots = ["auv1", "auv2"]
+    assert {x.robot for x in failure_schedule(f, robots, 1000.0, ends)} == {"auv2"}
+
+
 def test_dice_is_seeded():
     d1, d2 = Dice(3, 0.5, 0.3), Dice(3, 0.5, 0.3)
     s1 = [d1.replan_succeeds() for _ in range(50)]
