@@ -16,13 +16,12 @@ lost; the failure events): :func:`dhrta.failures.resume_state` reads it back.
 """
 from __future__ import annotations
 
-import json
 import os
-import tempfile
 import threading
 from dataclasses import dataclass, field
 from typing import Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
+from .fsutil import atomic_write_json  # noqa: F401  (re-exported for report and tests)
 from .mission import Mission
 
 #: domain action -> goal predicate it achieves (its ``?poi`` argument)
@@ -40,28 +39,6 @@ FINAL = (ACHIEVED_S, FAILED_S, UNALLOCATED, UNACHIEVABLE)
 
 REPORT_KEYS = ("mission", "mission_file", "complete", "goals", "robots", "totals", "timing",
                "allocation", "unreachable", "world", "traces")
-
-
-def atomic_write_json(path: str, data) -> None:
-    """Write ``data`` as JSON to ``path`` atomically (temp file in the same
-    directory, fsync, rename): a reader sees the old or the new file, never a torn one."""
-    d = os.path.dirname(os.path.abspath(path))
-    os.makedirs(d, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=".tmp", dir=d)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            json.dump(data, f, indent=1, sort_keys=True)
-            f.write("\n")
-            f.flush()
-            os.fsync(f.fileno())
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
 
 
 @dataclass

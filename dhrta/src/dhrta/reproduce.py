@@ -46,6 +46,7 @@ import sys
 import time
 from typing import Callable, Dict, List, Optional, Sequence
 
+from .fsutil import atomic_write
 from .plan_bench import _default_validator, evaluate_run, find_problems, run_plan_tool
 from .planning.plan import PlanParseError, parse_plan
 
@@ -90,14 +91,6 @@ Runner = Callable[[str, str, Optional[str], str, str, float, str], dict]
 
 # ---------------------------------------------------------------------------
 # small helpers
-
-
-def atomic_write(path: str, data, binary: bool = False) -> None:
-    """Write to ``path.tmp`` then rename (a reader never sees half a file)."""
-    tmp = path + ".tmp"
-    with open(tmp, "wb" if binary else "w", **({} if binary else {"encoding": "utf-8"})) as fh:
-        fh.write(data)
-    os.replace(tmp, path)
 
 
 def _num(x) -> Optional[float]:
