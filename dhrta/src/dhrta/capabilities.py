@@ -39,8 +39,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Dict, Iterable, List, Optional, Sequence, Set, Tuple
 
-from .pddl.model import (COMPARATORS, TIME_SPECS, Action, Domain, Problem, atoms_in,
-                         conjuncts, effect_literals, is_number, is_var, strip_time,
+from .pddl.model import (ARITHMETIC, COMPARATORS, TIME_SPECS, Action, Domain, Problem, atoms_in,
+                         arithmetic, conjuncts, effect_literals, is_number, is_var, strip_time,
                          substitute)
 
 Tree = object  # str | tuple of Tree (see dhrta.pddl.model)
@@ -371,25 +371,14 @@ class Analyzer:
     def number(self, e, b: Dict[str, str], static_only: bool = False) -> Optional[float]:
         if isinstance(e, tuple):
             h = e[0]
-            if h in ("+", "-", "*", "/"):
+            if h in ARITHMETIC:
                 vals = [self.number(x, b, static_only) for x in e[1:]]
                 if any(v is None for v in vals):
                     return None
-                if h == "+":
-                    return sum(vals)
-                if h == "-":
-                    return -vals[0] if len(vals) == 1 else vals[0] - sum(vals[1:])
-                if h == "*":
-                    out = 1.0
-                    for v in vals:
-                        out *= v
-                    return out
-                out = vals[0]
-                for v in vals[1:]:
-                    if v == 0:
-                        return None
-                    out /= v
-                return out
+                try:
+                    return arithmetic(h, vals)
+                except ZeroDivisionError:
+                    return None  # unknown, like an undefined fluent
             if static_only and h not in self.world.static_funcs:
                 return None
             key = tuple(b.get(t, t) for t in e)

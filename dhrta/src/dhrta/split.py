@@ -17,7 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Dict, Iterable, List, Optional, Sequence, Set, Tuple
 
-from .pddl.model import Domain, Problem, check_name, symbols_in
+from .pddl.model import ARITHMETIC, Domain, Problem, arithmetic, check_name, symbols_in
 
 
 def owners(problem: Problem, robots: Iterable[str]) -> Dict[str, str]:
@@ -132,21 +132,8 @@ def simulate(domain: Domain, problem: Problem, actions, until: Optional[float] =
     def num(e, b):
         if isinstance(e, tuple):
             h = e[0]
-            if h in ("+", "-", "*", "/"):
-                v = [num(x, b) for x in e[1:]]
-                if h == "+":
-                    return sum(v)
-                if h == "-":
-                    return -v[0] if len(v) == 1 else v[0] - sum(v[1:])
-                if h == "*":
-                    out = 1.0
-                    for x in v:
-                        out *= x
-                    return out
-                out = v[0]
-                for x in v[1:]:
-                    out /= x
-                return out
+            if h in ARITHMETIC:
+                return arithmetic(h, [num(x, b) for x in e[1:]])
             key = tuple(b.get(x, x) for x in e)
             if key not in fluents:
                 raise ValueError(f"undefined function value ({' '.join(key)})")

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
-from typing import Dict, Iterator, List, Optional, Tuple
+from typing import Dict, Iterator, List, Optional, Sequence, Tuple
 
 Tree = object  # str | tuple of Tree
 
@@ -31,6 +31,33 @@ def check_name(name: str, what: str = "name") -> str:
         raise ValueError(f"{what} {name!r} is not a valid PDDL identifier "
                          "(a letter followed by letters, digits, '-' or '_')")
     return low
+
+
+ARITHMETIC = ("+", "-", "*", "/")
+
+
+def arithmetic(op: str, values: Sequence[float]) -> float:
+    """The value of the PDDL arithmetic expression ``(op v1 v2 ...)``: ``+`` and ``*``
+    fold, ``-`` is unary minus or left-to-right subtraction, ``/`` divides left to
+    right.  Raises ZeroDivisionError on a division by zero (callers decide what that
+    means: an error, or an unknown value)."""
+    if op == "+":
+        return sum(values)
+    if op == "-":
+        return -values[0] if len(values) == 1 else values[0] - sum(values[1:])
+    if op == "*":
+        out = 1.0
+        for v in values:
+            out *= v
+        return out
+    if op == "/":
+        out = values[0]
+        for v in values[1:]:
+            if v == 0:
+                raise ZeroDivisionError("division by zero")
+            out /= v
+        return out
+    raise ValueError(f"not an arithmetic operator: {op!r}")
 
 
 def is_number(s) -> bool:

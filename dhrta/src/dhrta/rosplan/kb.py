@@ -25,7 +25,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence, Tuple
 
-from ..pddl.model import Domain, Problem, is_number, is_valid_name
+from ..pddl.model import ARITHMETIC, Domain, Problem, arithmetic, is_number, is_valid_name
 
 # KnowledgeItem.knowledge_type
 INSTANCE, FACT, FUNCTION, EXPRESSION, INEQUALITY = 0, 1, 2, 3, 4
@@ -499,23 +499,11 @@ def _typed_vars(items) -> List[Tuple[str, str]]:
 def _eval(e, b: Dict[str, str], view: StateView) -> float:
     if isinstance(e, tuple):
         h = e[0]
-        if h in ("+", "-", "*", "/"):
-            v = [_eval(x, b, view) for x in e[1:]]
-            if h == "+":
-                return sum(v)
-            if h == "-":
-                return -v[0] if len(v) == 1 else v[0] - sum(v[1:])
-            if h == "*":
-                out = 1.0
-                for x in v:
-                    out *= x
-                return out
-            out = v[0]
-            for x in v[1:]:
-                if x == 0:
-                    raise KnowledgeError(f"division by zero in {atom_text(e)}")
-                out /= x
-            return out
+        if h in ARITHMETIC:
+            try:
+                return arithmetic(h, [_eval(x, b, view) for x in e[1:]])
+            except ZeroDivisionError:
+                raise KnowledgeError(f"division by zero in {atom_text(e)}") from None
         return view.value(tuple(b.get(x, x) for x in e))
     s = b.get(e, e)
     if is_number(s):
