@@ -19,44 +19,26 @@
 namespace auv_sim
 {
 
-const Waypoint* Mission::findWaypoint(const std::string& name) const
+namespace
 {
-  for (const auto& w : waypoints)
-    if (w.name == name)
-      return &w;
+/// The element of `items` whose `name` is `name`, or nullptr.
+template <typename T>
+const T* findByName(const std::vector<T>& items, const std::string& name)
+{
+  for (const auto& item : items)
+    if (item.name == name)
+      return &item;
   return nullptr;
 }
+}  // namespace
 
-const VehicleSpec* Mission::findVehicle(const std::string& name) const
-{
-  for (const auto& v : vehicles)
-    if (v.name == name)
-      return &v;
-  return nullptr;
-}
-
-const Structure* Mission::findStructure(const std::string& name) const
-{
-  for (const auto& s : structures)
-    if (s.name == name)
-      return &s;
-  return nullptr;
-}
-
-const Dock* Mission::findDock(const std::string& name) const
-{
-  for (const auto& d : docks)
-    if (d.name == name)
-      return &d;
-  return nullptr;
-}
-
+const Waypoint* Mission::findWaypoint(const std::string& name) const { return findByName(waypoints, name); }
+const VehicleSpec* Mission::findVehicle(const std::string& name) const { return findByName(vehicles, name); }
+const Structure* Mission::findStructure(const std::string& name) const { return findByName(structures, name); }
+const Dock* Mission::findDock(const std::string& name) const { return findByName(docks, name); }
 const SurfacePoint* Mission::findSurfacePoint(const std::string& name) const
 {
-  for (const auto& s : surface_points)
-    if (s.name == name)
-      return &s;
-  return nullptr;
+  return findByName(surface_points, name);
 }
 
 bool isPddlIdentifier(const std::string& name)
