@@ -433,7 +433,6 @@ class MissionCoordinatorNode:
 
     def dispatch_robot(self, robot: str, replan_first: bool = False) -> None:
         import rospy
-        from dhrta_msgs.srv import DispatchService
         tr = self.tracker
         attempts = 0
         ok, msg = False, ""
@@ -458,17 +457,7 @@ class MissionCoordinatorNode:
                     attempts += 1
                     replan_first = True
                     continue
-            with self.flock:
-                self.dispatching[robot] = True
-                self.replan_wanted.pop(robot, None)
-            try:
-                res = self.call(self.ns(robot) + "/plan_dispatcher/dispatch_plan", DispatchService)
-                ok, msg = bool(res.success), res.message
-            except (rospy.ROSException, rospy.ServiceException) as exc:
-                ok, msg = False, str(exc)
-            with self.flock:
-                self.dispatching[robot] = False
-                wanted = self.replan_wanted.pop(robot, None)
+            ok, msg, wanted = self.dispatch(robot)
             if self.is_lost(robot, msg):
                 self.handle_lost(robot, msg)
                 self.finish_robot(robot, False, msg, lost=True)
@@ -838,11 +827,14 @@ class MissionCoordinatorNode:
         for g in tr.open_goals():
             tr.goal_failed(g, tr.goals[g].robot, why)
 
-    def central_dispatch(self, robot: str) -> None:
+    def dispatch(self, robot: str):
+        """Run the robot's plan through its dispatcher (blocks until it ends):
+        (ok, message, the replanning reason a reallocation asked for meanwhile or None)."""
         import rospy
         from dhrta_msgs.srv import DispatchService
         with self.flock:
             self.dispatching[robot] = True
+            self.replan_wanted.pop(robot, None)
         try:
             res = self.call(self.ns(robot) + "/plan_dispatcher/dispatch_plan", DispatchService)
             ok, msg = bool(res.success), res.message
@@ -850,6 +842,11 @@ class MissionCoordinatorNode:
             ok, msg = False, str(exc)
         with self.flock:
             self.dispatching[robot] = False
+            wanted = self.replan_wanted.pop(robot, None)
+        return ok, msg, wanted
+
+    def central_dispatch(self, robot: str) -> None:
+        ok, msg, _ = self.dispatch(robot)
         self.achieved_in_kb(robot)
         if not ok:
             self.is_lost(robot, msg)
