@@ -568,8 +568,8 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_mission_subp
     rows = aggregate(records)
     if rows:
         plot_figure7(rows, os.path.join(out, "figure7.png"),
-                     "Goals achieved, %d action failure(s) per run at random times, replan success %g x %d "
-                     "attempt(s) (%d run(s) per set)" % (args.failures, args.replan_success, args.replan_attempts,
+                     "Goals achieved, %d action failure(s) per run at random times\n"
+                     "replan success %g x %d attempt(s), %d run(s) per set" % (args.failures, args.replan_success, args.replan_attempts,
                                                          args.runs))
     summ = summary(records, args.sets, args.runs)
     summ["replan_success"] = args.replan_success
