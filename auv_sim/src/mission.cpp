@@ -335,6 +335,12 @@ Mission parseMission(const std::string& yaml_text, const std::string& source)
   }
 
   // Docks and surface points reference waypoints.
+  const auto waypointRef = [&](const YAML::Node& n, const std::string& f) {
+    const std::string w = p.getString(n, "waypoint", f + ".waypoint");
+    if (!m.findWaypoint(w))
+      p.fail(n["waypoint"], f + ".waypoint", "unknown waypoint '" + w + "'");
+    return w;
+  };
   {
     const YAML::Node seq = p.sequence(root, "docks", false);
     for (std::size_t i = 0; i < seq.size(); ++i)
@@ -344,9 +350,7 @@ Mission parseMission(const std::string& yaml_text, const std::string& source)
       p.requireMap(n, f);
       Dock d;
       d.name = p.getName(n, f, names, "point");
-      d.waypoint = p.getString(n, "waypoint", f + ".waypoint");
-      if (!m.findWaypoint(d.waypoint))
-        p.fail(n["waypoint"], f + ".waypoint", "unknown waypoint '" + d.waypoint + "'");
+      d.waypoint = waypointRef(n, f);
       d.rate = p.optional(n, "rate", f + ".rate", d.rate);
       p.positive(n, "rate", f + ".rate", d.rate);
       m.docks.push_back(d);
@@ -361,9 +365,7 @@ Mission parseMission(const std::string& yaml_text, const std::string& source)
       p.requireMap(n, f);
       SurfacePoint s;
       s.name = p.getName(n, f, names, "point");
-      s.waypoint = p.getString(n, "waypoint", f + ".waypoint");
-      if (!m.findWaypoint(s.waypoint))
-        p.fail(n["waypoint"], f + ".waypoint", "unknown waypoint '" + s.waypoint + "'");
+      s.waypoint = waypointRef(n, f);
       m.surface_points.push_back(s);
     }
   }
