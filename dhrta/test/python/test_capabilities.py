@@ -3,7 +3,7 @@ import os
 
 import pytest
 
-from dhrta.capabilities import CapabilityError, infer_capabilities, robot_speeds
+from dhrta.alloc.capabilities import CapabilityError, infer_capabilities, robot_speeds
 from dhrta.pddl import read_domain, read_problem
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -108,7 +108,7 @@ def test_robot_type_override_and_yaml_overrides():
 
 
 def test_battery_and_data_models_read_from_our_domain():
-    from dhrta.capabilities import infer_data, infer_energy
+    from dhrta.alloc.capabilities import infer_data, infer_energy
     d, p = _ours()
     caps = infer_capabilities(d, p)
     dists = {(k[1], k[2]): v for k, v in p.fluents().items() if k[0] == "distance"}
@@ -126,7 +126,7 @@ def test_battery_and_data_models_read_from_our_domain():
 
 
 def test_no_battery_or_data_model_in_other_styles():
-    from dhrta.capabilities import infer_data, infer_energy
+    from dhrta.alloc.capabilities import infer_data, infer_energy
     d, p = _load(os.path.join(DATA, "survey_domain.pddl"), os.path.join(DATA, "survey_problem.pddl"))
     caps = infer_capabilities(d, p)
     dists = {(k[1], k[2]): v for k, v in p.fluents().items() if k[0] == "dist"}

@@ -1,4 +1,4 @@
-"""Coordinator core (dhrta.coordinator): goal tracking from dispatches and
+"""Coordinator core (dhrta.coordinator.tracker): goal tracking from dispatches and
 feedback, progress lines with an injected clock, the goal status file; and the
 mission -> PDDL problems (kairos check, kairos-fast solves a small one)."""
 import json
@@ -9,9 +9,9 @@ import sys
 
 import pytest
 
-from dhrta.coordinator import ACHIEVED, ENABLED, FAILED, REPORT_KEYS, MissionTracker, atomic_write_json
-from dhrta.mission import load_mission
-from dhrta.mission_pddl import TravelMatrix, euclidean_matrix, fleet_problem, problem_text, robot_problem
+from dhrta.coordinator.tracker import ACHIEVED, ENABLED, FAILED, REPORT_KEYS, MissionTracker, atomic_write_json
+from dhrta.mission.model import load_mission
+from dhrta.mission.pddl import TravelMatrix, euclidean_matrix, fleet_problem, problem_text, robot_problem
 from dhrta.pddl import parse_problem, read_domain
 
 ROOT = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
@@ -254,7 +254,7 @@ def test_confirm_with_world(tmp_path):
 
 
 def test_coordinator_config_checked():
-    from dhrta.coordinator_ros import CoordinatorConfig, CoordinatorConfigError
+    from dhrta.coordinator.node_ros import CoordinatorConfig, CoordinatorConfigError
     cfg = CoordinatorConfig.from_params({"mission": SMALL, "data_dir": "/tmp/x", "timeout": 0, "planner": ""}.get)
     assert cfg.mission == SMALL and cfg.report_dir == "/tmp/x/report" and cfg.robot_namespace == "/{robot}"
     assert cfg.exit_when_done and cfg.speed_factor == 1.0 and cfg.replan_attempts == 3 and cfg.resume

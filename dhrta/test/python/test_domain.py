@@ -7,8 +7,7 @@ import sys
 
 import pytest
 
-from dhrta import problem_gen
-
+from dhrta.mission import problem_gen
 ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", ".."))
 DOMAIN = os.path.join(ROOT, "pddl", "dhrta_auv.pddl")
 EXAMPLES = os.path.join(ROOT, "pddl", "examples")

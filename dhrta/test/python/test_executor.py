@@ -5,7 +5,7 @@ import os
 import pytest
 import yaml
 
-from dhrta.executor import (DEFAULT_RULES, SIM_ACTION_TYPES, ActionRule, ActionTable, DispatchLedger, ExecutorConfig,
+from dhrta.execution.executor import (DEFAULT_RULES, SIM_ACTION_TYPES, ActionRule, ActionTable, DispatchLedger, ExecutorConfig,
                             MappingError, NavigateRequest, PerformRequest, feedback_info, goal_yaw,
                             load_mission, load_mission_waypoints, valves_from_mission,
                             waypoints_from_mission, wall_bound, yaw_of_quaternion)
@@ -270,7 +270,7 @@ def test_valve_requests_carry_the_waypoint_to_close_in_on():
 
 
 def test_out_of_reach_messages():
-    from dhrta.executor import out_of_reach
+    from dhrta.execution.executor import out_of_reach
     assert out_of_reach("perform_action: not at bop1: 5.0 m above its top")
     assert out_of_reach("not at wp3: 7.2 m away (action radius 5.0 m)")
     assert not out_of_reach("perform_action: auv1 lacks the capability take-rock-sample")

@@ -8,7 +8,7 @@ import time
 import pytest
 import yaml
 
-from dhrta.fleet_launcher import Fleet, FleetError, child_argv, fleet_args, vehicle_names
+from dhrta.system.fleet_launcher import Fleet, FleetError, child_argv, fleet_args, vehicle_names
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..")
 SMALL = os.path.join(ROOT, "pddl", "missions", "small.yaml")

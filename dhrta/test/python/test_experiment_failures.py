@@ -1,4 +1,4 @@
-"""Experiment 3 harness (dhrta.experiment_failures) on synthetic runs: no ROS, no roscore.
+"""Experiment 3 harness (dhrta.experiments.experiment_failures) on synthetic runs: no ROS, no roscore.
 
 The runner is injected: a fake that writes the report.json a mission would.
 """
@@ -10,8 +10,8 @@ import os
 import pytest
 import yaml
 
-from dhrta import experiment_failures as ef
-from dhrta.mission import load_mission
+from dhrta.experiments import experiment_failures as ef
+from dhrta.mission.model import load_mission
 
 
 def rec(s, mode, run, achieved, goals=10, status=None):

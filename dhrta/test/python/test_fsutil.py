@@ -4,7 +4,7 @@ import os
 
 import pytest
 
-from dhrta.fsutil import atomic_write, atomic_write_json
+from dhrta.util.fsutil import atomic_write, atomic_write_json
 
 
 class Boom(Exception):

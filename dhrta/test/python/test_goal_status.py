@@ -5,10 +5,10 @@ import os
 
 import pytest
 
-from dhrta import coordinator
-from dhrta.coordinator import MissionTracker, atomic_write_json
-from dhrta.failures import load_status, resume_state
-from dhrta.mission import load_mission
+from dhrta.coordinator import tracker as coordinator
+from dhrta.coordinator.tracker import MissionTracker, atomic_write_json
+from dhrta.coordinator.recovery import load_status, resume_state
+from dhrta.mission.model import load_mission
 
 ROOT = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 SMALL = os.path.join(ROOT, "pddl", "missions", "small.yaml")

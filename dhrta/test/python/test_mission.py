@@ -1,11 +1,11 @@
-"""Mission file loading and validation (dhrta.mission): the committed missions
+"""Mission file loading and validation (dhrta.mission.model): the committed missions
 load; each wrong or missing field is an error naming its path and line."""
 import os
 import re
 
 import pytest
 
-from dhrta.mission import MissionError, load_mission, parse_mission
+from dhrta.mission.model import MissionError, load_mission, parse_mission
 
 ROOT = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 MISSIONS = os.path.join(ROOT, "pddl", "missions")

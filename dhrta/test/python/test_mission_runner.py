@@ -1,4 +1,4 @@
-"""run_mission (dhrta.run_mission) without ROS: a bad mission file stops it before
+"""run_mission (dhrta.system.run_mission) without ROS: a bad mission file stops it before
 anything starts; children run on loopback in their own process groups and are
 stopped with everything they started."""
 import io
@@ -8,8 +8,7 @@ import subprocess
 import sys
 import time
 
-from dhrta import run_mission as rm
-
+from dhrta.system import run_mission as rm
 ROOT = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 BAD = os.path.join(ROOT, "pddl", "missions", "bad", "bad_goal_waypoint.yaml")
 

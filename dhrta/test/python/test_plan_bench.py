@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from dhrta import plan_bench
+from dhrta.experiments import plan_bench
 from dhrta.planning.process import ChildResult
 
 DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "planning")
@@ -143,11 +143,11 @@ def test_real_runner_argv_and_summary(monkeypatch, tmp_path):
     monkeypatch.setattr(plan_bench, "run_child", fake_run_child)
     out = str(tmp_path / "o")
     s = plan_bench.run_plan_tool("D.pddl", "P.pddl", "W.csv", "centralised", "lpg", 5.0, out)
-    assert seen["argv"] == [sys.executable, "-m", "dhrta.plan_tool", "--domain", "D.pddl", "--problem", "P.pddl",
+    assert seen["argv"] == [sys.executable, "-m", "dhrta.planning.plan_tool", "--domain", "D.pddl", "--problem", "P.pddl",
                             "--out", out, "--waypoints", "W.csv", "--mode", "centralised", "--planner", "lpg",
                             "--timeout", "5.0", "--json"]
     assert seen["timeout"] > 5.0
-    assert seen["env"]["PYTHONPATH"].split(os.pathsep)[0] == os.path.dirname(os.path.dirname(os.path.abspath(plan_bench.__file__)))
+    assert seen["env"]["PYTHONPATH"].split(os.pathsep)[0] == os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(plan_bench.__file__))))
     assert s["solved"] is False and s["_exit"] == 3 and "_error" not in s
 
     def no_json(argv, timeout_s, out_dir, label="child", env=None, **kw):

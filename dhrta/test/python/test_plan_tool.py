@@ -6,8 +6,8 @@ import sys
 
 import pytest
 
-from dhrta import plan_tool
-from dhrta.allocation import build_mission, find_allocator, run_allocator
+from dhrta.planning import plan_tool
+from dhrta.alloc.allocator import build_mission, find_allocator, run_allocator
 from dhrta.planning import parse_plan, validate_plan
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -74,9 +74,9 @@ def test_unknown_planner_is_bad_input(tmp_path):
 
 @needs_allocator
 def test_allocation_of_experiment1_respects_capabilities():
-    from dhrta.capabilities import infer_capabilities
+    from dhrta.alloc.capabilities import infer_capabilities
     from dhrta.pddl import read_domain, read_problem
-    from dhrta.positions import read_waypoints_csv
+    from dhrta.alloc.positions import read_waypoints_csv
     d = read_domain(DOMAIN)
     p = read_problem(os.path.join(EX, "experiment1.pddl"), d)
     caps = infer_capabilities(d, p)
@@ -170,10 +170,10 @@ class _Flaky:
 
 @pytest.mark.parametrize("fail_calls,expect_calls", [((), 3), ((2,), 4), ((2, 3), 4)])
 def test_sequenced_keeps_order_and_recovers_from_failed_batches(tmp_path, fail_calls, expect_calls):
-    from dhrta.capabilities import infer_capabilities
+    from dhrta.alloc.capabilities import infer_capabilities
     from dhrta.pddl import read_domain, read_problem, write_problem
     from dhrta.planning import PlanJob
-    from dhrta.split import robot_problem
+    from dhrta.planning.split import robot_problem
     d = read_domain(DOMAIN)
     p = read_problem(os.path.join(EX, "small.pddl"), d)
     caps = infer_capabilities(d, p)
@@ -242,7 +242,7 @@ def test_find_allocator_search_order(tmp_path):
 
 
 def test_missing_allocator_is_a_clear_error(tmp_path, monkeypatch):
-    from dhrta import allocation
+    from dhrta.alloc import allocator as allocation
     monkeypatch.setattr(allocation, "_WORKSPACE", str(tmp_path))
     err = io.StringIO()
     code = plan_tool.main(["--domain", DOMAIN, "--problem", os.path.join(EX, "small.pddl"),

@@ -5,7 +5,7 @@ import os
 import pytest
 
 from dhrta.pddl import read_domain, read_problem
-from dhrta.positions import (PositionError, classical_mds, distance_matrix,
+from dhrta.alloc.positions import (PositionError, classical_mds, distance_matrix,
                              positions_from_distances, read_waypoints_csv)
 
 HERE = os.path.dirname(os.path.abspath(__file__))

@@ -1,4 +1,4 @@
-"""The seeded problem generator (dhrta.problem_gen, script make_problems)."""
+"""The seeded problem generator (dhrta.mission.problem_gen, script make_problems)."""
 import csv
 import json
 import math
@@ -7,8 +7,7 @@ import re
 
 import pytest
 
-from dhrta import problem_gen as pg
-
+from dhrta.mission import problem_gen as pg
 SEED = 7
 
 
@@ -158,7 +157,7 @@ def test_script_is_a_thin_wrapper():
     script = os.path.join(here, "..", "..", "scripts", "make_problems")
     lines = [l for l in open(script).read().splitlines() if l.strip()]
     assert lines[0] == "#!/usr/bin/env python3"
-    assert "from dhrta.problem_gen import main" in open(script).read()
+    assert "from dhrta.mission.problem_gen import main" in open(script).read()
 
 
 def test_determinism_across_processes(tmp_path, suite_dir):
@@ -168,7 +167,7 @@ def test_determinism_across_processes(tmp_path, suite_dir):
     src = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "src"))
     env = dict(os.environ, PYTHONHASHSEED="123", PYTHONPATH=src)
     out = tmp_path / "proc"
-    subprocess.run([sys.executable, "-c", "from dhrta.problem_gen import main; main()",
+    subprocess.run([sys.executable, "-c", "from dhrta.mission.problem_gen import main; main()",
                     "--out", str(out), "--seed", str(SEED)], check=True, env=env,
                    capture_output=True, timeout=120)
     for f in _files(suite_dir):

@@ -1,12 +1,12 @@
-"""Reallocation of a lost robot's goals (dhrta.failures), the failure schedule
+"""Reallocation of a lost robot's goals (dhrta.coordinator.recovery), the failure schedule
 and the mission file's failures section (plain functions, no ROS)."""
 import os
 
 import pytest
 
-from dhrta.failures import (Dice, RobotSnapshot, extension_updates, failure_schedule, new_goals_from_response,
+from dhrta.coordinator.recovery import (Dice, RobotSnapshot, extension_updates, failure_schedule, new_goals_from_response,
                             reallocation_request)
-from dhrta.mission import MissionError, load_mission, parse_mission
+from dhrta.mission.model import MissionError, load_mission, parse_mission
 
 ROOT = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 SMALL = os.path.join(ROOT, "pddl", "missions", "small.yaml")
@@ -173,8 +173,8 @@ def test_extension_updates_add_only_new_objects_their_facts_and_new_goals():
 
 
 def test_centralised_fleet_plan_split_per_robot_and_state_problem():
-    from dhrta.mission_pddl import ACTION_OF_PREDICATE, euclidean_matrix, fleet_state_problem
-    from dhrta.failures import goals_of_parts, split_fleet_plan
+    from dhrta.mission.pddl import ACTION_OF_PREDICATE, euclidean_matrix, fleet_state_problem
+    from dhrta.coordinator.recovery import goals_of_parts, split_fleet_plan
     from dhrta.planning import TimedAction
     import dataclasses
     m = load_mission(SMALL)

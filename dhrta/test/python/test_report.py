@@ -1,11 +1,11 @@
-"""Mission report (dhrta.report) on synthetic data: files written, JSON keys complete."""
+"""Mission report (dhrta.coordinator.report) on synthetic data: files written, JSON keys complete."""
 import json
 import os
 
 import pytest
 
-from dhrta.coordinator import REPORT_KEYS
-from dhrta.report import PLOTS, summary_lines, write_report
+from dhrta.coordinator.tracker import REPORT_KEYS
+from dhrta.coordinator.report import PLOTS, summary_lines, write_report
 
 
 def synthetic(n_robots=3, n_goals=7):

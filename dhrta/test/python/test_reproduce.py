@@ -8,8 +8,8 @@ import shutil
 
 import pytest
 
-from dhrta import reproduce as rp
-from dhrta.problem_gen import domain_path, make_experiment1, save_problem
+from dhrta.experiments import reproduce as rp
+from dhrta.mission.problem_gen import domain_path, make_experiment1, save_problem
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.normpath(os.path.join(HERE, "..", "..", ".."))

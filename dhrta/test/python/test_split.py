@@ -5,11 +5,11 @@ import sys
 
 import pytest
 
-from dhrta.capabilities import infer_capabilities
+from dhrta.alloc.capabilities import infer_capabilities
 from dhrta.pddl import parse_problem, read_domain, read_problem, write_problem
 from dhrta.pddl.model import symbols_in
 from dhrta.planning.plan import TimedAction
-from dhrta.split import (location_pruning, owners, prune_locations, robot_problem, simulate,
+from dhrta.planning.split import (location_pruning, owners, prune_locations, robot_problem, simulate,
                          with_init_state)
 
 HERE = os.path.dirname(os.path.abspath(__file__))

@@ -8,9 +8,9 @@ from __future__ import annotations
 
 from typing import Dict, List, Optional, Set, Tuple
 
-from .model import (ASSIGN_OPS, COMPARATORS, TIME_SPECS, Action, Domain, Function,
+from dhrta.pddl.model import (ASSIGN_OPS, COMPARATORS, TIME_SPECS, Action, Domain, Function,
                     Predicate, Problem, is_number, is_var)
-from .sexpr import PddlError, SExpr, SList, Sym, parse_sexprs, to_tree
+from dhrta.pddl.sexpr import PddlError, SExpr, SList, Sym, parse_sexprs, to_tree
 
 
 def _err(msg: str, e, source: str) -> PddlError:

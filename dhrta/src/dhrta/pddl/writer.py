@@ -6,8 +6,8 @@ from __future__ import annotations
 
 from typing import Dict, Iterable, List, Tuple
 
-from ..fsutil import atomic_write  # noqa: F401  (re-exported: dhrta.pddl.atomic_write)
-from .model import Domain, Problem, check_name, is_var
+from dhrta.util.fsutil import atomic_write  # noqa: F401  (re-exported: dhrta.pddl.atomic_write)
+from dhrta.pddl.model import Domain, Problem, check_name, is_var
 
 _WIDTH = 88
 
@@ -106,7 +106,7 @@ _OPERATORS = {"=", "<", "<=", ">", ">=", "+", "-", "*", "/"}
 
 
 def _check_symbols(tree, what: str) -> None:
-    from .model import is_number, symbols_in
+    from dhrta.pddl.model import is_number, symbols_in
     for sym in symbols_in(tree):
         if sym in _OPERATORS or is_number(sym) or (is_var(sym) and check_name(sym[1:], what)):
             continue

@@ -1,9 +1,9 @@
 """Planning side of dhrta: plans, planners, validation (no ROS inside)."""
-from .plan import (PlanParseError, TimedAction, format_plan, merge_plans, parse_last_plan, parse_plan,
+from dhrta.planning.plan import (PlanParseError, TimedAction, format_plan, merge_plans, parse_last_plan, parse_plan,
                    plan_makespan)
-from .planners import (PLANNER_NAMES, CommandPlanner, KairosPlanner, LpgPlanner, Planner, PlanJob, PlanResult,
+from dhrta.planning.planners import (PLANNER_NAMES, CommandPlanner, KairosPlanner, LpgPlanner, Planner, PlanJob, PlanResult,
                        PortfolioPlanner, make_planner, plan_many)
-from .validate import ValidationResult, validate_plan
+from dhrta.planning.validate import ValidationResult, validate_plan
 
 __all__ = [
     "PlanParseError", "TimedAction", "format_plan", "merge_plans", "parse_last_plan", "parse_plan",

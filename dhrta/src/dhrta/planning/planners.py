@@ -70,10 +70,10 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence, Tuple
 
-from ..fsutil import atomic_write
-from .plan import PlanParseError, TimedAction, format_plan, parse_last_plan, parse_plan, plan_makespan
-from .process import ChildResult, run_child, tail
-from .validate import kairos_binary
+from dhrta.util.fsutil import atomic_write
+from dhrta.planning.plan import PlanParseError, TimedAction, format_plan, parse_last_plan, parse_plan, plan_makespan
+from dhrta.planning.process import ChildResult, run_child, tail
+from dhrta.planning.validate import kairos_binary
 
 __all__ = [
     "PlanResult",
@@ -427,7 +427,7 @@ class PortfolioPlanner(Planner):
     def _check(self, domain: str, problem: str, res: PlanResult, end: float) -> Optional[bool]:
         if not (self.validate and res.solved and res.plan_file):
             return None
-        from .validate import validate_plan  # local: keeps the import graph flat
+        from dhrta.planning.validate import validate_plan  # local: keeps the import graph flat
         return validate_plan(domain, problem, res.plan_file,
                              timeout_s=max(2.0, min(10.0, end - time.monotonic()))).valid
 

@@ -16,7 +16,7 @@ import re
 from dataclasses import dataclass
 from typing import Any, Callable, Optional
 
-from ..pddl.model import is_valid_name
+from dhrta.pddl.model import is_valid_name
 
 Getter = Callable[[str, Any], Any]
 

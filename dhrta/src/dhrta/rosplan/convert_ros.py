@@ -6,8 +6,8 @@ from typing import List, Sequence, Tuple
 from diagnostic_msgs.msg import KeyValue
 from dhrta_msgs.msg import ActionDispatch, KnowledgeItem
 
-from .kb import Knowledge
-from .plan_parser import Dispatch
+from dhrta.rosplan.kb import Knowledge
+from dhrta.rosplan.plan_parser import Dispatch
 
 
 def key_values(pairs: Sequence[Tuple[str, str]]) -> List[KeyValue]:

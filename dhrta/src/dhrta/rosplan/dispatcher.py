@@ -34,7 +34,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
-from .plan_parser import Dispatch
+from dhrta.rosplan.plan_parser import Dispatch
 
 __all__ = ["ACTION_ENABLED", "ACTION_DISPATCHED_TO_GOAL_STATE", "ACTION_SUCCEEDED_TO_GOAL_STATE",
            "ACTION_ACHIEVED", "ACTION_FAILED", "ACTION_PRECONDITION_FALSE", "DispatchResult", "Dispatcher",

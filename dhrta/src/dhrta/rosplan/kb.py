@@ -25,7 +25,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence, Tuple
 
-from ..pddl.model import ARITHMETIC, Domain, Problem, arithmetic, is_number, is_valid_name
+from dhrta.pddl.model import ARITHMETIC, Domain, Problem, arithmetic, is_number, is_valid_name
 
 # KnowledgeItem.knowledge_type
 INSTANCE, FACT, FUNCTION, EXPRESSION, INEQUALITY = 0, 1, 2, 3, 4
@@ -143,7 +143,7 @@ class KnowledgeBase(StateView):
     def from_files(domain_path: str, problem_path: str = "") -> "KnowledgeBase":
         """A knowledge base of the domain file, with the state of the problem file if
         given. Raises PddlError (``FILE:LINE:COL: ...``) or KnowledgeError."""
-        from ..pddl.parser import read_domain, read_problem
+        from dhrta.pddl.parser import read_domain, read_problem
         kb = KnowledgeBase(read_domain(domain_path))
         if problem_path:
             try:
@@ -367,8 +367,8 @@ class KnowledgeBase(StateView):
         if t == REMOVE_METRIC:
             self.state.metric = None
             return
-        from ..pddl.sexpr import PddlError
-        from ..pddl.parser import parse_problem
+        from dhrta.pddl.sexpr import PddlError
+        from dhrta.pddl.parser import parse_problem
         direction = k.attribute_name.strip().lower()
         if direction not in ("minimize", "maximize"):
             raise KnowledgeError(f"metric direction {k.attribute_name!r}: use minimize or maximize")
@@ -620,7 +620,7 @@ def updates_from_problem(domain: Domain, problem: Problem) -> List[Update]:
     """The updates that load ``problem`` into an empty knowledge base over its
     services (instances, facts, function values, TILs, goals, metric) — what a
     coordinator sends to ``update_array`` after ``clear``."""
-    from ..pddl.writer import sexpr
+    from dhrta.pddl.writer import sexpr
     kb = KnowledgeBase(domain)
     kb.load_problem(problem)  # checks the goal form
     out = [Update(ADD_KNOWLEDGE, Knowledge.instance(o, t)) for o, t in problem.objects.items()]

@@ -8,10 +8,10 @@ import rospy
 from dhrta_msgs.srv import (GetAttributeService, GetDomainNameService, GetInstanceService, GetMetricService,
                             GetTimeService, KnowledgeUpdateServiceArray)
 
-from ..pddl.sexpr import PddlError
-from .convert_ros import msg_to_knowledge
-from .kb import EXPRESSION, Atom, Knowledge, KnowledgeError, StateView, Update
-from .convert_ros import knowledge_to_msg
+from dhrta.pddl.sexpr import PddlError
+from dhrta.rosplan.convert_ros import msg_to_knowledge
+from dhrta.rosplan.kb import EXPRESSION, Atom, Knowledge, KnowledgeError, StateView, Update
+from dhrta.rosplan.convert_ros import knowledge_to_msg
 
 
 class KnowledgeBaseUnavailable(RuntimeError):
@@ -63,7 +63,7 @@ class KnowledgeBaseClient:
         m = self._call("state/metric", GetMetricService).metric
         if m.knowledge_type != EXPRESSION or not m.values:
             return None
-        from ..pddl.parser import parse_problem
+        from dhrta.pddl.parser import parse_problem
         try:
             prob = parse_problem("(define (problem m) (:domain d) (:goal (and)) (:metric %s %s))"
                                  % (m.attribute_name, m.values[0].value), "<metric>")

@@ -31,11 +31,11 @@ from dhrta_msgs.srv import (GetAttributeService, GetAttributeServiceResponse, Ge
                             KnowledgeUpdateServiceArrayResponse, KnowledgeUpdateServiceResponse)
 from std_srvs.srv import Empty, EmptyResponse
 
-from ..pddl.sexpr import PddlError
-from ..pddl.writer import sexpr
-from .config import ConfigError, KnowledgeBaseConfig
-from .convert_ros import key_values, knowledge_to_msg, msg_to_knowledge
-from .kb import EXPRESSION, KnowledgeBase, KnowledgeError, Update
+from dhrta.pddl.sexpr import PddlError
+from dhrta.pddl.writer import sexpr
+from dhrta.rosplan.config import ConfigError, KnowledgeBaseConfig
+from dhrta.rosplan.convert_ros import key_values, knowledge_to_msg, msg_to_knowledge
+from dhrta.rosplan.kb import EXPRESSION, KnowledgeBase, KnowledgeError, Update
 
 
 class KnowledgeBaseNode:

@@ -23,11 +23,11 @@ from dhrta_msgs.srv import ParsingService, ParsingServiceResponse
 from std_msgs.msg import String
 from std_srvs.srv import Empty, EmptyResponse
 
-from ..pddl.parser import read_domain
-from ..pddl.sexpr import PddlError
-from .config import ConfigError, ParsingInterfaceConfig, _inside
-from .convert_ros import dispatch_to_msg
-from .plan_parser import PlanError, parse_dispatches
+from dhrta.pddl.parser import read_domain
+from dhrta.pddl.sexpr import PddlError
+from dhrta.rosplan.config import ConfigError, ParsingInterfaceConfig, _inside
+from dhrta.rosplan.convert_ros import dispatch_to_msg
+from dhrta.rosplan.plan_parser import PlanError, parse_dispatches
 
 
 class ParsingInterfaceNode:

@@ -26,14 +26,14 @@ from dhrta_msgs.msg import ActionDispatch, ActionFeedback, CompletePlan
 from dhrta_msgs.srv import DispatchService, DispatchServiceResponse
 from std_srvs.srv import Empty, EmptyResponse
 
-from ..pddl.parser import read_domain
-from ..pddl.sexpr import PddlError
-from .config import ConfigError, DispatcherConfig
-from .convert_ros import dispatch_to_msg, msg_to_dispatch
-from .dispatcher import Dispatcher
-from .kb import KnowledgeError, ground_effects
-from .kb_client_ros import KnowledgeBaseClient, KnowledgeBaseUnavailable, RemoteStateView
-from .plan_parser import Dispatch
+from dhrta.pddl.parser import read_domain
+from dhrta.pddl.sexpr import PddlError
+from dhrta.rosplan.config import ConfigError, DispatcherConfig
+from dhrta.rosplan.convert_ros import dispatch_to_msg, msg_to_dispatch
+from dhrta.rosplan.dispatcher import Dispatcher
+from dhrta.rosplan.kb import KnowledgeError, ground_effects
+from dhrta.rosplan.kb_client_ros import KnowledgeBaseClient, KnowledgeBaseUnavailable, RemoteStateView
+from dhrta.rosplan.plan_parser import Dispatch
 
 
 def robot_selector(domain, robot_type: str):

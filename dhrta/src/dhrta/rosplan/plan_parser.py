@@ -12,8 +12,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import List, Sequence, Tuple
 
-from ..pddl.model import Domain
-from ..planning.plan import PlanParseError, TimedAction, parse_last_plan, parse_plan
+from dhrta.pddl.model import Domain
+from dhrta.planning.plan import PlanParseError, TimedAction, parse_last_plan, parse_plan
 
 __all__ = ["Dispatch", "PlanError", "dispatches_from_actions", "parse_dispatches"]
 

@@ -23,8 +23,8 @@ from dhrta_msgs.srv import PlanningService, PlanningServiceResponse
 from std_msgs.msg import String
 from std_srvs.srv import Empty, EmptyResponse
 
-from ..planning import format_plan, make_planner
-from .config import ConfigError, PlannerInterfaceConfig, _inside
+from dhrta.planning import format_plan, make_planner
+from dhrta.rosplan.config import ConfigError, PlannerInterfaceConfig, _inside
 
 
 def planner_from_command(command: str, seed):

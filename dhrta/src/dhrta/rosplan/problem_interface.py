@@ -10,9 +10,9 @@ from __future__ import annotations
 import os
 from typing import Iterable, Optional, Tuple
 
-from ..pddl.model import Problem, check_name
-from ..pddl.writer import atomic_write, write_problem
-from .kb import Knowledge, State, _num_text
+from dhrta.pddl.model import Problem, check_name
+from dhrta.pddl.writer import atomic_write, write_problem
+from dhrta.rosplan.kb import Knowledge, State, _num_text
 
 __all__ = ["ProblemError", "build_problem", "write_problem_file", "state_from_items"]
 

@@ -19,9 +19,9 @@ from dhrta_msgs.srv import ProblemService, ProblemServiceResponse
 from std_msgs.msg import String
 from std_srvs.srv import Empty, EmptyResponse
 
-from .config import ConfigError, ProblemInterfaceConfig, _inside
-from .kb_client_ros import KnowledgeBaseClient, KnowledgeBaseUnavailable
-from .problem_interface import ProblemError, build_problem, state_from_items, write_problem_file
+from dhrta.rosplan.config import ConfigError, ProblemInterfaceConfig, _inside
+from dhrta.rosplan.kb_client_ros import KnowledgeBaseClient, KnowledgeBaseUnavailable
+from dhrta.rosplan.problem_interface import ProblemError, build_problem, state_from_items, write_problem_file
 
 
 class ProblemInterfaceNode:

@@ -1,6 +1,6 @@
 """Mission + travel matrix -> PDDL problems for the dhrta_auv domain (no ROS).
 
-The text is written by :func:`dhrta.problem_gen.write_problem` (the one writer of
+The text is written by :func:`dhrta.mission.problem_gen.write_problem` (the one writer of
 problems for our domain); only the travel distances are then replaced by the
 navigation service's path lengths for that vehicle (``(distance a b)``, metres,
 and ``(dock_distance w)``, the path length to the nearest reachable dock).
@@ -13,11 +13,11 @@ import math
 from dataclasses import dataclass
 from typing import Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 
-from . import problem_gen
-from .mission import Mission, TASK_TYPES, Vehicle
-from .pddl.model import Problem as PddlProblem
-from .pddl.parser import parse_problem
-from .pddl.writer import write_problem as write_pddl
+from dhrta.mission import problem_gen
+from dhrta.mission.model import Mission, TASK_TYPES, Vehicle
+from dhrta.pddl.model import Problem as PddlProblem
+from dhrta.pddl.parser import parse_problem
+from dhrta.pddl.writer import write_problem as write_pddl
 
 __all__ = ["TravelMatrix", "euclidean_matrix", "robot_problem", "fleet_problem", "fleet_state_problem", "problem_text",
            "goal_atoms", "ACTION_OF_PREDICATE"]
@@ -223,7 +223,7 @@ def with_position_waypoints(mission: Mission, matrices: Mapping[str, TravelMatri
     straight-line lengths from every other point (the executor plans the real
     path from the real pose)."""
     import dataclasses
-    from .mission import Waypoint
+    from dhrta.mission.model import Waypoint
     if not points:
         return mission, dict(matrices)
     wps = dict(mission.waypoints)

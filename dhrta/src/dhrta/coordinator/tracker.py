@@ -1,7 +1,7 @@
 """Mission coordinator core (no ROS): goal tracking, progress lines, goal status
 file and the data of the mission report.
 
-The ROS wrapper (:mod:`dhrta.coordinator_ros`) feeds it: the allocation, every
+The ROS wrapper (:mod:`dhrta.coordinator.node_ros`) feeds it: the allocation, every
 AUV's plan, the dispatches and feedback of every AUV's dispatcher, the
 vehicles' poses and batteries, and the end of every AUV's dispatch.  Time comes
 from an injected ``clock()`` (simulated seconds; the mission starts at
@@ -12,7 +12,7 @@ Goal statuses: ``pending`` (not allocated yet), ``allocated``, ``achieved``,
 robot was lost and no robot left can achieve it).  Every change is written
 at once, atomically (temporary file + rename, fsync), to the goal status file,
 with what a restart needs (per robot: assigned goals, plan id, achieved goals,
-lost; the failure events): :func:`dhrta.failures.resume_state` reads it back.
+lost; the failure events): :func:`dhrta.coordinator.recovery.resume_state` reads it back.
 """
 from __future__ import annotations
 
@@ -21,8 +21,8 @@ import threading
 from dataclasses import dataclass, field
 from typing import Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
-from .fsutil import atomic_write_json  # noqa: F401  (re-exported for report and tests)
-from .mission import Mission
+from dhrta.util.fsutil import atomic_write_json  # noqa: F401  (re-exported for report and tests)
+from dhrta.mission.model import Mission
 
 #: domain action -> goal predicate it achieves (its ``?poi`` argument)
 PREDICATE_OF_ACTION = {
@@ -452,7 +452,7 @@ class MissionTracker:
             atomic_write_json(self.status_path, self.status_data())
 
     def report_data(self) -> dict:
-        """Everything :func:`dhrta.report.write_report` needs (plain JSON types)."""
+        """Everything :func:`dhrta.coordinator.report.write_report` needs (plain JSON types)."""
         with self.lock:
             m = self.mission
             robots = {}

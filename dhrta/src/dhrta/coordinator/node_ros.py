@@ -6,7 +6,7 @@
    (goals, docks, surface points, starts); unreachable pairs are reported;
 3. ``/dhrta/goal_allocation`` (Robot Distribution + Goal Allocation);
 4. every AUV's knowledge base (``/<auv>/knowledge_base/clear`` + ``update_array``)
-   gets its initial state and goals (:func:`dhrta.mission_pddl.robot_problem`);
+   gets its initial state and goals (:func:`dhrta.mission.pddl.robot_problem`);
 5. all AUVs plan in parallel (``problem_generation_server`` -> ``planning_server``
    -> ``parse_plan``, one thread each), then ``dispatch_plan`` on every AUV at once;
 6. every goal is tracked to achieved or failed from the dispatchers' action
@@ -61,16 +61,16 @@ import time
 from dataclasses import dataclass
 from typing import Any, Callable, Dict, List, Optional, Tuple
 
-from .coordinator import ACHIEVED_S, MissionTracker
-from .failures import (ACTION, KINDS, PLANNER, VEHICLE, Dice, RobotSnapshot, extension_updates, failure_schedule,
+from dhrta.coordinator.tracker import ACHIEVED_S, MissionTracker
+from dhrta.coordinator.recovery import (ACTION, KINDS, PLANNER, VEHICLE, Dice, RobotSnapshot, extension_updates, failure_schedule,
                        load_status, new_goals_from_response, reallocation_request, resume_state)
-from .mission import Mission, MissionError, load_mission
-from .mission_pddl import TravelMatrix, problem_text, robot_problem
-from .pddl.parser import read_domain
-from .pddl.sexpr import PddlError
-from .pddl.writer import atomic_write
-from .problem_gen import domain_path as default_domain_path
-from .report import summary_lines, write_report
+from dhrta.mission.model import Mission, MissionError, load_mission
+from dhrta.mission.pddl import TravelMatrix, problem_text, robot_problem
+from dhrta.pddl.parser import read_domain
+from dhrta.pddl.sexpr import PddlError
+from dhrta.pddl.writer import atomic_write
+from dhrta.mission.problem_gen import domain_path as default_domain_path
+from dhrta.coordinator.report import summary_lines, write_report
 
 EXIT_OK, EXIT_INCOMPLETE, EXIT_BAD_MISSION = 0, 3, 2
 
@@ -145,7 +145,7 @@ def _emit(line: str) -> None:
 
 class MissionCoordinatorNode:
     """The ROS side of the coordinator: every call to the graph lives here; the
-    bookkeeping is :class:`dhrta.coordinator.MissionTracker`."""
+    bookkeeping is :class:`dhrta.coordinator.tracker.MissionTracker`."""
 
     def __init__(self, cfg: CoordinatorConfig, mission: Mission, domain):
         self.cfg = cfg
@@ -353,8 +353,8 @@ class MissionCoordinatorNode:
         import rospy
         from dhrta_msgs.srv import KnowledgeUpdateServiceArray
         from std_srvs.srv import Empty
-        from .rosplan.convert_ros import knowledge_to_msg
-        from .rosplan.kb import updates_from_problem
+        from dhrta.rosplan.convert_ros import knowledge_to_msg
+        from dhrta.rosplan.kb import updates_from_problem
         loaded = []
         for robot, goals in self.allocation.items():
             if not goals:
@@ -424,7 +424,7 @@ class MissionCoordinatorNode:
         return ok
 
     def kb_facts(self, robot: str):
-        from .rosplan.kb_client_ros import KnowledgeBaseClient, KnowledgeBaseUnavailable
+        from dhrta.rosplan.kb_client_ros import KnowledgeBaseClient, KnowledgeBaseUnavailable
         try:
             c = KnowledgeBaseClient(self.ns(robot) + "/knowledge_base", timeout=5.0)
             return [(k.attribute_name,) + tuple(k.args()) for k in c.propositions()]
@@ -572,7 +572,7 @@ class MissionCoordinatorNode:
         tr = self.tracker
         ends = {n: max([a["start"] + a["duration"] for a in r.plan], default=0.0) for n, r in tr.robots.items()}
         span = max(ends.values(), default=0.0)
-        # random action failures hit only robots whose plan runs at that time (dhrta.failures.failure_schedule)
+        # random action failures hit only robots whose plan runs at that time (dhrta.coordinator.recovery.failure_schedule)
         self.schedule = failure_schedule(self.mission.failures, [v.name for v in self.mission.vehicles], span, ends)
         if not self.schedule:
             return
@@ -610,8 +610,8 @@ class MissionCoordinatorNode:
         so it is put at the waypoint nearest to its real pose (its executor
         plans the next leg from the real pose)."""
         import rospy
-        from .rosplan.kb import ADD_KNOWLEDGE, Knowledge, Update
-        from .rosplan.kb_client_ros import KnowledgeBaseClient, KnowledgeBaseUnavailable
+        from dhrta.rosplan.kb import ADD_KNOWLEDGE, Knowledge, Update
+        from dhrta.rosplan.kb_client_ros import KnowledgeBaseClient, KnowledgeBaseUnavailable
         try:
             c = KnowledgeBaseClient(self.ns(robot) + "/knowledge_base", timeout=5.0)
             end = time.monotonic() + 5.0
@@ -655,7 +655,7 @@ class MissionCoordinatorNode:
         """Where a navigation cut short left the robot: the waypoint there when it
         is within reach of one (5 m), else a new waypoint at its real pose with
         straight-line distances to the others."""
-        from .rosplan.kb import ADD_KNOWLEDGE, Knowledge, Update
+        from dhrta.rosplan.kb import ADD_KNOWLEDGE, Knowledge, Update
         pos = self.last_pose(robot)
         where = self.positions()
         near = min(wps, key=lambda w: math.dist(where[w], pos))
@@ -754,9 +754,9 @@ class MissionCoordinatorNode:
         """Add ``goals`` (and the waypoints they need) to the robot's live KB."""
         import rospy
         from dhrta_msgs.srv import KnowledgeUpdateServiceArray
-        from .rosplan.convert_ros import knowledge_to_msg
-        from .rosplan.kb import ADD_GOAL, ADD_KNOWLEDGE, updates_from_problem
-        from .rosplan.kb_client_ros import KnowledgeBaseClient, KnowledgeBaseUnavailable
+        from dhrta.rosplan.convert_ros import knowledge_to_msg
+        from dhrta.rosplan.kb import ADD_GOAL, ADD_KNOWLEDGE, updates_from_problem
+        from dhrta.rosplan.kb_client_ros import KnowledgeBaseClient, KnowledgeBaseUnavailable
         tr = self.tracker
         try:
             c = KnowledgeBaseClient(self.ns(robot) + "/knowledge_base", timeout=5.0)
@@ -854,7 +854,7 @@ class MissionCoordinatorNode:
 
     def robot_kb_state(self, robot: str):
         """(waypoint, energy, data, valve states) from the robot's knowledge base."""
-        from .rosplan.kb_client_ros import KnowledgeBaseClient
+        from dhrta.rosplan.kb_client_ros import KnowledgeBaseClient
         c = KnowledgeBaseClient(self.ns(robot) + "/knowledge_base", timeout=5.0)
         props = [(k.attribute_name,) + tuple(k.args()) for k in c.propositions()]
         at = [p[2] for p in props if p[0] == "at" and len(p) == 3 and p[1] == robot]
@@ -870,14 +870,14 @@ class MissionCoordinatorNode:
         from dhrta_msgs.msg import CompletePlan
         from dhrta_msgs.srv import KnowledgeUpdateServiceArray
         from std_srvs.srv import Empty
-        from .failures import goals_of_parts, split_fleet_plan
-        from .mission import Energy
-        from .mission_pddl import ACTION_OF_PREDICATE, fleet_state_problem
-        from .planning import make_planner
-        from .rosplan.convert_ros import dispatch_to_msg, knowledge_to_msg
-        from .rosplan.kb import ADD_GOAL, ADD_KNOWLEDGE, REMOVE_GOAL, Update, updates_from_problem
-        from .rosplan.kb_client_ros import KnowledgeBaseClient, KnowledgeBaseUnavailable
-        from .rosplan.plan_parser import dispatches_from_actions
+        from dhrta.coordinator.recovery import goals_of_parts, split_fleet_plan
+        from dhrta.mission.model import Energy
+        from dhrta.mission.pddl import ACTION_OF_PREDICATE, fleet_state_problem
+        from dhrta.planning import make_planner
+        from dhrta.rosplan.convert_ros import dispatch_to_msg, knowledge_to_msg
+        from dhrta.rosplan.kb import ADD_GOAL, ADD_KNOWLEDGE, REMOVE_GOAL, Update, updates_from_problem
+        from dhrta.rosplan.kb_client_ros import KnowledgeBaseClient, KnowledgeBaseUnavailable
+        from dhrta.rosplan.plan_parser import dispatches_from_actions
         tr = self.tracker
         self.central_round += 1
         if self.dice.central_node_fails():
@@ -919,7 +919,7 @@ class MissionCoordinatorNode:
                         valves[w] = st
         d = os.path.join(self.cfg.data_dir, "central")
         os.makedirs(d, exist_ok=True)
-        from .mission_pddl import with_position_waypoints
+        from dhrta.mission.pddl import with_position_waypoints
         extra = {v.start_waypoint: self.extra_wps[v.start_waypoint] for v in vehicles
                  if v.start_waypoint in self.extra_wps}
         mission, matrices = with_position_waypoints(self.mission, self.matrices, extra)
@@ -994,8 +994,8 @@ class MissionCoordinatorNode:
     def resume(self, rs) -> List[str]:
         """Continue an unfinished run from its goal status file."""
         import rospy
-        from .rosplan.kb import ADD_GOAL, REMOVE_GOAL, Update
-        from .rosplan.kb_client_ros import KnowledgeBaseClient, KnowledgeBaseUnavailable
+        from dhrta.rosplan.kb import ADD_GOAL, REMOVE_GOAL, Update
+        from dhrta.rosplan.kb_client_ros import KnowledgeBaseClient, KnowledgeBaseUnavailable
         tr = self.tracker
         tr.restore(rs.achieved, rs.open_goals, rs.final, rs.lost, rs.plan_ids, rs.events)
         _emit("[mission] resuming from %s: %d goals achieved before the restart"
@@ -1014,7 +1014,7 @@ class MissionCoordinatorNode:
             try:
                 c = KnowledgeBaseClient(self.ns(r) + "/knowledge_base", timeout=self.cfg.wait_timeout)
                 ups = [Update(REMOVE_GOAL, k) for k in c.goals()]
-                from .rosplan.kb import Knowledge
+                from dhrta.rosplan.kb import Knowledge
                 ups += [Update(ADD_GOAL, Knowledge.fact(*self._atom(g))) for g in goals]
                 ok, msg = c.update_array(ups)
                 if not ok:

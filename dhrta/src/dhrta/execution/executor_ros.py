@@ -1,11 +1,11 @@
 """``action_executor`` node: runs one AUV's dispatched PDDL actions in auv_sim.
 
-Core (no ROS): :mod:`dhrta.executor` (action -> simulator request table, config).
+Core (no ROS): :mod:`dhrta.execution.executor` (action -> simulator request table, config).
 
 Runs in the AUV's namespace (``/auv1/action_executor``). Parameters (private, read
 once): ``~mission`` (or ``/mission_file``; the mission YAML with the waypoints),
 ``~robot`` (default: the last namespace component), ``~action_map`` (rules merged
-over the defaults for pddl/dhrta_auv.pddl, see :mod:`dhrta.executor`),
+over the defaults for pddl/dhrta_auv.pddl, see :mod:`dhrta.execution.executor`),
 ``~dispatch_topic`` / ``~feedback_topic`` (default
 ``plan_dispatcher/action_dispatch`` / ``plan_dispatcher/action_feedback``, relative
 to the namespace), ``~plan_path_service`` (``/navigation/plan_path``),
@@ -41,7 +41,7 @@ from dhrta_msgs.srv import PlanPath, PlanPathRequest
 from geometry_msgs.msg import Pose
 from nav_msgs.msg import Odometry
 
-from .executor import (ActionTable, DispatchLedger, ExecutorConfig, MappingError, NavigateRequest, PerformRequest,
+from dhrta.execution.executor import (ActionTable, DispatchLedger, ExecutorConfig, MappingError, NavigateRequest, PerformRequest,
                        feedback_info, goal_yaw, load_mission, out_of_reach, wall_bound, yaw_of_quaternion)
 
 POLL = 0.02  # wall s

@@ -23,7 +23,7 @@ plan for the whole fleet; any failure replans everything).
    ``central_node: {failure_probability}``), the schema of
    ``pddl/missions/README.md``.  The coordinator draws the robot a random
    action failure hits among the robots whose plan still runs at that time
-   (``dhrta.failures.failure_schedule``), so the failure is never wasted on an
+   (``dhrta.coordinator.recovery.failure_schedule``), so the failure is never wasted on an
    idle robot;
 3. runs each one as a real headless mission through ``run_mission`` (its own
    roscore; at most ``--jobs`` at a time) and reads goals achieved from its
@@ -64,11 +64,11 @@ from typing import Callable, Dict, List, Optional, Sequence, TextIO, Tuple
 
 import yaml
 
-from .fsutil import atomic_write
+from dhrta.util.fsutil import atomic_write
+from dhrta.util.paths import source_root
 
 MODES = ("decentralised", "centralised")
-HERE = os.path.dirname(os.path.abspath(__file__))
-REPO = os.path.normpath(os.path.join(HERE, "..", "..", ".."))
+REPO = source_root()
 DEFAULT_BASE = os.path.join(REPO, "pddl", "missions", "default.yaml")
 
 #: keys of the configuration that must match for ``--resume`` to keep earlier runs
@@ -147,8 +147,8 @@ def write_goal_sets(base_path: str, out_dir: str, sets: int, seed: int, min_goal
                     max_goals: int) -> List[str]:
     """Write ``out_dir/setKK.yaml`` for every set (base world and fleet, new goals,
     mission name ``exp3_setKK``); returns the paths.  Each is checked with
-    :func:`dhrta.mission.load_mission`."""
-    from .mission import load_mission
+    :func:`dhrta.mission.model.load_mission`."""
+    from dhrta.mission.model import load_mission
     with open(base_path, encoding="utf-8") as fh:
         base = yaml.safe_load(fh)
     os.makedirs(out_dir, exist_ok=True)
@@ -208,7 +208,7 @@ def run_mission_subprocess(mission: str, out: str, speed_factor: float, timeout_
     ``--timeout`` is ``timeout_s``; it is stopped (SIGTERM, then SIGKILL of its
     group) when it overruns that by 30 s.  Returns (exit code, wall s, last stderr line)."""
     os.makedirs(out, exist_ok=True)
-    argv = [sys.executable, "-c", "import sys; from dhrta.run_mission import main; sys.exit(main())",
+    argv = [sys.executable, "-c", "import sys; from dhrta.system.run_mission import main; sys.exit(main())",
             "--mission", mission, "--out", out, "--speed-factor", "%g" % speed_factor, "--timeout", "%g" % timeout_s]
     t0 = time.monotonic()
     with open(os.path.join(out, "run_mission.log"), "wb") as log:
@@ -492,7 +492,7 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_mission_subp
     except (OSError, ValueError) as exc:
         stderr.write("experiment_failures: goal sets: %s\n" % exc)
         return 2
-    from .mission import load_mission
+    from dhrta.mission.model import load_mission
     totals = [len(load_mission(p).goals) for p in set_paths]
     todo = pending_runs(args.sets, args.runs, args.modes, done)
     stdout.write("experiment_failures: %d sets (%s goals), %d run(s) x %d mode(s): %d mission(s) to run, "

@@ -27,7 +27,8 @@ import shutil
 import sys
 from dataclasses import dataclass, field
 
-from .fsutil import atomic_write
+from dhrta.util.paths import source_root
+from dhrta.util.fsutil import atomic_write
 
 # ---------------------------------------------------------------------------
 # Table 1 of the paper: task types, durations, robot capability sets.
@@ -62,8 +63,7 @@ def domain_path():
     env = os.environ.get("DHRTA_DOMAIN")
     if env:
         return env
-    here = os.path.dirname(os.path.abspath(__file__))
-    return os.path.normpath(os.path.join(here, "..", "..", "..", "pddl", "dhrta_auv.pddl"))
+    return os.path.join(source_root(), "pddl", "dhrta_auv.pddl")
 
 
 # ---------------------------------------------------------------------------

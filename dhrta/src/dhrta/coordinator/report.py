@@ -1,5 +1,5 @@
 """Mission report: ``report.json`` and PNG plots, a plain function of the report
-data (:meth:`dhrta.coordinator.MissionTracker.report_data`); no ROS.
+data (:meth:`dhrta.coordinator.tracker.MissionTracker.report_data`); no ROS.
 
 Plots (matplotlib, Agg backend):
 
@@ -16,7 +16,7 @@ import os
 import tempfile
 from typing import Dict, List
 
-from .coordinator import REPORT_KEYS, atomic_write_json
+from dhrta.coordinator.tracker import REPORT_KEYS, atomic_write_json
 
 __all__ = ["write_report", "summary_lines", "REPORT_KEYS", "PLOTS"]
 

@@ -5,20 +5,20 @@
 
 * **Experiment 1** (the paper's Figure 5): ``experiment1`` (4 AUVs R1-R4 at the
   centre, 17 goals in 5 regions, 4 capability types, ~5 km^2; written afresh by
-  :func:`dhrta.problem_gen.make_experiment1`) planned by every centralised
+  :func:`dhrta.mission.problem_gen.make_experiment1`) planned by every centralised
   planner asked for and by DHRTA+TP. Per approach: distance travelled (sum of
   the ``distance`` of the plan's navigation steps), makespan, goals per robot,
   AUVs used, planning time, valid. A PNG with one panel per approach: goals
   coloured by the robot that achieves them in that plan, routes, starts.
 * **Experiment 2** (Figure 6): the 12-problem 5-AUV suite of
-  :func:`dhrta.problem_gen.generate_suite` (``--seed``). Per approach and
+  :func:`dhrta.mission.problem_gen.generate_suite` (``--seed``). Per approach and
   problem: planning time and makespan; a PNG (time top, makespan bottom;
   unsolved marked, never plotted as a number) and the count each approach
   solves within the time limit.
 
 Every run goes through the ``dhrta_plan`` tool as a child process with a hard
-deadline (:func:`dhrta.plan_bench.run_plan_tool`) and is judged by
-:func:`dhrta.plan_bench.evaluate_run`: a number is reported only when the
+deadline (:func:`dhrta.experiments.plan_bench.run_plan_tool`) and is judged by
+:func:`dhrta.experiments.plan_bench.evaluate_run`: a number is reported only when the
 merged plan exists, parses, the tool validated it AND an independent
 ``kairos validate`` accepts it; anything else is *unsolved* with its reason.
 
@@ -46,9 +46,9 @@ import sys
 import time
 from typing import Callable, Dict, List, Optional, Sequence
 
-from .fsutil import atomic_write
-from .plan_bench import _default_validator, evaluate_run, find_problems, run_plan_tool
-from .planning.plan import PlanParseError, parse_plan
+from dhrta.util.fsutil import atomic_write
+from dhrta.experiments.plan_bench import _default_validator, evaluate_run, find_problems, run_plan_tool
+from dhrta.planning.plan import PlanParseError, parse_plan
 
 DHRTA_LABEL = "DHRTA+TP"
 DEFAULT_PLANNERS = "kairos,kairos-fast,lpg"
@@ -140,7 +140,7 @@ def machine_info() -> dict:
 
 def _allocator_path() -> Optional[str]:
     try:
-        from .allocation import find_allocator
+        from dhrta.alloc.allocator import find_allocator
         return find_allocator()
     except Exception:  # only recorded in the report
         return None
@@ -191,8 +191,8 @@ def make_approaches(planners: Sequence[str], commands: Sequence[str] = (),
 
 def planner_available(spec: str) -> Optional[str]:
     """None when ``spec`` can run here, else why not (a template's program not on PATH)."""
-    from .planning.planners import PLANNER_NAMES, lpg_binary
-    from .planning.validate import kairos_binary
+    from dhrta.planning.planners import PLANNER_NAMES, lpg_binary
+    from dhrta.planning.validate import kairos_binary
     if spec in PLANNER_NAMES:
         if spec.startswith("lpg") and not lpg_binary():
             return "LPG-td (up-lpg) is not installed"
@@ -216,7 +216,7 @@ def planner_available(spec: str) -> Optional[str]:
 
 def run_approach(approach: dict, domain: str, problem: str, waypoints: Optional[str], timeout_s: float,
                  out_dir: str, runner: Runner = run_plan_tool, validator=_default_validator) -> dict:
-    """Plan one problem with one approach; the row of :func:`dhrta.plan_bench.evaluate_run` plus
+    """Plan one problem with one approach; the row of :func:`dhrta.experiments.plan_bench.evaluate_run` plus
     the plan's actions (``plan``) when valid. Never raises for a planner's failure."""
     t0 = time.monotonic()
     why = planner_available(approach["planner"]) if approach["mode"] == "centralised" else None
@@ -292,9 +292,9 @@ class World:
     """What the analysis needs from one problem: robots, starts, goals, positions, distances."""
 
     def __init__(self, domain_file: str, problem_file: str, waypoints_csv: Optional[str]):
-        from .capabilities import infer_capabilities
-        from .pddl import read_domain, read_problem
-        from .positions import distance_function, read_waypoints_csv
+        from dhrta.alloc.capabilities import infer_capabilities
+        from dhrta.pddl import read_domain, read_problem
+        from dhrta.alloc.positions import distance_function, read_waypoints_csv
         self.domain = read_domain(domain_file)
         self.problem = read_problem(problem_file, self.domain)
         caps = infer_capabilities(self.domain, self.problem)
@@ -320,7 +320,7 @@ class World:
 
     def achieved(self, name: str, args: Sequence[str]) -> List[tuple]:
         """The goal literals a plan step adds (grounded add effects of its action)."""
-        from .pddl.model import effect_literals
+        from dhrta.pddl.model import effect_literals
         act = self.domain.action(name)
         if act is None or len(act.param_names) != len(args):
             return []
@@ -816,7 +816,7 @@ def write_outputs(results: dict, out: str) -> List[str]:
 
 def run_experiment1(results: dict, out: str, approaches: List[dict], timeout_s: float, runner: Runner,
                     validator, log, resume: bool = False, save=None) -> None:
-    from .problem_gen import domain_path, make_experiment1, save_problem
+    from dhrta.mission.problem_gen import domain_path, make_experiment1, save_problem
     pdir = os.path.join(out, "experiment1")
     os.makedirs(pdir, exist_ok=True)
     domain = os.path.join(pdir, "domain.pddl")
@@ -859,7 +859,7 @@ def _slug(label: str) -> str:
 def run_experiment2(results: dict, out: str, approaches: List[dict], timeout_s: float, seed: int,
                     problems: Optional[Sequence[str]], runner: Runner, validator, log, resume: bool = False,
                     save=None) -> None:
-    from .problem_gen import generate_suite
+    from dhrta.mission.problem_gen import generate_suite
     sdir = os.path.join(out, "suite")
     generate_suite(sdir, seed)
     found = find_problems(sdir)
@@ -989,7 +989,7 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool, v
     elif os.path.basename(sys.argv[0]) == "reproduce":
         prog = "rosrun dhrta reproduce"
     else:
-        prog = "python -m dhrta.reproduce"
+        prog = "python -m dhrta.experiments.reproduce"
     results.update(
         command=" ".join([prog] + [shlex.quote(a) for a in raw]),
         started=datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M:%S UTC"),

@@ -1,7 +1,7 @@
 """dhrta_plan: plan a multi-robot PDDL 2.1 problem the DHRTA way (allocate the
 goals, then every robot plans its own goals, in parallel) or centralised.
 
-Usage (also ``python -m dhrta.plan_tool``)::
+Usage (also ``python -m dhrta.planning.plan_tool``)::
 
   dhrta_plan --domain D --problem P --out DIR [--waypoints W.csv]
              [--mode dhrta|centralised] [--planner NAME|TEMPLATE] [--timeout S]
@@ -11,10 +11,10 @@ Usage (also ``python -m dhrta.plan_tool``)::
 No ROS inside; the script ``dhrta/scripts/dhrta_plan`` calls :func:`main`.
 
 dhrta mode: capabilities, durations, robot type, battery and data-buffer models
-are read from the domain (:mod:`dhrta.capabilities`); waypoint positions come
-from ``--waypoints`` or from the distance function by MDS (:mod:`dhrta.positions`);
-``dhrta_allocate`` distributes the goals (:mod:`dhrta.allocation`); every robot
-gets its own problem (:mod:`dhrta.split`), planned in a pool sized to the cores;
+are read from the domain (:mod:`dhrta.alloc.capabilities`); waypoint positions come
+from ``--waypoints`` or from the distance function by MDS (:mod:`dhrta.alloc.positions`);
+``dhrta_allocate`` distributes the goals (:mod:`dhrta.alloc.allocator`); every robot
+gets its own problem (:mod:`dhrta.planning.split`), planned in a pool sized to the cores;
 every per-robot plan is validated against its problem and the merged plan
 against the input problem (``kairos validate``).
 
@@ -41,15 +41,15 @@ import sys
 import time
 from typing import Dict, List, Optional, Sequence, TextIO, Tuple
 
-from .allocation import AllocationError, build_mission, find_allocator, run_allocator
-from .capabilities import (CapabilityError, infer_capabilities, infer_data, infer_energy,
+from dhrta.alloc.allocator import AllocationError, build_mission, find_allocator, run_allocator
+from dhrta.alloc.capabilities import (CapabilityError, infer_capabilities, infer_data, infer_energy,
                            robot_speeds)
-from .pddl import PddlError, read_domain, read_problem, write_problem
-from .pddl.model import Domain, Problem, check_name, is_valid_name
-from .pddl.writer import atomic_write
-from .positions import (PositionError, distance_function, distance_matrix,
+from dhrta.pddl import PddlError, read_domain, read_problem, write_problem
+from dhrta.pddl.model import Domain, Problem, check_name, is_valid_name
+from dhrta.pddl.writer import atomic_write
+from dhrta.alloc.positions import (PositionError, distance_function, distance_matrix,
                         positions_from_distances, read_waypoints_csv)
-from .split import location_pruning, prune_locations, robot_problem
+from dhrta.planning.split import location_pruning, prune_locations, robot_problem
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT, EXIT_PARTIAL = 0, 1, 2, 3
 
@@ -201,7 +201,7 @@ class Run:
             raise InputError("--timeout must be > 0")
         if not 0.0 <= a.gamma <= 1.0:
             raise InputError("--gamma must be in [0, 1]")
-        from .planning import make_planner
+        from dhrta.planning import make_planner
         try:
             self.planner = make_planner(a.planner)
         except ValueError as exc:
@@ -219,7 +219,7 @@ class Run:
 
     # ------------------------------------------------------------------
     def centralised(self) -> int:
-        from .planning import validate_plan
+        from dhrta.planning import validate_plan
         caps = self.caps
         t_plan = time.monotonic()
         work = os.path.join(self.out, "centralised")
@@ -228,7 +228,7 @@ class Run:
         planning = time.monotonic() - t_plan
         valid, vmsg = False, ""
         if res.solved:
-            from .planning import format_plan
+            from dhrta.planning import format_plan
             atomic_write(os.path.join(self.out, "plan.txt"), format_plan(res.actions))
             v = validate_plan(self.domain_path, self.problem_path, os.path.join(self.out, "plan.txt"))
             valid, vmsg = v.valid, v.message
@@ -286,7 +286,7 @@ class Run:
         return pos, names, matrix, source, dfun
 
     def dhrta(self) -> int:
-        from .planning import PlanJob, format_plan, merge_plans, plan_makespan, plan_many, validate_plan
+        from dhrta.planning import PlanJob, format_plan, merge_plans, plan_makespan, plan_many, validate_plan
         caps, prob, dom, args = self.caps, self.problem, self.domain, self.args
         t_alloc = time.monotonic()
         pos, names, matrix, pos_source, dfun = self.positions()
@@ -472,11 +472,11 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
     the plans are concatenated.  When a batch fails it is retried together with
     the previous batch; when that fails too, all the goals are planned at once
     from the initial state.  Returns a PlanResult (plan in ``job.out_dir/plan.txt``)."""
-    from .pddl.model import conjuncts
-    from .planning import format_plan, plan_makespan
-    from .planning.planners import PlanResult
-    from .planning.plan import TimedAction
-    from .split import prune_locations, simulate, with_init_state
+    from dhrta.pddl.model import conjuncts
+    from dhrta.planning import format_plan, plan_makespan
+    from dhrta.planning.planners import PlanResult
+    from dhrta.planning.plan import TimedAction
+    from dhrta.planning.split import prune_locations, simulate, with_init_state
 
     t0 = time.monotonic()
     deadline = t0 + timeout_s
@@ -548,7 +548,7 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
 
 
 def _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning, target=None):
-    from .planning import format_plan
+    from dhrta.planning import format_plan
     t0 = time.monotonic()
     wdir = os.path.join(job.out_dir, "whole")
     os.makedirs(wdir, exist_ok=True)
@@ -590,7 +590,7 @@ def plan_sequenced_many(jobs, problems: Dict[str, Problem], domain: Domain, plan
     when the one-call plan is already as short as ``targets[robot]`` (the
     allocation's estimate of that robot's makespan)."""
     from concurrent.futures import ThreadPoolExecutor
-    from .planning.planners import PlanResult
+    from dhrta.planning.planners import PlanResult
 
     def run(job):
         t0 = time.monotonic()

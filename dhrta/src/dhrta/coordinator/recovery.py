@@ -3,7 +3,7 @@ replanning dice, the reallocation of a lost robot's goals, and reading the
 goal status file back after a restart.
 
 * :func:`failure_schedule` turns a mission's ``failures`` section
-  (:class:`dhrta.mission.Failures`) and the planned makespan into a sorted list
+  (:class:`dhrta.mission.model.Failures`) and the planned makespan into a sorted list
   of :class:`ScheduledFailure` (kind, robot, mission time), drawn with the seed.
 * :class:`Dice` draws "does this replanning attempt succeed" and "does the
   central node fail" from its own seeded generator.
@@ -28,7 +28,7 @@ import random
 from dataclasses import dataclass, field
 from typing import Dict, Iterable, List, Mapping, Optional, Sequence, Set, Tuple
 
-from .mission import Failures, Mission
+from dhrta.mission.model import Failures, Mission
 
 __all__ = ["ScheduledFailure", "failure_schedule", "Dice", "RobotSnapshot", "ReallocationRequest",
            "reallocation_request", "new_goals_from_response", "load_status", "resume_state",

@@ -8,7 +8,7 @@ import csv
 import math
 from typing import Dict, List, Optional, Sequence, Tuple
 
-from .pddl.model import Domain, Problem
+from dhrta.pddl.model import Domain, Problem
 
 Position = Tuple[float, float, float]
 

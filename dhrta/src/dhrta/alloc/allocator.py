@@ -15,9 +15,10 @@ import tempfile
 from dataclasses import dataclass, field
 from typing import Dict, List, Mapping, Optional, Sequence
 
-from .capabilities import Capabilities
+from dhrta.alloc.capabilities import Capabilities
+from dhrta.util.paths import source_root
 
-_WORKSPACE = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
+_WORKSPACE = source_root()
 
 
 class AllocationError(RuntimeError):
@@ -76,9 +77,9 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
     Returns ``(mission, groups, skipped)``: ``groups`` maps each allocation goal
     name to its member goal names (dependency order); ``skipped`` lists
     ``{"goal", "reason"}`` for goals that cannot be sent (no capable robot, no position).
-    ``energy`` (a :class:`dhrta.capabilities.EnergyInfo`) adds the robots' battery
+    ``energy`` (a :class:`dhrta.alloc.capabilities.EnergyInfo`) adds the robots' battery
     model and the recharge points, which the core's makespan estimate counts.
-    ``data`` (a :class:`dhrta.capabilities.DataInfo`) with ``data_model`` (the
+    ``data`` (a :class:`dhrta.alloc.capabilities.DataInfo`) with ``data_model`` (the
     default) gives the core the robots' buffers (capacity, ``data_initial``
     units at the start), each goal's data units and the surface points (with
     the emptying action's duration), so its estimate counts a broadcast detour

@@ -39,7 +39,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Dict, Iterable, List, Optional, Sequence, Set, Tuple
 
-from .pddl.model import (ARITHMETIC, COMPARATORS, TIME_SPECS, Action, Domain, Problem, atoms_in,
+from dhrta.pddl.model import (ARITHMETIC, COMPARATORS, TIME_SPECS, Action, Domain, Problem, atoms_in,
                          arithmetic, conjuncts, effect_literals, is_number, is_var, strip_time,
                          substitute)
 
@@ -683,7 +683,7 @@ def infer_energy(domain: Domain, problem: Problem, caps: Capabilities,
     None when the domain has no such function."""
     if not caps.mover_action or not distances or not caps.at_predicate:
         return None
-    from .pddl.model import numeric_effects
+    from dhrta.pddl.model import numeric_effects
     mover = domain.action(caps.mover_action)
     an = Analyzer(domain, problem, caps.robot_type)
     rp = an.robot_param(mover)
@@ -759,7 +759,7 @@ def infer_data(domain: Domain, problem: Problem, caps: Capabilities) -> Optional
     ``(< (D ?robot) CAP)`` (or ``<=``), and that another action sets to 0 with
     ``(assign (D ?robot) 0)`` at the locations its static preconditions allow.
     None when the domain has no such function."""
-    from .pddl.model import COMPARATORS, numeric_effects
+    from dhrta.pddl.model import COMPARATORS, numeric_effects
     if not caps.at_predicate or not caps.goals:
         return None
     an = Analyzer(domain, problem, caps.robot_type)
@@ -817,7 +817,7 @@ def infer_data(domain: Domain, problem: Problem, caps: Capabilities) -> Optional
 
 def atoms_in_comparisons(f):
     """Every numeric comparison in a condition."""
-    from .pddl.model import COMPARATORS
+    from dhrta.pddl.model import COMPARATORS
     if not isinstance(f, tuple) or not f:
         return
     h = f[0]

@@ -7,7 +7,7 @@ by ``make_problems``). For every problem both modes run, one after the other
 (never at the same time, so neither steals the other's cores), through the
 ``dhrta_plan`` tool as a child process::
 
-    <python> -m dhrta.plan_tool --domain D --problem P --out OUT --waypoints W
+    <python> -m dhrta.planning.plan_tool --domain D --problem P --out OUT --waypoints W
              --mode dhrta|centralised --planner P --timeout S --json
 
 whose last stdout line is its JSON summary. A run counts as *solved* only
@@ -46,10 +46,11 @@ import tempfile
 import time
 from typing import Callable, Dict, List, Optional, Sequence
 
-from .fsutil import atomic_write
-from .planning.plan import PlanParseError, parse_plan, plan_makespan
-from .planning.process import run_child, tail
-from .planning.validate import validate_plan
+from dhrta.util.fsutil import atomic_write
+from dhrta.util.paths import package_parent
+from dhrta.planning.plan import PlanParseError, parse_plan, plan_makespan
+from dhrta.planning.process import run_child, tail
+from dhrta.planning.validate import validate_plan
 
 MODES = ("dhrta", "centralised")
 _PROBLEM = re.compile(r"^p(\d+)\.pddl$")
@@ -62,7 +63,7 @@ Validator = Callable[[str, str, str], "tuple"]
 
 def _package_root() -> str:
     """Directory that contains the ``dhrta`` package (for the child's PYTHONPATH)."""
-    return os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    return package_parent()
 
 
 def tool_deadline(timeout_s: float) -> float:
@@ -81,7 +82,7 @@ def run_plan_tool(domain: str, problem: str, waypoints: Optional[str], mode: str
     Returns the tool's JSON summary plus ``_wall_s``, ``_exit`` and, when the
     summary is missing, ``_error`` (with the stderr tail).
     """
-    argv = [sys.executable, "-m", "dhrta.plan_tool", "--domain", domain, "--problem", problem,
+    argv = [sys.executable, "-m", "dhrta.planning.plan_tool", "--domain", domain, "--problem", problem,
             "--out", out_dir, "--mode", mode, "--planner", planner, "--timeout", repr(float(timeout_s)), "--json"]
     if waypoints:
         argv[argv.index("--mode"):argv.index("--mode")] = ["--waypoints", waypoints]

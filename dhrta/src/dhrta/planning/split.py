@@ -17,7 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Dict, Iterable, List, Optional, Sequence, Set, Tuple
 
-from .pddl.model import ARITHMETIC, Domain, Problem, arithmetic, check_name, symbols_in
+from dhrta.pddl.model import ARITHMETIC, Domain, Problem, arithmetic, check_name, symbols_in
 
 
 def owners(problem: Problem, robots: Iterable[str]) -> Dict[str, str]:
@@ -106,7 +106,7 @@ def simulate(domain: Domain, problem: Problem, actions, until: Optional[float] =
     condition evaluated on the current state).  No check of preconditions: the
     plans come from a planner and are validated independently.
     """
-    from .pddl.model import is_number, substitute
+    from dhrta.pddl.model import is_number, substitute
 
     facts = set(tuple(f) for f in problem.facts())
     fluents = dict(problem.fluents())
@@ -245,8 +245,8 @@ def location_pruning(domain: Domain, caps) -> Optional[LocationPruning]:
     the mover action must need no static relation between locations (free movement
     between any two, as with a distance function; a ``(connected a b)`` graph would
     lose its paths)."""
-    from .pddl.model import atoms_in, effect_literals
-    from .positions import distance_function
+    from dhrta.pddl.model import atoms_in, effect_literals
+    from dhrta.alloc.positions import distance_function
 
     if not caps.mover_action or not caps.location_type:
         return None
@@ -272,7 +272,7 @@ def prune_locations(domain: Domain, problem: Problem, robot: str, info: Optional
     with the robot (its position, a point a target is visible from), and those of
     the support predicates (docks, surface points).  Nothing is pruned unless the
     distance function is known between every two kept locations."""
-    from .pddl.model import conjuncts
+    from dhrta.pddl.model import conjuncts
 
     if info is None:
         return problem

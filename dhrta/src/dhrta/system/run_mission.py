@@ -32,10 +32,11 @@ import time
 import xmlrpc.client
 from typing import List, Optional, Sequence, TextIO
 
+from dhrta.util.paths import source_root
+
 EXIT_OK, EXIT_INCOMPLETE, EXIT_BAD_INPUT, EXIT_TIMEOUT = 0, 1, 2, 124
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-REPO = os.path.normpath(os.path.join(HERE, "..", "..", ".."))
+REPO = source_root()
 
 
 def free_port(host: str = "127.0.0.1") -> int:
@@ -152,7 +153,7 @@ def main(argv: Optional[Sequence[str]] = None, stdout: TextIO = sys.stdout, stde
     if args.speed_factor <= 0 or args.timeout <= 0:
         stderr.write("run_mission: --speed-factor and --timeout must be > 0\n")
         return EXIT_BAD_INPUT
-    from .mission import MissionError, load_mission
+    from dhrta.mission.model import MissionError, load_mission
     try:
         mission = load_mission(mission_path)
     except MissionError as exc:
@@ -213,7 +214,7 @@ def main(argv: Optional[Sequence[str]] = None, stdout: TextIO = sys.stdout, stde
             return EXIT_INCOMPLETE
         with open(report, encoding="utf-8") as f:
             data = json.load(f)
-        from .report import summary_lines
+        from dhrta.coordinator.report import summary_lines
         stdout.write("\n".join(summary_lines(data)) + "\n")
         stdout.write("wall time of the run: %.1f s\n" % (time.monotonic() - t_start))
         stdout.write("report: %s\n" % report)
