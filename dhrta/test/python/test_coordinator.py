@@ -254,7 +254,7 @@ def test_confirm_with_world(tmp_path):
 
 
 def test_coordinator_config_checked():
-    from dhrta.coordinator.node_ros import CoordinatorConfig, CoordinatorConfigError
+    from dhrta.coordinator.config import CoordinatorConfig, CoordinatorConfigError
     cfg = CoordinatorConfig.from_params({"mission": SMALL, "data_dir": "/tmp/x", "timeout": 0, "planner": ""}.get)
     assert cfg.mission == SMALL and cfg.report_dir == "/tmp/x/report" and cfg.robot_namespace == "/{robot}"
     assert cfg.exit_when_done and cfg.speed_factor == 1.0 and cfg.replan_attempts == 3 and cfg.resume

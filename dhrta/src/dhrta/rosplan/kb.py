@@ -45,6 +45,10 @@ class KnowledgeError(ValueError):
     """An update or query the domain does not allow; the message says why."""
 
 
+class KnowledgeBaseUnavailable(RuntimeError):
+    """A remote knowledge base did not answer (its client's calls raise it)."""
+
+
 @dataclass
 class Knowledge:
     """Plain mirror of ``dhrta_msgs/KnowledgeItem``."""

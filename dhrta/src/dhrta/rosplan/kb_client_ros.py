@@ -10,12 +10,10 @@ from dhrta_msgs.srv import (GetAttributeService, GetDomainNameService, GetInstan
 
 from dhrta.pddl.sexpr import PddlError
 from dhrta.rosplan.convert_ros import msg_to_knowledge
-from dhrta.rosplan.kb import EXPRESSION, Atom, Knowledge, KnowledgeError, StateView, Update
+from dhrta.rosplan.kb import (EXPRESSION, Atom, Knowledge, KnowledgeBaseUnavailable, KnowledgeError,  # noqa: F401
+                              StateView, Update)
 from dhrta.rosplan.convert_ros import knowledge_to_msg
-
-
-class KnowledgeBaseUnavailable(RuntimeError):
-    """The knowledge base's service did not answer."""
+from std_srvs.srv import Empty
 
 
 class KnowledgeBaseClient:
@@ -77,6 +75,10 @@ class KnowledgeBaseClient:
 
     def domain_name(self) -> str:
         return self._call("domain/name", GetDomainNameService).domain_name
+
+    def clear(self) -> None:
+        """Forget the whole state (``<prefix>/clear``)."""
+        self._call("clear", Empty)
 
     def update_array(self, updates: Sequence[Update]) -> Tuple[bool, str]:
         if not updates:
