@@ -9,6 +9,7 @@ import sys
 import time
 
 from dhrta.system import run_mission as rm
+from dhrta.util.process import stop_groups
 ROOT = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 BAD = os.path.join(ROOT, "pddl", "missions", "bad", "bad_goal_waypoint.yaml")
 
@@ -62,8 +63,10 @@ def test_children_stopped_with_their_process_group(tmp_path):
     p = kids.start([sys.executable, "-c", script], dict(os.environ), subprocess.PIPE)
     grandchild = int(p.stdout.readline())
     assert os.getpgid(p.pid) == p.pid != os.getpgid(0)     # its own group
-    rm.Children.stop(p, grace=0.5)
-    assert p.poll() is not None
+    heard = []
+    stop_groups([p], ((signal.SIGINT, 0.5), (signal.SIGTERM, 5.0), (signal.SIGKILL, 5.0)),
+                lambda live, sig: heard.append(sig))
+    assert p.poll() is not None and heard == [signal.SIGINT]   # SIGINT ignored, SIGTERM ends it
     for _ in range(50):
         if not _alive(grandchild):
             break

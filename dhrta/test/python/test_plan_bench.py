@@ -9,7 +9,7 @@ import sys
 import pytest
 
 from dhrta.experiments import plan_bench
-from dhrta.planning.process import ChildResult
+from dhrta.util.process import ChildResult
 
 DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "planning")
 

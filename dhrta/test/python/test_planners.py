@@ -11,7 +11,7 @@ from dhrta.planning import planners
 from dhrta.planning.plan import TimedAction, parse_plan
 from dhrta.planning.planners import (CommandPlanner, KairosPlanner, LpgPlanner, Planner, PlanJob, PlanResult,
                                      PortfolioPlanner, make_planner, plan_many)
-from dhrta.planning.process import run_child
+from dhrta.util.process import run_child
 from dhrta.planning.validate import validate_plan
 
 DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "planning")
@@ -279,7 +279,7 @@ def test_interrupted_caller_kills_its_child_group(tmp_path):
     src = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "src")
     code = ("import signal, sys; sys.path.insert(0, %r)\n"
             "signal.signal(signal.SIGTERM, lambda s, f: sys.exit(143))\n"
-            "from dhrta.planning.process import run_child\n"
+            "from dhrta.util.process import run_child\n"
             "run_child([sys.executable, %r, %r], 60.0, %r)\n" % (
                 src, os.path.join(DATA, "fake_sleeper.py"), str(pidfile), str(tmp_path)))
     driver = subprocess.Popen([sys.executable, "-c", code])

@@ -66,6 +66,7 @@ import yaml
 
 from dhrta.util.fsutil import atomic_write
 from dhrta.util.paths import source_root
+from dhrta.util.process import stop_groups
 
 MODES = ("decentralised", "centralised")
 REPO = source_root()
@@ -197,59 +198,51 @@ def run_key(index: int, mode: str, run: int) -> str:
 Runner = Callable[[str, str, float, float], Tuple[int, float, str]]
 
 
-class _Active:
-    """Child processes of :func:`run_mission_subprocess` running now (to stop them on a signal)."""
-    lock = threading.Lock()
-    procs: set = set()
+class SubprocessRunner:
+    """The :data:`Runner` of the experiment: ``run_mission`` as a child process (its
+    own session); :meth:`stop_active` stops the ones running now (on a signal)."""
 
+    def __init__(self):
+        self.lock = threading.Lock()
+        self.procs: set = set()
 
-def run_mission_subprocess(mission: str, out: str, speed_factor: float, timeout_s: float) -> Tuple[int, float, str]:
-    """Run ``run_mission`` as a child process (its own session); its own
-    ``--timeout`` is ``timeout_s``; it is stopped (SIGTERM, then SIGKILL of its
-    group) when it overruns that by 30 s.  Returns (exit code, wall s, last stderr line)."""
-    os.makedirs(out, exist_ok=True)
-    argv = [sys.executable, "-c", "import sys; from dhrta.system.run_mission import main; sys.exit(main())",
-            "--mission", mission, "--out", out, "--speed-factor", "%g" % speed_factor, "--timeout", "%g" % timeout_s]
-    t0 = time.monotonic()
-    with open(os.path.join(out, "run_mission.log"), "wb") as log:
-        p = subprocess.Popen(argv, stdout=log, stderr=subprocess.PIPE, stdin=subprocess.DEVNULL,
-                             start_new_session=True)
-        with _Active.lock:
-            _Active.procs.add(p)
-        try:
+    def __call__(self, mission: str, out: str, speed_factor: float, timeout_s: float) -> Tuple[int, float, str]:
+        """Run the mission with ``run_mission --timeout timeout_s``; it is stopped (SIGTERM,
+        then SIGKILL of its group) when it overruns that by 30 s.  Returns (exit code,
+        wall s, last stderr line)."""
+        os.makedirs(out, exist_ok=True)
+        argv = [sys.executable, "-c", "import sys; from dhrta.system.run_mission import main; sys.exit(main())",
+                "--mission", mission, "--out", out, "--speed-factor", "%g" % speed_factor,
+                "--timeout", "%g" % timeout_s]
+        t0 = time.monotonic()
+        err_path = os.path.join(out, "run_mission.stderr")
+        with open(os.path.join(out, "run_mission.log"), "wb") as log, open(err_path, "wb") as err:
+            p = subprocess.Popen(argv, stdout=log, stderr=err, stdin=subprocess.DEVNULL, start_new_session=True)
+            with self.lock:
+                self.procs.add(p)
             try:
-                _, err = p.communicate(timeout=timeout_s + 30.0)
-            except subprocess.TimeoutExpired:
-                for sig, wait in ((signal.SIGTERM, 30.0), (signal.SIGKILL, 10.0)):
-                    try:
-                        os.killpg(p.pid, sig)
-                    except ProcessLookupError:
-                        pass
-                    try:
-                        _, err = p.communicate(timeout=wait)
-                        break
-                    except subprocess.TimeoutExpired:
-                        err = b""
-                return 124, time.monotonic() - t0, "killed after %g s wall" % (timeout_s + 30.0)
-        finally:
-            with _Active.lock:
-                _Active.procs.discard(p)
-    lines = [ln for ln in err.decode("utf-8", "replace").splitlines() if ln.strip()]
-    if lines:
-        log_err = os.path.join(out, "run_mission.stderr")
-        with open(log_err, "w", encoding="utf-8") as fh:
-            fh.write("\n".join(lines) + "\n")
-    return p.returncode, time.monotonic() - t0, lines[-1] if lines else ""
+                try:
+                    p.wait(timeout=timeout_s + 30.0)
+                except subprocess.TimeoutExpired:
+                    stop_groups([p], ((signal.SIGTERM, 30.0), (signal.SIGKILL, 10.0)))
+                    return 124, time.monotonic() - t0, "killed after %g s wall" % (timeout_s + 30.0)
+            finally:
+                with self.lock:
+                    self.procs.discard(p)
+        with open(err_path, encoding="utf-8", errors="replace") as fh:
+            lines = [ln for ln in fh.read().splitlines() if ln.strip()]
+        if not lines:
+            os.remove(err_path)
+        return p.returncode, time.monotonic() - t0, lines[-1] if lines else ""
 
-
-def stop_active(sig: int = signal.SIGTERM) -> None:
-    with _Active.lock:
-        procs = list(_Active.procs)
-    for p in procs:
-        try:
-            os.kill(p.pid, sig)   # run_mission stops its roscore and roslaunch itself
-        except ProcessLookupError:
-            pass
+    def stop_active(self, sig: int = signal.SIGTERM) -> None:
+        with self.lock:
+            procs = list(self.procs)
+        for p in procs:
+            try:
+                os.kill(p.pid, sig)   # run_mission stops its roscore and roslaunch itself
+            except ProcessLookupError:
+                pass
 
 
 def read_report(out: str) -> Optional[dict]:
@@ -457,8 +450,9 @@ def pending_runs(sets: int, runs: int, modes: Sequence[str], done: Dict[str, dic
     return [(i, m, r) for r in range(runs) for i in range(sets) for m in modes if run_key(i, m, r) not in done]
 
 
-def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_mission_subprocess,
+def main(argv: Optional[Sequence[str]] = None, runner: Optional[Runner] = None,
          stdout: TextIO = sys.stdout, stderr: TextIO = sys.stderr) -> int:
+    runner = SubprocessRunner() if runner is None else runner
     args = build_parser().parse_args([a for a in (sys.argv[1:] if argv is None else argv)
                                       if not a.startswith("__")])
     args.modes = [m.strip() for m in args.modes.split(",") if m.strip()]
@@ -557,7 +551,9 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_mission_subp
         interrupted = True
         stopping.set()
         stderr.write("experiment_failures: interrupted; stopping the missions running, keeping what is recorded\n")
-        stop_active()
+        stop = getattr(runner, "stop_active", None)
+        if stop is not None:
+            stop()
     finally:
         pool.shutdown(wait=True)
         for s, h in handlers.items():

@@ -49,7 +49,7 @@ from typing import Callable, Dict, List, Optional, Sequence
 from dhrta.util.fsutil import atomic_write
 from dhrta.util.paths import package_parent
 from dhrta.planning.plan import PlanParseError, parse_plan, plan_makespan
-from dhrta.planning.process import run_child, tail
+from dhrta.util.process import run_child, tail
 from dhrta.planning.validate import validate_plan
 
 MODES = ("dhrta", "centralised")

@@ -2,7 +2,7 @@
 
 No ROS inside. Every planner run is a child process started from an argv list
 (never a shell) in its own session, with a hard deadline; on timeout the whole
-process group is killed (see :mod:`dhrta.planning.process`).
+process group is killed (see :mod:`dhrta.util.process`).
 
 Planner specs accepted by :func:`make_planner`:
 
@@ -72,7 +72,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 from dhrta.util.fsutil import atomic_write
 from dhrta.planning.plan import PlanParseError, TimedAction, format_plan, parse_last_plan, parse_plan, plan_makespan
-from dhrta.planning.process import ChildResult, run_child, tail
+from dhrta.util.process import ChildResult, run_child, tail
 from dhrta.planning.validate import kairos_binary
 
 __all__ = [

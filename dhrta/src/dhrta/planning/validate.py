@@ -7,7 +7,7 @@ import sys
 import tempfile
 from dataclasses import dataclass
 
-from dhrta.planning.process import run_child, tail
+from dhrta.util.process import run_child, tail
 
 __all__ = ["ValidationResult", "validate_plan", "kairos_binary"]
 

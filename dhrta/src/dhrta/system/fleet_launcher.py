@@ -25,6 +25,8 @@ import time
 from dataclasses import dataclass, field
 from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence
 
+from dhrta.util.process import stop_groups
+
 __all__ = ["FleetError", "vehicle_names", "mission_planning", "child_argv", "Fleet", "Child"]
 
 
@@ -154,29 +156,16 @@ class Fleet:
     def running(self) -> List[str]:
         return [c.auv for c in self.children if c.proc is not None and c.proc.poll() is None]
 
-    def _signal(self, c: Child, sig) -> None:
-        try:
-            os.killpg(c.proc.pid, sig)
-        except (ProcessLookupError, PermissionError):
-            pass
-
     def stop(self, sigint_wait: float = 8.0, sigterm_wait: float = 4.0) -> Dict[str, Optional[int]]:
         """SIGINT to every child's process group, then SIGTERM, then SIGKILL, each
         after a bounded wall-time wait (in all under roslaunch's 15 s SIGINT grace, so a
         launcher that roslaunch stops never leaves its children behind); returns AUV -> exit status."""
         self.stopping = True
-        live = [c for c in self.children if c.proc is not None and c.proc.poll() is None]
-        for sig, wait in ((signal.SIGINT, sigint_wait), (signal.SIGTERM, sigterm_wait), (signal.SIGKILL, 2.0)):
-            for c in live:
-                self._signal(c, sig)
-            deadline = time.monotonic() + wait
-            while live and time.monotonic() < deadline:
-                live = [c for c in live if c.proc.poll() is None]
-                if live:
-                    time.sleep(0.05)
-            if not live:
-                break
-            self.log("fleet: %s still running after %s" % (", ".join(c.auv for c in live), sig.name))
+        auv = {id(c.proc): c.auv for c in self.children if c.proc is not None}
+        stop_groups([c.proc for c in self.children if c.proc is not None],
+                    ((signal.SIGINT, sigint_wait), (signal.SIGTERM, sigterm_wait), (signal.SIGKILL, 2.0)),
+                    lambda live, sig: self.log("fleet: %s still running after %s"
+                                               % (", ".join(auv[id(p)] for p in live), signal.Signals(sig).name)))
         for c in self.children:
             if c.log is not None:
                 c.log.close()

@@ -33,6 +33,7 @@ import xmlrpc.client
 from typing import List, Optional, Sequence, TextIO
 
 from dhrta.util.paths import source_root
+from dhrta.util.process import STOP_STEPS, stop_groups
 
 EXIT_OK, EXIT_INCOMPLETE, EXIT_BAD_INPUT, EXIT_TIMEOUT = 0, 1, 2, 124
 
@@ -79,27 +80,10 @@ class Children:
         self.procs.append(p)
         return p
 
-    @staticmethod
-    def stop(p: subprocess.Popen, grace: float = 15.0) -> None:
-        for sig, wait in ((signal.SIGINT, grace), (signal.SIGTERM, 5.0), (signal.SIGKILL, 5.0)):
-            try:
-                os.killpg(p.pid, sig)
-            except ProcessLookupError:
-                pass
-            try:
-                p.wait(timeout=wait)
-                # the leader is gone; make sure nothing of its group stays
-                try:
-                    os.killpg(p.pid, signal.SIGKILL)
-                except ProcessLookupError:
-                    pass
-                return
-            except subprocess.TimeoutExpired:
-                continue
-
     def stop_all(self) -> None:
+        """Newest first (roslaunch before its roscore): SIGINT, SIGTERM, SIGKILL to each group."""
         for p in reversed(self.procs):
-            self.stop(p)
+            stop_groups([p], STOP_STEPS)
         self.procs.clear()
 
 

@@ -1,9 +1,16 @@
-"""Run an external program as a child with a hard deadline (no ROS inside).
+"""Child processes in their own process group (no ROS inside): the one place
+that signals, kills and reaps them.
 
-The child is started from an argv list (never a shell) in a new session, so it
+:func:`run_child` runs an external program (a planner, a validator) with a hard
+deadline: started from an argv list (never a shell) in a new session, so it
 leads its own process group; when the deadline passes the whole group gets
 SIGTERM, then SIGKILL after a grace period, and is reaped. Output goes to
 files (no pipe can fill up and stall the child).
+
+:func:`stop_groups` stops long-running children started with
+``start_new_session=True`` (a roscore, a roslaunch, a mission run): a sequence
+of signals to their whole groups, each followed by a bounded wait, and SIGKILL
+for whatever a leader left behind in its group.
 """
 from __future__ import annotations
 
@@ -12,9 +19,9 @@ import signal
 import subprocess
 import time
 from dataclasses import dataclass
-from typing import Mapping, Optional, Sequence
+from typing import Callable, List, Mapping, Optional, Sequence, Tuple
 
-__all__ = ["ChildResult", "run_child", "tail"]
+__all__ = ["ChildResult", "run_child", "tail", "stop_groups", "STOP_STEPS"]
 
 #: seconds between SIGTERM and SIGKILL of a timed-out process group
 KILL_GRACE_S = 1.0
@@ -54,6 +61,43 @@ def _group_alive(pgid: int) -> bool:
         return False
     except PermissionError:
         return True
+
+
+#: the usual way to stop a child that handles SIGINT (roslaunch, roscore): (signal, wall s to wait)
+STOP_STEPS: Tuple[Tuple[int, float], ...] = ((signal.SIGINT, 15.0), (signal.SIGTERM, 5.0), (signal.SIGKILL, 5.0))
+
+
+def stop_groups(procs: Sequence[subprocess.Popen], steps: Sequence[Tuple[int, float]] = STOP_STEPS,
+                still_running: Optional[Callable[[List[subprocess.Popen], int], None]] = None) -> None:
+    """Stop every child of ``procs`` (each the leader of its own process group,
+    i.e. started with ``start_new_session=True``), all at once.
+
+    For each ``(signal, wait)`` of ``steps`` in turn, the signal goes to the group
+    of every leader still running, then up to ``wait`` wall seconds pass until
+    they have exited; ``still_running(procs, signal)`` hears about those that
+    outlived a step.  Once every leader is gone (or the steps are used up), each
+    group gets SIGKILL, so nothing a leader started stays behind, and every
+    leader is reaped."""
+    live = [p for p in procs if p.poll() is None]
+    for sig, wait in steps:
+        if not live:
+            break
+        for p in live:
+            _kill_group(p.pid, sig)
+        deadline = time.monotonic() + wait
+        while live and time.monotonic() < deadline:
+            live = [p for p in live if p.poll() is None]
+            if live:
+                time.sleep(0.05)
+        if live and still_running is not None:
+            still_running(list(live), sig)
+    for p in procs:
+        _kill_group(p.pid, signal.SIGKILL)
+        if p.poll() is None:
+            try:
+                p.wait(timeout=5.0)
+            except subprocess.TimeoutExpired:
+                pass
 
 
 def run_child(argv: Sequence[str], timeout_s: float, out_dir: str, label: str = "child",
