@@ -172,3 +172,11 @@ def test_determinism_across_processes(tmp_path, suite_dir):
                    capture_output=True, timeout=120)
     for f in _files(suite_dir):
         assert (out / f).read_bytes() == open(os.path.join(suite_dir, f), "rb").read(), f
+
+
+def test_problem_model_is_what_its_text_reads_back_to():
+    # the mission's problems are built as a model, never written and parsed back:
+    # the model and the text must say the same
+    from dhrta.pddl import parse_problem
+    pb = pg.make_experiment1()
+    assert pg.problem_model(pb) == parse_problem(pg.write_problem(pb))

@@ -1,6 +1,6 @@
 """Mission + travel matrix -> PDDL problems for the dhrta_auv domain (no ROS).
 
-The text is written by :func:`dhrta.mission.problem_gen.write_problem` (the one writer of
+The problem is built by :func:`dhrta.mission.problem_gen.problem_model` (the one builder of
 problems for our domain); only the travel distances are then replaced by the
 navigation service's path lengths for that vehicle (``(distance a b)``, metres,
 and ``(dock_distance w)``, the path length to the nearest reachable dock).
@@ -16,7 +16,7 @@ from typing import Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 from dhrta.mission import problem_gen
 from dhrta.mission.model import Mission, TASK_TYPES, Vehicle
 from dhrta.pddl.model import Problem as PddlProblem
-from dhrta.pddl.parser import parse_problem
+from dhrta.pddl.numbers import pddl_number
 from dhrta.pddl.writer import write_problem as write_pddl
 
 __all__ = ["TravelMatrix", "euclidean_matrix", "robot_problem", "fleet_problem", "fleet_state_problem", "problem_text",
@@ -112,9 +112,7 @@ def _problem(mission: Mission, vehicles: Sequence[Vehicle], goal_names: Sequence
                              comment="dhrta mission %s: %s, goals %s" % (
                                  mission.name, ", ".join(v.name for v in vehicles),
                                  " ".join(goal_names) or "none"))
-    text = problem_gen.write_problem(pb)
-    prob = parse_problem(text, "<%s>" % name)
-    return _with_matrix(prob, vehicles, matrices, list(wps), docks)
+    return _with_matrix(problem_gen.problem_model(pb), vehicles, matrices, list(wps), docks)
 
 
 def problem_gen_waypoints(mission: Mission, vehicles: Sequence[Vehicle], goals) -> Dict[str, tuple]:
@@ -129,7 +127,7 @@ def problem_gen_waypoints(mission: Mission, vehicles: Sequence[Vehicle], goals) 
 
 
 def _fmt(x: float) -> str:
-    return problem_gen.fmt(x)
+    return pddl_number(x, problem_gen.DISTANCE_DIGITS)
 
 
 def _with_matrix(prob: PddlProblem, vehicles: Sequence[Vehicle], matrices: Mapping[str, TravelMatrix],

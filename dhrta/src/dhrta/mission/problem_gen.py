@@ -27,6 +27,7 @@ import shutil
 import sys
 from dataclasses import dataclass, field
 
+from dhrta.pddl.numbers import pddl_number
 from dhrta.util.paths import source_root
 from dhrta.util.fsutil import atomic_write
 
@@ -113,12 +114,17 @@ class Problem:
         return seen
 
 
-def fmt(x):
-    """Fixed number format: integers without a point, others with one decimal."""
-    x = round(float(x), 1)
-    if x == int(x):
-        return "%d" % int(x)
-    return "%.1f" % x
+#: positions, distances and times are written to 0.1 m (s)
+DISTANCE_DIGITS = 1
+
+
+def _metres(x) -> str:
+    return pddl_number(x, DISTANCE_DIGITS)
+
+
+def _param(x) -> str:
+    """Robot parameters (e.g. 0.012 J/m) keep up to 4 decimals."""
+    return pddl_number(x, 4)
 
 
 def distance(a, b):
@@ -141,8 +147,10 @@ def check_identifier(name):
     return name
 
 
-def write_problem(pb):
-    """PDDL text of the problem ``pb`` for the dhrta_auv domain."""
+def problem_model(pb):
+    """The problem ``pb`` for the dhrta_auv domain, as a :class:`dhrta.pddl.model.Problem`
+    (numbers as PDDL text, as the parser keeps them)."""
+    from dhrta.pddl.model import Problem as PddlProblem
     for n in [pb.name] + [r.name for r in pb.robots] + list(pb.waypoints):
         check_identifier(n)
     for pred, poi in pb.goals:
@@ -150,82 +158,52 @@ def write_problem(pb):
             raise ValueError("unknown goal predicate %r" % pred)
         if poi not in pb.waypoints:
             raise ValueError("goal %s at unknown waypoint %r" % (pred, poi))
-    out = io.StringIO()
-    w = out.write
-    if pb.comment:
-        for line in pb.comment.splitlines():
-            w(";; %s\n" % line)
-    w("(define (problem %s)\n  (:domain %s)\n" % (pb.name, DOMAIN_NAME))
-    # objects
-    w("  (:objects\n")
-    w("    %s - auv\n" % " ".join(r.name for r in pb.robots))
+    objects = {r.name: "auv" for r in pb.robots}
     names = list(pb.waypoints)
-    for i in range(0, len(names), 10):
-        w("    %s - waypoint\n" % " ".join(names[i:i + 10]))
-    sensors = [r.device(t) for r in pb.robots for t in r.capabilities
-               if TASKS[t][2] == "robot_sensor"]
-    arms = [r.device(t) for r in pb.robots for t in r.capabilities
-            if TASKS[t][2] == "robot_actuator"]
-    if sensors:
-        w("    %s - robot_sensor\n" % " ".join(sensors))
-    if arms:
-        w("    %s - robot_actuator\n" % " ".join(arms))
-    w("    %s - valve_state)\n" % " ".join(VALVE_STATES))
-    # init
-    w("  (:init\n")
+    objects.update((n, "waypoint") for n in names)
+    objects.update((r.device(t), "robot_sensor") for r in pb.robots for t in r.capabilities
+                   if TASKS[t][2] == "robot_sensor")
+    objects.update((r.device(t), "robot_actuator") for r in pb.robots for t in r.capabilities
+                   if TASKS[t][2] == "robot_actuator")
+    objects.update((v, "valve_state") for v in VALVE_STATES)
+    init = []
     for r in pb.robots:
-        w("    ;; %s: class %s (%s)\n" % (r.name, r.klass, ", ".join(r.capabilities)))
-        w("    (at %s %s) (available %s)\n" % (r.name, r.start, r.name))
-        for t in r.capabilities:
-            w("    (%s %s %s)\n" % (TASKS[t][1], r.name, r.device(t)))
+        init += [("at", r.name, r.start), ("available", r.name)]
+        init += [(TASKS[t][1], r.name, r.device(t)) for t in r.capabilities]
         for fn, val in (("speed", r.speed), ("energy", r.energy),
                         ("energy_capacity", r.energy_capacity),
                         ("energy_per_metre", r.energy_per_metre),
                         ("recharge_rate", r.recharge_rate), ("data", r.data),
                         ("data_capacity", r.data_capacity)):
-            w("    (= (%s %s) %s)\n" % (fn, r.name, fmt_precise(val)))
-    w("    (valve_transition %s %s) (valve_transition %s %s)\n"
-      % (VALVE_STATES[0], VALVE_STATES[1], VALVE_STATES[1], VALVE_STATES[0]))
-    for d in pb.docks:
-        w("    (recharge_at %s)\n" % d)
-    for s in pb.surface:
-        w("    (surface_at %s)\n" % s)
+            init.append(("=", (fn, r.name), _param(val)))
+    init += [("valve_transition", VALVE_STATES[0], VALVE_STATES[1]),
+             ("valve_transition", VALVE_STATES[1], VALVE_STATES[0])]
+    init += [("recharge_at", d) for d in pb.docks]
+    init += [("surface_at", s) for s in pb.surface]
     for p in pb.pois:
         if p in pb.windows:
             t0, t1 = pb.windows[p]
-            if t0 > 0:
-                w("    (at %s (poi_available %s))\n" % (fmt(t0), p))
-            else:
-                w("    (poi_available %s)\n" % p)
-            w("    (at %s (not (poi_available %s)))\n" % (fmt(t1), p))
+            init.append(("at", _metres(t0), ("poi_available", p)) if t0 > 0 else ("poi_available", p))
+            init.append(("at", _metres(t1), ("not", ("poi_available", p))))
         else:
-            w("    (poi_available %s)\n" % p)
-    for p, s in pb.valves.items():
-        w("    (valve_at %s) (valve_in_state %s %s)\n" % (p, p, s))
-    for a in names:
-        w("    (= (dock_distance %s) %s)\n" % (a, fmt(dock_distance(pb, a))))
-    for a in names:
-        for b in names:
-            if a != b:
-                w("    (= (distance %s %s) %s)\n"
-                  % (a, b, fmt(distance(pb.waypoints[a], pb.waypoints[b]))))
-    w("  )\n")
-    # goal
-    w("  (:goal (and\n")
-    for pred, poi in pb.goals:
-        w("    (%s %s)\n" % (pred, poi))
-    w("  ))\n")
-    w("  (:metric minimize (total-time))\n)\n")
-    return out.getvalue()
+            init.append(("poi_available", p))
+    for p, st in pb.valves.items():
+        init += [("valve_at", p), ("valve_in_state", p, st)]
+    init += [("=", ("dock_distance", a), _metres(dock_distance(pb, a))) for a in names]
+    init += [("=", ("distance", a, b), _metres(distance(pb.waypoints[a], pb.waypoints[b])))
+             for a in names for b in names if a != b]
+    return PddlProblem(name=pb.name, domain_name=DOMAIN_NAME, requirements=(), objects=objects, init=tuple(init),
+                       goal=("and",) + tuple((pred, poi) for pred, poi in pb.goals),
+                       metric=("minimize", ("total-time",)))
 
 
-def fmt_precise(x):
-    """Numbers of robot parameters (e.g. 0.012 J/m) keep up to 4 decimals."""
-    if isinstance(x, int):
-        return "%d" % x
-    s = "%.4f" % x
-    s = s.rstrip("0").rstrip(".")
-    return s if s not in ("", "-0") else "0"
+def write_problem(pb):
+    """PDDL text of the problem ``pb`` for the dhrta_auv domain (its comment first)."""
+    from dhrta.pddl.writer import write_problem as write_pddl
+    text = write_pddl(problem_model(pb))
+    if pb.comment:
+        text = "".join(";; %s\n" % line for line in pb.comment.splitlines()) + text
+    return text
 
 
 def waypoints_csv(pb):
@@ -233,7 +211,7 @@ def waypoints_csv(pb):
     wr = csv.writer(out, lineterminator="\n")
     wr.writerow(["name", "x", "y", "z"])
     for n, (x, y, z) in pb.waypoints.items():
-        wr.writerow([n, fmt(x), fmt(y), fmt(z)])
+        wr.writerow([n, _metres(x), _metres(y), _metres(z)])
     return out.getvalue()
 
 

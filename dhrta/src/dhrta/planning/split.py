@@ -17,7 +17,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Dict, Iterable, List, Optional, Sequence, Set, Tuple
 
-from dhrta.pddl.model import ARITHMETIC, Domain, Problem, arithmetic, check_name, symbols_in
+from dhrta.pddl.model import Domain, Problem, check_name, symbols_in
+from dhrta.pddl.numbers import pddl_number
+from dhrta.pddl.state import EffectError, StateView, apply_changes, effect_changes
 
 
 def owners(problem: Problem, robots: Iterable[str]) -> Dict[str, str]:
@@ -73,7 +75,7 @@ def with_init_state(problem: Problem, facts: Iterable[Tuple[str, ...]],
     and optionally other goals.  Used to plan a robot's goals in ordered batches."""
     init: List = [tuple(f) for f in facts]
     for key, v in fluents.items():
-        init.append(("=", tuple(key), _num(v)))
+        init.append(("=", tuple(key), pddl_number(v)))
     for e in problem.init:
         if isinstance(e, tuple) and len(e) == 3 and e[0] == "at" and isinstance(e[2], tuple):
             try:
@@ -81,19 +83,11 @@ def with_init_state(problem: Problem, facts: Iterable[Tuple[str, ...]],
             except ValueError:
                 continue
             if t - time_offset > 1e-9:
-                init.append(("at", _num(t - time_offset), e[2]))
+                init.append(("at", pddl_number(t - time_offset), e[2]))
     goal = problem.goal if goals is None else ("and",) + tuple(tuple(g) for g in goals)
     return Problem(name=check_name(name or problem.name, "problem name"),
                    domain_name=problem.domain_name, requirements=problem.requirements,
                    objects=dict(problem.objects), init=tuple(init), goal=goal, metric=problem.metric)
-
-
-def _num(v: float) -> str:
-    v = float(v)
-    if v == int(v) and abs(v) < 1e15:
-        return str(int(v))
-    text = "%.9f" % v  # fixed point: exponents are not PDDL numbers
-    return text.rstrip("0").rstrip(".") if "." in text else text
 
 
 def simulate(domain: Domain, problem: Problem, actions, until: Optional[float] = None):
@@ -106,98 +100,26 @@ def simulate(domain: Domain, problem: Problem, actions, until: Optional[float] =
     condition evaluated on the current state).  No check of preconditions: the
     plans come from a planner and are validated independently.
     """
-    from dhrta.pddl.model import is_number, substitute
-
     facts = set(tuple(f) for f in problem.facts())
     fluents = dict(problem.fluents())
-    events = []  # (time, order, kind, payload)
+    events = []  # (time, order, index, kind, payload: the plan action or the TIL)
     for i, a in enumerate(actions):
         act = domain.action(a.name)
         if act is None:
             raise ValueError(f"plan action {a.name!r} is not in domain {domain.name!r}")
-        b = dict(zip(act.param_names, a.args))
-        b["?duration"] = repr(float(a.duration))
         if act.durative:
-            events.append((a.start, 1, i, "start", act, b))
-            events.append((a.start + a.duration, 0, i, "end", act, b))
+            events.append((a.start, 1, i, "start", a))
+            events.append((a.start + a.duration, 0, i, "end", a))
         else:
-            events.append((a.start, 1, i, "inst", act, b))
+            events.append((a.start, 1, i, "inst", a))
     end = max([e[0] for e in events], default=0.0)
     horizon = end if until is None else until
     for t, lit in problem.tils():
         if t <= horizon + 1e-9:
-            events.append((t, -1, -1, "til", lit, {}))
+            events.append((t, -1, -1, "til", lit))
     events.sort(key=lambda e: (e[0], e[1], e[2]))
 
-    def num(e, b):
-        if isinstance(e, tuple):
-            h = e[0]
-            if h in ARITHMETIC:
-                return arithmetic(h, [num(x, b) for x in e[1:]])
-            key = tuple(b.get(x, x) for x in e)
-            if key not in fluents:
-                raise ValueError(f"undefined function value ({' '.join(key)})")
-            return fluents[key]
-        if is_number(b.get(e, e)):
-            return float(b.get(e, e))
-        if (e,) in fluents:
-            return fluents[(e,)]
-        raise ValueError(f"cannot evaluate {e!r}")
-
-    def holds(c, b):
-        if c is None or c == ():
-            return True
-        h = c[0]
-        if h == "and":
-            return all(holds(x, b) for x in c[1:])
-        if h == "or":
-            return any(holds(x, b) for x in c[1:])
-        if h == "not":
-            return not holds(c[1], b)
-        if h == "imply":
-            return (not holds(c[1], b)) or holds(c[2], b)
-        if h in ("<", "<=", ">", ">=") or (h == "=" and isinstance(c[1], tuple)):
-            x, y = num(c[1], b), num(c[2], b)
-            return {"<": x < y, "<=": x <= y, ">": x > y, ">=": x >= y, "=": abs(x - y) < 1e-9}[h]
-        if h == "=":
-            return b.get(c[1], c[1]) == b.get(c[2], c[2])
-        return substitute(c, b) in facts
-
-    def apply(eff, b, when: str):
-        if not isinstance(eff, tuple) or not eff:
-            return
-        h = eff[0]
-        if h == "and":
-            for x in eff[1:]:
-                apply(x, b, when)
-        elif h == "at" and len(eff) == 3 and eff[1] in ("start", "end"):
-            if eff[1] == when or when == "inst":
-                apply(eff[2], b, "now")
-        elif h == "forall":
-            names = [x for x in eff[1] if x.startswith("?")]
-            typed = _typed_vars(eff[1])
-            pools = [problem.objects_of_type(domain, typed[v]) for v in names]
-            import itertools
-            for combo in itertools.product(*pools):
-                nb = dict(b)
-                nb.update(zip(names, combo))
-                apply(eff[2], nb, when)
-        elif h == "when":
-            if holds(eff[1], b):
-                apply(eff[2], b, when)
-        elif when not in ("now", "inst"):
-            return  # an untimed effect inside a durative action: not PDDL 2.1
-        elif h == "not":
-            facts.discard(substitute(eff[1], b))
-        elif h in ("assign", "increase", "decrease", "scale-up", "scale-down"):
-            key = tuple(b.get(x, x) for x in (eff[1] if isinstance(eff[1], tuple) else (eff[1],)))
-            v = num(eff[2], b)
-            cur = fluents.get(key, 0.0)
-            fluents[key] = {"assign": v, "increase": cur + v, "decrease": cur - v,
-                            "scale-up": cur * v, "scale-down": cur / v if v else cur}[h]
-        else:
-            facts.add(substitute(eff, b))
-
+    view = _SimState(domain, problem, facts, fluents)
     for ev in events:
         kind = ev[3]
         if kind == "til":
@@ -209,27 +131,32 @@ def simulate(domain: Domain, problem: Problem, actions, until: Optional[float] =
             else:
                 facts.add(tuple(lit))
             continue
-        act, b = ev[4], ev[5]
+        a = ev[4]
         # start effects at start, end effects at end; deletes before adds at one instant
-        apply(act.effect, b, kind if kind != "inst" else "inst")
+        try:
+            apply_changes(effect_changes(domain, a.name, a.args, "end" if kind == "inst" else kind, a.duration,
+                                         view), facts, fluents)
+        except EffectError as exc:
+            raise ValueError("%s: %s" % (a.pddl() if hasattr(a, "pddl") else a.name, exc)) from None
     return facts, fluents
 
 
-def _typed_vars(items) -> Dict[str, str]:
-    out, pending = {}, []
-    i = 0
-    while i < len(items):
-        if items[i] == "-":
-            for p in pending:
-                out[p] = items[i + 1]
-            pending = []
-            i += 2
-            continue
-        pending.append(items[i])
-        i += 1
-    for p in pending:
-        out[p] = "object"
-    return out
+class _SimState(StateView):
+    """The state :func:`simulate` evolves, as effect evaluation reads it."""
+
+    def __init__(self, domain: Domain, problem: Problem, facts, fluents):
+        self.domain, self.problem, self.facts, self.fluents = domain, problem, facts, fluents
+
+    def holds(self, atom) -> bool:
+        return tuple(atom) in self.facts
+
+    def value(self, key) -> float:
+        if tuple(key) not in self.fluents:
+            raise ValueError(f"undefined function value ({' '.join(key)})")
+        return self.fluents[tuple(key)]
+
+    def objects_of_type(self, type_: str):
+        return self.problem.objects_of_type(self.domain, type_)
 
 
 @dataclass

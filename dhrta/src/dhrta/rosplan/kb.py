@@ -20,12 +20,13 @@ Field and code names mirror ROSPlan's KnowledgeItem / KnowledgeUpdateService.
 """
 from __future__ import annotations
 
-import itertools
 import math
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence, Tuple
 
-from dhrta.pddl.model import ARITHMETIC, Domain, Problem, arithmetic, is_number, is_valid_name
+from dhrta.pddl.model import Domain, Problem, is_valid_name
+from dhrta.pddl.numbers import pddl_number
+from dhrta.pddl.state import EffectError, StateView, effect_changes, numeric_update  # noqa: F401 (StateView re-exported)
 
 # KnowledgeItem.knowledge_type
 INSTANCE, FACT, FUNCTION, EXPRESSION, INEQUALITY = 0, 1, 2, 3, 4
@@ -35,6 +36,7 @@ ADD_KNOWLEDGE, ADD_GOAL, REMOVE_KNOWLEDGE, REMOVE_GOAL, ADD_METRIC, REMOVE_METRI
 ASSIGN, INCREASE, DECREASE, SCALE_UP, SCALE_DOWN = 0, 1, 2, 3, 4
 ASSIGN_OPS = {"assign": ASSIGN, "increase": INCREASE, "decrease": DECREASE,
               "scale-up": SCALE_UP, "scale-down": SCALE_DOWN}
+OP_NAMES = {code: name for name, code in ASSIGN_OPS.items()}
 UPDATE_NAMES = {ADD_KNOWLEDGE: "ADD_KNOWLEDGE", ADD_GOAL: "ADD_GOAL", REMOVE_KNOWLEDGE: "REMOVE_KNOWLEDGE",
                 REMOVE_GOAL: "REMOVE_GOAL", ADD_METRIC: "ADD_METRIC", REMOVE_METRIC: "REMOVE_METRIC"}
 
@@ -108,26 +110,6 @@ class State:
         """An independent copy (the entries are immutable tuples)."""
         return State(dict(self.instances), dict(self.facts), dict(self.fluents), list(self.tils),
                      list(self.goals), self.metric)
-
-
-class StateView:
-    """What effect grounding needs to read: facts, function values, objects."""
-
-    def holds(self, atom: Atom) -> bool:  # pragma: no cover - interface
-        raise NotImplementedError
-
-    def value(self, key: Atom) -> float:  # pragma: no cover - interface
-        raise NotImplementedError
-
-    def objects_of_type(self, type_: str) -> List[str]:  # pragma: no cover - interface
-        raise NotImplementedError
-
-
-def _num_text(v: float) -> str:
-    v = float(v)
-    if v == int(v) and abs(v) < 1e15:
-        return str(int(v))
-    return repr(round(v, 6))
 
 
 def atom_text(atom) -> str:
@@ -337,24 +319,15 @@ class KnowledgeBase(StateView):
         v = float(k.function_value)
         if not math.isfinite(v):
             raise KnowledgeError(f"value {v} of function {atom_text(key)} is not finite")
-        if k.assign_op == ASSIGN:
-            st.fluents[key] = v
-            return
-        if key not in st.fluents:
-            raise KnowledgeError(f"function {atom_text(key)} has no value to change")
-        cur = st.fluents[key]
-        if k.assign_op == INCREASE:
-            st.fluents[key] = cur + v
-        elif k.assign_op == DECREASE:
-            st.fluents[key] = cur - v
-        elif k.assign_op == SCALE_UP:
-            st.fluents[key] = cur * v
-        elif k.assign_op == SCALE_DOWN:
-            if v == 0:
-                raise KnowledgeError(f"scale-down of {atom_text(key)} by 0")
-            st.fluents[key] = cur / v
-        else:
+        op = OP_NAMES.get(k.assign_op)
+        if op is None:
             raise KnowledgeError(f"unknown assign_op {k.assign_op}")
+        if op != "assign" and key not in st.fluents:
+            raise KnowledgeError(f"function {atom_text(key)} has no value to change")
+        try:
+            st.fluents[key] = numeric_update(op, st.fluents.get(key), v)
+        except EffectError as exc:
+            raise KnowledgeError(f"{atom_text(key)}: {exc}") from None
 
     def _goal(self, add: bool, k: Knowledge) -> None:
         st = self.state
@@ -486,65 +459,12 @@ def _matches(atom: Atom, pattern: Tuple) -> bool:
 
 # -- effects of an executed action -------------------------------------------------
 
-def _typed_vars(items) -> List[Tuple[str, str]]:
-    out, pending, i = [], [], 0
-    items = list(items)
-    while i < len(items):
-        if items[i] == "-" and i + 1 < len(items):
-            out += [(p, items[i + 1]) for p in pending]
-            pending = []
-            i += 2
-            continue
-        pending.append(items[i])
-        i += 1
-    return out + [(p, "object") for p in pending]
-
-
-def _eval(e, b: Dict[str, str], view: StateView) -> float:
-    if isinstance(e, tuple):
-        h = e[0]
-        if h in ARITHMETIC:
-            try:
-                return arithmetic(h, [_eval(x, b, view) for x in e[1:]])
-            except ZeroDivisionError:
-                raise KnowledgeError(f"division by zero in {atom_text(e)}") from None
-        return view.value(tuple(b.get(x, x) for x in e))
-    s = b.get(e, e)
-    if is_number(s):
-        return float(s)
-    return view.value((s,))
-
-
-def _holds(c, b: Dict[str, str], view: StateView) -> bool:
-    if c is None or c == ():
-        return True
-    h = c[0]
-    if h == "and":
-        return all(_holds(x, b, view) for x in c[1:])
-    if h == "or":
-        return any(_holds(x, b, view) for x in c[1:])
-    if h == "not":
-        return not _holds(c[1], b, view)
-    if h == "imply":
-        return (not _holds(c[1], b, view)) or _holds(c[2], b, view)
-    if h in ("at", "over") and len(c) == 3 and c[1] in ("start", "end", "all"):
-        return _holds(c[2], b, view)
-    if h in ("<", "<=", ">", ">=") or (h == "=" and (isinstance(c[1], tuple) or is_number(c[1]))):
-        x, y = _eval(c[1], b, view), _eval(c[2], b, view)
-        return {"<": x < y, "<=": x <= y, ">": x > y, ">=": x >= y, "=": abs(x - y) < 1e-9}[h]
-    if h == "=":
-        return b.get(c[1], c[1]) == b.get(c[2], c[2])
-    return view.holds(tuple(b.get(x, x) for x in c))
-
-
 def ground_effects(domain: Domain, name: str, args: Sequence[str], when: str, duration: float,
                    view: StateView) -> List[Update]:
-    """The updates that apply ``when`` ("start" or "end") effects of ``(name args)``.
-
-    Deletes first, then adds, then numeric changes (their values evaluated on
-    ``view`` before any change). A non-durative action has all its effects at
-    "end". Raises KnowledgeError for an unknown action, a wrong arity or a
-    function without a value.
+    """The updates that apply ``when`` ("start" or "end") effects of ``(name args)``
+    (:func:`dhrta.pddl.state.effect_changes`): deletes first, then adds, then numeric
+    changes (their values evaluated on ``view`` before any change).  Raises
+    KnowledgeError for an unknown action, a wrong arity or a function without a value.
 
     ``when="failed"``: the action's start effects were applied and it failed; the
     updates re-add every atom it deletes at start and adds back at end (a lock such
@@ -562,54 +482,16 @@ def ground_effects(domain: Domain, name: str, args: Sequence[str], when: str, du
                 if (k.attribute_name,) + k.args() in end_adds]
     if when not in ("start", "end"):
         raise ValueError(f"when must be 'start', 'end' or 'failed', not {when!r}")
-    act = domain.action(name)
-    if act is None:
-        raise KnowledgeError(f"unknown action {name!r}")
-    if len(args) != len(act.params):
-        raise KnowledgeError(f"action {name} takes {len(act.params)} arguments, got {len(args)}")
-    b = dict(zip(act.param_names, args))
-    b["?duration"] = repr(float(duration))
-    dels: List[Atom] = []
-    adds: List[Atom] = []
-    nums: List[Tuple[int, Atom, float]] = []
-
-    def walk(eff, b, active: bool):
-        if not isinstance(eff, tuple) or not eff:
-            return
-        h = eff[0]
-        if h == "and":
-            for x in eff[1:]:
-                walk(x, b, active)
-        elif h == "at" and len(eff) == 3 and eff[1] in ("start", "end"):
-            walk(eff[2], b, eff[1] == when)
-        elif h == "forall":
-            typed = _typed_vars(eff[1])
-            pools = [view.objects_of_type(t) for _, t in typed]
-            for combo in itertools.product(*pools):
-                nb = dict(b)
-                nb.update(zip([v for v, _ in typed], combo))
-                walk(eff[2], nb, active)
-        elif h == "when":
-            if _holds(eff[1], b, view):
-                walk(eff[2], b, active)
-        elif not active:
-            return
-        elif h == "not":
-            dels.append(tuple(b.get(x, x) for x in eff[1]))
-        elif h in ASSIGN_OPS:
-            lhs = eff[1] if isinstance(eff[1], tuple) else (eff[1],)
-            key = tuple(b.get(x, x) for x in lhs)
-            nums.append((ASSIGN_OPS[h], key, _eval(eff[2], b, view)))
-        else:
-            adds.append(tuple(b.get(x, x) for x in eff))
-
-    walk(act.effect, b, not act.durative and when == "end")
-    out = [Update(REMOVE_KNOWLEDGE, _item(domain, FACT, a)) for a in dels]
-    out += [Update(ADD_KNOWLEDGE, _item(domain, FACT, a)) for a in adds]
-    for op, key, v in nums:
+    try:
+        ch = effect_changes(domain, name, args, when, duration, view)
+    except EffectError as exc:
+        raise KnowledgeError(str(exc)) from None
+    out = [Update(REMOVE_KNOWLEDGE, _item(domain, FACT, a)) for a in ch.deletes]
+    out += [Update(ADD_KNOWLEDGE, _item(domain, FACT, a)) for a in ch.adds]
+    for op, key, v in ch.numeric:
         it = _item(domain, FUNCTION, key)
         it.function_value = v
-        it.assign_op = op
+        it.assign_op = ASSIGN_OPS[op]
         out.append(Update(ADD_KNOWLEDGE, it))
     return out
 

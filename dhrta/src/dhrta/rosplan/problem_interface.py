@@ -12,9 +12,13 @@ from typing import Iterable, Optional, Tuple
 
 from dhrta.pddl.model import Problem, check_name
 from dhrta.pddl.writer import atomic_write, write_problem
-from dhrta.rosplan.kb import Knowledge, State, _num_text
+from dhrta.pddl.numbers import pddl_number
+from dhrta.rosplan.kb import Knowledge, State
 
 __all__ = ["ProblemError", "build_problem", "write_problem_file", "state_from_items"]
+
+#: decimals of the numbers a problem is written with from a knowledge base
+KB_DIGITS = 6
 
 
 class ProblemError(ValueError):
@@ -42,10 +46,10 @@ def build_problem(domain_name: str, state: State, name: str, now: float = 0.0,
     if not state.goals and not allow_no_goals:
         raise ProblemError("the knowledge base has no goals: nothing to plan")
     init = [tuple(f) for f in state.facts]
-    init += [("=", tuple(k), _num_text(v)) for k, v in state.fluents.items()]
+    init += [("=", tuple(k), pddl_number(v, KB_DIGITS)) for k, v in state.fluents.items()]
     for t, lit in sorted(state.tils, key=lambda e: e[0]):
         if t - now > 1e-9:
-            init.append(("at", _num_text(t - now), lit))
+            init.append(("at", pddl_number(t - now, KB_DIGITS), lit))
     goal = ("and",) + tuple(g if positive else ("not", g) for positive, g in state.goals)
     return Problem(name=pname, domain_name=dname, requirements=tuple(requirements),
                    objects=dict(state.instances), init=tuple(init), goal=goal, metric=state.metric)
