@@ -7,8 +7,8 @@ import yaml
 
 from dhrta.execution.executor import (DEFAULT_RULES, SIM_ACTION_TYPES, ActionRule, ActionTable, DispatchLedger, ExecutorConfig,
                             MappingError, NavigateRequest, PerformRequest, feedback_info, goal_yaw,
-                            load_mission, load_mission_waypoints, valves_from_mission,
-                            waypoints_from_mission, wall_bound, yaw_of_quaternion)
+                            load_mission, mission_places,
+                            wall_bound, yaw_of_quaternion)
 from dhrta.pddl.parser import read_domain
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..")
@@ -163,29 +163,21 @@ def test_rule_object_checks():
 
 
 def test_waypoints_from_sim_mission_file():
-    wps = load_mission_waypoints(SIM_MISSION)
+    wps, valves = load_mission(SIM_MISSION)
     assert wps["wp3"] == (95.0, 40.0, -50.0)
-    assert len(wps) == 7
+    assert len([w for w in wps if w.startswith("wp")]) == 7 and valves == {}
 
 
-@pytest.mark.parametrize("data,match", [
-    ([], "not a mapping"),
-    ({}, "waypoints: a non-empty list"),
-    ({"waypoints": [{"name": "a", "x": 1, "y": 2}]}, r"waypoints\[0\]\.z: a number"),
-    ({"waypoints": [{"x": 1, "y": 2, "z": 3}]}, r"waypoints\[0\]\.name"),
-    ({"waypoints": [{"name": "a", "x": 1, "y": 2, "z": 3}, {"name": "a", "x": 1, "y": 2, "z": True}]},
-     r"waypoints\[1\]\.z"),
-    ({"waypoints": [{"name": "a", "x": 1, "y": 2, "z": 3}, {"name": "a", "x": 1, "y": 2, "z": 3}]},
-     r"waypoints\[1\]\.name: duplicate"),
-])
-def test_bad_waypoints(data, match):
-    with pytest.raises(MappingError, match=match):
-        waypoints_from_mission(data, "m.yaml")
+def test_a_bad_mission_file_is_refused_with_its_line(tmp_path):
+    bad = tmp_path / "m.yaml"
+    bad.write_text(open(SMALL_MISSION).read().replace("{name: rock1, x: 80,", "{name: rock1, x: eighty,"))
+    with pytest.raises(MappingError, match=r"m\.yaml:\d+: waypoints\[\d+\]\.x: must be a number"):
+        load_mission(str(bad))
 
 
 def test_missing_mission_file():
     with pytest.raises(MappingError, match="cannot read"):
-        load_mission_waypoints("/nonexistent/mission.yaml")
+        load_mission("/nonexistent/mission.yaml")
 
 
 def test_geometry_helpers():
@@ -255,10 +247,9 @@ def test_valve_actions_target_the_valve_beside_the_waypoint():
     assert t.request("valve_inspection", {"auv": "auv1", "poi": "bop1_e"}, 25).target == "bop1_e"
 
 
-def test_a_waypoint_beside_two_valves_is_not_resolved():
-    data = {"structures": [{"name": "s", "valves": [{"name": "a", "waypoint": "w"}, {"name": "b", "waypoint": "w"},
-                                                    {"name": "c"}]}]}
-    assert valves_from_mission(data) == {}
+def test_valves_by_the_waypoint_beside_them():
+    from dhrta.mission.model import parse_mission
+    assert mission_places(parse_mission(open(SMALL_MISSION).read()))[1] == {"bop1_n": "v1", "bop1_s": "v2"}
 
 
 def test_valve_requests_carry_the_waypoint_to_close_in_on():

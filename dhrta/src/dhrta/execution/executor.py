@@ -38,9 +38,9 @@ from dataclasses import dataclass, field
 from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
 __all__ = ["MappingError", "ActionRule", "ActionTable", "NavigateRequest", "PerformRequest",
-           "DEFAULT_RULES", "SIM_ACTION_TYPES", "VALVE_STATES", "waypoints_from_mission", "goal_yaw",
+           "DEFAULT_RULES", "SIM_ACTION_TYPES", "VALVE_STATES", "mission_places", "goal_yaw",
            "yaw_of_quaternion", "DispatchLedger", "wall_bound", "out_of_reach", "feedback_info", "ExecutorConfig",
-           "load_mission_waypoints", "load_mission", "valves_from_mission"]
+           "load_mission"]
 
 #: Action types auv_sim's ``perform_action`` server knows (dhrta_msgs/PerformAction.action).
 SIM_ACTION_TYPES = ("take-image", "take-rock-sample", "take-soil-sample", "identify-structure",
@@ -191,7 +191,7 @@ class ActionTable:
 
     def __init__(self, rules: Mapping[str, ActionRule], waypoints: Mapping[str, Position],
                  valves: Optional[Mapping[str, str]] = None):
-        """:param valves: waypoint -> the valve beside it (see :func:`valves_from_mission`)."""
+        """:param valves: waypoint -> the valve beside it (see :func:`mission_places`)."""
         self.rules = {k.lower(): v for k, v in rules.items()}
         self.waypoints = {k.lower(): tuple(float(c) for c in v) for k, v in waypoints.items()}
         self.valves = {k.lower(): v for k, v in (valves or {}).items()}
@@ -281,34 +281,6 @@ class ActionTable:
         return PerformRequest(robot, rule.action_type, target, argument, duration, approach)
 
 
-def waypoints_from_mission(data: Any, source: str = "mission") -> Dict[str, Position]:
-    """``name -> (x, y, z)`` from a mission YAML's ``waypoints`` list (the file
-    format auv_sim reads: ``- {name: wp1, x: 60, y: 0, z: -20}``)."""
-    if not isinstance(data, Mapping):
-        raise MappingError("%s: the file is not a mapping" % source)
-    wps = data.get("waypoints")
-    if not isinstance(wps, list) or not wps:
-        raise MappingError("%s: waypoints: a non-empty list is required" % source)
-    out: Dict[str, Position] = {}
-    for i, w in enumerate(wps):
-        where = "%s: waypoints[%d]" % (source, i)
-        if not isinstance(w, Mapping):
-            raise MappingError("%s: must be a mapping with name, x, y, z" % where)
-        name = w.get("name")
-        if not isinstance(name, str) or not name.strip():
-            raise MappingError("%s.name: a non-empty string is required" % where)
-        xyz = []
-        for c in ("x", "y", "z"):
-            v = w.get(c)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise MappingError("%s.%s: a number is required, got %r" % (where, c, v))
-            xyz.append(float(v))
-        if name.strip() in out:
-            raise MappingError("%s.name: duplicate waypoint %r" % (where, name))
-        out[name.strip()] = (xyz[0], xyz[1], xyz[2])
-    return out
-
-
 def yaw_of_quaternion(x: float, y: float, z: float, w: float) -> float:
     """Yaw (zyx Euler, rad) of a quaternion; 0 for the all-zero quaternion."""
     if x == y == z == w == 0.0:
@@ -370,44 +342,21 @@ def feedback_info(reason: str, request: Optional[Request] = None, extra: Sequenc
     return info
 
 
-def valves_from_mission(data: Any, source: str = "mission") -> Dict[str, str]:
-    """``waypoint -> valve`` for the valves that name the waypoint beside them
-    (``structures: [{..., valves: [{name: v1, waypoint: bop1_n}]}]``); a waypoint
-    beside two valves is left out (the simulator then acts on the structure)."""
-    out: Dict[str, str] = {}
-    twice = set()
-    structures = data.get("structures") if isinstance(data, Mapping) else None
-    for s in structures if isinstance(structures, list) else []:
-        for v in (s.get("valves") or []) if isinstance(s, Mapping) else []:
-            if isinstance(v, Mapping) and isinstance(v.get("name"), str) and isinstance(v.get("waypoint"), str):
-                wp = v["waypoint"].strip()
-                if wp in out:
-                    twice.add(wp)
-                out[wp] = v["name"].strip()
-    return {k: v for k, v in out.items() if k not in twice}
+def mission_places(mission) -> Tuple[Dict[str, Position], Dict[str, str]]:
+    """(waypoint -> (x, y, z), waypoint -> the valve beside it) of a checked mission
+    (:class:`dhrta.mission.model.Mission`, which gives a waypoint one valve at most)."""
+    return ({n: w.position for n, w in mission.waypoints.items()},
+            {v.waypoint: v.name for v in mission.valves() if v.waypoint})
 
 
 def load_mission(path: str) -> Tuple[Dict[str, Position], Dict[str, str]]:
-    """(waypoints, waypoint -> valve) of a mission YAML file."""
-    data = _read_yaml(path)
-    return waypoints_from_mission(data, path), valves_from_mission(data, path)
-
-
-def load_mission_waypoints(path: str) -> Dict[str, Position]:
-    """Waypoints of a mission YAML file (see :func:`waypoints_from_mission`)."""
-    return waypoints_from_mission(_read_yaml(path), path)
-
-
-def _read_yaml(path: str) -> Any:
-    import yaml  # PyYAML; imported here so the mapping core needs nothing else
+    """:func:`mission_places` of the mission file ``path``, read and checked by
+    :func:`dhrta.mission.model.load_mission` (MappingError ``FILE:LINE: FIELD: problem``)."""
+    from dhrta.mission.model import MissionError, load_mission as read_mission
     try:
-        with open(path) as f:
-            data = yaml.safe_load(f)
-    except OSError as exc:
-        raise MappingError("cannot read the mission file %r: %s" % (path, exc.strerror)) from None
-    except yaml.YAMLError as exc:
-        raise MappingError("%s: not valid YAML: %s" % (path, exc)) from None
-    return data
+        return mission_places(read_mission(path))
+    except MissionError as exc:
+        raise MappingError(str(exc)) from None
 
 
 def _robot_from_namespace(namespace: str) -> str:
