@@ -160,3 +160,19 @@ def test_auv_launch_runs_on_a_named_machine():
     cfg.assign_machines()
     assert {(n.machine.name, n.machine.address, n.machine.env_loader) for n in cfg.nodes} == {
         ("vehicle1", "127.0.0.1", "/opt/dhrta/env.sh")}
+
+
+def test_fleet_launcher_parameters_are_checked(tmp_path):
+    from dhrta.system.fleet_launcher import FleetConfig
+    launch = tmp_path / "auv.launch"
+    launch.write_text("<launch/>")
+    ok = {"mission": "m.yaml", "launch_file": str(launch)}
+    cfg = FleetConfig.from_params(ok.get)
+    assert cfg.max_restarts == 3 and cfg.vehicles == [] and cfg.mission.endswith("/m.yaml")
+    assert FleetConfig.from_params({"/mission_file": "x.yaml", "launch_file": str(launch)}.get).mission.endswith("x.yaml")
+    for bad, word in (({"launch_file": str(launch)}, "~mission"), ({**ok, "launch_file": "/no/such"}, "~launch_file"),
+                      ({**ok, "max_restarts": "3"}, "~max_restarts"), ({**ok, "max_restarts": True}, "~max_restarts"),
+                      ({**ok, "args": ["a"]}, "~args"), ({**ok, "vehicles": "auv1"}, "~vehicles"),
+                      ({**ok, "log_dir": 3}, "~log_dir")):
+        with pytest.raises(FleetError, match=word):
+            FleetConfig.from_params(bad.get)

@@ -27,7 +27,7 @@ from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence
 
 from dhrta.util.process import stop_groups
 
-__all__ = ["FleetError", "vehicle_names", "mission_planning", "child_argv", "Fleet", "Child"]
+__all__ = ["FleetError", "FleetConfig", "vehicle_names", "mission_planning", "child_argv", "Fleet", "Child"]
 
 
 class FleetError(ValueError):
@@ -203,35 +203,60 @@ def fleet_args(mission: Mapping[str, Any], args: Mapping[str, Any]) -> Dict[str,
     return out
 
 
+@dataclass
+class FleetConfig:
+    """The fleet_launcher node's parameters, read once and checked (a wrong type
+    is a FleetError naming the parameter)."""
+    mission: str
+    launch_file: str
+    vehicles: List[str] = field(default_factory=list)     # [] = every vehicle of the mission
+    args: Dict[str, Any] = field(default_factory=dict)
+    auv_args: Dict[str, Any] = field(default_factory=dict)
+    max_restarts: int = 3
+    log_dir: str = ""
+
+    @staticmethod
+    def from_params(get: Callable[[str, Any], Any]) -> "FleetConfig":
+        """``get(name, default)`` reads ``~name`` (``/mission_file`` for the mission when ``~mission`` is unset)."""
+        def typed(name, default, kind, what):
+            v = get(name, default)
+            if isinstance(v, bool) and kind is not bool or not isinstance(v, kind):
+                raise FleetError("parameter ~%s must be %s, got %r" % (name, what, v))
+            return v
+
+        mission = typed("mission", "", str, "a string") or typed("/mission_file", "", str, "a string")
+        if not mission:
+            raise FleetError("parameter ~mission (or /mission_file) is required")
+        launch_file = typed("launch_file", "", str, "a string")
+        if not os.path.isfile(launch_file):
+            raise FleetError("parameter ~launch_file: no such file %r" % (launch_file,))
+        vehicles = typed("vehicles", [], list, "a list of vehicle names")
+        if not all(isinstance(v, str) for v in vehicles):
+            raise FleetError("parameter ~vehicles must be a list of vehicle names, got %r" % (vehicles,))
+        max_restarts = typed("max_restarts", 3, int, "an integer >= 0")
+        if max_restarts < 0:
+            raise FleetError("parameter ~max_restarts must be an integer >= 0, got %r" % (max_restarts,))
+        return FleetConfig(os.path.abspath(os.path.expanduser(mission)), launch_file, list(vehicles),
+                           dict(typed("args", {}, dict, "a dict of launch arguments")),
+                           dict(typed("auv_args", {}, dict, "a dict: AUV -> its launch arguments")),
+                           max_restarts, typed("log_dir", "", str, "a string"))
+
+
 def fleet_launcher_main() -> None:
     """The ``fleet_launcher`` node (thin ROS wrapper)."""
     import rospy
     rospy.init_node("fleet_launcher")
     try:
-        mission = rospy.get_param("~mission", "") or rospy.get_param("/mission_file", "")
-        if not isinstance(mission, str) or not mission:
-            raise FleetError("parameter ~mission (or /mission_file) is required")
-        mission = os.path.abspath(os.path.expanduser(mission))
-        data = load_yaml(mission)
-        names = vehicle_names(data, mission)
-        only = rospy.get_param("~vehicles", [])
-        if only:
-            if not isinstance(only, list) or not set(only) <= set(names):
+        cfg = FleetConfig.from_params(lambda n, d: rospy.get_param(n if n.startswith("/") else "~" + n, d))
+        data = load_yaml(cfg.mission)
+        names = vehicle_names(data, cfg.mission)
+        if cfg.vehicles:
+            if not set(cfg.vehicles) <= set(names):
                 raise FleetError("parameter ~vehicles: %r is not a list of the mission's vehicles (%s)"
-                                 % (only, ", ".join(names)))
-            names = [n for n in names if n in only]
-        launch_file = rospy.get_param("~launch_file", "")
-        if not isinstance(launch_file, str) or not os.path.isfile(launch_file):
-            raise FleetError("parameter ~launch_file: no such file %r" % (launch_file,))
-        args = rospy.get_param("~args", {})
-        auv_args = rospy.get_param("~auv_args", {})
-        if not isinstance(args, dict) or not isinstance(auv_args, dict):
-            raise FleetError("parameters ~args and ~auv_args must be dicts")
-        max_restarts = rospy.get_param("~max_restarts", 3)
-        if isinstance(max_restarts, bool) or not isinstance(max_restarts, int) or max_restarts < 0:
-            raise FleetError("parameter ~max_restarts must be an integer >= 0, got %r" % (max_restarts,))
-        fleet = Fleet(launch_file, names, {**fleet_args(data, args), "mission": mission}, auv_args,
-                      log_dir=rospy.get_param("~log_dir", ""), max_restarts=max_restarts, log=rospy.loginfo)
+                                 % (cfg.vehicles, ", ".join(names)))
+            names = [n for n in names if n in cfg.vehicles]
+        fleet = Fleet(cfg.launch_file, names, {**fleet_args(data, cfg.args), "mission": cfg.mission}, cfg.auv_args,
+                      log_dir=cfg.log_dir, max_restarts=cfg.max_restarts, log=rospy.loginfo)
     except FleetError as exc:
         rospy.logfatal("fleet_launcher: %s", exc)
         sys.stderr.write("fleet_launcher: %s\n" % exc)
