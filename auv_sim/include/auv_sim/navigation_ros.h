@@ -3,7 +3,8 @@
 /// \brief ROS wrapper of the navigation core: services `plan_path`
 ///        (dhrta_msgs/PlanPath) and `distance_matrix` (dhrta_msgs/DistanceMatrix).
 ///
-/// Parameters (private, read once at construction):
+/// Parameters (private, read once at construction by loadNavigationParams; a
+/// parameter set with the wrong type or out of range is an error naming it):
 ///   ~mission (string, required)   mission YAML, loaded with auv_sim::loadMission
 ///   ~time_budget (1.0 s)          default sampling budget per query / matrix pair
 ///   ~seed (1)                     base seed of the sampling planner
@@ -28,6 +29,20 @@ namespace auv_sim
 {
 namespace nav
 {
+
+/// The navigation node's parameters, checked.
+struct NavigationParams
+{
+  std::string mission;          ///< mission YAML path (required)
+  NavConfig nav;                ///< time_budget, seed, cache_size, check_resolution
+  double seabed_clearance = 1.0;
+  double surface_clearance = 0.0;
+  double path_resolution = 1.0;
+};
+
+/// Read the parameters of `nh_priv` into `params` (defaults where unset).
+/// \return "" on success, else what is wrong, naming the parameter; `params` is then unchanged.
+std::string loadNavigationParams(const ros::NodeHandle& nh_priv, NavigationParams* params);
 
 class NavigationRos
 {

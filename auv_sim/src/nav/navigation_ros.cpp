@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include <geometry_msgs/PoseStamped.h>
 
@@ -42,27 +43,65 @@ geometry_msgs::Quaternion quat(double pitch, double yaw)
 }
 }  // namespace
 
+namespace
+{
+/// Read `name` into `value` when it is set: "" when unset or fine, else the error naming it.
+template <typename T>
+std::string readParam(const ros::NodeHandle& nh, const std::string& name, const char* type, T* value)
+{
+  if (!nh.hasParam(name) || nh.getParam(name, *value))
+    return "";
+  return "parameter " + nh.resolveName(name) + " must be " + type;
+}
+}  // namespace
+
+std::string loadNavigationParams(const ros::NodeHandle& nh_priv, NavigationParams* params)
+{
+  NavigationParams p;
+  int seed = static_cast<int>(p.nav.seed), cache_size = static_cast<int>(p.nav.cache_size);
+  std::string err = readParam(nh_priv, "mission", "a string (the mission YAML path)", &p.mission);
+  for (const auto& d : { std::make_pair("time_budget", &p.nav.time_budget),
+                         std::make_pair("seabed_clearance", &p.seabed_clearance),
+                         std::make_pair("surface_clearance", &p.surface_clearance),
+                         std::make_pair("check_resolution", &p.nav.check_resolution),
+                         std::make_pair("path_resolution", &p.path_resolution) })
+    if (err.empty())
+      err = readParam(nh_priv, d.first, "a number", d.second);
+  if (err.empty())
+    err = readParam(nh_priv, "seed", "an integer", &seed);
+  if (err.empty())
+    err = readParam(nh_priv, "cache_size", "an integer", &cache_size);
+  const auto name = [&](const char* n) { return "parameter " + nh_priv.resolveName(n); };
+  if (err.empty() && p.mission.empty())
+    err = name("mission") + " (mission YAML path) is required";
+  else if (err.empty() && !(p.nav.time_budget > 0.0))
+    err = name("time_budget") + " must be > 0";
+  else if (err.empty() && seed <= 0)
+    err = name("seed") + " must be > 0";
+  else if (err.empty() && cache_size < 0)
+    err = name("cache_size") + " must be >= 0";
+  else if (err.empty() && !(p.path_resolution > 0.0))
+    err = name("path_resolution") + " must be > 0";
+  else if (err.empty() && !(p.nav.check_resolution > 0.0))
+    err = name("check_resolution") + " must be > 0";
+  if (!err.empty())
+    return err;
+  p.nav.seed = static_cast<std::uint32_t>(seed);
+  p.nav.cache_size = static_cast<std::size_t>(cache_size);
+  *params = p;
+  return "";
+}
+
 NavigationRos::NavigationRos(ros::NodeHandle nh, ros::NodeHandle nh_priv) : nh_(nh)
 {
-  std::string mission_path;
-  if (!nh_priv.getParam("mission", mission_path) || mission_path.empty())
-    throw std::runtime_error("parameter ~mission (mission YAML path) is required");
-  const Mission mission = loadMission(mission_path);  // throws MissionError with FILE:LINE
-
-  NavConfig cfg;
-  int seed = 1, cache_size = static_cast<int>(cfg.cache_size);
-  double seabed_clearance = 1.0, surface_clearance = 0.0;
-  nh_priv.param("time_budget", cfg.time_budget, cfg.time_budget);
-  nh_priv.param("seed", seed, seed);
-  nh_priv.param("cache_size", cache_size, cache_size);
-  nh_priv.param("seabed_clearance", seabed_clearance, seabed_clearance);
-  nh_priv.param("surface_clearance", surface_clearance, surface_clearance);
-  nh_priv.param("check_resolution", cfg.check_resolution, cfg.check_resolution);
-  nh_priv.param("path_resolution", path_resolution_, path_resolution_);
-  if (!(cfg.time_budget > 0.0) || seed <= 0 || cache_size < 0 || !(path_resolution_ > 0.0))
-    throw std::runtime_error("need ~time_budget > 0, ~seed > 0, ~cache_size >= 0, ~path_resolution > 0");
-  cfg.seed = static_cast<std::uint32_t>(seed);
-  cfg.cache_size = static_cast<std::size_t>(cache_size);
+  NavigationParams p;
+  const std::string err = loadNavigationParams(nh_priv, &p);
+  if (!err.empty())
+    throw std::runtime_error(err);
+  const Mission mission = loadMission(p.mission);  // throws MissionError with FILE:LINE
+  path_resolution_ = p.path_resolution;
+  const NavConfig& cfg = p.nav;
+  const double seabed_clearance = p.seabed_clearance, surface_clearance = p.surface_clearance;
 
   for (const VehicleSpec& v : mission.vehicles)
     vehicles_[v.name] = navVehicle(v);
