@@ -8,6 +8,7 @@ import subprocess
 import sys
 
 import pytest
+from ci_deps import required
 
 from dhrta.coordinator.tracker import ACHIEVED, ENABLED, FAILED, REPORT_KEYS, MissionTracker, atomic_write_json
 from dhrta.mission.model import load_mission
@@ -192,7 +193,7 @@ def test_travel_matrix_row_major():
     assert t.unreachable() == [("b", "a")]
 
 
-@pytest.mark.skipif(_kairos() is None, reason="kairos not installed")
+@required(_kairos() is not None, "kairos (pip kairos-planner)")
 def test_kairos_checks_fleet_problem_and_solves_robot_problem(tmp_path):
     m = load_mission(SMALL)
     mx = {v.name: euclidean_matrix(m) for v in m.vehicles}
@@ -279,7 +280,7 @@ DEFAULT_ALLOCATION = {
 }
 
 
-@pytest.mark.skipif(_kairos() is None, reason="kairos not installed")
+@required(_kairos() is not None, "kairos (pip kairos-planner)")
 def test_default_mission_robot_problems_solve(tmp_path):
     m = load_mission(os.path.join(ROOT, "pddl", "missions", "default.yaml"))
     assert sorted(g for gs in DEFAULT_ALLOCATION.values() for g in gs) == sorted(g.name for g in m.goals)

@@ -6,6 +6,7 @@ import subprocess
 import sys
 
 import pytest
+from ci_deps import required
 
 from dhrta.mission import problem_gen
 ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", ".."))
@@ -21,7 +22,7 @@ def _kairos():
 
 
 KAIROS = _kairos()
-needs_kairos = pytest.mark.skipif(KAIROS is None, reason="kairos binary (pip kairos-planner) not installed")
+needs_kairos = required(KAIROS is not None, "the kairos binary (pip kairos-planner)")
 
 
 def run(*args, timeout=60):

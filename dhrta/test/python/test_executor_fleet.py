@@ -6,6 +6,7 @@ import sys
 import time
 
 import pytest
+from ci_deps import import_required
 import yaml
 
 from dhrta.system.fleet_launcher import Fleet, FleetError, child_argv, fleet_args, vehicle_names
@@ -127,8 +128,8 @@ LAUNCH = os.path.join(ROOT, "launch")
 
 
 def _load_launch(path, argv):
-    roslaunch_config = pytest.importorskip("roslaunch.config")
-    xmlloader = pytest.importorskip("roslaunch.xmlloader")
+    roslaunch_config = import_required("roslaunch.config", "roslaunch (Debian's python3-roslaunch)")
+    xmlloader = import_required("roslaunch.xmlloader", "roslaunch (Debian's python3-roslaunch)")
     cfg = roslaunch_config.ROSLaunchConfig()
     xmlloader.XmlLoader().load(path, cfg, argv=argv, verbose=False)
     return cfg

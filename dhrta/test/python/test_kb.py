@@ -2,6 +2,7 @@
 import os
 
 import pytest
+from ci_deps import import_required
 
 from dhrta.pddl import read_domain, read_problem
 from dhrta.rosplan.kb import (ADD_GOAL, ADD_KNOWLEDGE, ADD_METRIC, DECREASE, FACT, INCREASE, REMOVE_GOAL,
@@ -206,7 +207,7 @@ def test_updates_from_problem_load_an_empty_kb_to_the_same_state():
 
 
 def test_knowledge_messages_round_trip():
-    convert = pytest.importorskip("dhrta.rosplan.convert_ros", reason="dhrta_msgs not built/sourced")
+    convert = import_required("dhrta.rosplan.convert_ros", "dhrta_msgs (its Python modules)")
     k = Knowledge.function("energy", ["auv1"], 12.5, op=DECREASE, keys=["auv"])
     back = convert.msg_to_knowledge(convert.knowledge_to_msg(k))
     assert back == k

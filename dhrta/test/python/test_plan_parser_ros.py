@@ -3,6 +3,7 @@ conversion when the generated dhrta_msgs are importable); node configs."""
 import os
 
 import pytest
+from ci_deps import import_required
 
 from dhrta.pddl import read_domain
 from dhrta.rosplan.config import (ConfigError, DispatcherConfig, KnowledgeBaseConfig, PlannerInterfaceConfig,
@@ -60,7 +61,7 @@ def test_last_block_of_raw_planner_output(domain):
 
 
 def test_messages_round_trip(domain):
-    convert = pytest.importorskip("dhrta.rosplan.convert_ros", reason="dhrta_msgs not built/sourced")
+    convert = import_required("dhrta.rosplan.convert_ros", "dhrta_msgs (its Python modules)")
     d = parse_dispatches(PLAN, domain)[1]
     m = convert.dispatch_to_msg(d)
     assert m.name == "take_image" and m.parameters[1].key == "poi" and m.parameters[1].value == "poi2"

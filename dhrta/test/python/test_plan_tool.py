@@ -5,6 +5,7 @@ import os
 import sys
 
 import pytest
+from ci_deps import required
 
 from dhrta.planning import plan_tool
 from dhrta.alloc.allocator import build_mission, find_allocator, run_allocator
@@ -15,8 +16,7 @@ ROOT = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
 DOMAIN = os.path.join(ROOT, "pddl", "dhrta_auv.pddl")
 EX = os.path.join(ROOT, "pddl", "examples")
 ALLOCATOR = find_allocator()
-needs_allocator = pytest.mark.skipif(
-    ALLOCATOR is None, reason="dhrta_allocate is not built (make build; or set DHRTA_ALLOCATE)")
+needs_allocator = required(ALLOCATOR is not None, "dhrta_allocate (make build; or set DHRTA_ALLOCATE)")
 
 
 def run(*argv):

@@ -342,8 +342,6 @@ def test_kairos_own_timeout_is_status_timeout(tmp_path):
     repo = os.path.abspath(os.path.join(DATA, "..", "..", "..", "..", ".."))
     domain = os.path.join(repo, "pddl", "dhrta_auv.pddl")
     problem = os.path.join(repo, "pddl", "examples", "experiment1.pddl")
-    if not os.path.isfile(problem):
-        pytest.skip("pddl/examples/experiment1.pddl not present")
     # lama finds no plan for this 17-goal problem in seconds (measured: none in 8 s)
     res = KairosPlanner("kairos-lama", search="lama", anytime=False).solve(domain, problem, str(tmp_path), 1.0)
     assert res.status == "timeout", res.message

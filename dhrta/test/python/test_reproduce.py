@@ -7,6 +7,7 @@ import os
 import shutil
 
 import pytest
+from ci_deps import required
 
 from dhrta.experiments import reproduce as rp
 from dhrta.mission.problem_gen import domain_path, make_experiment1, save_problem
@@ -171,7 +172,7 @@ def _allocator():
     return None
 
 
-@pytest.mark.skipif(_allocator() is None, reason="dhrta_allocate is not built")
+@required(_allocator() is not None, "dhrta_allocate (make build)")
 def test_quick_real_run_experiment1(tmp_path, monkeypatch):
     """kairos-fast centralised and DHRTA+TP on experiment1, 5 s budget: both plans validated by kairos."""
     monkeypatch.setenv("DHRTA_ALLOCATE", _allocator())
