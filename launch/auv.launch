@@ -1,4 +1,4 @@
-<!-- One AUV's mission stack, everything in the group namespace /$(arg auv)/ (issue 5):
+<!-- One AUV's mission stack, everything in the group namespace /$(arg auv)/:
        knowledge_base, problem_interface, planner_interface, parsing_interface,
        plan_dispatcher (dhrta.rosplan, ROSPlan-style) and action_executor (auv_sim).
      Parameters are private to each node, so they resolve inside the group; every

@@ -1,4 +1,4 @@
-<!-- A whole multi-AUV mission (issue 5):
+<!-- A whole multi-AUV mission:
        roslaunch launch/mission.launch mission:=pddl/missions/small.yaml
      auv_sim (the world, /clock), navigation (/navigation/plan_path,
      /navigation/distance_matrix), the DHRTA allocation services
