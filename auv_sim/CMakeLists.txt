@@ -6,7 +6,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS roscpp rospy std_msgs std_srvs geometry_msgs nav_msgs
-  visualization_msgs tf2_ros rosgraph_msgs dhrta_msgs)
+  visualization_msgs tf2_ros rosgraph_msgs dhrta_msgs dhrta_yaml)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(ompl REQUIRED)

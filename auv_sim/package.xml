@@ -21,6 +21,7 @@
   <depend>tf2_ros</depend>
   <depend>rosgraph_msgs</depend>
   <depend>dhrta_msgs</depend>
+  <depend>dhrta_yaml</depend>
   <depend>actionlib</depend>
   <depend>actionlib_msgs</depend>
   <depend>ompl</depend>

@@ -5,7 +5,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED COMPONENTS roscpp rospy std_msgs geometry_msgs dhrta_msgs)
+find_package(catkin REQUIRED COMPONENTS roscpp rospy std_msgs geometry_msgs dhrta_msgs dhrta_yaml)
 find_package(yaml-cpp REQUIRED)
 find_package(Eigen3 REQUIRED)
 

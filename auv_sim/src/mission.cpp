@@ -14,6 +14,7 @@
 #include <set>
 #include <sstream>
 
+#include <dhrta_yaml/field_reader.h>
 #include <yaml-cpp/yaml.h>
 
 namespace auv_sim
@@ -57,19 +58,12 @@ bool isPddlIdentifier(const std::string& name)
 namespace
 {
 
-/// Context of the parse: the source name for messages.
-class Parser
+/// The mission file's fields; the typed scalars and the FILE:LINE errors are
+/// dhrta_yaml::FieldReader's (a FieldError becomes a MissionError at the boundary).
+class Parser : public dhrta_yaml::FieldReader
 {
 public:
-  explicit Parser(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& field, const std::string& problem) const
-  {
-    std::ostringstream os;
-    const int line = at.Mark().line >= 0 ? at.Mark().line + 1 : 0;
-    os << source_ << ":" << line << ": " << field << ": " << problem;
-    throw MissionError(os.str());
-  }
+  using FieldReader::FieldReader;
 
   /// The map `parent[key]`; absent -> undefined node (caller decides).
   void requireMap(const YAML::Node& n, const std::string& field) const
@@ -88,12 +82,7 @@ public:
         return *def;
       fail(parent, field, "missing");
     }
-    if (!n.IsScalar())
-      fail(n, field, "must be a number");
-    double v = 0.0;
-    if (!YAML::convert<double>::decode(n, v) || !std::isfinite(v))
-      fail(n, field, "must be a number, got '" + n.Scalar() + "'");
-    return v;
+    return finite(n, field);
   }
 
   double required(const YAML::Node& parent, const std::string& key, const std::string& field) const
@@ -115,9 +104,7 @@ public:
         return *def;
       fail(parent, field, "missing");
     }
-    if (!n.IsScalar())
-      fail(n, field, "must be a string");
-    return n.Scalar();
+    return string(n, field);
   }
 
   std::string getName(const YAML::Node& parent, const std::string& field, std::set<std::string>& seen,
@@ -158,8 +145,6 @@ public:
     return n;
   }
 
-private:
-  std::string source_;
 };
 
 std::string indexed(const std::string& key, std::size_t i)
@@ -169,9 +154,13 @@ std::string indexed(const std::string& key, std::size_t i)
 
 }  // namespace
 
+namespace
+{
+Mission parseRoot(const Parser& p, const YAML::Node& root);
+}  // namespace
+
 Mission parseMission(const std::string& yaml_text, const std::string& source)
 {
-  Parser p(source);
   YAML::Node root;
   try
   {
@@ -183,6 +172,20 @@ Mission parseMission(const std::string& yaml_text, const std::string& source)
     os << source << ":" << (e.mark.line >= 0 ? e.mark.line + 1 : 0) << ": (yaml): " << e.msg;
     throw MissionError(os.str());
   }
+  try
+  {
+    return parseRoot(Parser(source), root);
+  }
+  catch (const dhrta_yaml::FieldError& e)
+  {
+    throw MissionError(e.what());
+  }
+}
+
+namespace
+{
+Mission parseRoot(const Parser& p, const YAML::Node& root)
+{
   if (!root.IsMap())
     p.fail(root, "(root)", "must be a mapping");
 
@@ -371,6 +374,7 @@ Mission parseMission(const std::string& yaml_text, const std::string& source)
   }
   return m;
 }
+}  // namespace
 
 Mission loadMission(const std::string& path)
 {

@@ -4,6 +4,7 @@
 
 #include "dhrta/mission_io.h"
 
+#include <dhrta_yaml/field_reader.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -21,85 +22,12 @@ namespace
 {
 const double kInf = std::numeric_limits<double>::infinity();
 
-/// Thrown inside the parser only; turned into a Status at its boundary.
-struct ParseError
-{
-  std::string message;
-};
-
-class Parser
+/// The mission file's fields (the typed scalars and their FILE:LINE errors are
+/// dhrta_yaml::FieldReader's; a FieldError is turned into a Status at the boundary).
+class Parser : public dhrta_yaml::FieldReader
 {
 public:
-  explicit Parser(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& field, const std::string& what) const
-  {
-    std::string loc = source_;
-    if (at.IsDefined() && at.Mark().line >= 0)
-      loc += ":" + std::to_string(at.Mark().line + 1);
-    throw ParseError{loc + ": " + field + ": " + what};
-  }
-
-  double number(const YAML::Node& n, const std::string& field) const
-  {
-    if (!n.IsScalar())
-      fail(n, field, "must be a number");
-    double v = 0.0;
-    try
-    {
-      v = n.as<double>();
-    }
-    catch (const YAML::Exception&)
-    {
-      fail(n, field, "must be a number (got '" + n.Scalar() + "')");
-    }
-    return v;
-  }
-
-  double finite(const YAML::Node& n, const std::string& field) const
-  {
-    const double v = number(n, field);
-    if (std::isnan(v))
-      fail(n, field, "is NaN");
-    if (std::isinf(v))
-      fail(n, field, "is infinite");
-    return v;
-  }
-
-  long integer(const YAML::Node& n, const std::string& field) const
-  {
-    if (!n.IsScalar())
-      fail(n, field, "must be an integer");
-    try
-    {
-      return n.as<long>();
-    }
-    catch (const YAML::Exception&)
-    {
-      fail(n, field, "must be an integer (got '" + n.Scalar() + "')");
-    }
-  }
-
-  bool boolean(const YAML::Node& n, const std::string& field) const
-  {
-    if (!n.IsScalar())
-      fail(n, field, "must be true or false");
-    try
-    {
-      return n.as<bool>();
-    }
-    catch (const YAML::Exception&)
-    {
-      fail(n, field, "must be true or false (got '" + n.Scalar() + "')");
-    }
-  }
-
-  std::string string(const YAML::Node& n, const std::string& field) const
-  {
-    if (!n.IsScalar())
-      fail(n, field, "must be a string");
-    return n.Scalar();
-  }
+  using FieldReader::FieldReader;
 
   Point point(const YAML::Node& n, const std::string& field) const
   {
@@ -497,7 +425,6 @@ private:
     f->has_travel = true;
   }
 
-  std::string source_;
 };
 
 std::string fixed1(double v);
@@ -548,9 +475,9 @@ Status parseMissionYaml(const std::string& text, const std::string& source, Miss
   {
     Parser(source).parse(root, &f);
   }
-  catch (const ParseError& e)
+  catch (const dhrta_yaml::FieldError& e)
   {
-    return Status::error(e.message);
+    return Status::error(e.what());
   }
   catch (const YAML::Exception& e)
   {

@@ -148,7 +148,7 @@ TEST(MissionIo, ErrorsNameFileLineAndField)
   EXPECT_EQ(errorOf(edit("position: [30, 40, 0]", "position: [.nan, 40, 0]")), "m.yaml:17: goals[1].position.x: is NaN");
   EXPECT_EQ(errorOf(edit("start: [0, 0, 0]", "start: [0, .inf, 0]")), "m.yaml:4: robots[0].start.y: is infinite");
   EXPECT_EQ(errorOf(edit("speed: 2.0", "speed: 0")), "m.yaml:5: robots[0].speed: must be > 0");
-  EXPECT_EQ(errorOf(edit("speed: 2.0", "speed: fast")), "m.yaml:5: robots[0].speed: must be a number (got 'fast')");
+  EXPECT_EQ(errorOf(edit("speed: 2.0", "speed: fast")), "m.yaml:5: robots[0].speed: must be a number, got 'fast'");
   EXPECT_EQ(errorOf(edit("name: auv2", "name: auv1")), "m.yaml:6: robots[1].name: duplicate robot name 'auv1'");
   EXPECT_EQ(errorOf(edit("name: valve_poi2", "name: img_poi1")),
             "m.yaml:15: goals[1].name: duplicate goal name 'img_poi1'");
@@ -157,7 +157,7 @@ TEST(MissionIo, ErrorsNameFileLineAndField)
   EXPECT_EQ(errorOf(edit("gamma: 0.3", "gamma: 1.5")), "m.yaml:22: settings.gamma: must be in [0, 1]");
   EXPECT_EQ(errorOf(edit("k: 2", "k: -1")), "m.yaml:22: settings.k: must be >= 0 (0 = number of robots)");
   EXPECT_EQ(errorOf(edit("improve: false", "improve: maybe")),
-            "m.yaml:22: settings.improve: must be true or false (got 'maybe')");
+            "m.yaml:22: settings.improve: must be true or false, got 'maybe'");
   EXPECT_EQ(errorOf(edit("    duration: 10\n", "")),
             "m.yaml:10: goals[0].duration: missing (execution time of the task, s)");
   EXPECT_EQ(errorOf(edit("start_waypoint: dock", "start_waypoint: nowhere")),
