@@ -2,6 +2,7 @@
 import os
 
 import pytest
+from support import small_kb
 from ci_deps import import_required
 
 from dhrta.pddl import read_domain, read_problem
@@ -14,15 +15,10 @@ DOMAIN = os.path.join(ROOT, "pddl", "dhrta_auv.pddl")
 PROBLEM = os.path.join(HERE, "data", "rosplan", "auv1_small.pddl")
 
 
-def make_kb():
-    dom = read_domain(DOMAIN)
-    kb = KnowledgeBase(dom)
-    kb.load_problem(read_problem(PROBLEM, dom))
-    return kb
 
 
 def test_load_problem_fills_state():
-    kb = make_kb()
+    kb = small_kb()
     assert ("at", "auv1", "start") in kb.state.facts
     assert kb.value(("energy", "auv1")) == 20.0
     assert (True, ("image_taken", "poi2")) in kb.state.goals
@@ -32,7 +28,7 @@ def test_load_problem_fills_state():
 
 
 def test_propositions_use_domain_parameter_names_as_keys():
-    kb = make_kb()
+    kb = small_kb()
     items = kb.propositions("at")
     assert len(items) == 1
     assert items[0].values == [("auv", "auv1"), ("wp", "start")]
@@ -42,7 +38,7 @@ def test_propositions_use_domain_parameter_names_as_keys():
 
 
 def test_update_adds_and_removes_a_fact_by_keys_or_position():
-    kb = make_kb()
+    kb = small_kb()
     ok, msg = kb.update(ADD_KNOWLEDGE, Knowledge.fact("at", ["poi1", "auv1"], keys=["wp", "auv"]))
     assert ok, msg
     assert ("at", "auv1", "poi1") in kb.state.facts
@@ -53,7 +49,7 @@ def test_update_adds_and_removes_a_fact_by_keys_or_position():
 
 
 def test_remove_with_partial_arguments_removes_every_match():
-    kb = make_kb()
+    kb = small_kb()
     ok, msg = kb.update(REMOVE_KNOWLEDGE, Knowledge.fact("poi_available", []))
     assert ok, msg
     assert not kb.propositions("poi_available")
@@ -73,7 +69,7 @@ def test_remove_with_partial_arguments_removes_every_match():
     (Knowledge.instance("9auv", "auv"), "not a valid PDDL identifier"),
 ])
 def test_bad_updates_are_refused_with_a_message(item, words):
-    kb = make_kb()
+    kb = small_kb()
     before = (dict(kb.state.facts), dict(kb.state.fluents), dict(kb.state.instances))
     ok, msg = kb.update(ADD_KNOWLEDGE, item)
     assert not ok
@@ -82,7 +78,7 @@ def test_bad_updates_are_refused_with_a_message(item, words):
 
 
 def test_update_array_is_all_or_nothing():
-    kb = make_kb()
+    kb = small_kb()
     ok, msg = kb.update_array([Update(ADD_KNOWLEDGE, Knowledge.fact("at", ["auv1", "poi1"])),
                                Update(ADD_KNOWLEDGE, Knowledge.fact("at", ["auv1", "mars"]))])
     assert not ok and "update 1" in msg and "mars" in msg
@@ -90,7 +86,7 @@ def test_update_array_is_all_or_nothing():
 
 
 def test_functions_assign_increase_decrease():
-    kb = make_kb()
+    kb = small_kb()
     assert kb.update(ADD_KNOWLEDGE, Knowledge.function("data", ["auv1"], 2, op=INCREASE))[0]
     assert kb.value(("data", "auv1")) == 2.0
     assert kb.update(ADD_KNOWLEDGE, Knowledge.function("energy", ["auv1"], 5, op=DECREASE))[0]
@@ -100,7 +96,7 @@ def test_functions_assign_increase_decrease():
 
 
 def test_goals_add_remove_and_achieved():
-    kb = make_kb()
+    kb = small_kb()
     assert kb.update(ADD_GOAL, Knowledge.fact("valve_turned", ["poi1"]))[0]
     assert len(kb.goals()) == 3
     assert kb.update(REMOVE_GOAL, Knowledge.fact("valve_turned", ["poi1"]))[0]
@@ -110,7 +106,7 @@ def test_goals_add_remove_and_achieved():
 
 
 def test_removing_an_instance_removes_what_names_it():
-    kb = make_kb()
+    kb = small_kb()
     assert kb.update(REMOVE_KNOWLEDGE, Knowledge.instance("poi2", ""))[0]
     assert not [f for f in kb.state.facts if "poi2" in f]
     assert not [g for _, g in kb.state.goals if "poi2" in g]
@@ -118,7 +114,7 @@ def test_removing_an_instance_removes_what_names_it():
 
 
 def test_timed_initial_literals_and_advance_time():
-    kb = make_kb()
+    kb = small_kb()
     assert kb.update(ADD_KNOWLEDGE, Knowledge.fact("poi_available", ["poi2"], negative=True, time=50.0))[0]
     items = kb.timed_knowledge()
     assert len(items) == 1 and items[0].initial_time == 50.0 and items[0].is_negative
@@ -130,7 +126,7 @@ def test_timed_initial_literals_and_advance_time():
 
 
 def test_metric_add_and_remove():
-    kb = make_kb()
+    kb = small_kb()
     assert kb.update(REMOVE_METRIC, Knowledge(FACT))[0]
     assert kb.state.metric is None
     ok, msg = kb.update(ADD_METRIC, Knowledge(3, attribute_name="minimize", values=[("", "(total-time)")]))
@@ -141,7 +137,7 @@ def test_metric_add_and_remove():
 
 
 def test_navigation_effects_at_start_and_end():
-    kb = make_kb()
+    kb = small_kb()
     ok, msg = kb.apply_action("navigation", ["auv1", "start", "poi2"], "start", 127.3)
     assert ok, msg
     assert not kb.holds(("at", "auv1", "start"))
@@ -156,7 +152,7 @@ def test_navigation_effects_at_start_and_end():
 
 
 def test_effects_assign_and_increase_and_goal():
-    kb = make_kb()
+    kb = small_kb()
     assert kb.apply_action("take_image", ["auv1", "poi2", "camera_auv1"], "end", 10)[0]
     assert kb.holds(("image_taken", "poi2"))
     assert kb.value(("data", "auv1")) == 1.0
@@ -165,7 +161,7 @@ def test_effects_assign_and_increase_and_goal():
 
 
 def test_ground_effects_order_deletes_before_adds():
-    kb = make_kb()
+    kb = small_kb()
     ups = ground_effects(kb.domain, "turn_valve", ["auv1", "poi1", "arm_auv1", "valve_closed", "valve_open"],
                          "start", 30, kb)
     assert [u.update_type for u in ups] == [REMOVE_KNOWLEDGE, REMOVE_KNOWLEDGE]
@@ -176,7 +172,7 @@ def test_ground_effects_order_deletes_before_adds():
 
 
 def test_apply_action_refuses_unknown_action_or_arity():
-    kb = make_kb()
+    kb = small_kb()
     ok, msg = kb.apply_action("teleport", ["auv1"], "end")
     assert not ok and "unknown action 'teleport'" in msg
     ok, msg = kb.apply_action("navigation", ["auv1"], "end")
@@ -184,14 +180,14 @@ def test_apply_action_refuses_unknown_action_or_arity():
 
 
 def test_clear_empties_everything():
-    kb = make_kb()
+    kb = small_kb()
     kb.clear()
     assert not kb.propositions() and not kb.functions() and not kb.goals() and not kb.instances()
 
 
 def test_updates_from_problem_load_an_empty_kb_to_the_same_state():
     from dhrta.rosplan.kb import updates_from_problem
-    kb = make_kb()
+    kb = small_kb()
     kb.update(ADD_KNOWLEDGE, Knowledge.fact("poi_available", ["poi1"], negative=True, time=100.0))
     from dhrta.rosplan.problem_interface import build_problem
     prob = build_problem(kb.domain.name, kb.state, "p")
@@ -214,7 +210,7 @@ def test_knowledge_messages_round_trip():
 
 
 def test_failed_action_releases_only_its_locks():
-    kb = make_kb()
+    kb = small_kb()
     nav = ["auv1", "start", "poi2"]
     assert kb.apply_action("navigation", nav, "start", 127.3)[0]
     energy = kb.value(("energy", "auv1"))

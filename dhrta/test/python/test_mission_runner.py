@@ -10,6 +10,7 @@ import time
 
 from dhrta.system import run_mission as rm
 from dhrta.util.process import stop_groups
+from support import pid_alive
 ROOT = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 BAD = os.path.join(ROOT, "pddl", "missions", "bad", "bad_goal_waypoint.yaml")
 
@@ -39,19 +40,6 @@ def test_loopback_environment_and_launch_args():
     assert 0 < p < 65536
 
 
-def _alive(pid):
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    # a zombie is gone for our purposes
-    try:
-        with open("/proc/%d/stat" % pid) as f:
-            return f.read().split()[2] != "Z"
-    except OSError:
-        return False
-
-
 def test_children_stopped_with_their_process_group(tmp_path):
     # a parent that ignores SIGINT and starts a grandchild in the same group
     script = ("import signal, subprocess, sys, time\n"
@@ -68,9 +56,9 @@ def test_children_stopped_with_their_process_group(tmp_path):
                 lambda live, sig: heard.append(sig))
     assert p.poll() is not None and heard == [signal.SIGINT]   # SIGINT ignored, SIGTERM ends it
     for _ in range(50):
-        if not _alive(grandchild):
+        if not pid_alive(grandchild):
             break
         time.sleep(0.1)
-    assert not _alive(grandchild)
+    assert not pid_alive(grandchild)
     kids.stop_all()
     assert kids.procs == []

@@ -6,6 +6,7 @@ import sys
 import time
 
 import pytest
+from support import pid_alive
 
 from dhrta.planning import planners
 from dhrta.planning.plan import TimedAction, parse_plan
@@ -18,19 +19,6 @@ DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "plannin
 DOMAIN = os.path.join(DATA, "domain.pddl")
 ONE = os.path.join(DATA, "p_one.pddl")
 PY = shlex.quote(sys.executable)
-
-
-def pid_alive(pid):
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    # A zombie still answers kill 0; it is gone as a process once it is a zombie.
-    try:
-        with open("/proc/%d/stat" % pid) as f:
-            return f.read().split(")")[-1].split()[0] != "Z"
-    except OSError:
-        return False
 
 
 def wait_gone(pid, seconds=5.0):

@@ -2,6 +2,7 @@
 import os
 
 import pytest
+from support import small_kb
 
 from dhrta.pddl import read_domain, read_problem
 from dhrta.rosplan.kb import ADD_KNOWLEDGE, Knowledge, KnowledgeBase
@@ -12,15 +13,10 @@ DOMAIN = os.path.join(HERE, "..", "..", "..", "pddl", "dhrta_auv.pddl")
 PROBLEM = os.path.join(HERE, "data", "rosplan", "auv1_small.pddl")
 
 
-def make_kb():
-    dom = read_domain(DOMAIN)
-    kb = KnowledgeBase(dom)
-    kb.load_problem(read_problem(PROBLEM, dom))
-    return kb
 
 
 def test_round_trip_through_the_writer(tmp_path):
-    kb = make_kb()
+    kb = small_kb()
     path = str(tmp_path / "auv1" / "problem.pddl")
     text = write_problem_file(build_problem(kb.domain.name, kb.state, "auv1_problem"), path)
     assert open(path).read() == text
@@ -36,7 +32,7 @@ def test_round_trip_through_the_writer(tmp_path):
 
 
 def test_changed_state_is_what_is_written(tmp_path):
-    kb = make_kb()
+    kb = small_kb()
     assert kb.apply_action("navigation", ["auv1", "start", "poi2"], "start", 1.0)[0]
     assert kb.apply_action("navigation", ["auv1", "start", "poi2"], "end", 1.0)[0]
     back = read_problem(write_problem_file(build_problem(kb.domain.name, kb.state, "p"),
@@ -47,7 +43,7 @@ def test_changed_state_is_what_is_written(tmp_path):
 
 
 def test_tils_are_shifted_to_now_and_past_ones_dropped():
-    kb = make_kb()
+    kb = small_kb()
     assert kb.update(ADD_KNOWLEDGE, Knowledge.fact("poi_available", ["poi1"], negative=True, time=100.0))[0]
     assert kb.update(ADD_KNOWLEDGE, Knowledge.fact("poi_available", ["poi2"], negative=True, time=20.0))[0]
     prob = build_problem(kb.domain.name, kb.state, "p", now=30.0)
@@ -55,20 +51,20 @@ def test_tils_are_shifted_to_now_and_past_ones_dropped():
 
 
 def test_no_goals_is_an_error_not_an_empty_problem():
-    kb = make_kb()
+    kb = small_kb()
     kb.state.goals = []
     with pytest.raises(ProblemError, match="no goals"):
         build_problem(kb.domain.name, kb.state, "p")
 
 
 def test_bad_problem_name_is_refused():
-    kb = make_kb()
+    kb = small_kb()
     with pytest.raises(ProblemError, match="problem name"):
         build_problem(kb.domain.name, kb.state, "auv 1; rm")
 
 
 def test_state_from_query_answers_equals_the_kb_state():
-    kb = make_kb()
+    kb = small_kb()
     kb.update(ADD_KNOWLEDGE, Knowledge.fact("poi_available", ["poi1"], negative=True, time=100.0))
     st = state_from_items(kb.instances(), kb.propositions(), kb.functions(), kb.goals(), kb.timed_knowledge(),
                           kb.state.metric)
