@@ -48,16 +48,20 @@ public:
     throw FieldError(where(at, field, problem));
   }
 
-  /// A scalar number (NaN and infinities included: see finite()).
-  double number(const YAML::Node& n, const std::string& field) const
+  /// A scalar `T` (yaml-cpp's conversion); `what` names the type in the error: "must be <what>, got '...'".
+  template <typename T>
+  T scalar(const YAML::Node& n, const std::string& field, const std::string& what) const
   {
     if (!n.IsScalar())
-      fail(n, field, "must be a number");
-    double v = 0.0;
-    if (!YAML::convert<double>::decode(n, v))
-      fail(n, field, "must be a number, got '" + n.Scalar() + "'");
+      fail(n, field, "must be " + what);
+    T v{};
+    if (!YAML::convert<T>::decode(n, v))
+      fail(n, field, "must be " + what + ", got '" + n.Scalar() + "'");
     return v;
   }
+
+  /// A scalar number (NaN and infinities included: see finite()).
+  double number(const YAML::Node& n, const std::string& field) const { return scalar<double>(n, field, "a number"); }
 
   /// A finite scalar number.
   double finite(const YAML::Node& n, const std::string& field) const
@@ -70,24 +74,11 @@ public:
     return v;
   }
 
-  long integer(const YAML::Node& n, const std::string& field) const
-  {
-    if (!n.IsScalar())
-      fail(n, field, "must be an integer");
-    long v = 0;
-    if (!YAML::convert<long>::decode(n, v))
-      fail(n, field, "must be an integer, got '" + n.Scalar() + "'");
-    return v;
-  }
+  long integer(const YAML::Node& n, const std::string& field) const { return scalar<long>(n, field, "an integer"); }
 
   bool boolean(const YAML::Node& n, const std::string& field) const
   {
-    if (!n.IsScalar())
-      fail(n, field, "must be true or false");
-    bool v = false;
-    if (!YAML::convert<bool>::decode(n, v))
-      fail(n, field, "must be true or false, got '" + n.Scalar() + "'");
-    return v;
+    return scalar<bool>(n, field, "true or false");
   }
 
   std::string string(const YAML::Node& n, const std::string& field) const
