@@ -6,19 +6,22 @@
 #   make build   catkin_make of the repository root into build/ and devel/
 #   make test    every test (gtest, rostest, pytest); last line "N passed, N failed"
 #   make demo    the default 5-AUV mission, simulated headless to completion
+#   make install catkin_make install into INSTALL_DIR (default install/):
+#                `source INSTALL_DIR/setup.bash` then works from any folder
 #
-# BUILD_DIR / DEVEL_DIR may be overridden to build out of tree.
+# BUILD_DIR / DEVEL_DIR / INSTALL_DIR may be overridden to build out of tree.
 SHELL := /bin/bash
 ROOT := $(CURDIR)
 BUILD_DIR ?= $(ROOT)/build
 DEVEL_DIR ?= $(ROOT)/devel
+INSTALL_DIR ?= $(ROOT)/install
 VENV_PY := $(ROOT)/.venv/bin/python3
 SETUP_STAMP := $(ROOT)/.venv/.setup-stamp
 JOBS ?= 2
 # PKGS: optional ';'-separated whitelist of packages to build (default: all).
 PKGS ?=
 
-.PHONY: setup build test demo clean
+.PHONY: setup build install test demo clean
 
 setup: $(SETUP_STAMP)
 
@@ -26,12 +29,21 @@ $(SETUP_STAMP): tools/setup.sh tools/apt-packages.txt requirements.txt
 	bash tools/setup.sh
 	touch $@
 
+CATKIN_ARGS = --source $(ROOT) --build $(BUILD_DIR) -DCATKIN_DEVEL_PREFIX=$(DEVEL_DIR) \
+	  -DCMAKE_INSTALL_PREFIX=$(INSTALL_DIR) -DPYTHON_EXECUTABLE=$(VENV_PY) -DCMAKE_BUILD_TYPE=Release \
+	  -DCATKIN_WHITELIST_PACKAGES="$(PKGS)" -j$(JOBS)
+
 build: setup
 	@mkdir -p $(BUILD_DIR)
 	@touch $(BUILD_DIR)/CATKIN_IGNORE
-	catkin_make --source $(ROOT) --build $(BUILD_DIR) -DCATKIN_DEVEL_PREFIX=$(DEVEL_DIR) \
-	  -DPYTHON_EXECUTABLE=$(VENV_PY) -DCMAKE_BUILD_TYPE=Release \
-	  -DCATKIN_WHITELIST_PACKAGES="$(PKGS)" -j$(JOBS)
+	catkin_make $(CATKIN_ARGS)
+	@touch $(DEVEL_DIR)/CATKIN_IGNORE
+
+# The installed scripts run $(VENV_PY) (the planners are pip packages in .venv).
+install: setup
+	@mkdir -p $(BUILD_DIR) $(INSTALL_DIR)
+	@touch $(BUILD_DIR)/CATKIN_IGNORE $(INSTALL_DIR)/CATKIN_IGNORE
+	catkin_make $(CATKIN_ARGS) install
 	@touch $(DEVEL_DIR)/CATKIN_IGNORE
 
 test: build
@@ -42,4 +54,4 @@ demo: build
 	  rosrun dhrta run_mission --mission $(ROOT)/pddl/missions/default.yaml
 
 clean:
-	rm -rf $(BUILD_DIR) $(DEVEL_DIR)
+	rm -rf $(BUILD_DIR) $(DEVEL_DIR) $(INSTALL_DIR)

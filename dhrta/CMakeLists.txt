@@ -36,6 +36,16 @@ file(GLOB DHRTA_PY_SCRIPTS LIST_DIRECTORIES false CONFIGURE_DEPENDS ${PROJECT_SO
 if(DHRTA_PY_SCRIPTS)
   catkin_install_python(PROGRAMS ${DHRTA_PY_SCRIPTS}
     DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  # catkin writes "#!/usr/bin/env python3" into the installed copies, which runs
+  # whatever python3 is first on PATH; the planners (pip packages) are only in the
+  # interpreter of the build (make build: the .venv of make setup), so pin it.
+  set(DHRTA_PY_SCRIPT_NAMES "")
+  foreach(script ${DHRTA_PY_SCRIPTS})
+    get_filename_component(script_name ${script} NAME)
+    list(APPEND DHRTA_PY_SCRIPT_NAMES ${script_name})
+  endforeach()
+  configure_file(cmake/pin_shebang.cmake.in ${PROJECT_BINARY_DIR}/pin_shebang.cmake @ONLY)
+  install(SCRIPT ${PROJECT_BINARY_DIR}/pin_shebang.cmake)
 endif()
 
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})

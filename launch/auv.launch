@@ -10,7 +10,7 @@
 <launch>
   <arg name="auv"/>
   <arg name="mission"/>
-  <arg name="domain" default="$(dirname)/../pddl/dhrta_auv.pddl"/>
+  <arg name="domain" default="$(find dhrta_pddl)/dhrta_auv.pddl"/>
   <arg name="data_dir" default="/tmp/dhrta_mission"/>
   <arg name="planner" default="kairos-fast"/>
   <arg name="timeout" default="30.0"/>

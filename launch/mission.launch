@@ -23,7 +23,7 @@
   <arg name="data_dir" default="/tmp/dhrta_mission"/>
   <arg name="report_dir" default="$(arg data_dir)/report"/>
   <arg name="use_sim_time" default="true"/>
-  <arg name="domain" default="$(dirname)/../pddl/dhrta_auv.pddl"/>
+  <arg name="domain" default="$(find dhrta_pddl)/dhrta_auv.pddl"/>
   <arg name="allocation_config" default="$(find dhrta)/config/allocation.yaml"/>
   <arg name="coordinator" default="true"/>
   <arg name="respawn" default="true"/>

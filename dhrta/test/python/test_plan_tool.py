@@ -243,7 +243,7 @@ def test_find_allocator_search_order(tmp_path):
 
 def test_missing_allocator_is_a_clear_error(tmp_path, monkeypatch):
     from dhrta.alloc import allocator as allocation
-    monkeypatch.setattr(allocation, "_WORKSPACE", str(tmp_path))
+    monkeypatch.setattr(allocation.paths, "source_devel", lambda: str(tmp_path / "devel"))
     err = io.StringIO()
     code = plan_tool.main(["--domain", DOMAIN, "--problem", os.path.join(EX, "small.pddl"),
                            "--out", str(tmp_path / "o"), "--planner", "kairos-fast"],

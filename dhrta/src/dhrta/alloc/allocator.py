@@ -3,8 +3,8 @@ a PDDL problem's analysis, runs ``dhrta_allocate`` as a child process with a
 hard deadline, and reads its result.  No ROS inside.
 
 The binary is found through ``$DHRTA_ALLOCATE``, else ``lib/dhrta/dhrta_allocate``
-beside each entry of ``$CMAKE_PREFIX_PATH`` (a sourced devel space), else the
-workspace's ``devel/lib/dhrta``.
+beside each entry of ``$CMAKE_PREFIX_PATH`` (a sourced devel or install space), else the
+source tree's ``devel/lib/dhrta`` (``make build``).
 """
 from __future__ import annotations
 
@@ -16,9 +16,7 @@ from dataclasses import dataclass, field
 from typing import Dict, List, Mapping, Optional, Sequence
 
 from dhrta.alloc.capabilities import Capabilities
-from dhrta.util.paths import source_root
-
-_WORKSPACE = source_root()
+from dhrta.util import paths
 
 
 class AllocationError(RuntimeError):
@@ -35,7 +33,9 @@ def find_allocator(env: Optional[Mapping[str, str]] = None) -> Optional[str]:
         if prefix:
             cand.append(os.path.join(prefix, "lib", "dhrta", "dhrta_allocate"))
             cand.append(os.path.join(prefix, "..", "lib", "dhrta", "dhrta_allocate"))
-    cand.append(os.path.join(_WORKSPACE, "devel", "lib", "dhrta", "dhrta_allocate"))
+    devel = paths.source_devel()
+    if devel:
+        cand.append(os.path.join(devel, "lib", "dhrta", "dhrta_allocate"))
     for c in cand:
         if os.path.isfile(c) and os.access(c, os.X_OK):
             return os.path.abspath(c)

@@ -65,11 +65,29 @@ from typing import Callable, Dict, List, Optional, Sequence, TextIO, Tuple
 import yaml
 
 from dhrta.util.fsutil import atomic_write
-from dhrta.util.paths import source_root
+from dhrta.util import paths
 
 MODES = ("decentralised", "centralised")
-REPO = source_root()
-DEFAULT_BASE = os.path.join(REPO, "pddl", "missions", "default.yaml")
+
+
+def _default_base() -> Optional[str]:
+    try:
+        return os.path.join(paths.missions_dir(), "default.yaml")
+    except paths.PackageNotFound:
+        return None
+
+
+#: $(find dhrta_pddl)/missions/default.yaml
+DEFAULT_BASE = _default_base()
+
+
+def mission_label(path: str) -> str:
+    """``path`` as recorded in the outputs: relative to the folder holding the
+    dhrta_pddl package (``pddl/missions/default.yaml`` in a source tree)."""
+    try:
+        return os.path.relpath(os.path.abspath(path), os.path.dirname(paths.package_path("dhrta_pddl")))
+    except paths.PackageNotFound:
+        return os.path.abspath(path)
 
 #: keys of the configuration that must match for ``--resume`` to keep earlier runs
 CONFIG_KEYS = ("base_mission", "sets", "seed", "min_goals", "max_goals", "failures", "window",
@@ -161,7 +179,7 @@ def write_goal_sets(base_path: str, out_dir: str, sets: int, seed: int, min_goal
             doc.pop(k, None)
         path = os.path.join(out_dir, "%s.yaml" % set_name(i))
         atomic_write(path, "# Experiment 3 goal set %d (seed %d), world and fleet of %s\n%s"
-                     % (i + 1, seed, os.path.relpath(base_path, REPO),
+                     % (i + 1, seed, mission_label(base_path),
                         yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=120)))
         load_mission(path)
         paths.append(path)
@@ -434,7 +452,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _config(args) -> dict:
-    return {"base_mission": os.path.relpath(os.path.abspath(args.base_mission), REPO), "sets": args.sets,
+    return {"base_mission": mission_label(args.base_mission), "sets": args.sets,
             "seed": args.seed, "min_goals": args.min_goals, "max_goals": args.max_goals,
             "failures": args.failures, "window": [float(x) for x in args.window],
             "replan_success": args.replan_success, "replan_attempts": args.replan_attempts,
@@ -470,6 +488,9 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_mission_subp
             or not 1 <= args.min_goals <= args.max_goals or args.run_timeout <= 0):
         stderr.write("experiment_failures: bad arguments (modes %s, probabilities in [0, 1], "
                      "0 <= window lo <= hi <= 1, counts >= 1)\n" % ",".join(MODES))
+        return 2
+    if not args.base_mission:
+        stderr.write("experiment_failures: no --base-mission and dhrta_pddl not found (source a setup.bash)\n")
         return 2
     out = os.path.abspath(args.out)
     os.makedirs(out, exist_ok=True)

@@ -27,7 +27,7 @@ import shutil
 import sys
 from dataclasses import dataclass, field
 
-from dhrta.util.paths import source_root
+from dhrta.util.paths import domain_file
 from dhrta.util.fsutil import atomic_write
 
 # ---------------------------------------------------------------------------
@@ -59,11 +59,11 @@ VALVE_STATES = ("valve_open", "valve_closed")
 
 
 def domain_path():
-    """Path of pddl/dhrta_auv.pddl in the source tree (or $DHRTA_DOMAIN)."""
+    """Path of the dhrta_auv domain: $DHRTA_DOMAIN, else $(find dhrta_pddl)/dhrta_auv.pddl."""
     env = os.environ.get("DHRTA_DOMAIN")
     if env:
         return env
-    return os.path.join(source_root(), "pddl", "dhrta_auv.pddl")
+    return domain_file()
 
 
 # ---------------------------------------------------------------------------

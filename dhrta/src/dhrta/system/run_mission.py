@@ -6,7 +6,7 @@
 1. validates the mission file (a bad field: exit 2 before anything starts);
 2. starts its own ``roscore`` on a free loopback port (ROS_IP=127.0.0.1,
    ROS_HOSTNAME=localhost), so it never touches another master;
-3. runs ``roslaunch <repo>/launch/mission.launch mission:=FILE headless:=true ...``
+3. runs ``roslaunch $(find dhrta_bringup)/mission.launch mission:=FILE headless:=true ...``
    (simulator, navigation, allocation, one stack per AUV, the mission coordinator,
    which ends the launch when the mission is over), echoing the coordinator's
    ``[mission]`` progress lines; everything else goes to ``OUT/launch.log``;
@@ -32,11 +32,9 @@ import time
 import xmlrpc.client
 from typing import List, Optional, Sequence, TextIO
 
-from dhrta.util.paths import source_root
+from dhrta.util import paths
 
 EXIT_OK, EXIT_INCOMPLETE, EXIT_BAD_INPUT, EXIT_TIMEOUT = 0, 1, 2, 124
-
-REPO = source_root()
 
 
 def free_port(host: str = "127.0.0.1") -> int:
@@ -51,8 +49,8 @@ def ros_env(port: int, base: Optional[dict] = None) -> dict:
     env = dict(os.environ if base is None else base)
     env.update({"ROS_MASTER_URI": "http://localhost:%d" % port, "ROS_IP": "127.0.0.1",
                 "ROS_HOSTNAME": "localhost", "PYTHONUNBUFFERED": "1"})
-    venv_bin = os.path.join(REPO, ".venv", "bin")
-    if os.path.isdir(venv_bin):
+    venv_bin = paths.venv_bin()
+    if venv_bin:
         env["PATH"] = venv_bin + os.pathsep + env.get("PATH", "")
     return env
 
@@ -129,7 +127,7 @@ def _pump(stream, log: TextIO, echo: TextIO) -> None:
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="run_mission", description=(
-        "Run a mission headless (own roscore on a free loopback port, launch/mission.launch), "
+        "Run a mission headless (own roscore on a free loopback port, dhrta_bringup mission.launch), "
         "print the summary and the report's path; exit 0 only when every goal was achieved."))
     p.add_argument("--mission", required=True, help="mission YAML file")
     p.add_argument("--speed-factor", type=float, default=400.0,
@@ -170,7 +168,11 @@ def main(argv: Optional[Sequence[str]] = None, stdout: TextIO = sys.stdout, stde
     except OSError as exc:
         stderr.write("run_mission: cannot use %s: %s\n" % (out, exc.strerror))
         return EXIT_BAD_INPUT
-    launch_file = os.path.join(REPO, "launch", "mission.launch")
+    try:
+        launch_file = paths.launch_file("mission.launch")
+    except paths.PackageNotFound as exc:
+        stderr.write("run_mission: %s\n" % exc)
+        return EXIT_BAD_INPUT
     if not os.path.isfile(launch_file):
         stderr.write("run_mission: %s not found\n" % launch_file)
         return EXIT_BAD_INPUT
