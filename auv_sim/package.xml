@@ -11,21 +11,28 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <!-- used by the public headers (include/auv_sim/): build, export and run -->
   <depend>roscpp</depend>
-  <depend>rospy</depend>
+  <depend>actionlib</depend>
+  <depend>tf2_ros</depend>
+  <depend>dhrta_msgs</depend>
+  <!-- Eigen is header-only: needed to build auv_sim and anything including its headers -->
+  <build_depend>eigen</build_depend>
+  <build_export_depend>eigen</build_export_depend>
+  <!-- used by the node sources only -->
   <depend>std_msgs</depend>
-  <depend>std_srvs</depend>
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>visualization_msgs</depend>
-  <depend>tf2_ros</depend>
   <depend>rosgraph_msgs</depend>
-  <depend>dhrta_msgs</depend>
-  <depend>actionlib</depend>
-  <depend>actionlib_msgs</depend>
-  <depend>ompl</depend>
   <depend>yaml-cpp</depend>
-  <build_depend>eigen</build_depend>
+  <!-- OMPL: Debian's libompl-dev (tools/apt-packages.txt), which installs its own
+       package.xml as package "ompl" (/usr/share/ompl); rosdep's key "ompl" maps to
+       libompl-dev too. Declared by that name so catkin, rospack and catkin_lint
+       resolve it. -->
+  <depend>ompl</depend>
+
   <test_depend>rostest</test_depend>
+  <test_depend>rospy</test_depend>
   <test_depend>gtest</test_depend>
 </package>

@@ -5,19 +5,21 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED COMPONENTS roscpp rospy std_msgs geometry_msgs dhrta_msgs)
+find_package(catkin REQUIRED COMPONENTS dhrta_msgs geometry_msgs roscpp)
 find_package(yaml-cpp REQUIRED)
-find_package(Eigen3 REQUIRED)
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+endif()
 
 catkin_python_setup()
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES dhrta_core
-  CATKIN_DEPENDS roscpp rospy std_msgs geometry_msgs dhrta_msgs
+  CATKIN_DEPENDS dhrta_msgs geometry_msgs roscpp
 )
 
-include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
+include_directories(include ${catkin_INCLUDE_DIRS})
 
 # The ROS-free allocation core, its CLI, benchmark and gtests.
 include(cmake/allocation_core.cmake)
@@ -34,7 +36,7 @@ include(cmake/failures.cmake OPTIONAL)
 # src/dhrta (kept non-executable in git so rosrun finds only the devel relay).
 file(GLOB DHRTA_PY_SCRIPTS LIST_DIRECTORIES false CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scripts/*)
 if(DHRTA_PY_SCRIPTS)
-  catkin_install_python(PROGRAMS ${DHRTA_PY_SCRIPTS}
+  catkin_install_python(PROGRAMS "${DHRTA_PY_SCRIPTS}"
     DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
   # catkin writes "#!/usr/bin/env python3" into the installed copies, which runs
   # whatever python3 is first on PATH; the planners (pip packages) are only in the

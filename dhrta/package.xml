@@ -10,18 +10,42 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <!-- C++: the service nodes (allocation_server); the core library needs only yaml-cpp -->
   <depend>roscpp</depend>
-  <depend>rospy</depend>
-  <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>dhrta_msgs</depend>
-  <build_depend>yaml-cpp</build_depend>
-  <exec_depend>yaml-cpp</exec_depend>
-  <build_depend>eigen</build_depend>
+  <depend>yaml-cpp</depend>
+
+  <!-- Python (src/dhrta, scripts/): the per-AUV stack, executors, coordinator -->
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>python3-rospkg</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
+  <exec_depend>nav_msgs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>actionlib</exec_depend>
+  <exec_depend>actionlib_msgs</exec_depend>
+  <!-- roslaunch and roscore: fleet_launcher and run_mission run them -->
+  <exec_depend>roslaunch</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
+  <!-- The temporal planners are pip packages with no rosdep key (kairos-planner,
+       up-lpg, pinned in requirements.txt at the repository root): `make setup`
+       installs them into .venv, and `make build` / `make install` make every
+       Python script run that interpreter (PYTHON_EXECUTABLE). With another
+       interpreter: `pip install -r requirements.txt` into it. -->
+
   <test_depend>rostest</test_depend>
-  <test_depend>rosunit</test_depend>
+  <test_depend>gtest</test_depend>
   <test_depend>python3-pytest</test_depend>
+  <test_depend>roslib</test_depend>
+  <test_depend>rosgraph</test_depend>
+  <test_depend>rosnode</test_depend>
+  <test_depend>rosbash</test_depend>
+  <!-- the rostests run whole missions: the simulator, the domain and dhrta_bringup's
+       launch files (dhrta_bringup is not declared: it runs dhrta, and a test_depend
+       on it would be a cycle in catkin's build order) -->
+  <test_depend>auv_sim</test_depend>
+  <test_depend>dhrta_pddl</test_depend>
 </package>

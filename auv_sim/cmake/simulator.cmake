@@ -16,12 +16,9 @@ add_library(auv_sim_core
   src/sim/simulator.cpp)
 target_link_libraries(auv_sim_core auv_mission)
 
-# actionlib is not among the package-wide catkin components; found here.
-find_package(actionlib REQUIRED)
 add_executable(auv_sim_node src/sim/sim_node.cpp src/sim/sim_ros.cpp)
 add_dependencies(auv_sim_node ${catkin_EXPORTED_TARGETS})
-target_include_directories(auv_sim_node PRIVATE ${actionlib_INCLUDE_DIRS})
-target_link_libraries(auv_sim_node auv_sim_core ${catkin_LIBRARIES} ${actionlib_LIBRARIES})
+target_link_libraries(auv_sim_node auv_sim_core ${catkin_LIBRARIES})
 
 if(CATKIN_ENABLE_TESTING)
   foreach(t test_mission_loader test_sim_kinematics test_sim_energy test_sim_controller test_sim_world)
@@ -43,7 +40,6 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(test_sim_nav_tracking PRIVATE AUV_SIM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   endif()
 
-  find_package(rostest REQUIRED)
   set(_sim_rostest_deps auv_sim_node navigation_node)
   add_rostest(test/sim_two_vehicles.test DEPENDENCIES ${_sim_rostest_deps})
   add_rostest(test/sim_fast.test DEPENDENCIES ${_sim_rostest_deps})

@@ -26,7 +26,6 @@ install(TARGETS allocation_server
 # (launch/ and config/ are installed by dhrta/CMakeLists.txt.)
 
 if(CATKIN_ENABLE_TESTING)
-  find_package(rostest REQUIRED)
   catkin_add_gtest(test_ros_conversions test/gtest/test_ros_conversions.cpp)
   if(TARGET test_ros_conversions)
     target_link_libraries(test_ros_conversions dhrta_allocation_ros dhrta_core ${catkin_LIBRARIES})

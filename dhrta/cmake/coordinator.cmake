@@ -4,7 +4,6 @@
 # dhrta/CMakeLists.txt); their pytest lives in test/python (test_mission*,
 # test_coordinator*, test_report*).  Here: the rostests of a whole small mission, and of one AUV failing in it.
 if(CATKIN_ENABLE_TESTING)
-  find_package(rostest REQUIRED)
   add_rostest(test/mission_small.test)
   add_rostest(test/mission_failure.test)
 endif()

@@ -3,7 +3,6 @@
 # + coordinator{,_ros}.py; pytest: test/python/test_reallocation.py,
 # test_goal_status.py; rostests here (small mission, high speed factor).
 if(CATKIN_ENABLE_TESTING)
-  find_package(rostest REQUIRED)
   add_rostest(test/failure_action.test)
   add_rostest(test/failure_restart.test)
   add_rostest(test/failure_centralised.test)

@@ -2,7 +2,6 @@
 # src/dhrta/executor*.py), the fleet launcher and the top-level launch/ files.
 # Their pytest lives in test/python; here: the rostests that need a running graph.
 if(CATKIN_ENABLE_TESTING)
-  find_package(rostest REQUIRED)
   add_rostest(test/executor_sim.test)
   add_rostest(test/executor_sim_fast.test)
   add_rostest(test/executor_fleet.test)

@@ -3,6 +3,5 @@
 # scripts/ (installed by dhrta/CMakeLists.txt) over dhrta.rosplan; their pytest
 # lives in test/python. Here: the rostest of two AUV stacks with fake executors.
 if(CATKIN_ENABLE_TESTING)
-  find_package(rostest REQUIRED)
   add_rostest(test/rosplan_stack.test)
 endif()
