@@ -42,6 +42,7 @@
   <test_depend>roslib</test_depend>
   <test_depend>rosgraph</test_depend>
   <test_depend>rosnode</test_depend>
+  <test_depend>rosgraph_msgs</test_depend>
   <test_depend>rosbash</test_depend>
   <!-- the rostests run whole missions: the simulator, the domain and dhrta_bringup's
        launch files (dhrta_bringup is not declared: it runs dhrta, and a test_depend

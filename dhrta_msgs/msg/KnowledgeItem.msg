@@ -1,6 +1,7 @@
-# One piece of knowledge of a knowledge base (after ROSPlan's
-# rosplan_knowledge_msgs/KnowledgeItem): an instance (object), a fact
-# (predicate), a function value, or an expression (used for the metric).
+# One piece of knowledge of a knowledge base: ROSPlan's
+# rosplan_knowledge_msgs/KnowledgeItem, unchanged (same definition, same MD5):
+# an instance (object), a fact (predicate), a function value, an expression
+# (the metric) or an inequality.
 uint8 INSTANCE = 0
 uint8 FACT = 1
 uint8 FUNCTION = 2
@@ -9,10 +10,10 @@ uint8 INEQUALITY = 4
 
 uint8 knowledge_type
 
-# Time at which this knowledge becomes true, in mission seconds since the
-# knowledge base's time origin (see its state/time service); > 0 on a FACT
-# makes it a timed initial literal, applied to the state when it falls due.
-float64 initial_time
+# Time at which this knowledge becomes true. dhrta: mission seconds since the
+# knowledge base's time origin (its state/time service), carried as a time;
+# > 0 on a FACT makes it a timed initial literal, applied when it falls due.
+time initial_time
 
 # The knowledge is explicitly false (a negative fact, a negative goal, a
 # deleting timed initial literal).
@@ -36,16 +37,27 @@ diagnostic_msgs/KeyValue[] values
 # FUNCTION
 #---------
 float64 function_value
-# How function_value is applied by an update (ROSPlan's DomainAssignment codes).
-uint8 ASSIGN = 0
-uint8 INCREASE = 1
-uint8 DECREASE = 2
-uint8 SCALE_UP = 3
-uint8 SCALE_DOWN = 4
+
+# How function_value is applied by an update.
+uint8 AP_ASSIGN = 0
+uint8 AP_INCREASE = 1
+uint8 AP_DECREASE = 2
+uint8 AP_SCALE_UP = 3
+uint8 AP_SCALE_DOWN = 4
+uint8 AP_ASSIGN_CTS = 5
+
 uint8 assign_op
 
 #-----------
-# EXPRESSION (metric only here)
+# EXPRESSION
 #-----------
-# attribute_name is "minimize" or "maximize"; values[0].value is the PDDL
-# expression text, e.g. "(total-time)".
+# The metric: optimization is "minimize" or "maximize", expr the expression in
+# prefix notation. dhrta also reads and writes the PDDL text of the expression:
+# attribute_name = optimization, values[0].value = e.g. "(total-time)".
+string optimization
+ExprComposite expr
+
+#-----------
+# INEQUALITY
+#-----------
+DomainInequality ineq

@@ -4,8 +4,8 @@ import itertools
 
 import pytest
 
-from dhrta.rosplan.dispatcher import (ACHIEVED, ACTION_ACHIEVED, ACTION_ENABLED, ACTION_FAILED,
-                                      ACTION_PRECONDITION_FALSE, PENDING, Dispatcher)
+from dhrta.rosplan.dispatcher import (ACHIEVED, ACTION_ENABLED, ACTION_FAILED, ACTION_PRECONDITION_FALSE,
+                                      ACTION_SUCCEEDED_TO_GOAL_STATE, PENDING, Dispatcher)
 from dhrta.rosplan.plan_parser import Dispatch
 
 
@@ -46,7 +46,7 @@ class World:
             self.at(self.t + 1.0, lambda: self.d.feedback(a.action_id, ACTION_FAILED, info="thruster"))
         else:
             done = self.t + a.duration + self.extra.get(a.action_id, 0.0)
-            self.at(done, lambda: self.d.feedback(a.action_id, ACTION_ACHIEVED, plan_id=a.plan_id))
+            self.at(done, lambda: self.d.feedback(a.action_id, ACTION_SUCCEEDED_TO_GOAL_STATE, plan_id=a.plan_id))
 
     def apply(self, a, when):
         self.effects.append((a.action_id, when))
@@ -141,14 +141,14 @@ def test_no_action_is_dispatched_twice_and_repeated_feedback_is_ignored():
         d.step()
         w.t += 0.5
     assert sorted(i for _, i in w.sent) == [0, 1]
-    assert d.feedback(0, ACTION_ACHIEVED)
-    assert not d.feedback(0, ACTION_ACHIEVED)      # repeated
+    assert d.feedback(0, ACTION_SUCCEEDED_TO_GOAL_STATE)
+    assert not d.feedback(0, ACTION_SUCCEEDED_TO_GOAL_STATE)      # repeated
     assert not d.feedback(0, ACTION_ENABLED)       # after the end
-    assert not d.feedback(9, ACTION_ACHIEVED)      # unknown id
-    assert not d.feedback(1, ACTION_ACHIEVED, plan_id=99)  # other plan
+    assert not d.feedback(9, ACTION_SUCCEEDED_TO_GOAL_STATE)      # unknown id
+    assert not d.feedback(1, ACTION_SUCCEEDED_TO_GOAL_STATE, plan_id=99)  # other plan
     # ACHIEVED without ENABLED applies the start effects first, once
     assert w.effects == [(0, "start"), (0, "end")]
-    assert d.feedback(1, ACTION_ACHIEVED)
+    assert d.feedback(1, ACTION_SUCCEEDED_TO_GOAL_STATE)
     assert d.finished and d.result.success
     assert sorted(i for _, i in w.sent) == [0, 1]
 
@@ -157,7 +157,7 @@ def test_feedback_for_an_action_not_yet_dispatched_is_ignored():
     w = World(silent={0})
     d = w.make([act(0, "a", 0.0, 1.0), act(1, "b", 5.0, 1.0)])
     d.start()
-    assert not d.feedback(1, ACTION_ACHIEVED)
+    assert not d.feedback(1, ACTION_SUCCEEDED_TO_GOAL_STATE)
     assert d.state[1] == PENDING
 
 
@@ -174,7 +174,7 @@ def test_cancel_stops_dispatch_and_cancels_running_actions():
     assert d.step() == []
     assert [i for _, i in w.sent] == [0]
     # a late report of the running action still reaches the knowledge base
-    d.feedback(0, ACTION_ACHIEVED)
+    d.feedback(0, ACTION_SUCCEEDED_TO_GOAL_STATE)
     assert (0, "end") in w.effects
 
 

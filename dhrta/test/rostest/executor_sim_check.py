@@ -23,7 +23,8 @@ from nav_msgs.msg import Odometry
 WAIT = 90.0  # wall s bound on each wait (a hang fails; no timing is asserted)
 PLAN = 7
 WP1 = (60.0, 0.0, -20.0)
-TERMINAL = (ActionFeedback.ACTION_ACHIEVED, ActionFeedback.ACTION_FAILED, ActionFeedback.ACTION_PRECONDITION_FALSE)
+TERMINAL = (ActionFeedback.ACTION_SUCCEEDED_TO_GOAL_STATE, ActionFeedback.ACTION_FAILED,
+            ActionFeedback.ACTION_PRECONDITION_FALSE)
 
 
 def dispatch(action_id, name, params, duration):
@@ -89,7 +90,8 @@ class ExecutorSim(unittest.TestCase):
         self.fail("auv1 ended at %s, not at wp1 %s" % (p, WP1))
 
     def test_sequence(self):
-        E, A, F = ActionFeedback.ACTION_ENABLED, ActionFeedback.ACTION_ACHIEVED, ActionFeedback.ACTION_FAILED
+        E, A, F = (ActionFeedback.ACTION_ENABLED, ActionFeedback.ACTION_SUCCEEDED_TO_GOAL_STATE,
+                   ActionFeedback.ACTION_FAILED)
         # 1. navigation to wp1
         fb = self.run_action(dispatch(0, "navigation", [("auv", "auv1"), ("from", "wp0"), ("to", "wp1")], 40.6))
         self.assertEqual([s for s, _ in fb], [E, A], fb)

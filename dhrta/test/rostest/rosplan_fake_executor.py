@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Fake action executor for the rosplan stack rostest: answers every
-ActionDispatch with ACTION_ENABLED at once and ACTION_ACHIEVED after the
+ActionDispatch with ACTION_ENABLED at once and ACTION_SUCCEEDED_TO_GOAL_STATE after the
 action's duration (divided by ~speed_factor), or ACTION_FAILED for the
 dispatch number ~fail_on (0-based; -1: never)."""
 import threading
@@ -34,7 +34,7 @@ def main():
             reply(msg, ActionFeedback.ACTION_FAILED, [("reason", "fake failure of dispatch %d" % n)])
             return
         t = threading.Timer(max(0.0, msg.duration / speed),
-                            lambda: reply(msg, ActionFeedback.ACTION_ACHIEVED))
+                            lambda: reply(msg, ActionFeedback.ACTION_SUCCEEDED_TO_GOAL_STATE))
         t.daemon = True
         t.start()
 

@@ -22,6 +22,7 @@ from dhrta_msgs.msg import ActionDispatch, ActionFeedback, CompletePlan, Knowled
 from dhrta_msgs.srv import (DispatchService, GetAttributeService, GetTimeService, KnowledgeUpdateService,
                             KnowledgeUpdateServiceRequest, PlanningService)
 from diagnostic_msgs.msg import KeyValue
+from rosgraph_msgs.msg import Log
 from std_msgs.msg import String
 from std_srvs.srv import Empty
 
@@ -164,7 +165,7 @@ class RosplanStackTest(unittest.TestCase):
         r = upd(KnowledgeUpdateServiceRequest.ADD_GOAL,
                 KnowledgeItem(knowledge_type=KnowledgeItem.FACT, attribute_name="valve_inspected",
                               values=[KeyValue("poi", "poi1")]))
-        self.assertTrue(r.success, r.message)
+        self.assertTrue(r.success)
         n_sent = len(s.dispatches.msgs)
         out = {}
         worker = threading.Thread(target=lambda: out.update(res=s.plan_and_dispatch(self, first="navigation")))
@@ -194,12 +195,21 @@ class RosplanStackTest(unittest.TestCase):
         self.assertTrue(r.message)
 
     def test_bad_update_is_refused_with_a_message(self):
+        """ROSPlan's update answers only success: the reason goes to the KB's log (rosout)."""
+        logs = []
+        sub = rospy.Subscriber("/rosout", Log,
+                               lambda m: logs.append(m.msg) if "knowledge_base" in m.name else None)
+        rospy.sleep(0.5)
         upd = self.auv1.srv("knowledge_base/update", KnowledgeUpdateService)
         k = KnowledgeItem(knowledge_type=KnowledgeItem.FACT, attribute_name="at",
                           values=[KeyValue("auv", "auv1"), KeyValue("wp", "atlantis")])
         r = upd(KnowledgeUpdateServiceRequest.ADD_KNOWLEDGE, k)
         self.assertFalse(r.success)
-        self.assertIn("unknown object 'atlantis'", r.message)
+        deadline = rospy.get_time() + 10.0
+        while not any("unknown object 'atlantis'" in m for m in logs) and rospy.get_time() < deadline:
+            rospy.sleep(0.1)
+        sub.unregister()
+        self.assertTrue(any("unknown object 'atlantis'" in m for m in logs), logs)
 
     def test_timed_literal_is_applied_when_due(self):
         s = self.auv1
@@ -208,11 +218,11 @@ class RosplanStackTest(unittest.TestCase):
         self.assertIn(("poi1",), s.facts("poi_available"))
         upd = s.srv("knowledge_base/update", KnowledgeUpdateService)
         k = KnowledgeItem(knowledge_type=KnowledgeItem.FACT, attribute_name="poi_available", is_negative=True,
-                          initial_time=now + 25.0, values=[KeyValue("poi", "poi1")])
+                          initial_time=rospy.Time.from_sec(now + 25.0), values=[KeyValue("poi", "poi1")])
         r = upd(KnowledgeUpdateServiceRequest.ADD_KNOWLEDGE, k)
-        self.assertTrue(r.success, r.message)
+        self.assertTrue(r.success)
         timed = s.srv("knowledge_base/state/timed_knowledge", GetAttributeService)("poi_available").attributes
-        self.assertTrue(any(abs(t.initial_time - (now + 25.0)) < 1e-6 and t.is_negative for t in timed))
+        self.assertTrue(any(abs(t.initial_time.to_sec() - (now + 25.0)) < 1e-6 and t.is_negative for t in timed))
         deadline = rospy.get_time() + 20.0
         while ("poi1",) in s.facts("poi_available") and rospy.get_time() < deadline:
             rospy.sleep(0.1)

@@ -69,6 +69,7 @@ from dhrta.mission.pddl import TravelMatrix, problem_text, robot_problem
 from dhrta.pddl.parser import read_domain
 from dhrta.pddl.sexpr import PddlError
 from dhrta.pddl.writer import atomic_write
+from dhrta.rosplan.kb import REFUSED
 from dhrta.mission.problem_gen import domain_path as default_domain_path
 from dhrta.coordinator.report import summary_lines, write_report
 
@@ -371,7 +372,7 @@ class MissionCoordinatorNode:
                 res = self.call(kb + "/update_array", KnowledgeUpdateServiceArray,
                                 update_type=[u.update_type for u in ups],
                                 knowledge=[knowledge_to_msg(u.knowledge) for u in ups])
-                why = "" if res.success else "refused the mission state: %s" % res.message
+                why = "" if res.success else "refused the mission state: %s" % REFUSED
             except (rospy.ROSException, rospy.ServiceException) as exc:
                 why = str(exc)
             if why:
@@ -768,7 +769,7 @@ class MissionCoordinatorNode:
                             update_type=[u.update_type for u in ups],
                             knowledge=[knowledge_to_msg(u.knowledge) for u in ups])
             if not res.success:
-                raise RuntimeError(res.message)
+                raise RuntimeError(REFUSED)
             return True
         except (KnowledgeBaseUnavailable, rospy.ROSException, rospy.ServiceException, RuntimeError,
                 ValueError, KeyError) as exc:
@@ -963,7 +964,7 @@ class MissionCoordinatorNode:
                                update_type=[u.update_type for u in ups],
                                knowledge=[knowledge_to_msg(u.knowledge) for u in ups])
                 if not kr.success:
-                    raise RuntimeError(kr.message)
+                    raise RuntimeError(REFUSED)
             except (KnowledgeBaseUnavailable, rospy.ROSException, rospy.ServiceException, RuntimeError) as exc:
                 _emit("[mission] robot %s: knowledge base: %s" % (r, exc))
                 continue

@@ -30,8 +30,11 @@ PREDICATE_OF_ACTION = {
     "structure_id": "structure_identified", "valve_inspection": "valve_inspected",
     "turn_valve": "valve_turned",
 }
-# ActionFeedback status codes (ROSPlan's)
-ENABLED, ACHIEVED, FAILED, PRECONDITION_FALSE = 0, 3, 4, 5
+# ActionFeedback status codes (ROSPlan's), under the names this module uses
+from dhrta.rosplan.dispatcher import ACTION_ENABLED as ENABLED  # noqa: E402
+from dhrta.rosplan.dispatcher import ACTION_FAILED as FAILED  # noqa: E402
+from dhrta.rosplan.dispatcher import ACTION_PRECONDITION_FALSE as PRECONDITION_FALSE  # noqa: E402
+from dhrta.rosplan.dispatcher import ACTION_SUCCEEDED_TO_GOAL_STATE as ACHIEVED  # noqa: E402
 
 PENDING, ALLOCATED, ACHIEVED_S, FAILED_S, UNALLOCATED = "pending", "allocated", "achieved", "failed", "unallocated"
 UNACHIEVABLE = "unachievable"

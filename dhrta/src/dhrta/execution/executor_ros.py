@@ -14,7 +14,7 @@ to the namespace), ``~plan_path_service`` (``/navigation/plan_path``),
 ``~acceptance_radius``, ``~close_acceptance`` (acceptance radius of the second,
 closer approach when a valve is just out of reach at its waypoint; default 0.5 m).
 
-Feedback: ACTION_ENABLED once the simulator runs the task, ACTION_ACHIEVED when it
+Feedback: ACTION_ENABLED once the simulator runs the task, ACTION_SUCCEEDED_TO_GOAL_STATE when it
 succeeded, ACTION_FAILED with ``information`` ``reason=...`` (simulator refusal or
 abort, unreachable waypoint, unknown action, timeout, cancel). Actions of another
 robot are ignored; a (plan_id, action_id) runs at most once. Actions run one after
@@ -160,7 +160,8 @@ class ActionExecutorNode:
     def achieve(self, job: Job, message: str, request=None) -> None:
         self.enable(job)
         rospy.loginfo("action %s achieved: %s", job.describe(), message)
-        self.feedback(job, ActionFeedback.ACTION_ACHIEVED, feedback_info("", request, [("result", message)]))
+        self.feedback(job, ActionFeedback.ACTION_SUCCEEDED_TO_GOAL_STATE,
+                      feedback_info("", request, [("result", message)]))
 
     # -- worker ------------------------------------------------------------------------
     def work(self) -> None:

@@ -37,16 +37,19 @@ from typing import Callable, Dict, List, Optional, Sequence, Tuple
 from dhrta.rosplan.plan_parser import Dispatch
 
 __all__ = ["ACTION_ENABLED", "ACTION_DISPATCHED_TO_GOAL_STATE", "ACTION_SUCCEEDED_TO_GOAL_STATE",
-           "ACTION_ACHIEVED", "ACTION_FAILED", "ACTION_PRECONDITION_FALSE", "DispatchResult", "Dispatcher",
+           "ACTION_DISPATCHED_TO_START_STATE", "ACTION_SUCCEEDED_TO_START_STATE",
+           "ACTION_FAILED", "ACTION_PRECONDITION_FALSE", "DispatchResult", "Dispatcher",
            "PENDING", "DISPATCHED", "ENABLED", "ACHIEVED", "FAILED"]
 
-# dhrta_msgs/ActionFeedback.status (ROSPlan's codes)
-ACTION_ENABLED = 0
+# dhrta_msgs/ActionFeedback.status: ROSPlan's rosplan_dispatch_msgs/ActionFeedback codes.
+# ENABLED: the action started; SUCCEEDED_TO_GOAL_STATE: it finished.
+ACTION_PRECONDITION_FALSE = 0
+ACTION_ENABLED = 1
 ACTION_DISPATCHED_TO_GOAL_STATE = 1
 ACTION_SUCCEEDED_TO_GOAL_STATE = 2
-ACTION_ACHIEVED = 3
-ACTION_FAILED = 4
-ACTION_PRECONDITION_FALSE = 5
+ACTION_DISPATCHED_TO_START_STATE = 3
+ACTION_SUCCEEDED_TO_START_STATE = 4
+ACTION_FAILED = 10
 
 # per-action states
 PENDING, DISPATCHED, ENABLED, ACHIEVED, FAILED = "pending", "dispatched", "enabled", "achieved", "failed"
@@ -226,7 +229,7 @@ class Dispatcher:
                 return False
             self.state[action_id] = ENABLED
             return self._apply(a, "start")
-        if status == ACTION_ACHIEVED:
+        if status == ACTION_SUCCEEDED_TO_GOAL_STATE:
             if not self.start_applied[action_id] and not self._apply(a, "start"):
                 return True
             self.state[action_id] = ACHIEVED
@@ -244,7 +247,7 @@ class Dispatcher:
             self._finish(DispatchResult(False, False, "action %d %s %s%s" % (
                 action_id, a.pddl(), why, (": " + info) if info else ""), failed_action=a))
             return True
-        # DISPATCHED_TO_GOAL_STATE / SUCCEEDED_TO_GOAL_STATE: informational
+        # DISPATCHED_TO_START_STATE / SUCCEEDED_TO_START_STATE: informational
         return True
 
     def _apply(self, a: Dispatch, when: str) -> bool:

@@ -40,6 +40,10 @@ UPDATE_NAMES = {ADD_KNOWLEDGE: "ADD_KNOWLEDGE", ADD_GOAL: "ADD_GOAL", REMOVE_KNO
 
 Atom = Tuple[str, ...]  # ("at", "auv1", "wp0")
 
+#: what a client can say of a refused update: ROSPlan's update services answer only
+#: ``success``; the knowledge base node logs the reason (rosout)
+REFUSED = "refused by the knowledge base (its log says why)"
+
 
 class KnowledgeError(ValueError):
     """An update or query the domain does not allow; the message says why."""

@@ -5,12 +5,12 @@ from __future__ import annotations
 from typing import Dict, List, Optional, Sequence, Tuple
 
 import rospy
-from dhrta_msgs.srv import (GetAttributeService, GetDomainNameService, GetInstanceService, GetMetricService,
-                            GetTimeService, KnowledgeUpdateServiceArray)
+from dhrta_msgs.srv import (GetAttributeService, GetDomainNameService, GetDomainTypeService, GetInstanceService,
+                            GetMetricService, GetTimeService, KnowledgeUpdateServiceArray)
 
 from dhrta.pddl.sexpr import PddlError
 from dhrta.rosplan.convert_ros import msg_to_knowledge
-from dhrta.rosplan.kb import EXPRESSION, Atom, Knowledge, KnowledgeError, StateView, Update
+from dhrta.rosplan.kb import EXPRESSION, REFUSED, Atom, Knowledge, KnowledgeError, StateView, Update
 from dhrta.rosplan.convert_ros import knowledge_to_msg
 
 
@@ -55,8 +55,15 @@ class KnowledgeBaseClient:
         return self._attributes("timed_knowledge", name)
 
     def instances(self, type_name: str = "") -> List[Tuple[str, str]]:
-        r = self._call("state/instances", GetInstanceService, type_name)
-        return list(zip(r.instances, r.types))
+        """``[(name, declared type)]`` of ``type_name`` and its subtypes (all when empty):
+        ROSPlan's GetInstanceService names no types, so each type is asked exactly."""
+        types = ["object"] + [t for t in self._call("domain/types", GetDomainTypeService).types if t != "object"]
+        out = [(n, t) for t in types
+               for n in self._call("state/instances", GetInstanceService, t, False, False).instances]
+        if type_name:
+            wanted = set(self._call("state/instances", GetInstanceService, type_name, False, True).instances)
+            out = [(n, t) for n, t in out if n in wanted]
+        return out
 
     def metric(self):
         """The metric as a tree ``("minimize", expr)`` or None."""
@@ -83,7 +90,7 @@ class KnowledgeBaseClient:
             return True, ""
         r = self._call("update_array", KnowledgeUpdateServiceArray, [u.update_type for u in updates],
                        [knowledge_to_msg(u.knowledge) for u in updates])
-        return bool(r.success), r.message
+        return bool(r.success), "" if r.success else REFUSED
 
     def goals_achieved(self) -> bool:
         facts = {(k.attribute_name,) + k.args() for k in self.propositions()}
