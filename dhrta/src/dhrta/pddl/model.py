@@ -60,14 +60,26 @@ def arithmetic(op: str, values: Sequence[float]) -> float:
     raise ValueError(f"not an arithmetic operator: {op!r}")
 
 
+_NUMBER_RE = re.compile(r"^[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?$")
+
+
 def is_number(s) -> bool:
-    if not isinstance(s, str):
-        return False
-    try:
-        float(s)
-        return True
-    except ValueError:
-        return False
+    """True for a PDDL number (``3``, ``-1``, ``0.5``); names such as ``inf`` are not."""
+    return isinstance(s, str) and bool(_NUMBER_RE.match(s))
+
+
+def either_type(alternatives: Sequence[str]) -> str:
+    """The type string of ``(either a b ...)``: ``"(either a b)"``; one alternative is
+    that type itself."""
+    alts = tuple(alternatives)
+    return alts[0] if len(alts) == 1 else "(either " + " ".join(alts) + ")"
+
+
+def type_alternatives(t: str) -> Tuple[str, ...]:
+    """``"(either a b)"`` -> ``("a", "b")``; a plain type ``t`` -> ``(t,)``."""
+    if isinstance(t, str) and t.startswith("(either ") and t.endswith(")"):
+        return tuple(t[len("(either "):-1].split())
+    return (t,)
 
 
 def is_var(s) -> bool:
@@ -130,18 +142,34 @@ class Domain:
     actions: List[Action] = field(default_factory=list)
 
     def ancestors(self, t: str) -> List[str]:
-        """``t`` and its super types, nearest first (always ends in 'object')."""
+        """``t`` and its super types, nearest first (always ends in 'object').
+
+        An ``(either a b)`` type (of an object, or as a parent) has the ancestors of
+        every alternative: the object may be used as an ``a`` and as a ``b``."""
         out, seen = [], set()
-        while t and t not in seen:
-            out.append(t)
+        todo = [t]
+        while todo:
+            t = todo.pop(0)
+            if not t or t in seen:
+                continue
             seen.add(t)
-            t = self.types.get(t, "object" if t != "object" else None)
+            alts = type_alternatives(t)
+            if len(alts) > 1:
+                todo.extend(alts)
+                continue
+            out.append(t)
+            if t != "object":
+                todo.append(self.types.get(t, "object"))
         if "object" not in out:
             out.append("object")
         return out
 
     def is_subtype(self, t: str, of: str) -> bool:
-        return of in self.ancestors(t)
+        """True when an object of type ``t`` may be used where ``of`` is expected:
+        ``of = (either a b)`` accepts a subtype of ``a`` or of ``b``; an object of
+        type ``(either a b)`` counts as an ``a`` and as a ``b`` (as planners ground it)."""
+        anc = self.ancestors(t)
+        return t == of or any(alt in anc for alt in type_alternatives(of))
 
     def action(self, name: str) -> Optional[Action]:
         for a in self.actions:

@@ -1,16 +1,25 @@
-"""PDDL 2.1 domain and problem reader.
+"""PDDL 2.1 domain and problem reader (levels 1-3 and timed initial literals).
 
 Errors raise :class:`PddlError` naming ``FILE:LINE:COL``: syntax errors, and, in
 a problem read against its domain, undefined predicates, functions, objects and
-types, and arity mismatches in :init and :goal.
+types, and arity mismatches in :init and :goal.  Constructs of the languages
+beyond (PDDL 3 constraints and preferences, PDDL 2.2 derived predicates, PDDL+
+processes and events) raise :class:`PddlUnsupported` with their position.
 """
 from __future__ import annotations
 
 from typing import Dict, List, Optional, Set, Tuple
 
 from dhrta.pddl.model import (ASSIGN_OPS, COMPARATORS, TIME_SPECS, Action, Domain, Function,
-                    Predicate, Problem, is_number, is_var)
-from dhrta.pddl.sexpr import PddlError, SExpr, SList, Sym, parse_sexprs, to_tree
+                    Predicate, Problem, either_type, is_number, is_var, type_alternatives)
+from dhrta.pddl.sexpr import PddlError, PddlUnsupported, SExpr, SList, Sym, parse_sexprs, to_tree
+
+#: PDDL 3 goal operators: preferences and the modal operators of :constraints
+PDDL3_OPERATORS = ("preference", "always", "sometime", "within", "at-most-once", "sometime-after",
+                   "sometime-before", "always-within", "hold-during", "hold-after")
+#: sections of languages beyond PDDL 2.1 + TILs: (section, language)
+UNSUPPORTED_SECTIONS = {":constraints": "PDDL 3", ":derived": "PDDL 2.2", ":process": "PDDL+",
+                        ":event": "PDDL+"}
 
 
 def _err(msg: str, e, source: str) -> PddlError:
@@ -29,9 +38,18 @@ def _expect_sym(e, source: str, what: str) -> Sym:
     return e
 
 
+def _unsupported(construct: str, language: str, e, source: str) -> PddlUnsupported:
+    return PddlUnsupported(construct, language, source, getattr(e, "line", 0), getattr(e, "col", 0))
+
+
 def _read_file(path: str) -> str:
-    with open(path, encoding="utf-8") as fh:
-        return fh.read()
+    with open(path, "rb") as fh:
+        data = fh.read()
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError:
+        # IPC files carry Latin-1 in comments; every byte is a character there
+        return data.decode("latin-1")
 
 
 def _top(text: str, source: str, kind: str) -> Tuple[SList, Sym]:
@@ -50,9 +68,26 @@ def _top(text: str, source: str, kind: str) -> Tuple[SList, Sym]:
     return d, _expect_sym(d[1][1], source, f"{kind} name")
 
 
+def _type_of(t: SExpr, source: str) -> Sym:
+    """A type after ``-``: a name, or ``(either a b ...)`` as the string ``"(either a b)"``."""
+    if isinstance(t, list):
+        if not t or t[0] != "either":
+            raise _err("expected a type name or (either ...) after '-'", t, source)
+        alts = t[1:]
+        if not alts:
+            raise _err("(either) needs at least one type", t, source)
+        for a in alts:
+            if isinstance(a, list) or is_var(a) or a == "-":
+                raise _err(f"expected a type name in (either ...), found {to_tree(a)!r}", a, source)
+        return Sym(either_type(alts), t.line, t.col)
+    if is_var(t) or t == "-":
+        raise _err(f"expected a type name after '-', found {t!r}", t, source)
+    return t
+
+
 def parse_typed_list(items: List[SExpr], source: str, vars_: bool,
                      default: str = "object") -> List[Tuple[Sym, Sym]]:
-    """``a b - t c`` -> ``[(a, t), (b, t), (c, object)]``."""
+    """``a b - t c - (either u v) d`` -> ``[(a, t), (b, t), (c, "(either u v)"), (d, object)]``."""
     out: List[Tuple[Sym, Sym]] = []
     pending: List[Sym] = []
     i = 0
@@ -63,21 +98,17 @@ def parse_typed_list(items: List[SExpr], source: str, vars_: bool,
         if x == "-":
             if i + 1 >= len(items):
                 raise _err("'-' must be followed by a type", x, source)
-            t = items[i + 1]
-            if isinstance(t, list):
-                if t and t[0] == "either":
-                    raise _err("(either ...) types are not supported", t, source)
-                raise _err("expected a type name after '-'", t, source)
+            t = _type_of(items[i + 1], source)
             if not pending:
                 raise _err("'-' with no names before it", x, source)
             out.extend((p, t) for p in pending)
             pending = []
             i += 2
             continue
-        if vars_ and not is_var(x):
+        if vars_ and (not is_var(x) or len(x) < 2):
             raise _err(f"expected a variable (?name), found {x!r}", x, source)
-        if not vars_ and is_var(x):
-            raise _err(f"unexpected variable {x!r}", x, source)
+        if not vars_ and (is_var(x) or is_number(x)):
+            raise _err(f"expected a name, found {x!r}", x, source)
         pending.append(x)
         i += 1
     out.extend((p, Sym(default)) for p in pending)
@@ -104,12 +135,21 @@ class _DomainChecker:
         elif t not in self.dom.constants:
             raise _err(f"undefined constant {t!r}", t, self.source)
 
+    def head(self, f: SList, what: str) -> Sym:
+        """The operator or predicate name that starts ``f`` (an error for a list or a variable)."""
+        h = f[0]
+        if isinstance(h, list) or is_var(h) or is_number(h):
+            raise _err(f"expected {what}, found {to_tree(h)!r}", h, self.source)
+        return h
+
     def atom(self, a: SList, scope: Set[str]):
-        name = a[0]
-        if isinstance(name, list):
-            raise _err("expected a predicate name", name, self.source)
+        if not isinstance(a, list) or not a:
+            raise _err(f"expected an atom (predicate ...), found {to_tree(a)!r}", a, self.source)
+        name = self.head(a, "a predicate name")
         p = self.dom.predicates.get(name)
         if p is None:
+            if name in PDDL3_OPERATORS:
+                raise _unsupported(f"({name} ...)", "PDDL 3", a, self.source)
             raise _err(f"undefined predicate {name!r}", name, self.source)
         if len(a) - 1 != p.arity:
             raise _err(f"predicate {name!r} takes {p.arity} argument(s), given {len(a) - 1}",
@@ -117,17 +157,24 @@ class _DomainChecker:
         for t in a[1:]:
             self.term(t, scope)
 
-    def num(self, e, scope: Set[str]):
+    def num(self, e, scope: Set[str], metric: bool = False):
+        """A numeric expression; ``metric`` also allows ``(total-time)`` and refuses
+        PDDL 3's ``(is-violated ...)`` with its position."""
         if isinstance(e, list):
             if not e:
                 raise _err("empty numeric expression", e, self.source)
-            h = e[0]
+            h = self.head(e, "a function or an arithmetic operator")
             if h in ("+", "-", "*", "/"):
-                if len(e) < 2:
-                    raise _err(f"'{h}' needs arguments", e, self.source)
+                if len(e) < 2 or h != "-" and len(e) < 3:
+                    raise _err(f"'{h}' needs {'arguments' if h == '-' else 'two arguments'}",
+                               e, self.source)
                 for x in e[1:]:
-                    self.num(x, scope)
+                    self.num(x, scope, metric)
                 return
+            if metric and h == "total-time" and len(e) == 1:
+                return
+            if metric and h == "is-violated":
+                raise _unsupported("(is-violated ...)", "PDDL 3", e, self.source)
             f = self.dom.functions.get(h)
             if f is None:
                 raise _err(f"undefined function {h!r}", h, self.source)
@@ -137,7 +184,7 @@ class _DomainChecker:
             for t in e[1:]:
                 self.term(t, scope)
             return
-        if is_number(e) or e in ("?duration", "#t", "total-time"):
+        if is_number(e) or e in ("?duration", "#t") or metric and e == "total-time":
             return
         if e in self.dom.functions and self.dom.functions[e].arity == 0:
             return
@@ -148,7 +195,7 @@ class _DomainChecker:
             raise _err(f"expected a condition, found {f!r}", f, self.source)
         if not f:
             return
-        h = f[0]
+        h = self.head(f, "a condition")
         if h == "and" or h == "or":
             for x in f[1:]:
                 self.cond(x, scope, timed)
@@ -167,6 +214,8 @@ class _DomainChecker:
             vs = parse_typed_list(f[1], self.source, vars_=True)
             self._types(vs)
             self.cond(f[2], scope | {v for v, _ in vs}, timed)
+        elif h == "preference" and h not in self.dom.predicates:
+            raise _unsupported("(preference ...)", "PDDL 3", f, self.source)
         elif timed and h in ("at", "over") and len(f) == 3 and f[1] in TIME_SPECS:
             self.cond(f[2], scope, False)
         elif h in COMPARATORS and not (h == "=" and len(f) == 3 and not isinstance(f[1], list)
@@ -188,7 +237,7 @@ class _DomainChecker:
             raise _err(f"expected an effect, found {e!r}", e, self.source)
         if not e:
             return
-        h = e[0]
+        h = self.head(e, "an effect")
         if h == "and":
             for x in e[1:]:
                 self.effect(x, scope, timed)
@@ -212,6 +261,8 @@ class _DomainChecker:
         elif h in ASSIGN_OPS:
             if len(e) != 3 or not isinstance(e[1], list) and e[1] not in self.dom.functions:
                 raise _err(f"({h} (function ...) expression) expected", e, self.source)
+            if isinstance(e[1], list) and e[1] and e[1][0] in ("+", "-", "*", "/"):
+                raise _err(f"({h} ...) changes a function, not an expression", e[1], self.source)
             self.num(e[1], scope)
             self.num(e[2], scope)
         else:
@@ -220,6 +271,8 @@ class _DomainChecker:
     def duration(self, d, scope: Set[str]):
         if not isinstance(d, list):
             raise _err("expected a duration constraint", d, self.source)
+        if not d:
+            return
         if d and d[0] == "and":
             for x in d[1:]:
                 self.duration(x, scope)
@@ -234,8 +287,14 @@ class _DomainChecker:
 
     def _types(self, typed):
         for _, t in typed:
-            if t != "object" and t not in self.dom.types:
-                raise _err(f"undefined type {t!r}", t, self.source)
+            check_types_declared(self.dom, t, self.source)
+
+
+def check_types_declared(dom: Domain, t: Sym, source: str) -> None:
+    """``t`` (or every alternative of an ``(either ...)``) is ``object`` or a declared type."""
+    for alt in type_alternatives(t):
+        if alt != "object" and alt not in dom.types:
+            raise _err(f"undefined type {alt!r}", t, source)
 
 
 def parse_domain(text: str, source: str = "<domain>") -> Domain:
@@ -248,11 +307,16 @@ def parse_domain(text: str, source: str = "<domain>") -> Domain:
         if not sec:
             raise _err("empty section", sec, source)
         key = sec[0]
+        if isinstance(key, list):
+            raise _err("expected a section keyword (:predicates, ...), found a list", key, source)
+        if key in UNSUPPORTED_SECTIONS:
+            raise _unsupported(str(key), UNSUPPORTED_SECTIONS[key], sec, source)
         if key == ":requirements":
             dom.requirements = tuple(str(_expect_sym(x, source, "a requirement")) for x in sec[1:])
         elif key == ":types":
             for t, parent in parse_typed_list(sec[1:], source, vars_=False):
-                dom.types[str(t)] = str(parent)
+                if t != "object":  # the root is implicit
+                    dom.types[str(t)] = str(parent)
         elif key == ":constants":
             for c, t in parse_typed_list(sec[1:], source, vars_=False):
                 dom.constants[str(c)] = str(t)
@@ -275,7 +339,7 @@ def parse_domain(text: str, source: str = "<domain>") -> Domain:
                 if i + 1 < len(items) and items[i + 1] == "-":
                     if i + 2 >= len(items):
                         raise _err("'-' must be followed by a type", items[i + 1], source)
-                    ftype = str(items[i + 2])
+                    ftype = str(_type_of(items[i + 2], source))
                     step = 3
                 else:
                     step = 1
@@ -285,14 +349,13 @@ def parse_domain(text: str, source: str = "<domain>") -> Domain:
                 i += step
         elif key in (":action", ":durative-action"):
             actions_raw.append(sec)
-        elif key == ":derived":
-            raise _err(":derived predicates are not supported", sec, source)
         else:
             raise _err(f"unknown domain section {key!r}", key, source)
-    # types used must be declared
-    for t, parent in dom.types.items():
-        if parent != "object" and parent not in dom.types:
-            dom.types.setdefault(parent, "object")
+    # a parent never declared itself (or declared later) is a type under object
+    for t, parent in list(dom.types.items()):
+        for alt in type_alternatives(parent):
+            if alt != "object" and alt not in dom.types:
+                dom.types[alt] = "object"
     chk = _DomainChecker(dom, source)
     for sec in actions_raw:
         dom.actions.append(_parse_action(sec, source, chk))
@@ -411,24 +474,41 @@ class _ProblemChecker(_DomainChecker):
         self.typed_atom(e, set())
 
     def cond(self, f, scope: Set[str], timed: bool):
-        if isinstance(f, list) and f and f[0] not in ("and", "or", "not", "imply", "exists", "forall") \
+        if isinstance(f, list) and f and not isinstance(f[0], list) \
+                and f[0] not in ("and", "or", "not", "imply", "exists", "forall") \
                 and f[0] not in COMPARATORS and f[0] in self.dom.predicates:
             self.typed_atom(f, scope)
             return
         super().cond(f, scope, timed)
 
 
+def _refuse_pddl3(e, source: str) -> None:
+    """PDDL 3 preferences and their ``is-violated`` anywhere in ``e`` (also when no
+    domain is given to check it against)."""
+    todo = [e]
+    while todo:
+        x = todo.pop()
+        if isinstance(x, list) and x:
+            if x[0] in ("preference", "is-violated"):
+                raise _unsupported(f"({x[0]} ...)", "PDDL 3", x, source)
+            todo.extend(x)
+
+
 def parse_problem(text: str, source: str = "<problem>", domain: Optional[Domain] = None) -> Problem:
     """Read a problem; with ``domain`` also check :init and :goal against it."""
     d, name = _top(text, source, "problem")
     prob = Problem(name=str(name), domain_name="")
-    init_raw = goal_raw = None
+    init_raw = goal_raw = metric_raw = None
     seen_domain = False
     for sec in d[2:]:
         sec = _expect_list(sec, source, "a problem section")
         if not sec:
             raise _err("empty section", sec, source)
         key = sec[0]
+        if isinstance(key, list):
+            raise _err("expected a section keyword (:objects, ...), found a list", key, source)
+        if key in UNSUPPORTED_SECTIONS:
+            raise _unsupported(str(key), UNSUPPORTED_SECTIONS[key], sec, source)
         if key == ":domain":
             if len(sec) != 2:
                 raise _err("(:domain NAME) expected", sec, source)
@@ -441,8 +521,8 @@ def parse_problem(text: str, source: str = "<problem>", domain: Optional[Domain]
             prob.requirements = tuple(str(x) for x in sec[1:])
         elif key == ":objects":
             for o, t in parse_typed_list(sec[1:], source, vars_=False):
-                if domain is not None and t != "object" and t not in domain.types:
-                    raise _err(f"undefined type {t!r}", t, source)
+                if domain is not None:
+                    check_types_declared(domain, t, source)
                 if str(o) in prob.objects and prob.objects[str(o)] != str(t):
                     raise _err(f"object {o!r} declared twice with different types", o, source)
                 prob.objects[str(o)] = str(t)
@@ -455,9 +535,8 @@ def parse_problem(text: str, source: str = "<problem>", domain: Optional[Domain]
         elif key == ":metric":
             if len(sec) != 3 or sec[1] not in ("minimize", "maximize"):
                 raise _err("(:metric minimize|maximize EXPR) expected", sec, source)
+            metric_raw = sec[2]
             prob.metric = to_tree(SList(sec[1:]))
-        elif key == ":constraints":
-            raise _err(":constraints are not supported", sec, source)
         else:
             raise _err(f"unknown problem section {key!r}", key, source)
     if not seen_domain:
@@ -472,9 +551,14 @@ def parse_problem(text: str, source: str = "<problem>", domain: Optional[Domain]
             elif not isinstance(e, list):
                 raise _err("expected an initial fact", e, source)
         prob.init = tuple(to_tree(e) for e in init_raw[1:])
+    _refuse_pddl3(goal_raw, source)
     if chk is not None:
         chk.cond(goal_raw, set(), timed=False)
     prob.goal = to_tree(goal_raw)
+    if metric_raw is not None:
+        _refuse_pddl3(metric_raw, source)
+        if chk is not None:
+            chk.num(metric_raw, set(), metric=True)
     return prob
 
 

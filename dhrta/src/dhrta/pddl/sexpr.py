@@ -2,7 +2,9 @@
 
 Everything is lower-cased (PDDL is case-insensitive); ``;`` starts a comment
 that runs to the end of the line.  Atoms are :class:`Sym` (a ``str`` that
-remembers where it came from), lists are :class:`SList`.
+remembers where it came from), lists are :class:`SList`.  A ``-`` glued to a
+name (``?g -goods``) is a token of its own, as in VAL's lexer; ``-1`` stays a
+number.
 """
 from __future__ import annotations
 
@@ -22,6 +24,23 @@ class PddlError(Exception):
             super().__init__(f"{source}:{line}:{col}: {message}")
         else:
             super().__init__(f"{source}: {message}")
+
+
+class PddlUnsupported(PddlError):
+    """A construct beyond PDDL 2.1 with timed initial literals (PDDL 3 constraints and
+    preferences, derived predicates, PDDL+ processes and events).
+
+    ``str()`` is ``unsupported: CONSTRUCT (LANGUAGE) at FILE:LINE:COL``."""
+
+    def __init__(self, construct: str, language: str, source: str = "<string>",
+                 line: int = 0, col: int = 0):
+        super().__init__(f"unsupported: {construct} ({language})", source, line, col)
+        self.construct = construct
+        self.language = language
+        self.args = (f"unsupported: {construct} ({language}) at {source}:{line}:{col}",)
+
+    def __str__(self) -> str:
+        return self.args[0]
 
 
 class Sym(str):
@@ -50,6 +69,8 @@ SExpr = Union[Sym, SList]
 
 
 _TOKEN = re.compile(r";[^\n]*|\n|[()]|[^\s();]+")
+#: deeper nesting than this is refused (no PDDL file comes near it; the readers recurse)
+MAX_DEPTH = 200
 
 
 def tokenize(text: str, source: str = "<string>") -> List[Tuple[str, int, int]]:
@@ -63,7 +84,12 @@ def tokenize(text: str, source: str = "<string>") -> List[Tuple[str, int, int]]:
             line += 1
             line_start = m.end()
         elif c != ";":
-            tokens.append((tok.lower() if c not in "()" else tok, line, m.start() - line_start + 1))
+            col = m.start() - line_start + 1
+            # a hyphen glued to a name is the typed-list '-': "-goods" -> "-" "goods"
+            while len(tok) > 1 and tok[0] == "-" and not (tok[1].isdigit() or tok[1] == "."):
+                tokens.append(("-", line, col))
+                tok, col = tok[1:], col + 1
+            tokens.append((tok.lower() if c not in "()" else tok, line, col))
     return tokens
 
 
@@ -73,6 +99,8 @@ def parse_sexprs(text: str, source: str = "<string>") -> List[SExpr]:
     top: List[SExpr] = []
     for tok, line, col in tokenize(text, source):
         if tok == "(":
+            if len(stack) >= MAX_DEPTH:
+                raise PddlError(f"lists nested more than {MAX_DEPTH} deep", source, line, col)
             stack.append(SList(line=line, col=col))
         elif tok == ")":
             if not stack:

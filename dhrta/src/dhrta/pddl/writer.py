@@ -7,7 +7,7 @@ from __future__ import annotations
 from typing import Dict, Iterable, List, Tuple
 
 from dhrta.util.fsutil import atomic_write  # noqa: F401  (re-exported: dhrta.pddl.atomic_write)
-from dhrta.pddl.model import Domain, Problem, check_name, is_var
+from dhrta.pddl.model import Domain, Problem, check_name, is_var, type_alternatives
 
 _WIDTH = 88
 
@@ -37,6 +37,13 @@ def pretty(t, indent: int = 0) -> str:
     return "\n".join(lines) + ")"
 
 
+def _check_type(t: str) -> str:
+    """``t`` when it is a type name or ``(either a b)`` of type names (ValueError otherwise)."""
+    for alt in type_alternatives(t):
+        check_name(alt, "type")
+    return t
+
+
 def _typed(items: Iterable[Tuple[str, str]], check: bool, what: str) -> List[str]:
     """Group ``(name, type)`` by consecutive type: ``a b - t``."""
     out: List[str] = []
@@ -46,7 +53,7 @@ def _typed(items: Iterable[Tuple[str, str]], check: bool, what: str) -> List[str
         if check and not is_var(name):
             check_name(name, what)
         if check:
-            check_name(t, "type")
+            _check_type(t)
         if cur is not None and t != cur:
             out.append(" ".join(group) + ("" if cur is None else f" - {cur}"))
             group = []
@@ -83,7 +90,7 @@ def write_domain(dom: Domain) -> str:
         lines.append("  (:functions")
         for f in dom.functions.values():
             lines.append("    (" + " ".join([check_name(f.name, "function")] +
-                                           _typed(f.params, True, "variable")) + f") - {f.type}")
+                                           _typed(f.params, True, "variable")) + f") - {_check_type(f.type)}")
         lines.append("  )")
     for a in dom.actions:
         kind = ":durative-action" if a.durative else ":action"
@@ -124,7 +131,7 @@ def write_problem(prob: Problem) -> str:
     by_type: Dict[str, List[str]] = {}
     for o, t in prob.objects.items():
         check_name(o, "object")
-        check_name(t, "type")
+        _check_type(t)
         by_type.setdefault(t, []).append(o)
     for t, objs in by_type.items():
         # objects in declaration order per type; keeps lines readable
