@@ -12,7 +12,7 @@ from typing import Dict, List, Optional, Set, Tuple
 
 from dhrta.pddl.model import (ASSIGN_OPS, COMPARATORS, TIME_SPECS, Action, Domain, Function,
                     Predicate, Problem, either_type, is_number, is_var, type_alternatives)
-from dhrta.pddl.sexpr import PddlError, PddlUnsupported, SExpr, SList, Sym, parse_sexprs, to_tree
+from dhrta.pddl.sexpr import PddlError, PddlUnsupported, SExpr, SList, Sym, parse_sexprs, to_text, to_tree
 
 #: PDDL 3 goal operators: preferences and the modal operators of :constraints
 PDDL3_OPERATORS = ("preference", "always", "sometime", "within", "at-most-once", "sometime-after",
@@ -78,7 +78,7 @@ def _type_of(t: SExpr, source: str) -> Sym:
             raise _err("(either) needs at least one type", t, source)
         for a in alts:
             if isinstance(a, list) or is_var(a) or a == "-":
-                raise _err(f"expected a type name in (either ...), found {to_tree(a)!r}", a, source)
+                raise _err(f"expected a type name in (either ...), found {to_text(a)}", a, source)
         return Sym(either_type(alts), t.line, t.col)
     if is_var(t) or t == "-":
         raise _err(f"expected a type name after '-', found {t!r}", t, source)
@@ -139,12 +139,12 @@ class _DomainChecker:
         """The operator or predicate name that starts ``f`` (an error for a list or a variable)."""
         h = f[0]
         if isinstance(h, list) or is_var(h) or is_number(h):
-            raise _err(f"expected {what}, found {to_tree(h)!r}", h, self.source)
+            raise _err(f"expected {what}, found {to_text(h)}", h, self.source)
         return h
 
     def atom(self, a: SList, scope: Set[str]):
         if not isinstance(a, list) or not a:
-            raise _err(f"expected an atom (predicate ...), found {to_tree(a)!r}", a, self.source)
+            raise _err(f"expected an atom (predicate ...), found {to_text(a)}", a, self.source)
         name = self.head(a, "a predicate name")
         p = self.dom.predicates.get(name)
         if p is None:
@@ -315,8 +315,16 @@ def parse_domain(text: str, source: str = "<domain>") -> Domain:
             dom.requirements = tuple(str(_expect_sym(x, source, "a requirement")) for x in sec[1:])
         elif key == ":types":
             for t, parent in parse_typed_list(sec[1:], source, vars_=False):
-                if t != "object":  # the root is implicit
+                if t == "object":  # the root is implicit
+                    continue
+                prev = dom.types.get(str(t))
+                if prev is None or prev == "object":
                     dom.types[str(t)] = str(parent)
+                elif parent != "object" and parent != prev:
+                    # declared under two parents: a subtype of both
+                    alts = list(type_alternatives(prev))
+                    alts += [x for x in type_alternatives(parent) if x not in alts]
+                    dom.types[str(t)] = either_type(alts)
         elif key == ":constants":
             for c, t in parse_typed_list(sec[1:], source, vars_=False):
                 dom.constants[str(c)] = str(t)
@@ -372,7 +380,7 @@ def _parse_action(sec: SList, source: str, chk: _DomainChecker) -> Action:
     while i < len(sec):
         k = sec[i]
         if isinstance(k, list) or not k.startswith(":"):
-            raise _err(f"expected an action keyword (:parameters, ...), found {to_tree(k)!r}", k, source)
+            raise _err(f"expected an action keyword (:parameters, ...), found {to_text(k)}", k, source)
         if i + 1 >= len(sec):
             raise _err(f"{k} has no value", k, source)
         allowed = ((":parameters", ":duration", ":condition", ":effect") if durative
@@ -456,7 +464,7 @@ class _ProblemChecker(_DomainChecker):
                 raise _err("(= (function ...) NUMBER) expected", e, self.source)
             self.num(e[1], set())
             if not is_number(e[2]):
-                raise _err(f"expected a number, found {to_tree(e[2])!r}", e[2], self.source)
+                raise _err(f"expected a number, found {to_text(e[2])}", e[2], self.source)
             return
         if h == "at" and len(e) == 3 and is_number(e[1]) and isinstance(e[2], list):
             lit = e[2]

@@ -115,6 +115,13 @@ def parse_sexprs(text: str, source: str = "<string>") -> List[SExpr]:
     return top
 
 
+def to_text(e) -> str:
+    """PDDL text of an s-expression or a tree (for messages)."""
+    if isinstance(e, (list, tuple)):
+        return "(" + " ".join(to_text(x) for x in e) + ")"
+    return str(e)
+
+
 def to_tree(e: SExpr):
     """Plain nested tuples of plain strings (positions dropped)."""
     if isinstance(e, list):
