@@ -98,7 +98,7 @@ def test_table_and_last_line_json(suite, tmp_path):
     assert per["p02"]["centralised"]["makespan"] is None and not per["p02"]["centralised"]["solved"]
     assert per["p10"]["dhrta"]["solved"] and not per["p10"]["dhrta"]["valid"]
     assert per["p10"]["dhrta"]["makespan"] is None and per["p10"]["makespan_ratio"] is None
-    assert "kairos validate rejects" in per["p10"]["dhrta"]["message"]
+    assert "validation rejects the merged plan" in per["p10"]["dhrta"]["message"]
     assert "tool exploded" in per["p04"]["dhrta"]["message"]
     assert per["p01"]["dhrta"]["makespan"] == pytest.approx(60.0)
     # the table: a header, a rule, one row per problem

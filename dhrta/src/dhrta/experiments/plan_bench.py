@@ -13,7 +13,8 @@ by ``make_problems``). For every problem both modes run, one after the other
 whose last stdout line is its JSON summary. A run counts as *solved* only
 when the tool says so and its merged plan ``OUT/plan.txt`` exists and parses;
 *valid* only when, in addition, the tool says it is valid and an independent
-``kairos validate`` of ``OUT/plan.txt`` against the input problem agrees. The
+check of ``OUT/plan.txt`` against the input problem by VAL and by ``kairos
+validate`` agrees (both verdicts are in the row's ``validation``). The
 makespan is read from that plan file and reported only for valid runs (an
 invalid or missing plan counts as unsolved, never as a number).
 
@@ -57,7 +58,7 @@ _PROBLEM = re.compile(r"^p(\d+)\.pddl$")
 
 #: runner(domain, problem, waypoints_or_None, mode, planner, timeout_s, out_dir) -> dict
 Runner = Callable[[str, str, Optional[str], str, str, float, str], dict]
-#: validator(domain, problem, plan_file) -> (valid, message)
+#: validator(domain, problem, plan_file) -> (valid, message[, {"val": ..., "kairos": ...}])
 Validator = Callable[[str, str, str], "tuple"]
 
 
@@ -109,8 +110,16 @@ def run_plan_tool(domain: str, problem: str, waypoints: Optional[str], mode: str
 
 
 def _default_validator(domain: str, problem: str, plan_file: str):
+    """``(valid, message, {"val": ..., "kairos": ...})``: VAL and kairos must both accept."""
     v = validate_plan(domain, problem, plan_file, timeout_s=120.0)
-    return v.valid, v.message
+    return v.valid, v.message, v.to_json()
+
+
+def _warn_if_val_missing(stderr, prog: str) -> None:
+    """Say loudly, before anything runs, that without VAL no plan will count as valid."""
+    from dhrta.planning.validate import VAL_MISSING, val_bin_dir
+    if val_bin_dir() is None:
+        stderr.write("%s: WARNING: %s; every plan will count as unsolved\n" % (prog, VAL_MISSING % sys.executable))
 
 
 def find_problems(suite_dir: str) -> List[dict]:
@@ -184,9 +193,12 @@ def evaluate_run(domain: str, problem: str, summary: dict, out_dir: str, validat
     if summary.get("valid") is not True:
         row["message"] = "the tool did not validate its merged plan"
         return row
-    ok, message = validator(domain, problem, plan_file)
+    verdict = validator(domain, problem, plan_file)
+    ok, message = verdict[0], verdict[1]
+    if len(verdict) > 2:
+        row["validation"] = verdict[2]
     if not ok:
-        row["message"] = "kairos validate rejects the merged plan: %s" % tail(message, 3)
+        row["message"] = "validation rejects the merged plan: %s" % tail(message, 3)
         return row
     row["valid"] = True
     row["makespan"] = plan_makespan(actions)
@@ -307,6 +319,8 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool,
     if not (args.timeout > 0):
         stderr.write("plan_bench: --timeout must be positive\n")
         return 2
+    if validator is _default_validator:
+        _warn_if_val_missing(stderr, "plan_bench")
     if args.out:
         out_parent = os.path.dirname(os.path.abspath(args.out))
         if not os.path.isdir(out_parent) or not os.access(out_parent, os.W_OK):

@@ -19,8 +19,9 @@
 Every run goes through the ``dhrta_plan`` tool as a child process with a hard
 deadline (:func:`dhrta.experiments.plan_bench.run_plan_tool`) and is judged by
 :func:`dhrta.experiments.plan_bench.evaluate_run`: a number is reported only when the
-merged plan exists, parses, the tool validated it AND an independent
-``kairos validate`` accepts it; anything else is *unsolved* with its reason.
+merged plan exists, parses, the tool validated it AND an independent check by
+VAL and by ``kairos validate`` accepts it (both verdicts are kept in the run's
+``validation``); anything else is *unsolved* with its reason.
 
 Results are written incrementally and atomically (``DIR/results.json`` after
 every run; CSVs, PNGs and ``DIR/report.md`` after every run too), so an
@@ -47,7 +48,7 @@ import time
 from typing import Callable, Dict, List, Optional, Sequence
 
 from dhrta.util.fsutil import atomic_write
-from dhrta.experiments.plan_bench import _default_validator, evaluate_run, find_problems, run_plan_tool
+from dhrta.experiments.plan_bench import _default_validator, _warn_if_val_missing, evaluate_run, find_problems, run_plan_tool
 from dhrta.planning.plan import PlanParseError, parse_plan
 
 DHRTA_LABEL = "DHRTA+TP"
@@ -734,7 +735,7 @@ def report_markdown(results: dict, img_prefix: str = "") -> str:
     lines += ["Approaches: " + "; ".join("**%s** = %s `%s`" % (a["label"], a["mode"], a["planner"])
                                          for a in results.get("approaches", [])), ""]
     lines += ["Every number below comes from a merged plan that `dhrta_plan` validated and that an "
-              "independent `kairos validate` accepted; an invalid, missing or late plan is *unsolved*, "
+              "independent check by VAL and by `kairos validate` accepted; an invalid, missing or late plan is *unsolved*, "
               "never a number. Planning time is the tool's end-to-end time (`time_s.total`: parsing, "
               "allocation, planning and validation inside the tool). Kairos' default search is anytime: "
               "it spends the whole budget improving, so its time is the budget; the tool's time can exceed the "
@@ -933,6 +934,8 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool, v
         stderr.write("reproduce: --experiments takes 1, 2 or 1,2\n")
         return 2
     out = os.path.abspath(args.out)
+    if validator is _default_validator and not args.report_only:
+        _warn_if_val_missing(stderr, "reproduce")
     try:
         os.makedirs(out, exist_ok=True)
         atomic_write(os.path.join(out, ".probe"), "ok")

@@ -16,7 +16,8 @@ from ``--waypoints`` or from the distance function by MDS (:mod:`dhrta.alloc.pos
 ``dhrta_allocate`` distributes the goals (:mod:`dhrta.alloc.allocator`); every robot
 gets its own problem (:mod:`dhrta.planning.split`), planned in a pool sized to the cores;
 every per-robot plan is validated against its problem and the merged plan
-against the input problem (``kairos validate``).
+against the input problem by VAL and ``kairos validate`` (both must accept;
+``"validation": {"val": ..., "kairos": ...}`` in the JSON).
 
 Per-robot planning keeps the allocation's visiting order: Kairos' ``goals``
 search does not keep the order goals are listed in (it goes nearest-next, see
@@ -226,12 +227,12 @@ class Run:
         os.makedirs(work, exist_ok=True)
         res = self.planner.solve(self.domain_path, self.problem_path, work, self.args.timeout)
         planning = time.monotonic() - t_plan
-        valid, vmsg = False, ""
+        valid, vmsg, verdicts = False, "", None
         if res.solved:
             from dhrta.planning import format_plan
             atomic_write(os.path.join(self.out, "plan.txt"), format_plan(res.actions))
             v = validate_plan(self.domain_path, self.problem_path, os.path.join(self.out, "plan.txt"))
-            valid, vmsg = v.valid, v.message
+            valid, vmsg, verdicts = v.valid, v.message, v.to_json()
         else:
             self.log(f"centralised planning {res.status}: {res.message}")
         robots = {}
@@ -246,7 +247,7 @@ class Run:
             "makespan": round(res.makespan, 6) if res.solved else None,
             "goals": len(caps.goals) + len(caps.other_goals), "unallocated": [],
             "robots": robots, "status": res.status, "message": res.message or vmsg,
-            "validation": vmsg,
+            "validation": verdicts, "validation_message": vmsg,
             "time_s": {"allocation": 0.0, "planning": round(planning, 6),
                        "total": round(time.monotonic() - self.t0, 6)},
         }
@@ -413,7 +414,8 @@ class Run:
                 entry.update(status=res.status, plan_time=round(res.time_s, 6),
                              planner=res.planner)
                 if res.solved:
-                    entry.update(makespan=round(res.makespan, 6), valid=checks[r].valid)
+                    entry.update(makespan=round(res.makespan, 6), valid=checks[r].valid,
+                                 validation=checks[r].to_json())
                     if res.message:
                         entry["message"] = res.message
                     if not checks[r].valid:
@@ -430,7 +432,7 @@ class Run:
             "solved": solved, "valid": v.valid,
             "makespan": round(plan_makespan(merged), 6) if plans else None,
             "goals": len(caps.goals) + len(caps.other_goals), "unallocated": unallocated,
-            "robots": robots, "validation": v.message,
+            "robots": robots, "validation": v.to_json(), "validation_message": v.message,
             "estimated_makespan": round(alloc.estimated_makespan, 6),
             "positions": pos_source,
             "time_s": {"allocation": round(allocation_s, 6), "planning": round(planning, 6),
