@@ -105,3 +105,16 @@ def test_dhrta_plan_json_reports_both_validators(tmp_path):
     for r, entry in summary["robots"].items():
         if entry["status"] == "solved":
             assert entry["validation"]["val"]["valid"] and entry["validation"]["kairos"]["valid"], r
+
+
+def test_mission_report_keeps_both_verdicts(tmp_path):
+    from dhrta.coordinator.tracker import MissionTracker
+    from dhrta.mission.model import load_mission
+    m = load_mission(os.path.join(REPO, "pddl", "missions", "small.yaml"))
+    tr = MissionTracker(m, lambda: 0.0, lambda line: None, str(tmp_path / "goal_status.json"))
+    robot = m.vehicles[0].name
+    verdicts = {"val": {"valid": True, "message": "Plan valid"}, "kairos": {"valid": True, "message": "plan valid"}}
+    tr.set_validation(robot, verdicts)
+    data = tr.report_data()
+    assert data["robots"][robot]["validation"] == verdicts
+    assert data["robots"][m.vehicles[1].name]["validation"] is None

@@ -395,6 +395,9 @@ class MissionCoordinatorNode:
                             planner_command=planner)
             if not res.plan_found:
                 return False, "no plan (%s): %s" % (planner, res.message), [], time.monotonic() - t
+            v = self.validate_robot_plan(robot, res.message)
+            if not v.valid:
+                return False, "plan rejected by validation: %s" % v.message, [], time.monotonic() - t
             self.call(ns + "/parsing_interface/parse_plan", Empty)
             msg = rospy.wait_for_message(ns + "/parsing_interface/complete_plan", CompletePlan,
                                          timeout=self.cfg.wait_timeout)
@@ -403,6 +406,22 @@ class MissionCoordinatorNode:
         plan = [{"start": round(a.dispatch_time, 6), "name": a.name, "args": [kv.value for kv in a.parameters],
                  "duration": round(a.duration, 6)} for a in msg.plan]
         return True, "%d actions" % len(plan), plan, time.monotonic() - t
+
+    def validate_robot_plan(self, robot: str, plan_file: str):
+        """VAL and kairos on the plan an AUV's planner interface wrote (its ``~problem_path``
+        inside its ``~data_path``); both verdicts go into the report."""
+        import rospy
+        from dhrta.planning.validate import validate_plan
+        from dhrta.rosplan.config import default_data_path
+        base = self.ns(robot) + "/planner_interface/"
+        data = str(rospy.get_param(base + "data_path", "") or default_data_path(self.ns(robot)))
+        data = os.path.abspath(os.path.expanduser(data))
+        problem = os.path.join(data, os.path.expanduser(str(rospy.get_param(base + "problem_path", "problem.pddl"))))
+        if not os.path.isfile(plan_file):  # the service answers with the plan's path; else its default
+            plan_file = os.path.join(data, "plan.txt")
+        v = validate_plan(self.cfg.domain_path, problem, plan_file)
+        self.tracker.set_validation(robot, v.to_json())
+        return v
 
     def plan_all(self, robots: List[str]) -> List[str]:
         """Plan ``robots`` in parallel (a thread each); returns those with a plan."""
@@ -937,6 +956,11 @@ class MissionCoordinatorNode:
         if not res.solved:
             tr.event("planner-failure", "", "central planner: %s %s" % (res.status, res.message))
             return None
+        from dhrta.planning.validate import validate_plan
+        check = validate_plan(self.cfg.domain_path, path, res.plan_file or os.path.join(d, "missing-plan"))
+        if not check.valid:
+            tr.event("planner-failure", "", "central plan rejected by validation: %s" % check.message)
+            return None
         parts = split_fleet_plan(res.actions, [v.name for v in vehicles])
         vs_by_name = {v.name: v for v in vehicles}
         goals_of = goals_of_parts(self.mission, parts, goals, ACTION_OF_PREDICATE)
@@ -974,6 +998,7 @@ class MissionCoordinatorNode:
             tr.set_plan(r, [{"start": round(a.start, 6), "name": a.name, "args": list(a.args),
                              "duration": round(a.duration, 6)} for a in acts], round(dt, 3), True,
                         "central plan round %d" % self.central_round)
+            tr.set_validation(r, check.to_json())
             out.append(r)
         return out
 

@@ -78,6 +78,7 @@ class RobotState:
     plan: List[dict] = field(default_factory=list)       # [{start, name, args, duration}]
     plan_status: str = "none"      # none | planned | failed | no-goals
     plan_message: str = ""
+    validation: Optional[dict] = None    # {"val": {...}, "kairos": {...}} of its last plan
     planning_time: Optional[float] = None                # wall s
     dispatch_result: str = ""      # "" while running; succeeded | failed
     dispatch_message: str = ""
@@ -191,6 +192,11 @@ class MissionTracker:
                 self.emit("[mission] %s robot %s: planning failed: %s" % (_fmt_time(self.now()), robot, message))
                 for g in self.open_goals(robot):
                     self._fail(g, robot, "planning failed: %s" % message)
+
+    def set_validation(self, robot: str, verdicts: dict) -> None:
+        """Both validators' verdicts on ``robot``'s latest plan (for the report)."""
+        with self.lock:
+            self.robots[robot].validation = dict(verdicts)
 
     # -- execution -------------------------------------------------------------
     def on_dispatch(self, robot: str, action_id: int, plan_id: int, name: str, params: Sequence[Tuple[str, str]],
@@ -479,6 +485,7 @@ class MissionTracker:
                     "problem": r.problem_path,
                     "plan_status": r.plan_status,
                     "plan_message": r.plan_message,
+                    "validation": r.validation,
                     "plan_makespan": max([a["start"] + a["duration"] for a in r.plan], default=0.0),
                     "planning_time": r.planning_time,
                     "dispatch_result": r.dispatch_result,
