@@ -286,3 +286,5 @@ def test_latin1_comments_are_read(tmp_path):
     path = tmp_path / "d.pddl"
     path.write_bytes(b"; r\xe9sum\xe9 (Latin-1)\n(define (domain d) (:predicates (p)))\n")
     assert read_domain(str(path)).predicates["p"].arity == 0
+    path.write_bytes(b"\xef\xbb\xbf(define (domain d) (:predicates (p)))\n")  # UTF-8 byte-order mark
+    assert read_domain(str(path)).name == "d"

@@ -46,7 +46,7 @@ def _read_file(path: str) -> str:
     with open(path, "rb") as fh:
         data = fh.read()
     try:
-        return data.decode("utf-8")
+        return data.decode("utf-8-sig")  # a byte-order mark is not PDDL
     except UnicodeDecodeError:
         # IPC files carry Latin-1 in comments; every byte is a character there
         return data.decode("latin-1")
