@@ -288,3 +288,12 @@ def test_latin1_comments_are_read(tmp_path):
     assert read_domain(str(path)).predicates["p"].arity == 0
     path.write_bytes(b"\xef\xbb\xbf(define (domain d) (:predicates (p)))\n")  # UTF-8 byte-order mark
     assert read_domain(str(path)).name == "d"
+
+
+def test_errors_keep_their_position_through_pickling():
+    import pickle
+    from dhrta.pddl import PddlUnsupported
+    e = pickle.loads(pickle.dumps(PddlUnsupported(":constraints", "PDDL 3", "p.pddl", 75, 3)))
+    assert str(e) == "unsupported: :constraints (PDDL 3) at p.pddl:75:3" and (e.line, e.col) == (75, 3)
+    e = pickle.loads(pickle.dumps(PddlError("bad", "d.pddl", 2, 4)))
+    assert str(e) == "d.pddl:2:4: bad" and e.message == "bad"

@@ -25,6 +25,9 @@ class PddlError(Exception):
         else:
             super().__init__(f"{source}: {message}")
 
+    def __reduce__(self):  # picklable across process pools with its position
+        return (type(self), (self.message, self.source, self.line, self.col))
+
 
 class PddlUnsupported(PddlError):
     """A construct beyond PDDL 2.1 with timed initial literals (PDDL 3 constraints and
@@ -41,6 +44,9 @@ class PddlUnsupported(PddlError):
 
     def __str__(self) -> str:
         return self.args[0]
+
+    def __reduce__(self):
+        return (type(self), (self.construct, self.language, self.source, self.line, self.col))
 
 
 class Sym(str):
