@@ -10,13 +10,14 @@ import threading
 from dhrta.coordinator.centralised import FIRST_PLAN_ID, CentralisedCoordinator
 from dhrta.coordinator.client import AllocationOutcome, PlanOutcome, StackClient, StackUnavailable, VehicleLost
 from dhrta.coordinator.config import EXIT_INCOMPLETE, EXIT_OK, CoordinatorConfig
-from dhrta.coordinator.core import coordinator_for
-from dhrta.coordinator.decentralised import DecentralisedCoordinator
+from dhrta.coordinator import core as core_module
+from dhrta.coordinator.decentralised import DecentralisedCoordinator as _Decentralised
 from dhrta.coordinator.tracker import PREDICATE_OF_ACTION, MissionTracker
 from dhrta.mission.model import load_mission
 from dhrta.mission.pddl import ACTION_OF_PREDICATE, euclidean_matrix
 from dhrta.pddl import read_domain, read_problem
 from dhrta.planning import TimedAction
+from dhrta.planning.validate import ValidationResult, Verdict
 from dhrta.rosplan.kb import ADD_KNOWLEDGE, Knowledge, KnowledgeBase, Update
 
 ROOT = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
@@ -24,6 +25,21 @@ SMALL = os.path.join(ROOT, "pddl", "missions", "small.yaml")
 DOMAIN = os.path.join(ROOT, "pddl", "dhrta_auv.pddl")
 #: small.yaml: auv1 images/structures/valves, auv2 rock/soil/valve inspection, auv3 image/soil/valves
 ALLOCATION = {"auv1": ["g1", "g2", "g3", "g4"], "auv2": ["g5", "g6", "g7"], "auv3": ["g8"]}
+
+
+def accept_plan(domain_path, problem, plan_file):
+    """The fake plans are goal actions only (no navigation): VAL would reject them."""
+    return ValidationResult(True, "accepted by the test", Verdict(True, "test"), Verdict(True, "test"))
+
+
+def coordinator_for(*args, **kw):
+    kw.setdefault("validator", accept_plan)
+    return core_module.coordinator_for(*args, **kw)
+
+
+def DecentralisedCoordinator(*args, **kw):
+    kw.setdefault("validator", accept_plan)
+    return _Decentralised(*args, **kw)
 
 
 class FakeFleet(StackClient):
@@ -64,7 +80,8 @@ class FakeFleet(StackClient):
                 for i, a in enumerate(atoms)]
         self._log("plan", robot, sorted(goals))
         self.plans[robot] = acts
-        return PlanOutcome(True, "%d actions" % len(acts), acts)
+        return PlanOutcome(True, "%d actions" % len(acts), acts, problem_path="problem-of-" + robot,
+                           plan_path="plan-of-" + robot)
 
     def send_plan(self, robot, dispatches):
         self._log("send_plan", robot, dispatches)
@@ -138,7 +155,7 @@ def _statuses(core):
 def test_every_robot_plans_once_and_every_goal_is_achieved(tmp_path):
     cfg, m, d, fleet = _setup(tmp_path)
     core = coordinator_for(cfg, m, d, fleet, emit=lambda line: None)
-    assert isinstance(core, DecentralisedCoordinator)
+    assert isinstance(core, _Decentralised)
     assert core.run() == EXIT_OK
     assert set(_statuses(core).values()) == {"achieved"}
     assert {r: fleet.count("plan", r) for r in ALLOCATION} == {"auv1": 1, "auv2": 1, "auv3": 1}
@@ -283,7 +300,7 @@ class FakeFleetPlanner:
                     for _, pt in act.params[2:]]        # any object of the right type (a camera, ...)
             acts.append(TimedAction(t, act.name, (r, wp) + tuple(rest), 10.0))
             t += 10.0
-        return _Result(acts)
+        return _Result(acts, plan_file=os.path.join(out_dir, "plan.txt"))
 
 
 @dataclasses.dataclass
@@ -291,6 +308,7 @@ class _Result:
     actions: list
     status: str = "solved"
     message: str = ""
+    plan_file: str = ""
 
     @property
     def solved(self):
@@ -331,3 +349,37 @@ def test_centralised_failure_stops_the_fleet_and_replans_the_rest_together(tmp_p
     assert "fleet-stop" in [e["kind"] for e in tr.events]
     assert tr.goals["g7"].status == "achieved" and tr.goals["g7"].robot == "auv3"
     assert tr.goals["g6"].status == "unachievable"
+
+
+def test_a_plan_the_validators_reject_is_never_dispatched(tmp_path):
+    # auv3's planner prints a plan that does not solve its problem: a planning failure
+    # of auv3 (replanned, then given up), never handed to its dispatcher
+    checked = []
+
+    def judge(domain_path, problem, plan_file):
+        checked.append((problem, plan_file))
+        if problem == "problem-of-auv3":
+            return ValidationResult(False, "VAL: goal not satisfied", Verdict(False, "goal not satisfied"),
+                                    Verdict(True, "valid"))
+        return accept_plan(domain_path, problem, plan_file)
+
+    cfg, m, d, fleet = _setup(tmp_path)
+    cfg = dataclasses.replace(cfg, replan_attempts=1)
+    core = coordinator_for(cfg, m, d, fleet, emit=lambda line: None, validator=judge)
+    assert core.run() == EXIT_INCOMPLETE
+    assert fleet.count("dispatch", "auv3") == 0
+    assert ("problem-of-auv1", "plan-of-auv1") in checked
+    assert core.tracker.robots["auv3"].validation["val"] == {"valid": False, "message": "goal not satisfied"}
+    assert core.tracker.robots["auv1"].validation["val"]["valid"]
+
+
+def test_a_central_plan_the_validators_reject_is_never_dispatched(tmp_path):
+    cfg, m, d, fleet = _setup(tmp_path, mission=load_mission(os.path.join(ROOT, "pddl", "missions",
+                                                                          "small_centralised.yaml")))
+    planner = FakeFleetPlanner(m, d)
+    reject = lambda dp, pr, pf: ValidationResult(False, "kairos: invalid")   # noqa: E731
+    core = coordinator_for(cfg, m, d, fleet, emit=lambda line: None, planners=planner, validator=reject)
+    assert core.run() == EXIT_INCOMPLETE
+    assert fleet.count("send_plan") == 0 and fleet.count("dispatch") == 0
+    assert any(e["kind"] == "planner-failure" and "rejected by validation" in e["info"]
+               for e in core.tracker.events)

@@ -139,6 +139,10 @@ class CentralisedCoordinator(Coordinator):
         if not res.solved:
             tr.event("planner-failure", "", "central planner: %s %s" % (res.status, res.message))
             return None
+        check = self.check_plan(path, getattr(res, "plan_file", None))
+        if not check.valid:
+            tr.event("planner-failure", "", "central plan rejected by validation: %s" % check.message)
+            return None
         parts = split_fleet_plan(res.actions, [v.name for v in vehicles])
         goals_of = goals_of_parts(self.mission, parts, goals, ACTION_OF_PREDICATE)
         tr.set_allocation(goals_of, {}, {"mode": "centralised"} if first else None)
@@ -146,6 +150,7 @@ class CentralisedCoordinator(Coordinator):
         out = []
         for r, acts in parts.items():
             if acts and self.give_part(r, acts, goals_of[r], first, mission, matrices, vs_by_name[r], dt):
+                tr.set_validation(r, check.to_json())
                 out.append(r)
         return out
 

@@ -41,6 +41,9 @@ class PlanOutcome:
     ok: bool
     message: str
     actions: List[dict] = field(default_factory=list)    # [{start, name, args, duration}]
+    #: the problem the robot's planner solved and the plan file it wrote (checked before dispatch)
+    problem_path: Optional[str] = None
+    plan_path: Optional[str] = None
 
 
 @dataclass

@@ -50,7 +50,8 @@ class Coordinator:
     for the plans the coordinator makes itself (the centralised baseline)."""
 
     def __init__(self, cfg: CoordinatorConfig, mission: Mission, domain, client: StackClient,
-                 emit: Callable[[str], None] = emit_stdout, planners: Optional[Callable] = None):
+                 emit: Callable[[str], None] = emit_stdout, planners: Optional[Callable] = None,
+                 validator: Optional[Callable] = None):
         self.cfg = cfg
         self.mission = mission
         self.domain = domain
@@ -59,6 +60,9 @@ class Coordinator:
         if planners is None:
             from dhrta.planning import make_planner as planners
         self.planners = planners
+        if validator is None:
+            from dhrta.planning.validate import validate_plan as validator
+        self.validator = validator
         self.matrices: Dict[str, TravelMatrix] = {}
         self.wall0 = time.monotonic()
         f = mission.failures
@@ -79,6 +83,15 @@ class Coordinator:
         self.tracker = MissionTracker(mission, client.now, emit, status_path)
         self.tracker.timing["planner"] = self.planner_name
         self.tracker.timing["planner_timeout_s"] = self.planner_timeout
+
+    def check_plan(self, problem: Optional[str], plan_file: Optional[str]):
+        """VAL's and kairos' verdicts on a plan before it is dispatched (a
+        :class:`dhrta.planning.validate.ValidationResult`); a plan without its files is
+        not valid."""
+        if not problem or not plan_file:
+            from dhrta.planning.validate import ValidationResult
+            return ValidationResult(False, "no problem or plan file to check")
+        return self.validator(self.cfg.domain_path, problem, plan_file)
 
     @property
     def planner_name(self) -> str:
@@ -347,10 +360,11 @@ class Coordinator:
 
 
 def coordinator_for(cfg: CoordinatorConfig, mission: Mission, domain, client: StackClient,
-                    emit: Callable[[str], None] = emit_stdout, planners: Optional[Callable] = None) -> Coordinator:
+                    emit: Callable[[str], None] = emit_stdout, planners: Optional[Callable] = None,
+                    validator: Optional[Callable] = None) -> Coordinator:
     """The coordinator of the mission's ``coordination`` mode."""
     if mission.coordination == "centralised":
         from dhrta.coordinator.centralised import CentralisedCoordinator as cls
     else:
         from dhrta.coordinator.decentralised import DecentralisedCoordinator as cls
-    return cls(cfg, mission, domain, client, emit, planners)
+    return cls(cfg, mission, domain, client, emit, planners, validator)

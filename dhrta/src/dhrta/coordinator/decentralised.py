@@ -111,6 +111,11 @@ class DecentralisedCoordinator(Coordinator):
             res = self.client.plan(robot, self.planner_name)
         except UNAVAILABLE as exc:
             return False, str(exc), [], time.monotonic() - t
+        if res.ok:
+            v = self.check_plan(res.problem_path, res.plan_path)
+            self.tracker.set_validation(robot, v.to_json())
+            if not v.valid:
+                return False, "plan rejected by validation: %s" % v.message, [], time.monotonic() - t
         return res.ok, res.message, list(res.actions), time.monotonic() - t
 
     def plan_all(self, robots: List[str]) -> List[str]:

@@ -36,6 +36,7 @@ clock_factor), ``~replan_attempts`` (3), ``~resume`` (true), ``~exit_when_done``
 """
 from __future__ import annotations
 
+import os
 import sys
 import time
 from typing import Any, Dict, List, Optional, Sequence, Tuple
@@ -123,6 +124,7 @@ class RosStackClient(StackClient):
         res = self._call(ns + "/planner_interface/planning_server_params", PlanningService, planner_command=planner)
         if not res.plan_found:
             return PlanOutcome(False, "no plan (%s): %s" % (planner, res.message))
+        problem, plan_file = self.plan_files(robot, res.message)
         self._call(ns + "/parsing_interface/parse_plan", Empty)
         try:
             msg = rospy.wait_for_message(ns + "/parsing_interface/complete_plan", CompletePlan,
@@ -131,7 +133,21 @@ class RosStackClient(StackClient):
             raise StackUnavailable("%s/parsing_interface/complete_plan: %s" % (ns, exc)) from exc
         plan = [{"start": round(a.dispatch_time, 6), "name": a.name, "args": [kv.value for kv in a.parameters],
                  "duration": round(a.duration, 6)} for a in msg.plan]
-        return PlanOutcome(True, "%d actions" % len(plan), plan)
+        return PlanOutcome(True, "%d actions" % len(plan), plan, problem_path=problem, plan_path=plan_file)
+
+    def plan_files(self, robot: str, answer: str) -> Tuple[str, str]:
+        """The problem and plan files of the robot's planner interface: its ``~problem_path``
+        inside its ``~data_path``; the plan is the file its service answered with, else
+        ``plan.txt`` there."""
+        from dhrta.rosplan.config import default_data_path
+        base = self.cfg.ns(robot) + "/planner_interface/"
+        data = str(rospy.get_param(base + "data_path", "") or default_data_path(self.cfg.ns(robot)))
+        data = os.path.abspath(os.path.expanduser(data))
+        problem = os.path.join(data, os.path.expanduser(str(rospy.get_param(base + "problem_path", "problem.pddl"))))
+        plan_file = answer.strip()
+        if not plan_file or not os.path.isfile(plan_file):
+            plan_file = os.path.join(data, "plan.txt")
+        return problem, plan_file
 
     def send_plan(self, robot: str, dispatches) -> None:
         from dhrta_msgs.msg import CompletePlan
