@@ -22,6 +22,9 @@
   <arg name="timeout" default="0"/>
   <arg name="data_dir" default="/tmp/dhrta_mission"/>
   <arg name="report_dir" default="$(arg data_dir)/report"/>
+  <!-- the coordinator continues an unfinished run found in data_dir and refuses to re-run a
+       finished one; fresh:=true starts again (the old status and report go to data_dir/previous/) -->
+  <arg name="fresh" default="false"/>
   <arg name="use_sim_time" default="true"/>
   <arg name="domain" default="$(find dhrta_pddl)/dhrta_auv.pddl"/>
   <arg name="allocation_config" default="$(find dhrta)/config/allocation.yaml"/>
@@ -76,6 +79,7 @@
     <param name="planner" value="$(arg planner)"/>
     <param name="timeout" value="$(arg timeout)"/>
     <param name="speed_factor" value="$(arg clock_factor)"/>
+    <param name="fresh" value="$(arg fresh)"/>
   </node>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg rviz_config)"/>

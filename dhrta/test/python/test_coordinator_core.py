@@ -7,6 +7,8 @@ import dataclasses
 import os
 import threading
 
+import pytest
+
 from dhrta.coordinator.centralised import FIRST_PLAN_ID, CentralisedCoordinator
 from dhrta.coordinator.client import AllocationOutcome, PlanOutcome, StackClient, StackUnavailable, VehicleLost
 from dhrta.coordinator.config import EXIT_INCOMPLETE, EXIT_OK, CoordinatorConfig
@@ -25,6 +27,14 @@ SMALL = os.path.join(ROOT, "pddl", "missions", "small.yaml")
 DOMAIN = os.path.join(ROOT, "pddl", "dhrta_auv.pddl")
 #: small.yaml: auv1 images/structures/valves, auv2 rock/soil/valve inspection, auv3 image/soil/valves
 ALLOCATION = {"auv1": ["g1", "g2", "g3", "g4"], "auv2": ["g5", "g6", "g7"], "auv3": ["g8"]}
+
+
+@pytest.fixture(autouse=True)
+def no_plots(monkeypatch):
+    """The report's PNGs (matplotlib) are test_report's business: seconds each here."""
+    from dhrta.coordinator import report
+    for name in ("plot_allocation_map", "plot_gantt", "plot_energy"):
+        monkeypatch.setattr(report, name, lambda data, path: None)
 
 
 def accept_plan(domain_path, problem, plan_file):

@@ -35,6 +35,8 @@ class CoordinatorConfig:
     exit_when_done: bool
     speed_factor: float = 1.0
     resume: bool = True
+    #: start again although the data folder holds a run (the old status and report are kept aside)
+    fresh: bool = False
 
     def ns(self, robot: str) -> str:
         """The namespace of ``robot``'s stack (``/auv1``)."""
@@ -74,7 +76,7 @@ class CoordinatorConfig:
         ra = get("replan_attempts", 3)
         if isinstance(ra, bool) or not isinstance(ra, int) or ra < 0:
             raise CoordinatorConfigError("parameter ~replan_attempts must be an integer >= 0, got %r" % (ra,))
-        return CoordinatorConfig(resume=flag("resume", True), mission=os.path.abspath(os.path.expanduser(mission)),
+        return CoordinatorConfig(resume=flag("resume", True), fresh=flag("fresh", False), mission=os.path.abspath(os.path.expanduser(mission)),
                                  data_dir=data, report_dir=report, planner=s("planner"), timeout=num("timeout", 0.0),
                                  domain_path=s("domain_path") or s("domain") or default_domain_path(),
                                  robot_namespace=ns,

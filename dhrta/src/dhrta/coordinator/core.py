@@ -22,8 +22,8 @@ from typing import Callable, Dict, List, Optional, Tuple
 
 from dhrta.coordinator.client import StackClient, StackUnavailable
 from dhrta.coordinator.config import EXIT_INCOMPLETE, EXIT_OK, CoordinatorConfig
-from dhrta.coordinator.recovery import (ACTION, KINDS, PLANNER, Dice, failure_schedule, load_status,
-                                        resume_state)
+from dhrta.coordinator.recovery import (ACTION, KINDS, PLANNER, Dice, ResumeRefused, failure_schedule,
+                                        load_status, resume_check, resume_state)
 from dhrta.coordinator.report import summary_lines, write_report
 from dhrta.coordinator.tracker import MissionTracker
 from dhrta.mission.model import Mission
@@ -76,11 +76,19 @@ class Coordinator:
         self.extra_wps: Dict[str, Tuple[float, float, float]] = {}   # where navigations were cut short
         os.makedirs(cfg.data_dir, exist_ok=True)
         status_path = os.path.join(cfg.data_dir, "goal_status.json")
-        previous = load_status(status_path) if cfg.resume else None   # before the tracker rewrites it
+        previous = load_status(status_path)      # before the tracker rewrites it
         self.resume_from = None
-        if previous is not None and not previous.get("finished"):
+        self.previous_report: Optional[dict] = None
+        self.archived = ""
+        if previous is not None and (cfg.fresh or not cfg.resume):
+            self.archived = self.archive_previous(status_path)
+            emit("[mission] starting afresh; the previous run's status and report are in %s" % self.archived)
+        elif previous is not None:
+            resume_check(mission, previous, status_path)      # ResumeRefused: refused, nothing touched
             self.resume_from = resume_state(mission, previous)
-        self.tracker = MissionTracker(mission, client.now, emit, status_path)
+            if self.resume_from is not None:
+                self.previous_report = load_status(os.path.join(cfg.report_dir, "report.json"))
+        self.tracker = MissionTracker(mission, client.now, emit, status_path, stopping=client.shutting_down)
         self.tracker.timing["planner"] = self.planner_name
         self.tracker.timing["planner_timeout_s"] = self.planner_timeout
 
@@ -92,6 +100,21 @@ class Coordinator:
             from dhrta.planning.validate import ValidationResult
             return ValidationResult(False, "no problem or plan file to check")
         return self.validator(self.cfg.domain_path, problem, plan_file)
+
+    def archive_previous(self, status_path: str) -> str:
+        """Move the previous run's goal status file and report into
+        ``data_dir/previous/<n>/`` (a fresh start never overwrites them)."""
+        import shutil
+        base = os.path.join(self.cfg.data_dir, "previous")
+        n = 1
+        while os.path.exists(os.path.join(base, str(n))):
+            n += 1
+        dest = os.path.join(base, str(n))
+        os.makedirs(dest)
+        shutil.move(status_path, os.path.join(dest, "goal_status.json"))
+        if os.path.isdir(self.cfg.report_dir):
+            shutil.move(self.cfg.report_dir, os.path.join(dest, "report"))
+        return dest
 
     @property
     def planner_name(self) -> str:
@@ -121,7 +144,8 @@ class Coordinator:
             self.emit("[mission] ERROR: %s: %s" % (type(exc).__name__, exc))
             for g in tr.open_goals():
                 tr.goal_failed(g, tr.goals[g].robot, "coordinator error: %s" % exc)
-        tr.finish()
+        interrupted = self.client.shutting_down()
+        tr.finish(interrupted)
         self.confirm_with_world()
         tr.timing["total_wall_s"] = round(time.monotonic() - self.wall0, 3)
         tr.timing["execution_sim_s"] = tr.finished_at
@@ -130,7 +154,7 @@ class Coordinator:
         for line in summary_lines(data):
             self.emit("[mission] " + line)
         self.emit("[mission] report: %s" % paths["report"])
-        return EXIT_OK if data["complete"] else EXIT_INCOMPLETE
+        return EXIT_OK if data["complete"] and not interrupted else EXIT_INCOMPLETE
 
     def execute(self) -> None:
         """Plan and execute the mission (the mode's own flow)."""

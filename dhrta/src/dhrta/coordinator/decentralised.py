@@ -328,7 +328,8 @@ class DecentralisedCoordinator(Coordinator):
         """Continue an unfinished run from its goal status file; returns the robots with a new plan."""
         rs = self.resume_from
         tr = self.tracker
-        tr.restore(rs.achieved, rs.open_goals, rs.final, rs.lost, rs.plan_ids, rs.events)
+        tr.restore(rs.achieved, rs.open_goals, rs.final, rs.lost, rs.plan_ids, rs.events, rs.time, rs.restarts,
+                   self.previous_report)
         self.emit("[mission] resuming from %s: %d goals achieved before the restart"
                   % (tr.status_path, len(rs.achieved)))
         self.handled_lost.update(rs.lost)

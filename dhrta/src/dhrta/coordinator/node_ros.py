@@ -46,7 +46,7 @@ import rospy
 from dhrta.coordinator.client import AllocationOutcome, PlanOutcome, StackClient, StackUnavailable, VehicleLost
 from dhrta.coordinator.config import EXIT_BAD_MISSION, CoordinatorConfig, CoordinatorConfigError
 from dhrta.coordinator.core import Coordinator, coordinator_for, emit_stdout
-from dhrta.coordinator.recovery import RobotSnapshot
+from dhrta.coordinator.recovery import ResumeRefused, RobotSnapshot
 from dhrta.mission.model import Mission, MissionError, load_mission
 from dhrta.mission.pddl import TravelMatrix
 from dhrta.pddl.parser import read_domain
@@ -289,7 +289,8 @@ def main(argv=None) -> None:
         cfg = CoordinatorConfig.from_params(lambda n, d: rospy.get_param("~" + n, d))
         mission = load_mission(cfg.mission)
         domain = read_domain(cfg.domain_path)
-    except (CoordinatorConfigError, MissionError, PddlError, OSError) as exc:
+        node = MissionCoordinatorNode(cfg, mission, domain)
+    except (CoordinatorConfigError, MissionError, PddlError, OSError, ResumeRefused) as exc:
         msg = "mission_coordinator: %s" % exc
         rospy.logfatal(msg)
         sys.stderr.write(msg + "\n")
@@ -298,7 +299,7 @@ def main(argv=None) -> None:
         sys.exit(EXIT_BAD_MISSION)
     emit_stdout("[mission] %s: %d vehicles, %d goals, %d waypoints (%s)"
                 % (mission.name, len(mission.vehicles), len(mission.goals), len(mission.waypoints), cfg.mission))
-    code = MissionCoordinatorNode(cfg, mission, domain).run()
+    code = node.run()
     if cfg.exit_when_done:
         rospy.signal_shutdown("mission done")
         sys.exit(code)

@@ -23,6 +23,7 @@ goal status file back after a restart.
 """
 from __future__ import annotations
 
+import hashlib
 import json
 import random
 from dataclasses import dataclass, field
@@ -32,7 +33,7 @@ from dhrta.mission.model import Failures, Mission
 
 __all__ = ["ScheduledFailure", "failure_schedule", "Dice", "RobotSnapshot", "ReallocationRequest",
            "reallocation_request", "new_goals_from_response", "load_status", "resume_state",
-           "ResumeState", "extension_updates", "ACTION", "VEHICLE", "PLANNER", "KINDS"]
+           "ResumeState", "ResumeRefused", "mission_fingerprint", "resume_check", "extension_updates", "ACTION", "VEHICLE", "PLANNER", "KINDS"]
 
 ACTION, VEHICLE, PLANNER = "action", "vehicle", "planner"
 KINDS = (ACTION, VEHICLE, PLANNER)
@@ -210,6 +211,65 @@ def load_status(path: str) -> Optional[dict]:
     return data
 
 
+class ResumeRefused(RuntimeError):
+    """The goal status file may not be continued (the mission finished, or it is of
+    another mission); the message says why and what to do."""
+
+
+def goal_definition(mission: Mission, name: str) -> dict:
+    """What a goal is: its task, where (the waypoint and its position), what it works on."""
+    g = mission.goal(name)
+    w = mission.waypoints[g.waypoint]
+    return {"type": g.type, "waypoint": g.waypoint, "position": [w.x, w.y, w.z], "valve": g.valve,
+            "structure": g.structure, "state": g.state}
+
+
+def mission_fingerprint(mission: Mission) -> dict:
+    """``{"file_sha256", "goals": {name: definition}}``: the mission file's content hash
+    (empty when the mission has no file) and every goal's definition."""
+    digest = ""
+    if mission.source:
+        try:
+            with open(mission.source, "rb") as f:
+                digest = hashlib.sha256(f.read()).hexdigest()
+        except OSError:
+            digest = ""
+    return {"file_sha256": digest, "goals": {g.name: goal_definition(mission, g.name) for g in mission.goals}}
+
+
+def resume_check(mission: Mission, status: Mapping, status_path: str) -> None:
+    """Raise :class:`ResumeRefused` when ``status`` (a goal status file) may not be
+    continued with ``mission``: it records a finished run, or its goals are not the
+    mission's goals (added, removed or changed).  A file without a fingerprint
+    (older writer) is checked by goal names only."""
+    fresh = "run with --fresh (parameter ~fresh: true) to start again; the old report is kept"
+    if status.get("finished"):
+        goals = status.get("goals") or {}
+        done = sum(1 for s in goals.values() if isinstance(s, dict) and s.get("status") == "achieved")
+        raise ResumeRefused("%s: mission %s finished already (%d/%d goals achieved); %s"
+                            % (status_path, status.get("mission"), done, len(goals), fresh))
+    if status.get("mission") != mission.name:
+        raise ResumeRefused("%s: is the status of mission %r, not %r; %s"
+                            % (status_path, status.get("mission"), mission.name, fresh))
+    names = {g.name for g in mission.goals}
+    old = set(status.get("goals") or {})
+    if old != names:
+        diff = sorted(old ^ names)
+        raise ResumeRefused("%s: the mission's goals differ from the recorded run (%s); %s"
+                            % (status_path, ", ".join(diff[:5]), fresh))
+    recorded = (status.get("fingerprint") or {}).get("goals")
+    if isinstance(recorded, dict):
+        now = mission_fingerprint(mission)["goals"]
+        changed = [g for g in sorted(names) if recorded.get(g) != now[g]]
+        if changed:
+            g = changed[0]
+            what = ", ".join("%s %r -> %r" % (k, (recorded.get(g) or {}).get(k), now[g][k])
+                             for k in now[g] if (recorded.get(g) or {}).get(k) != now[g][k])
+            raise ResumeRefused("%s: goal %s changed in the mission file since the recorded run (%s)%s; %s"
+                                % (status_path, g, what, " and %d more" % (len(changed) - 1)
+                                   if len(changed) > 1 else "", fresh))
+
+
 @dataclass
 class ResumeState:
     achieved: Dict[str, str]                 # goal -> robot that achieved it
@@ -218,6 +278,8 @@ class ResumeState:
     lost: List[str]                          # robots lost before the restart
     plan_ids: Dict[str, int]                 # robot -> plan id it was executing
     events: List[dict]
+    time: float = 0.0                        # mission time it had reached
+    restarts: int = 0                        # restarts before this one
 
 
 def resume_state(mission: Mission, status: Mapping) -> Optional[ResumeState]:
@@ -247,7 +309,11 @@ def resume_state(mission: Mission, status: Mapping) -> Optional[ResumeState]:
             order = [g for g in d["goals"] if g in open_goals[r]]
             open_goals[r] = order + [g for g in open_goals[r] if g not in order]
     plan_ids = {r: int(d.get("plan_id") or 0) for r, d in robots.items() if isinstance(d, dict)}
-    return ResumeState(achieved, open_goals, final, lost, plan_ids, list(status.get("events") or []))
+    t = status.get("time")
+    n = status.get("restarts")
+    return ResumeState(achieved, open_goals, final, lost, plan_ids, list(status.get("events") or []),
+                       float(t) if isinstance(t, (int, float)) and not isinstance(t, bool) else 0.0,
+                       n if isinstance(n, int) and not isinstance(n, bool) else 0)
 
 
 # ---------------------------------------------------------------------------

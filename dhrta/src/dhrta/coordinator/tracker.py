@@ -106,8 +106,17 @@ class MissionTracker:
     """Tracks every goal of ``mission`` to achieved or failed (thread-safe)."""
 
     def __init__(self, mission: Mission, clock: Callable[[], float], emit: Callable[[str], None],
-                 status_path: Optional[str] = None, min_pose_step: float = 1.0):
+                 status_path: Optional[str] = None, min_pose_step: float = 1.0,
+                 stopping: Callable[[], bool] = lambda: False):
+        from dhrta.coordinator.recovery import mission_fingerprint
         self.mission = mission
+        self.fingerprint = mission_fingerprint(mission)
+        #: True once the process is asked to stop: a goal that fails then was interrupted, not
+        #: failed (it stays open, and a restart retries it)
+        self.stopping = stopping
+        self.ended = False               # the mission ran to its end (not interrupted)
+        self.time_offset = 0.0           # mission time before the last restart
+        self.earlier: Dict[str, dict] = {}   # robot -> what the runs before the restart recorded
         self.clock = clock
         self.emit = emit
         self.status_path = status_path
@@ -134,8 +143,8 @@ class MissionTracker:
     def now(self) -> float:
         """Mission time: clock seconds since :meth:`start` (0 before)."""
         if self.t0 is None:
-            return 0.0
-        return max(0.0, self.clock() - self.t0)
+            return self.time_offset
+        return self.time_offset + max(0.0, self.clock() - self.t0)
 
     def start(self) -> None:
         with self.lock:
@@ -269,6 +278,9 @@ class MissionTracker:
         g = self.goals[goal]
         if g.status in FINAL:
             return
+        if self.stopping():      # interrupted: it stays open for the next run
+            g.reason = "interrupted: %s" % reason
+            return
         g.status, g.time, g.reason = FAILED_S, self.now(), reason
         self._persist()
         self.emit("[mission] %s goal %s FAILED (%s): %s  %s"
@@ -348,11 +360,23 @@ class MissionTracker:
 
     def restore(self, achieved: Mapping[str, str], open_goals: Mapping[str, Sequence[str]],
                 final: Mapping[str, Tuple[str, str]], lost: Sequence[str], plan_ids: Mapping[str, int],
-                events: Sequence[dict]) -> None:
+                events: Sequence[dict], time_offset: float = 0.0, restarts: int = 0,
+                previous_report: Optional[Mapping] = None) -> None:
         """Continue from a status file (a restarted coordinator): achieved goals
-        stay achieved and are never given out again."""
+        stay achieved and are never given out again; mission time goes on from
+        ``time_offset``; what ``previous_report`` (the report of the run before)
+        records of every robot stays in this run's report."""
         with self.lock:
-            self.restarts += 1
+            self.restarts = restarts + 1
+            self.time_offset = max(0.0, float(time_offset or 0.0))
+            for name, r in ((previous_report or {}).get("robots") or {}).items():
+                if name in self.robots and isinstance(r, dict):
+                    tr = ((previous_report or {}).get("traces") or {}).get(name) or {}
+                    self.earlier[name] = {"executed": list(r.get("executed") or []),
+                                          "pose": list(tr.get("pose") or []), "energy": list(tr.get("energy") or []),
+                                          "replans": int(r.get("replans") or 0),
+                                          "distance": r.get("distance") or 0.0,
+                                          "energy_used": r.get("energy_used") or 0.0}
             self.events = list(events)
             for g, robot in achieved.items():
                 gs = self.goals[g]
@@ -372,17 +396,26 @@ class MissionTracker:
             for robot, pid in plan_ids.items():
                 if robot in self.robots:
                     self.robots[robot].plan_id = pid
-            self.events.append({"time": 0.0, "kind": "coordinator-restart", "robot": "",
+            self.events.append({"time": round(self.time_offset, 3), "kind": "coordinator-restart", "robot": "",
                                 "info": "%d achieved goals kept" % len(achieved)})
             self._persist()
 
-    def finish(self) -> None:
+    def finish(self, interrupted: bool = False) -> None:
+        """The mission ended: the goals still open failed, and the status file records
+        it as finished.  ``interrupted`` (the process was asked to stop): the open goals
+        stay open and the file unfinished, so that a restart retries them."""
         with self.lock:
+            interrupted = interrupted or self.stopping()
             self.finished_at = self.now()
-            for g in self.open_goals():
-                self._fail(g, self.goals[g].robot, "mission ended before it was achieved")
+            if not interrupted:
+                for g in self.open_goals():
+                    self._fail(g, self.goals[g].robot, "mission ended before it was achieved")
+                self.ended = True
+            self._persist()
             self.emit("[mission] %s mission %s: %s%s"
                       % (_fmt_time(self.finished_at), self.mission.name, self._tally(),
+                         "  INTERRUPTED (%d goals open, retried on a restart)" % len(self.open_goals())
+                         if interrupted else
                          "  COMPLETE" if self.count(ACHIEVED_S) == len(self.goals) else "  INCOMPLETE"))
 
     def confirm_with_world(self, world: Mapping[str, object]) -> List[str]:
@@ -421,6 +454,7 @@ class MissionTracker:
 
     # -- samples -----------------------------------------------------------------
     def on_pose(self, robot: str, t: float, x: float, y: float, z: float) -> None:
+        t += self.time_offset
         with self.lock:
             if self.finished_at is not None:
                 return
@@ -430,6 +464,7 @@ class MissionTracker:
             p.append([round(t, 3), round(x, 2), round(y, 2), round(z, 2)])
 
     def on_status(self, robot: str, t: float, battery: float, odometer: float) -> None:
+        t += self.time_offset
         with self.lock:
             if self.finished_at is not None:
                 return
@@ -443,7 +478,7 @@ class MissionTracker:
     # -- persistence and report -------------------------------------------------
     def status_data(self) -> dict:
         return {"mission": self.mission.name, "time": self.now(), "coordination": self.coordination,
-                "finished": self.finished_at is not None,
+                "finished": self.ended, "fingerprint": self.fingerprint, "restarts": self.restarts,
                 "goals": {g.name: dict({"robot": g.robot, "status": g.status, "time": g.time, "reason": g.reason,
                                         "type": g.type, "waypoint": g.waypoint},
                                        **({"reallocated_from": list(g.reallocated_from)} if g.reallocated_from
@@ -468,7 +503,13 @@ class MissionTracker:
             for r in self.robots.values():
                 acts = sorted(r.actions.values(), key=lambda a: (a.start if a.start is not None else 1e18,
                                                                  a.plan_id, a.action_id))
-                ends = [a.end for a in acts if a.end is not None]
+                before = self.earlier.get(r.name) or {}
+                executed = list(before.get("executed") or []) + [
+                    {"name": a.name, "args": a.args, "start": a.start, "end": a.end,
+                     "planned_start": a.planned_start, "duration": a.duration,
+                     "status": a.status, "info": a.info, "plan_id": a.plan_id,
+                     "action_id": a.action_id} for a in acts]
+                ends = [a["end"] for a in executed if a.get("end") is not None]
                 v = m.vehicle(r.name)
                 e_used = None
                 if r.energy_start is not None and r.energy:
@@ -494,14 +535,13 @@ class MissionTracker:
                     "dispatch_result": r.dispatch_result,
                     "dispatch_message": r.dispatch_message,
                     "makespan": max(ends, default=0.0),
-                    "distance": (None if r.odometer is None else round(r.odometer - (r.odometer_start or 0.0), 2)),
-                    "energy_used": None if e_used is None else round(e_used, 3),
+                    "distance": (before.get("distance") if r.odometer is None else
+                                 round(r.odometer - (r.odometer_start or 0.0) + (before.get("distance") or 0.0), 2)),
+                    "energy_used": (before.get("energy_used") if e_used is None else
+                                    round(e_used + (before.get("energy_used") or 0.0), 3)),
                     "energy_capacity": v.energy.capacity,
-                    "lost": r.lost, "replans": r.replans, "plan_ids": list(r.plan_ids),
-                    "executed": [{"name": a.name, "args": a.args, "start": a.start, "end": a.end,
-                                  "planned_start": a.planned_start, "duration": a.duration,
-                                  "status": a.status, "info": a.info, "plan_id": a.plan_id,
-                                  "action_id": a.action_id} for a in acts],
+                    "lost": r.lost, "replans": r.replans + int(before.get("replans") or 0),
+                    "plan_ids": list(r.plan_ids), "executed": executed,
                 }
             goals = {g.name: {"type": g.type, "waypoint": g.waypoint, "robot": g.robot, "status": g.status,
                               "time_achieved": g.time if g.status == ACHIEVED_S else None,
@@ -533,5 +573,7 @@ class MissionTracker:
                 "goals": goals, "robots": robots, "totals": totals, "timing": dict(self.timing),
                 "allocation": dict(self.allocation), "unreachable": dict(self.unreachable), "world": world,
                 "coordination": self.coordination, "events": list(self.events), "restarts": self.restarts,
-                "traces": {r.name: {"pose": r.poses, "energy": r.energy} for r in self.robots.values()},
+                "traces": {r.name: {"pose": list((self.earlier.get(r.name) or {}).get("pose") or []) + r.poses,
+                                    "energy": list((self.earlier.get(r.name) or {}).get("energy") or []) + r.energy}
+                           for r in self.robots.values()},
             }

@@ -57,12 +57,14 @@ def ros_env(port: int, base: Optional[dict] = None) -> dict:
 
 
 def launch_argv(launch_file: str, mission: str, out: str, speed_factor: float, fast: bool,
-                planner: str = "") -> List[str]:
+                planner: str = "", fresh: bool = False) -> List[str]:
     argv = ["roslaunch", launch_file, "mission:=%s" % mission, "headless:=true",
             "speed_factor:=%g" % speed_factor, "fast:=%s" % ("true" if fast else "false"),
             "data_dir:=%s" % os.path.join(out, "data"), "report_dir:=%s" % os.path.join(out, "report")]
     if planner:
         argv.append("planner:=%s" % planner)
+    if fresh:
+        argv.append("fresh:=true")
     return argv
 
 
@@ -124,6 +126,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="", help="output directory (default /tmp/dhrta_run/<mission>-<time>-<pid>)")
     p.add_argument("--timeout", type=float, default=300.0, help="wall-clock limit, s (default 300)")
     p.add_argument("--planner", default="", help="planner for every AUV (default: the mission's)")
+    p.add_argument("--fresh", action="store_true",
+                   help="--out holds a run: start again (its status and report are moved to OUT/data/previous/); "
+                        "without it an unfinished run is continued and a finished one refused")
     return p
 
 
@@ -147,11 +152,22 @@ def main(argv: Optional[Sequence[str]] = None, stdout: TextIO = sys.stdout, stde
     report = os.path.join(out, "report", "report.json")
     try:
         os.makedirs(os.path.join(out, "report"), exist_ok=True)
-        if os.path.exists(report):
-            os.unlink(report)
+        # the report of an earlier run into --out is the coordinator's to keep or move;
+        # a report this run wrote is one newer than this
+        old_report = os.stat(report).st_mtime_ns if os.path.exists(report) else None
     except OSError as exc:
         stderr.write("run_mission: cannot use %s: %s\n" % (out, exc.strerror))
         return EXIT_BAD_INPUT
+    if not args.fresh:     # what the coordinator would refuse, refused before anything starts
+        from dhrta.coordinator.recovery import ResumeRefused, load_status, resume_check
+        status_path = os.path.join(out, "data", "goal_status.json")
+        previous = load_status(status_path)
+        try:
+            if previous is not None:
+                resume_check(mission, previous, status_path)
+        except ResumeRefused as exc:
+            stderr.write("run_mission: %s\n" % exc)
+            return EXIT_BAD_INPUT
     try:
         launch_file = paths.launch_file("mission.launch")
     except paths.PackageNotFound as exc:
@@ -183,7 +199,7 @@ def main(argv: Optional[Sequence[str]] = None, stdout: TextIO = sys.stdout, stde
             return EXIT_INCOMPLETE
         log = open(os.path.join(out, "launch.log"), "w", encoding="utf-8")
         launch = children.start(launch_argv(launch_file, mission_path, out, args.speed_factor, args.fast,
-                                            args.planner), env, subprocess.PIPE)
+                                            args.planner, args.fresh), env, subprocess.PIPE)
         pump = threading.Thread(target=_pump, args=(launch.stdout, log, stdout), daemon=True)
         pump.start()
         while launch.poll() is None and time.monotonic() < deadline:
@@ -195,7 +211,8 @@ def main(argv: Optional[Sequence[str]] = None, stdout: TextIO = sys.stdout, stde
         pump.join(timeout=5.0)
         if code == EXIT_TIMEOUT:
             return code
-        if not os.path.isfile(report):
+        if not os.path.isfile(report) or (old_report is not None and os.path.exists(report)
+                                          and os.stat(report).st_mtime_ns == old_report):
             stderr.write("run_mission: no report was written (see %s)\n" % log.name)
             return EXIT_INCOMPLETE
         with open(report, encoding="utf-8") as f:
