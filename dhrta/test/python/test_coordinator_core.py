@@ -376,8 +376,9 @@ def test_a_plan_the_validators_reject_is_never_dispatched(tmp_path):
     cfg, m, d, fleet = _setup(tmp_path)
     cfg = dataclasses.replace(cfg, replan_attempts=1)
     core = coordinator_for(cfg, m, d, fleet, emit=lambda line: None, validator=judge)
-    assert core.run() == EXIT_INCOMPLETE
+    assert core.run() == EXIT_OK                  # auv3's goal went to a robot that can plan it
     assert fleet.count("dispatch", "auv3") == 0
+    assert core.tracker.goals["g8"].robot == "auv1" and core.tracker.goals["g8"].reallocated_from == ["auv3"]
     assert ("problem-of-auv1", "plan-of-auv1") in checked
     assert core.tracker.robots["auv3"].validation["val"] == {"valid": False, "message": "goal not satisfied"}
     assert core.tracker.robots["auv1"].validation["val"]["valid"]
@@ -393,3 +394,44 @@ def test_a_central_plan_the_validators_reject_is_never_dispatched(tmp_path):
     assert fleet.count("send_plan") == 0 and fleet.count("dispatch") == 0
     assert any(e["kind"] == "planner-failure" and "rejected by validation" in e["info"]
                for e in core.tracker.events)
+
+
+class NoPlanFleet(FakeFleet):
+    """``no_plan[robot]``: its planner finds no plan from that call on (0: never one)."""
+
+    def __init__(self, *a, no_plan=None, **kw):
+        super().__init__(*a, **kw)
+        self.no_plan = dict(no_plan or {})
+
+    def plan(self, robot, planner):
+        if robot in self.no_plan and self.count("plan", robot) >= self.no_plan[robot]:
+            self._log("plan", robot, "none")
+            return PlanOutcome(False, "no plan (kairos): search ended without a plan")
+        return super().plan(robot, planner)
+
+
+def test_a_robot_that_cannot_plan_gives_its_goals_to_a_capable_robot(tmp_path):
+    cfg, m, d, fleet = _setup(tmp_path, cls=NoPlanFleet, no_plan={"auv3": 0})
+    core = coordinator_for(cfg, m, d, fleet, emit=lambda line: None)
+    assert core.run() == EXIT_OK
+    tr = core.tracker
+    assert tr.goals["g8"].status == "achieved" and tr.goals["g8"].robot == "auv1"
+    assert tr.goals["g8"].reallocated_from == ["auv3"]
+    assert fleet.count("dispatch", "auv3") == 0 and not tr.robots["auv3"].lost
+    assert [e["robot"] for e in tr.events if e["kind"] == "cannot-plan"] == ["auv3"]
+    robots, goals, _ = fleet.allocations[1]
+    assert "auv3" not in robots and "g8" in goals
+
+
+def test_a_robot_that_cannot_replan_gives_its_open_goals_away(tmp_path):
+    # auv2's first plan fails in execution; it cannot plan again: g5 and g7 (others can do
+    # them) move, g6 (rock samples: auv2 only) is unachievable, named so
+    cfg, m, d, fleet = _setup(tmp_path, cls=NoPlanFleet, no_plan={"auv2": 1}, script={"auv2": ["fail"]})
+    cfg = dataclasses.replace(cfg, replan_attempts=1)
+    core = coordinator_for(cfg, m, d, fleet, emit=lambda line: None)
+    assert core.run() == EXIT_INCOMPLETE
+    tr = core.tracker
+    assert tr.goals["g7"].status == "achieved" and tr.goals["g7"].robot == "auv3"
+    assert tr.goals["g5"].status == "achieved" and tr.goals["g5"].robot in ("auv1", "auv3")
+    assert tr.goals["g6"].status == "unachievable" and "auv2 could not plan it" in tr.goals["g6"].reason
+    assert fleet.count("dispatch", "auv2") == 1 and not tr.robots["auv2"].lost

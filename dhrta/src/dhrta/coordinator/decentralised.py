@@ -9,13 +9,16 @@
    with the mission's ``replan_success``; the others go on;
 4. a lost vehicle's open goals are reallocated by Goal Allocation from the
    others' current state (:func:`dhrta.coordinator.recovery.reallocation_request`),
-   and only the robots that gain goals replan;
+   and only the robots that gain goals replan; so are the goals of a robot that
+   cannot plan them (no plan, a plan the validators reject, its stack does not
+   answer), which then gets no goals again;
 5. resume: a restarted coordinator keeps the goals achieved before, each running
    robot's dispatch is cancelled, its knowledge base keeps only its open goals,
    and it replans from its current state.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 import threading
@@ -40,6 +43,8 @@ class DecentralisedCoordinator(Coordinator):
         self.allocation: Dict[str, List[str]] = {}
         self.active: Dict[str, bool] = {}           # robot -> its dispatch thread is running
         self.handled_lost: set = set()
+        self.unplannable: set = set()               # robots that gave their goals away: they could not plan
+        self.cannot_plan: List[Tuple[str, str]] = []   # (robot, why) found before the dispatch starts
         self.threads: List[threading.Thread] = []
 
     def execute(self) -> None:
@@ -98,7 +103,9 @@ class DecentralisedCoordinator(Coordinator):
             except UNAVAILABLE as exc:
                 why = str(exc)
             if why:
-                self.tracker.set_plan(robot, [], None, False, "knowledge base of %s: %s" % (robot, why))
+                self.tracker.set_plan(robot, [], None, False, "knowledge base of %s: %s" % (robot, why),
+                                      fail_goals=False)
+                self.cannot_plan.append((robot, "its knowledge base: %s" % why))
             else:
                 loaded.append(robot)
         return loaded
@@ -130,19 +137,22 @@ class DecentralisedCoordinator(Coordinator):
         ok = []
         for r in robots:
             good, msg, plan, dt = results[r]
-            self.tracker.set_plan(r, plan, round(dt, 3), good, msg)
+            self.tracker.set_plan(r, plan, round(dt, 3), good, msg, fail_goals=False)
+            if not good:
+                self.cannot_plan.append((r, msg))
             self.emit("[mission] planning %s: %s in %.2f s" % (r, msg if good else "FAILED: " + msg, dt))
             if good:
                 ok.append(r)
         self.tracker.timing["planning_per_robot"] = {r: round(results[r][3], 3) for r in robots}
         return ok
 
-    def replan_robot(self, robot: str) -> Tuple[bool, str]:
+    def replan_robot(self, robot: str) -> Tuple[bool, str, bool]:
         """Replan one robot from its knowledge base (its current state and the goals
-        still in it): the same generate -> plan -> parse cycle; the plan is recorded."""
+        still in it): the same generate -> plan -> parse cycle; the plan is recorded.
+        (ok, message, the robot cannot plan: not a failure the mission injects)."""
         self.prepare_replan(robot)
         if not self.achieved_in_kb(robot):
-            return True, "every goal already holds"
+            return True, "every goal already holds", False
         with self.flock:
             injected = self.planner_failures.get(robot, 0) > 0
             if injected:
@@ -151,21 +161,28 @@ class DecentralisedCoordinator(Coordinator):
             why = "planner run failed (%s)" % ("injected" if injected else "replan_success %g"
                                                % self.mission.failures.replan_success)
             self.tracker.event("planner-failure", robot, why)
-            return False, why
+            return False, why, False
         good, msg, plan, dt = self.plan_robot(robot)
         if good:
             self.tracker.set_plan(robot, plan, round(dt, 3), True, "replanned: " + msg)
         else:
             self.tracker.event("planner-failure", robot, msg)
-        return good, msg
+        return good, msg, not good
 
     # -- execution ----------------------------------------------------------------------
     def dispatch_all(self, robots: List[str]) -> None:
         self.tracker.start()
         threads = [threading.Thread(target=self.dispatch_robot, args=(r,), name="dispatch-" + r, daemon=True)
                    for r in robots]
+        with self.flock:    # before any reallocation looks at who runs
+            for r in robots:
+                self.active[r] = True
         for th in threads:
             self.start_thread(th)
+        for r, why in self.cannot_plan:
+            self.start_thread(threading.Thread(target=self.give_up_planning, args=(r, why),
+                                               name="reallocate-" + r, daemon=True))
+        self.cannot_plan = []
         self.wait_for_threads()
 
     def start_thread(self, th: threading.Thread) -> None:
@@ -194,7 +211,7 @@ class DecentralisedCoordinator(Coordinator):
         while not self.client.shutting_down():
             if replan_first:
                 replan_first = False
-                good, pmsg = self.replan_robot(robot)
+                good, pmsg, unable = self.replan_robot(robot)
                 if good and not tr.open_goals(robot):     # nothing left to do
                     if self.finish_robot(robot, True, pmsg):
                         return
@@ -202,6 +219,8 @@ class DecentralisedCoordinator(Coordinator):
                     continue
                 if not good:
                     ok, msg = False, "replanning failed: %s" % pmsg
+                    if attempts >= self.replan_attempts and unable:
+                        self.give_up_planning(robot, pmsg)       # its goals go to the others
                     if attempts >= self.replan_attempts:
                         if self.finish_robot(robot, ok, msg):
                             return
@@ -264,16 +283,34 @@ class DecentralisedCoordinator(Coordinator):
     def handle_lost(self, robot: str, why: str) -> None:
         """Reallocate the lost robot's open goals (Goal Allocation from the others'
         current state); the robots that gain goals replan."""
-        tr = self.tracker
         with self.flock:
             if robot in self.handled_lost:
                 return
             self.handled_lost.add(robot)
-        tr.robot_lost(robot, why)
+        self.tracker.robot_lost(robot, why)
+        self.reallocate(robot, "was lost")
+
+    def give_up_planning(self, robot: str, why: str) -> None:
+        """``robot`` cannot plan its goals: they are reallocated as a lost robot's
+        are, and it is given none again (its vehicle is fine, it just idles)."""
+        with self.flock:
+            if robot in self.unplannable or self.tracker.robots[robot].lost:
+                return
+            self.unplannable.add(robot)
+        self.tracker.event("cannot-plan", robot, why)
+        self.reallocate(robot, "could not plan it (%s)" % why)
+
+    def reallocate(self, robot: str, cause: str) -> None:
+        """Give ``robot``'s open goals to the capable robots still running (Goal
+        Allocation from their current state); the robots that gain goals replan."""
+        tr = self.tracker
         with tr.lock:
             snaps = {v.name: self.snapshot(v.name) for v in self.mission.vehicles}
+            with self.flock:
+                for r in self.unplannable:      # no goals to a robot that could not plan its own
+                    snaps[r] = dataclasses.replace(snaps[r], lost=True)
             statuses = {g: s.status for g, s in tr.goals.items()}
-        req = reallocation_request(self.mission, statuses, snaps, robot)
+        req = reallocation_request(self.mission, statuses, snaps, robot, cause)
         allocations: Dict[str, List[str]] = {}
         unalloc: Dict[str, str] = {}
         if req.to_reallocate:

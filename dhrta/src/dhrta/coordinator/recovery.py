@@ -140,7 +140,7 @@ class ReallocationRequest:
 
 
 def reallocation_request(mission: Mission, statuses: Mapping[str, str], robots: Mapping[str, RobotSnapshot],
-                         lost: str) -> ReallocationRequest:
+                         lost: str, cause: str = "was lost") -> ReallocationRequest:
     """The Goal Allocation request for the open goals of ``lost``.
 
     ``statuses``: goal -> status (``achieved`` goals are never reallocated);
@@ -148,7 +148,7 @@ def reallocation_request(mission: Mission, statuses: Mapping[str, str], robots: 
     mission).  Every other robot keeps its own open goals (they go in its
     initial state, so GA continues from its accumulated makespan); the lost
     robot's open goals that no remaining robot has the capability for are
-    unachievable."""
+    unachievable.  ``cause``: why ``lost`` gives its goals away, for those reasons."""
     gone = {n for n, s in robots.items() if s.lost} | {lost}
     alive = [v.name for v in mission.vehicles if v.name not in gone and v.name in robots]
     lost_goals = [g for g in robots[lost].goals if statuses.get(g) != "achieved"] if lost in robots else []
@@ -159,8 +159,8 @@ def reallocation_request(mission: Mission, statuses: Mapping[str, str], robots: 
         if any(gt in mission.vehicle(r).capabilities for r in alive):
             movable.append(g)
         else:
-            unach[g] = ("robot %s was lost and no other robot still running has the capability '%s'"
-                        % (lost, gt) if alive else "robot %s was lost and no robot is left" % lost)
+            unach[g] = ("robot %s %s and no other robot still running has the capability '%s'"
+                        % (lost, cause, gt) if alive else "robot %s %s and no robot is left" % (lost, cause))
     init = []
     req_goals: List[str] = []
     for r in alive:

@@ -192,8 +192,10 @@ class MissionTracker:
             self._persist()
 
     def set_plan(self, robot: str, actions: Sequence[dict], planning_time: Optional[float],
-                 ok: bool, message: str = "") -> None:
-        """``actions``: [{start, name, args, duration}] (empty when planning failed)."""
+                 ok: bool, message: str = "", fail_goals: bool = True) -> None:
+        """``actions``: [{start, name, args, duration}] (empty when planning failed);
+        a failed planning fails the robot's open goals unless not ``fail_goals``
+        (the caller reallocates them)."""
         with self.lock:
             r = self.robots[robot]
             r.plan = [dict(a) for a in actions]
@@ -202,7 +204,7 @@ class MissionTracker:
             r.planning_time = planning_time
             if not ok:
                 self.emit("[mission] %s robot %s: planning failed: %s" % (_fmt_time(self.now()), robot, message))
-                for g in self.open_goals(robot):
+                for g in (self.open_goals(robot) if fail_goals else []):
                     self._fail(g, robot, "planning failed: %s" % message)
 
     def set_validation(self, robot: str, verdicts: dict) -> None:
