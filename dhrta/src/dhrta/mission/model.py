@@ -32,6 +32,7 @@ unknown keys are ignored, as auv_sim does.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Tuple
 
@@ -281,6 +282,18 @@ def _unique(items) -> List[str]:
 # YAML with line numbers
 
 
+class _Loader(yaml.SafeLoader):
+    """PyYAML's safe loader reading floats as YAML 1.2 (and yaml-cpp, so auv_sim) do:
+    ``1e12`` and ``1.0e12`` are numbers, not strings (YAML 1.1 wants ``1.0e+12``)."""
+
+
+_Loader.yaml_implicit_resolvers = {k: list(v) for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$"),
+    list("-+0123456789."))
+
+
 class _Node:
     """A YAML value with the path and (1-based) line where it was written."""
 
@@ -425,7 +438,7 @@ def load_mission(path: str) -> Mission:
 def parse_mission(text: str, source: str = "<mission>") -> Mission:
     """Check mission YAML ``text``; ``source`` names it in error messages."""
     try:
-        loader = yaml.SafeLoader(text)
+        loader = _Loader(text)
         try:
             root = loader.get_single_node()
             if root is None:
@@ -512,7 +525,10 @@ def _build(root: _Node, source: str) -> Mission:
                     data_capacity=r.integer(n, "data_capacity", DEFAULT_DATA_CAPACITY, minimum=1),
                     line=n.line)
         for key in ("max_yaw_rate", "max_pitch", "max_depth_rate"):
-            r.number(n, key, 1.0, positive=True)
+            r.number(n, key, 0.5, positive=True)
+        if r.number(n, "max_pitch", 0.5) >= math.pi / 2.0:      # auv_sim refuses it
+            r.fail(r.get(n, "max_pitch"), "must be < pi/2 (Euler-angle singularity), got %g"
+                   % r.number(n, "max_pitch", 0.5))
         en = r.get(n, "energy", required=False)
         if en is not None:
             r.mapping(en)
@@ -520,6 +536,8 @@ def _build(root: _Node, source: str) -> Mission:
             init = r.number(en, "initial", cap, non_negative=True)
             if init > cap:
                 r.fail(r.get(en, "initial"), "must be <= capacity (%g)" % cap)
+            if init <= 0:
+                r.fail(r.get(en, "initial"), "must be > 0: vehicle %s could not move" % vname)
             v.energy = Energy(cap, init, r.number(en, "per_metre", 0.1, non_negative=True),
                               r.number(en, "per_action_second", 0.05, non_negative=True))
         vehicles.append(v)
@@ -656,6 +674,7 @@ def _build(root: _Node, source: str) -> Mission:
         goals.append(g)
     if not goals:
         r.fail(gseq, "at least one goal is required")
+    _check_reach(r, gseq, vehicles, waypoints, docks, goals)
 
     # coordination and failures ------------------------------------------------
     coordination = "decentralised"
@@ -668,6 +687,45 @@ def _build(root: _Node, source: str) -> Mission:
 
     return Mission(name, source, seabed, margin, vehicles, waypoints, structures, docks, surface,
                    goals, planning, coordination, failures)
+
+
+def _reach(v: "Vehicle", w: Waypoint, docks: List["Dock"], waypoints: Dict[str, Waypoint]) -> float:
+    """Energy left (a bound from above) when ``v`` reaches ``w`` straight from its
+    start, or from a dock fully charged; negative when even that is not enough."""
+    pm = v.energy.per_metre
+    best = v.energy.initial - pm * math.dist(v.position, w.position)
+    for d in docks:
+        best = max(best, v.energy.capacity - pm * math.dist(waypoints[d.waypoint].position, w.position))
+    return best
+
+
+def _check_reach(r: _Reader, gseq: _Node, vehicles: List["Vehicle"], waypoints: Dict[str, Waypoint],
+                 docks: List["Dock"], goals: List[Goal]) -> None:
+    """Before planning: every goal's waypoint lies within the energy of a vehicle
+    able to achieve it (straight-line distance, a lower bound on any path), and every
+    vehicle with goals it could do can reach one of them or a dock."""
+    by_line = {n.line: n for n in r.sequence(gseq)}
+    for g in goals:
+        able = [v for v in vehicles if g.type in v.capabilities]
+        w = waypoints[g.waypoint]
+        if able and all(_reach(v, w, docks, waypoints) < 0 for v in able):
+            v = min(able, key=lambda x: math.dist(x.position, w.position))
+            n = by_line.get(g.line, gseq)
+            r.fail(n, "waypoint %s at (%g, %g, %g) is out of reach: it is %.6g m from the nearest vehicle "
+                   "able to %s (%s, energy %g at %g per metre)%s"
+                   % (w.name, w.x, w.y, w.z, math.dist(v.position, w.position), g.type, v.name,
+                      v.energy.initial, v.energy.per_metre, " and from every dock" if docks else ""),
+                   _sub(n.path, "waypoint"))
+    for v in vehicles:
+        mine = [g for g in goals if g.type in v.capabilities]
+        if not mine or v.energy.per_metre <= 0:
+            continue
+        targets = [waypoints[g.waypoint] for g in mine] + [waypoints[d.waypoint] for d in docks]
+        near = min(targets, key=lambda w: math.dist(v.position, w.position))
+        need = v.energy.per_metre * math.dist(v.position, near.position)
+        if need > v.energy.initial:
+            raise _Fail("vehicles", v.line, "vehicle %s: energy.initial %g is too little to reach any of its "
+                        "goals or a dock (the nearest, %s, needs %.4g)" % (v.name, v.energy.initial, near.name, need))
 
 
 def _probability(r: _Reader, parent: _Node, key: str, default: float) -> float:
