@@ -19,7 +19,8 @@
   <!-- plan seconds per ROS-clock second for the KB and dispatcher: 1 with /use_sim_time
        (the ROS clock is the simulator's), the speed factor without it -->
   <arg name="clock_factor" default="1.0"/>
-  <arg name="action_timeout_factor" default="0.0"/>
+  <!-- the dispatcher fails an action overrunning factor * duration + 60 plan s (0 = off) -->
+  <arg name="action_timeout_factor" default="3.0"/>
   <arg name="respawn" default="true"/>
   <arg name="output" default="log"/>
   <arg name="machine" default=""/>

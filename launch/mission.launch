@@ -30,8 +30,10 @@
   <arg name="allocation_config" default="$(find dhrta)/config/allocation.yaml"/>
   <arg name="coordinator" default="true"/>
   <arg name="respawn" default="true"/>
-  <!-- dispatchers fail an action overrunning factor * duration + slack (0 = off) -->
-  <arg name="action_timeout_factor" default="0.0"/>
+  <!-- dispatchers fail an action overrunning factor * duration + slack (plan s; 0 = off).
+       On by default; off under fast:=true, where simulated time races on while a
+       vehicle waits for the wall clock (the executors' own wall-clock bound holds there) -->
+  <arg name="action_timeout_factor" default="$(eval 0.0 if arg('fast') else 3.0)"/>
   <arg name="auv_output" default="log"/>
   <!-- plan s per ROS-clock s for the KBs and dispatchers: 1 on sim time -->
   <arg name="clock_factor" default="$(eval 1.0 if arg('use_sim_time') else float(arg('speed_factor')))"/>

@@ -101,7 +101,40 @@ def test_missing_or_bad_parameters_name_the_parameter(tmp_path):
         ProblemInterfaceConfig.from_params(dict(base, problem_name="auv 1").get, "/auv1/")
 
 
-def test_dispatcher_config_timeout_off_by_default(tmp_path):
+def test_dispatcher_config_every_action_has_a_deadline_by_default(tmp_path):
+    from dhrta.rosplan.dispatcher import Dispatcher
+    from dhrta.rosplan.plan_parser import Dispatch
     cfg = DispatcherConfig.from_params({"domain_path": DOMAIN_PATH}.get, "/auv1/")
-    assert cfg.timeout_factor is None and cfg.speed_factor == 1.0
+    assert (cfg.timeout_factor, cfg.timeout_slack) == (3.0, 60.0) and cfg.speed_factor == 1.0
+    # an action whose executor never answers (it died) ends the dispatch at 3 * 20 + 60 s
+    now = [0.0]
+    d = Dispatcher([Dispatch(0, 1, "take_image", [("v", "auv1"), ("wp", "wp1")], 20.0, 0.0)], lambda: now[0],
+                   lambda a: None, timeout_factor=cfg.timeout_factor, timeout_slack=cfg.timeout_slack)
+    d.start()
+    now[0] = 119.0
+    d.step()
+    assert not d.finished
+    now[0] = 120.5
+    d.step()
+    assert d.finished and not d.result.success and "timed out" in d.result.message
+    off = DispatcherConfig.from_params({"domain_path": DOMAIN_PATH, "action_timeout_factor": 0.0}.get, "/auv1/")
+    assert off.timeout_factor is None
     assert cfg.plan_topic == "parsing_interface/complete_plan"
+
+
+def test_a_wait_on_another_robots_action_has_a_deadline_by_default(tmp_path):
+    # auv1's plan holds an action of auv2 (a lying planner, or a fleet plan): nobody here
+    # executes it, so the dispatch would wait for it for ever without the default deadline
+    from dhrta.rosplan.dispatcher import ACTION_ENABLED, ACTION_SUCCEEDED_TO_GOAL_STATE, Dispatcher
+    from dhrta.rosplan.plan_parser import Dispatch
+    cfg = DispatcherConfig.from_params({"domain_path": DOMAIN_PATH}.get, "/auv1/")
+    now = [0.0]
+    plan = [Dispatch(0, 1, "take_image", [("v", "auv1"), ("wp", "wp1")], 10.0, 0.0),
+            Dispatch(1, 1, "take_image", [("v", "auv2"), ("wp", "wp2")], 10.0, 0.0)]
+    d = Dispatcher(plan, lambda: now[0], lambda a: None, robot_of=lambda a: a.args[0],
+                   timeout_factor=cfg.timeout_factor, timeout_slack=cfg.timeout_slack)
+    d.start()
+    assert d.feedback(0, ACTION_ENABLED) and d.feedback(0, ACTION_SUCCEEDED_TO_GOAL_STATE)   # auv1's own
+    now[0] = 91.0
+    d.step()
+    assert d.finished and "action 1" in d.result.message and "timed out" in d.result.message

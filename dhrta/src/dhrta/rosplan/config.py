@@ -167,6 +167,10 @@ class ParsingInterfaceConfig:
             wait_for_plan=_number(get, "wait_for_plan", 5.0, allow_zero=True))
 
 
+#: an action's deadline: its planned duration times this, plus the slack (plan s)
+DEFAULT_ACTION_TIMEOUT_FACTOR, DEFAULT_ACTION_TIMEOUT_SLACK = 3.0, 60.0
+
+
 @dataclass
 class DispatcherConfig:
     domain_path: str
@@ -182,7 +186,9 @@ class DispatcherConfig:
 
     @staticmethod
     def from_params(get: Getter, namespace: str) -> "DispatcherConfig":
-        tf = _number(get, "action_timeout_factor", 0.0, allow_zero=True)
+        # every action has a deadline unless it is switched off (0): an executor that
+        # died mid-action must not leave its dispatch waiting for ever
+        tf = _number(get, "action_timeout_factor", DEFAULT_ACTION_TIMEOUT_FACTOR, allow_zero=True)
         return DispatcherConfig(
             domain_path=_readable(_string(get, "domain_path", required=True), "domain_path"),
             knowledge_base=_string(get, "knowledge_base", "knowledge_base", required=True),
@@ -190,7 +196,7 @@ class DispatcherConfig:
             robot_type=_string(get, "robot_type", "auv", required=True),
             speed_factor=_number(get, "speed_factor", 1.0),
             timeout_factor=tf if tf > 0 else None,
-            timeout_slack=_number(get, "action_timeout_slack", 5.0, allow_zero=True),
+            timeout_slack=_number(get, "action_timeout_slack", DEFAULT_ACTION_TIMEOUT_SLACK, allow_zero=True),
             poll=_number(get, "poll", 0.05),
             wait_for_plan=_number(get, "wait_for_plan", 5.0, allow_zero=True),
             service_timeout=_number(get, "service_timeout", 5.0))

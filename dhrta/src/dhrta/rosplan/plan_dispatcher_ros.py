@@ -4,7 +4,7 @@ Parameters: ``~domain_path`` (required), ``~knowledge_base`` (default
 ``knowledge_base``), ``~plan_topic`` (default ``parsing_interface/complete_plan``),
 ``~robot_type`` (default ``auv``: an action's robot is its first parameter of that
 type), ``~speed_factor`` (plan seconds per ROS-clock second, default 1; the
-simulator's speed-up), ``~action_timeout_factor`` (0 = off) and
+simulator's speed-up), ``~action_timeout_factor`` (default 3; 0 = off) and
 ``~action_timeout_slack`` (s), ``~poll`` (s), ``~wait_for_plan`` (s).
 
 Services: ``~dispatch_plan`` (DispatchService; blocks until the plan ends, as
