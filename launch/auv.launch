@@ -36,6 +36,8 @@
           respawn="$(arg respawn)" output="$(arg output)">
       <param name="domain_path" value="$(arg domain)"/>
       <param name="speed_factor" value="$(arg clock_factor)"/>
+      <!-- its state is kept there after every change and restored on a respawn -->
+      <param name="data_path" value="$(arg data_dir)/$(arg auv)"/>
     </node>
     <node pkg="dhrta" type="problem_interface" name="problem_interface" machine="$(arg machine)"
           respawn="$(arg respawn)" output="$(arg output)">

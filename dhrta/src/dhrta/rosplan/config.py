@@ -98,15 +98,19 @@ class KnowledgeBaseConfig:
     time_origin: float = 0.0  # ROS time (s) of mission time 0; 0: when the node starts
     speed_factor: float = 1.0  # mission seconds per ROS-clock second
     til_rate: float = 10.0    # Hz at which due timed initial literals are applied
+    #: where the state is kept after every change (``~data_path``/knowledge_base.json), so a
+    #: respawned node restores it; "" (no ``~data_path``): not kept
+    state_path: str = ""
 
     @staticmethod
-    def from_params(get: Getter) -> "KnowledgeBaseConfig":
+    def from_params(get: Getter, namespace: str = "") -> "KnowledgeBaseConfig":
         dom = _readable(_string(get, "domain_path", required=True), "domain_path")
         prob = _string(get, "problem_path", "")
+        state = os.path.join(_data_dir(get, namespace), "knowledge_base.json") if _string(get, "data_path", "") else ""
         return KnowledgeBaseConfig(dom, _readable(prob, "problem_path") if prob else "",
                                    time_origin=_number(get, "time_origin", 0.0, allow_zero=True),
                                    speed_factor=_number(get, "speed_factor", 1.0),
-                                   til_rate=_number(get, "til_rate", 10.0))
+                                   til_rate=_number(get, "til_rate", 10.0), state_path=state)
 
 
 @dataclass

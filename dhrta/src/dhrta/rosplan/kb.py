@@ -20,6 +20,7 @@ Field and code names mirror ROSPlan's KnowledgeItem / KnowledgeUpdateService.
 """
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence, Tuple
@@ -116,6 +117,32 @@ class State:
                      list(self.goals), self.metric)
 
 
+def _tuples(x):
+    """JSON lists back to the tuples the state is made of (atoms, literals, expressions)."""
+    return tuple(_tuples(y) for y in x) if isinstance(x, list) else x
+
+
+def state_to_data(st: State) -> dict:
+    """``st`` as plain JSON data (tuples become lists); :func:`state_from_data` reads it back."""
+    return {"instances": dict(st.instances), "facts": [list(a) for a in st.facts],
+            "fluents": [[list(k), v] for k, v in st.fluents.items()],
+            "tils": [[t, lit] for t, lit in st.tils], "goals": [[p, list(a)] for p, a in st.goals],
+            "metric": st.metric}
+
+
+def state_from_data(data: dict) -> State:
+    """The state :func:`state_to_data` wrote; KnowledgeError when ``data`` is not one."""
+    try:
+        return State(instances={str(k): str(v) for k, v in data["instances"].items()},
+                     facts={_tuples(a): None for a in data["facts"]},
+                     fluents={_tuples(k): float(v) for k, v in data["fluents"]},
+                     tils=[(float(t), _tuples(lit)) for t, lit in data["tils"]],
+                     goals=[(bool(p), _tuples(a)) for p, a in data["goals"]],
+                     metric=_tuples(data["metric"]))
+    except (KeyError, TypeError, ValueError, AttributeError) as exc:
+        raise KnowledgeError("not a saved knowledge-base state: %s" % exc) from exc
+
+
 def atom_text(atom) -> str:
     if isinstance(atom, tuple):
         return "(" + " ".join(atom_text(x) for x in atom) + ")"
@@ -141,6 +168,27 @@ class KnowledgeBase(StateView):
             except KnowledgeError as exc:
                 raise KnowledgeError(f"{problem_path}: {exc}") from exc
         return kb
+
+    # -- persistence ----------------------------------------------------------------
+    def save(self, path: str, tag: str = "") -> None:
+        """Write the state to ``path`` atomically (temporary file, fsync, rename), with
+        ``tag`` (whose run it is: :meth:`restore` takes only a state of the same tag)."""
+        from dhrta.util.fsutil import atomic_write
+        atomic_write(path, json.dumps({"domain": self.domain.name, "tag": tag, "state": state_to_data(self.state)},
+                                      sort_keys=True) + "\n")
+
+    def restore(self, path: str, tag: str = "") -> bool:
+        """Take the state :meth:`save` wrote to ``path`` when it is of this domain and
+        ``tag``; False (the state untouched) when there is none, or it is another's."""
+        try:
+            with open(path, encoding="utf-8") as f:
+                data = json.load(f)
+        except (OSError, ValueError):
+            return False
+        if not isinstance(data, dict) or data.get("domain") != self.domain.name or data.get("tag") != tag:
+            return False
+        self.state = state_from_data(data.get("state") or {})
+        return True
 
     # -- loading ------------------------------------------------------------------
     def clear(self) -> None:

@@ -6,7 +6,10 @@ when the node starts — a coordinator gives every AUV the same), ``~speed_facto
 (mission seconds per ROS second), ``~til_rate`` (Hz). Timed initial literals
 (``initial_time`` in mission seconds) are applied to the state when they fall due.
 A PDDL error in either file is a fatal start-up error
-naming ``FILE:LINE:COL`` (the node exits with status 1).
+naming ``FILE:LINE:COL`` (the node exits with status 1).  With ``~data_path``
+the state is written atomically to ``knowledge_base.json`` there after every
+change, tagged with the launch's ``/run_id``; a node respawned in the same launch
+restores it instead of starting from ``~problem_path``.
 
 Services (in the node's namespace, e.g. ``/auv1/knowledge_base/update``), those
 of ROSPlan's knowledge base with ROSPlan's types: ``update``, ``update_array``,
@@ -66,6 +69,7 @@ class KnowledgeBaseNode:
         self.timer = None
         self.origin = cfg.time_origin
         self.status_pub = None
+        self.run_tag = ""          # the launch's /run_id: a saved state of another launch is not restored
 
     def mission_time(self) -> float:
         return (rospy.get_time() - self.origin) * self.cfg.speed_factor
@@ -74,9 +78,19 @@ class KnowledgeBaseNode:
         now = self.mission_time()
         with self.lock:
             n = self.kb.advance_time(now)
+            if n:
+                self.persist()
         if n:
             rospy.loginfo("%d timed initial literal(s) applied at mission time %.1f s", n, now)
             self.changed("timed initial literals")
+
+    def persist(self) -> None:
+        """Keep the state in the data folder (call with the lock held)."""
+        if self.cfg.state_path:
+            try:
+                self.kb.save(self.cfg.state_path, self.run_tag)
+            except OSError as exc:
+                rospy.logerr("knowledge base: cannot save its state to %s: %s", self.cfg.state_path, exc)
 
     def changed(self, client: str) -> None:
         """ROSPlan's status/update: the state changed (``client``: who changed it)."""
@@ -117,6 +131,8 @@ class KnowledgeBaseNode:
     def on_update(self, req):
         with self.lock:
             ok, msg = self.kb.update(req.update_type, msg_to_knowledge(req.knowledge))
+            if ok:
+                self.persist()
         if not ok:
             rospy.logwarn("knowledge update refused: %s", msg)
         else:
@@ -134,6 +150,8 @@ class KnowledgeBaseNode:
         ups = [Update(t, msg_to_knowledge(k)) for t, k in zip(types, req.knowledge)]
         with self.lock:
             ok, msg = self.kb.update_array(ups)
+            if ok:
+                self.persist()
         if not ok:
             rospy.logwarn("knowledge update refused: %s", msg)
         else:
@@ -143,6 +161,7 @@ class KnowledgeBaseNode:
     def on_clear(self, _req):
         with self.lock:
             self.kb.clear()
+            self.persist()
         rospy.loginfo("knowledge base cleared")
         self.changed("clear")
         return EmptyResponse()
@@ -324,7 +343,7 @@ def _get(name, default):
 def main() -> None:
     rospy.init_node("knowledge_base")
     try:
-        cfg = KnowledgeBaseConfig.from_params(_get)
+        cfg = KnowledgeBaseConfig.from_params(_get, rospy.get_namespace())
         kb = KnowledgeBase.from_files(cfg.domain_path, cfg.problem_path)
     except (ConfigError, PddlError, KnowledgeError) as exc:
         rospy.logfatal("knowledge_base: %s", exc)
@@ -332,6 +351,17 @@ def main() -> None:
         sys.stderr.flush()
         sys.exit(1)
     node = KnowledgeBaseNode(kb, cfg)
+    node.run_tag = str(rospy.get_param("/run_id", ""))
+    restored = False
+    if cfg.state_path:
+        try:
+            restored = kb.restore(cfg.state_path, node.run_tag)
+        except KnowledgeError as exc:
+            rospy.logwarn("knowledge base: %s: %s; starting from the problem", cfg.state_path, exc)
+        if restored:
+            rospy.loginfo("knowledge base: state restored from %s", cfg.state_path)
+        else:
+            node.persist()
     if not cfg.time_origin:
         node.origin = rospy.get_time()
     node.on_tick()
