@@ -144,7 +144,10 @@ class RosStackClient(StackClient):
         while pub.get_num_connections() < 1 and time.monotonic() < end and not rospy.is_shutdown():
             time.sleep(0.05)
         time.sleep(0.2)    # the connection's handshake
-        pub.publish(CompletePlan(plan=[dispatch_to_msg(x) for x in dispatches]))
+        try:
+            pub.publish(CompletePlan(plan=[dispatch_to_msg(x) for x in dispatches]))
+        except rospy.ROSException as exc:
+            raise StackUnavailable("%s: %s" % (pub.resolved_name, exc)) from exc
 
     def dispatch(self, robot: str) -> Tuple[bool, str]:
         from dhrta_msgs.srv import DispatchService
