@@ -231,7 +231,7 @@ class SubprocessRunner:
         os.makedirs(out, exist_ok=True)
         argv = [sys.executable, "-c", "import sys; from dhrta.system.run_mission import main; sys.exit(main())",
                 "--mission", mission, "--out", out, "--speed-factor", "%g" % speed_factor,
-                "--timeout", "%g" % timeout_s]
+                "--timeout", "%g" % timeout_s, "--fresh"]     # a run cut short is run again whole
         t0 = time.monotonic()
         err_path = os.path.join(out, "run_mission.stderr")
         with open(os.path.join(out, "run_mission.log"), "wb") as log, open(err_path, "wb") as err:
