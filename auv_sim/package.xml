@@ -25,6 +25,7 @@
   <depend>nav_msgs</depend>
   <depend>visualization_msgs</depend>
   <depend>rosgraph_msgs</depend>
+  <depend>sensor_msgs</depend>
   <depend>yaml-cpp</depend>
   <!-- OMPL: Debian's libompl-dev (tools/apt-packages.txt), which installs its own
        package.xml as package "ompl" (/usr/share/ompl); rosdep's key "ompl" maps to

@@ -8,7 +8,7 @@
 ///   /<v>/pose_gt                     nav_msgs/Odometry, frame `world`, child `<v>/base_link`,
 ///                                    twist = body velocities nu in the child frame
 ///   /tf                              world -> <v>/base_link
-///   /<v>/battery                     std_msgs/Float64, energy left
+///   /<v>/battery                     sensor_msgs/BatteryState, energy left (charge) of capacity
 ///   /<v>/status                      dhrta_msgs/VehicleStatus
 ///   /<v>/follow_path                 action dhrta_msgs/FollowPath
 ///   /<v>/perform_action              action dhrta_msgs/PerformAction (incl. recharge, broadcast)

@@ -8,7 +8,9 @@
 int main(int argc, char** argv)
 {
   ros::init(argc, argv, "navigation_node");
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  // OMPL's warnings are routine here ("RRTConnect: Planner setup called multiple times" for every
+  // query); a failed query is reported in the service's answer
+  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   try
   {
     auv_sim::nav::NavigationRos node(ros::NodeHandle(), ros::NodeHandle("~"));

@@ -11,7 +11,7 @@
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <rosgraph_msgs/Clock.h>
-#include <std_msgs/Float64.h>
+#include <sensor_msgs/BatteryState.h>
 #include <visualization_msgs/MarkerArray.h>
 #include <dhrta_msgs/VehicleStatus.h>
 
@@ -82,7 +82,7 @@ SimRos::SimRos(ros::NodeHandle nh, const SimRosConfig& cfg, const Mission& missi
     v.name = sim_.vehicle(i).spec.name;
     ros::NodeHandle vnh(nh_, "/" + v.name);
     v.odom = vnh.advertise<nav_msgs::Odometry>("pose_gt", 10);
-    v.battery = vnh.advertise<std_msgs::Float64>("battery", 10);
+    v.battery = vnh.advertise<sensor_msgs::BatteryState>("battery", 10);
     v.status = vnh.advertise<dhrta_msgs::VehicleStatus>("status", 10);
     v.follow = std::make_unique<FollowServer>(vnh, "follow_path", false);
     v.follow->registerGoalCallback([this, i]() { onFollowGoal(i); });
@@ -319,8 +319,19 @@ void SimRos::publishState()
     tf.transform.rotation = od.pose.pose.orientation;
     tf_.sendTransform(tf);
 
-    std_msgs::Float64 b;
-    b.data = sim_.battery(i);
+    // charge and capacity in the mission's energy units (BatteryState says Ah)
+    sensor_msgs::BatteryState b;
+    b.header = od.header;
+    b.charge = sim_.battery(i);
+    b.capacity = b.design_capacity = sim_.batteryOf(i).capacity();
+    b.percentage = b.capacity > 0 ? b.charge / b.capacity : NAN;
+    b.voltage = b.current = b.temperature = NAN;
+    b.power_supply_status = sensor_msgs::BatteryState::POWER_SUPPLY_STATUS_UNKNOWN;
+    b.power_supply_health = (s.battery_empty ? sensor_msgs::BatteryState::POWER_SUPPLY_HEALTH_DEAD
+                                             : sensor_msgs::BatteryState::POWER_SUPPLY_HEALTH_GOOD);
+    b.power_supply_technology = sensor_msgs::BatteryState::POWER_SUPPLY_TECHNOLOGY_UNKNOWN;
+    b.present = true;
+    b.location = io_[i].name;
     io_[i].battery.publish(b);
 
     dhrta_msgs::VehicleStatus st;

@@ -15,7 +15,7 @@ from dhrta_msgs.srv import PlanPath, PlanPathRequest, SimFailVehicle, SimGetWorl
 from geometry_msgs.msg import Pose, PoseStamped
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
-from std_msgs.msg import Float64
+from sensor_msgs.msg import BatteryState
 
 WAIT = 60.0  # wall-clock bound on each wait (a hang fails; no timing is asserted)
 
@@ -59,7 +59,7 @@ class TwoVehicles(unittest.TestCase):
         cls.odom1 = Latest("/auv1/pose_gt", Odometry)
         cls.odom2 = Latest("/auv2/pose_gt", Odometry)
         cls.status2 = Latest("/auv2/status", VehicleStatus)
-        cls.battery1 = Latest("/auv1/battery", Float64)
+        cls.battery1 = Latest("/auv1/battery", BatteryState)
         cls.clock = Latest("/clock", Clock)
         for s in ("/plan_path", "/sim/fail_vehicle", "/sim/get_world_state"):
             rospy.wait_for_service(s, timeout=WAIT)
@@ -95,8 +95,11 @@ class TwoVehicles(unittest.TestCase):
         self.assertEqual(start1.header.frame_id, "world")
         self.assertEqual(start1.child_frame_id, "auv1/base_link")
         self.assertAlmostEqual(start1.pose.pose.position.x, 0.0, places=6)
-        battery0 = self.battery1.wait().data
-        self.assertAlmostEqual(battery0, 1000.0)
+        b = self.battery1.wait()
+        battery0 = b.charge
+        self.assertAlmostEqual(battery0, 1000.0, delta=1e-3)
+        self.assertAlmostEqual(b.capacity, 1000.0, delta=1e-3)
+        self.assertAlmostEqual(b.percentage, 1.0, delta=1e-6)
         t0 = self.clock.wait().clock.to_sec()
 
         plan = rospy.ServiceProxy("/plan_path", PlanPath)(PlanPathRequest(
@@ -122,7 +125,7 @@ class TwoVehicles(unittest.TestCase):
         self.assertLessEqual(dist, 1.5 + 1e-6, "auv1 ended %.2f m from the path's end" % dist)
         self.assertGreater(result.distance_travelled, 0.95 * plan.length - 3.0)
         # energy: 0.1 per metre travelled
-        self.assertAlmostEqual(self.battery1.msg.data, battery0 - 0.1 * result.distance_travelled, delta=0.05)
+        self.assertAlmostEqual(self.battery1.msg.charge, battery0 - 0.1 * result.distance_travelled, delta=0.05)
         # sim time advanced at least the travel time
         self.assertGreaterEqual(self.clock.msg.clock.to_sec() - t0, result.duration)
 

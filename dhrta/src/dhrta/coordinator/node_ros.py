@@ -198,6 +198,8 @@ class MissionCoordinatorNode:
         if previous is not None and not previous.get("finished"):
             resume = resume_state(self.mission, previous)
         self.tracker = tr = MissionTracker(self.mission, lambda: rospy.get_time() * sf, _emit, status_path)
+        from dhrta.coordinator.status_ros import StatusPublisher
+        self.status_publisher = StatusPublisher(tr)   # /mission_status (latched) and /diagnostics
         tr.timing["planner"] = self.cfg.planner or self.mission.planning.planner
         tr.timing["planner_timeout_s"] = self.cfg.timeout or self.mission.planning.timeout
         self.subscribe()
@@ -1087,7 +1089,21 @@ class MissionCoordinatorNode:
                 th.join()
 
 
+def launcher_pid() -> Optional[int]:
+    """The pid of the ``roslaunch`` that started this node, or None (started by
+    rostest, rosrun or anything else)."""
+    ppid = os.getppid()
+    try:
+        with open("/proc/%d/cmdline" % ppid, "rb") as f:
+            argv = f.read().split(b"\0")
+    except OSError:
+        return None
+    return ppid if any(os.path.basename(a) == b"roslaunch" for a in argv[:2]) else None
+
+
 def main(argv=None) -> None:
+    import signal
+
     import rospy
     rospy.init_node("mission_coordinator")
     try:
@@ -1106,6 +1122,13 @@ def main(argv=None) -> None:
     node = MissionCoordinatorNode(cfg, mission, domain)
     code = node.run()
     if cfg.exit_when_done:
+        pid = launcher_pid()
+        if pid is not None:
+            # end the whole launch as Ctrl-C would (quietly), rather than die as its
+            # required node; roslaunch then stops this node too
+            _emit("[mission] mission over: stopping the launch")
+            os.kill(pid, signal.SIGINT)
+            rospy.spin()
         rospy.signal_shutdown("mission done")
         sys.exit(code)
     rospy.spin()

@@ -127,6 +127,8 @@ class MissionTracker:
         # feedback that arrived before its dispatch (two topics, two callbacks):
         # (robot, plan_id, action_id) -> [(status, info, time)], replayed on the dispatch
         self._early: Dict[Tuple[str, int, int], List[Tuple[int, str, float]]] = {}
+        #: called (under the lock) after every change: goals, plans, dispatches, feedback
+        self.on_change: Optional[Callable[[], None]] = None
         self._persist()
 
     # -- time ------------------------------------------------------------------
@@ -141,6 +143,7 @@ class MissionTracker:
             self.t0 = self.clock()
             self.emit("[mission] %s: execution started, %d goals, %d robots"
                       % (self.mission.name, len(self.goals), len(self.robots)))
+            self._changed()
 
     # -- counts ----------------------------------------------------------------
     def count(self, status: str) -> int:
@@ -190,6 +193,7 @@ class MissionTracker:
             r.plan_status = "planned" if ok else "failed"
             r.plan_message = message
             r.planning_time = planning_time
+            self._changed()
             if not ok:
                 self.emit("[mission] %s robot %s: planning failed: %s" % (_fmt_time(self.now()), robot, message))
                 for g in self.open_goals(robot):
@@ -211,6 +215,7 @@ class MissionTracker:
                 action_id, plan_id, name, [v for _, v in params], dispatch_time, duration, params=dict(params))
             for status, info, t in self._early.pop((robot, plan_id, action_id), []):
                 self._feedback(robot, action_id, plan_id, status, info, t)
+            self._changed()
 
     def on_feedback(self, robot: str, action_id: int, plan_id: int, status: int, info: str = "") -> None:
         with self.lock:
@@ -218,6 +223,7 @@ class MissionTracker:
                 self._early.setdefault((robot, plan_id, action_id), []).append((status, info, self.now()))
                 return
             self._feedback(robot, action_id, plan_id, status, info, self.now())
+            self._changed()
 
     def _feedback(self, robot: str, action_id: int, plan_id: int, status: int, info: str, t: float) -> None:
         a = self.robots[robot].actions[(plan_id, action_id)]
@@ -378,6 +384,7 @@ class MissionTracker:
             self.emit("[mission] %s mission %s: %s%s"
                       % (_fmt_time(self.finished_at), self.mission.name, self._tally(),
                          "  COMPLETE" if self.count(ACHIEVED_S) == len(self.goals) else "  INCOMPLETE"))
+            self._changed()
 
     def confirm_with_world(self, world: Mapping[str, object]) -> List[str]:
         """Check every goal against the simulator's world state (``imaged``,
@@ -453,6 +460,11 @@ class MissionTracker:
     def _persist(self) -> None:
         if self.status_path:
             atomic_write_json(self.status_path, self.status_data())
+        self._changed()
+
+    def _changed(self) -> None:
+        if self.on_change is not None:
+            self.on_change()
 
     def report_data(self) -> dict:
         """Everything :func:`dhrta.coordinator.report.write_report` needs (plain JSON types)."""
