@@ -83,3 +83,7 @@ def test_a_mission_from_the_install_space(install_space, tmp_path):
     assert report["complete"] is True
     assert report["mission_file"] == os.path.join(install_space, "share", "dhrta_pddl", "missions", "small.yaml")
     assert len(report["goals"]) == 8 and all(g["status"] == "achieved" for g in report["goals"].values())
+    # the launch ended quietly: the coordinator stopped it, it did not die as a required node
+    with open(str(tmp_path / "run" / "launch.log")) as f:
+        log = f.read()
+    assert "mission over: stopping the launch" in log and "REQUIRED process" not in log
