@@ -25,6 +25,7 @@
   <depend>nav_msgs</depend>
   <depend>visualization_msgs</depend>
   <depend>rosgraph_msgs</depend>
+  <depend>sensor_msgs</depend>
   <depend>yaml-cpp</depend>
   <!-- header only (line-aware YAML field reader) -->
   <depend>dhrta_yaml</depend>

@@ -243,6 +243,8 @@ class MissionCoordinatorNode:
         self.services: List[Any] = []
 
     def run(self) -> int:
+        from dhrta.coordinator.status_ros import StatusPublisher
+        self.status_publisher = StatusPublisher(self.core.tracker)   # /mission_status (latched) and /diagnostics
         self.subscribe()
         self.advertise()
         return self.core.run()
@@ -286,7 +288,21 @@ class MissionCoordinatorNode:
         self.services.append(rospy.Service("~inject_failure", InjectFailure, handle))
 
 
+def launcher_pid() -> Optional[int]:
+    """The pid of the ``roslaunch`` that started this node, or None (started by
+    rostest, rosrun or anything else)."""
+    ppid = os.getppid()
+    try:
+        with open("/proc/%d/cmdline" % ppid, "rb") as f:
+            argv = f.read().split(b"\0")
+    except OSError:
+        return None
+    return ppid if any(os.path.basename(a) == b"roslaunch" for a in argv[:2]) else None
+
+
 def main(argv=None) -> None:
+    import signal
+
     rospy.init_node("mission_coordinator")
     try:
         cfg = CoordinatorConfig.from_params(lambda n, d: rospy.get_param("~" + n, d))
@@ -304,6 +320,13 @@ def main(argv=None) -> None:
                 % (mission.name, len(mission.vehicles), len(mission.goals), len(mission.waypoints), cfg.mission))
     code = node.run()
     if cfg.exit_when_done:
+        pid = launcher_pid()
+        if pid is not None:
+            # end the whole launch as Ctrl-C would (quietly), rather than die as its
+            # required node; roslaunch then stops this node too
+            emit_stdout("[mission] mission over: stopping the launch")
+            os.kill(pid, signal.SIGINT)
+            rospy.spin()
         rospy.signal_shutdown("mission done")
         sys.exit(code)
     rospy.spin()
