@@ -4,7 +4,7 @@
      Parameters are private to each node, so they resolve inside the group; every
      AUV writes its files to $(arg data_dir)/$(arg auv)/. Started once per AUV by
      fleet_launcher (mission.launch); run it by hand with
-       roslaunch launch/auv.launch auv:=auv1 mission:=FILE
+       roslaunch dhrta_bringup auv.launch auv:=auv1 mission:=FILE
      Across machines: machine:=NAME machine_address:=HOST env_loader:=SCRIPT declares
      a <machine> and runs the nodes there; machine:="" (default) runs them locally. -->
 <launch>

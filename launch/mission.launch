@@ -1,5 +1,5 @@
 <!-- A whole multi-AUV mission (issue 5):
-       roslaunch launch/mission.launch mission:=pddl/missions/small.yaml
+       roslaunch dhrta_bringup mission.launch mission:=$(rospack find dhrta_pddl)/missions/small.yaml
      auv_sim (the world, /clock), navigation (/navigation/plan_path,
      /navigation/distance_matrix), the DHRTA allocation services
      (/dhrta/robots_distribution, /dhrta/goal_allocation), one auv.launch per AUV
