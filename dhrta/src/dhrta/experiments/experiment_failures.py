@@ -66,6 +66,7 @@ import yaml
 
 from dhrta.util.fsutil import atomic_write
 from dhrta.util import paths
+from dhrta.util.cli import add_version
 
 MODES = ("decentralised", "centralised")
 
@@ -425,6 +426,7 @@ def build_parser() -> argparse.ArgumentParser:
         "DIR/missions/, DIR/runs.json, DIR/results.csv, DIR/figure7.png and prints a one-line JSON summary last. "
         "The defaults (12 sets of 10-21 goals, 1 run per set and mode = 24 missions, speed factor 1000, "
         "2 jobs) finish within 10 minutes on a 2-core machine; the paper did 150 runs."))
+    add_version(p)
     p.add_argument("--out", required=True, help="output directory")
     p.add_argument("--sets", type=int, default=12, help="goal sets (default 12, as the paper)")
     p.add_argument("--runs", type=int, default=1, help="runs per set and mode (default 1; the paper: 150 in all)")

@@ -51,6 +51,7 @@ from dhrta.util.paths import package_parent
 from dhrta.planning.plan import PlanParseError, parse_plan, plan_makespan
 from dhrta.planning.process import run_child, tail
 from dhrta.planning.validate import validate_plan
+from dhrta.util.cli import add_version
 
 MODES = ("dhrta", "centralised")
 _PROBLEM = re.compile(r"^p(\d+)\.pddl$")
@@ -290,6 +291,7 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool,
     stdout = stdout or sys.stdout
     stderr = stderr or sys.stderr
     ap = argparse.ArgumentParser(prog="plan_bench", description=__doc__.split("\n\n")[0])
+    add_version(ap)
     ap.add_argument("dir", help="suite directory: domain.pddl, pNN.pddl, pNN_waypoints.csv")
     ap.add_argument("--planner", default="portfolio", help="planner name or template, same for both modes")
     ap.add_argument("--timeout", type=float, default=60.0, help="planner budget in seconds (default 60)")

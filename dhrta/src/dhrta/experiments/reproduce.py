@@ -49,6 +49,7 @@ from typing import Callable, Dict, List, Optional, Sequence
 from dhrta.util.fsutil import atomic_write
 from dhrta.experiments.plan_bench import _default_validator, evaluate_run, find_problems, run_plan_tool
 from dhrta.planning.plan import PlanParseError, parse_plan
+from dhrta.util.cli import add_version
 
 DHRTA_LABEL = "DHRTA+TP"
 DEFAULT_PLANNERS = "kairos,kairos-fast,lpg"
@@ -894,6 +895,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Regenerate Experiments 1 and 2 of Carreno et al. (ICAPS 2020): centralised temporal "
                     "planners against DHRTA+TP; PNGs (Figures 5, 6), CSVs and DIR/report.md.",
         epilog=EPILOG)
+    add_version(ap)
     ap.add_argument("--out", required=True, help="output directory (created)")
     ap.add_argument("--quick", action="store_true", help=QUICK_TEXT)
     ap.add_argument("--timeout", type=float, default=None,

@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 
 from dhrta.util.paths import domain_file
 from dhrta.util.fsutil import atomic_write
+from dhrta.util.cli import add_version
 
 # ---------------------------------------------------------------------------
 # Table 1 of the paper: task types, durations, robot capability sets.
@@ -544,6 +545,7 @@ def main(argv=None):
         prog="make_problems",
         description="Write a seeded suite of 12 dhrta_auv problems (Experiment 2 style): "
                     "DIR/domain.pddl, DIR/pNN.pddl, DIR/pNN_waypoints.csv, DIR/suite.json.")
+    add_version(ap)
     ap.add_argument("--out", required=True, help="output directory")
     ap.add_argument("--seed", type=int, default=1, help="suite seed (default 1)")
     ap.add_argument("--examples", action="store_true",

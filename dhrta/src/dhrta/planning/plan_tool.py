@@ -50,6 +50,7 @@ from dhrta.pddl.writer import atomic_write
 from dhrta.alloc.positions import (PositionError, distance_function, distance_matrix,
                         positions_from_distances, read_waypoints_csv)
 from dhrta.planning.split import location_pruning, prune_locations, robot_problem
+from dhrta.util.cli import add_version
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT, EXIT_PARTIAL = 0, 1, 2, 3
 
@@ -92,6 +93,7 @@ def build_parser() -> argparse.ArgumentParser:
                     "problems planned in parallel, merged and validated plan "
                     "(Carreno et al., ICAPS 2020, DHRTA+TP); or the centralised baseline.",
         epilog=EPILOG)
+    add_version(p)
     p.add_argument("--domain", required=True, help="PDDL domain file")
     p.add_argument("--problem", required=True, help="PDDL problem file (all robots, all goals)")
     p.add_argument("--out", required=True, help="output directory (created)")

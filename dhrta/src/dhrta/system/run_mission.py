@@ -33,6 +33,7 @@ import xmlrpc.client
 from typing import List, Optional, Sequence, TextIO
 
 from dhrta.util import paths
+from dhrta.util.cli import add_version
 
 EXIT_OK, EXIT_INCOMPLETE, EXIT_BAD_INPUT, EXIT_TIMEOUT = 0, 1, 2, 124
 
@@ -129,6 +130,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="run_mission", description=(
         "Run a mission headless (own roscore on a free loopback port, dhrta_bringup mission.launch), "
         "print the summary and the report's path; exit 0 only when every goal was achieved."))
+    add_version(p)
     p.add_argument("--mission", required=True, help="mission YAML file")
     p.add_argument("--speed-factor", type=float, default=400.0,
                    help="simulated seconds per wall second (default 400: the default mission, "
