@@ -108,7 +108,7 @@ def test_robot_type_override_and_yaml_overrides():
 
 
 def test_battery_and_data_models_read_from_our_domain():
-    from dhrta.alloc.capabilities import infer_data, infer_energy
+    from dhrta.alloc.resources import infer_data, infer_energy
     d, p = _ours()
     caps = infer_capabilities(d, p)
     dists = {(k[1], k[2]): v for k, v in p.fluents().items() if k[0] == "distance"}
@@ -126,7 +126,7 @@ def test_battery_and_data_models_read_from_our_domain():
 
 
 def test_no_battery_or_data_model_in_other_styles():
-    from dhrta.alloc.capabilities import infer_data, infer_energy
+    from dhrta.alloc.resources import infer_data, infer_energy
     d, p = _load(os.path.join(DATA, "survey_domain.pddl"), os.path.join(DATA, "survey_problem.pddl"))
     caps = infer_capabilities(d, p)
     dists = {(k[1], k[2]): v for k, v in p.fluents().items() if k[0] == "dist"}

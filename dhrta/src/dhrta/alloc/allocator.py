@@ -68,18 +68,20 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
                   starts: Mapping[str, Optional[str]], speeds: Mapping[str, float],
                   travel_names: Optional[Sequence[str]] = None,
                   travel_distance: Optional[Sequence[Sequence[Optional[float]]]] = None,
-                  gamma: float = 0.45, improve: bool = True, energy=None, data=None,
+                  gamma: Optional[float] = None, improve: bool = True, energy=None, data=None,
                   improve_budget_s: Optional[float] = None, data_model: bool = True,
-                  data_initial: Optional[Mapping[str, float]] = None):
+                  data_initial: Optional[Mapping[str, float]] = None,
+                  travel_durations: Optional[Mapping[str, Sequence[Sequence[Optional[float]]]]] = None,
+                  seed: Optional[int] = None):
     """The dhrta_allocate input for the goals of ``caps`` (dependent goals grouped
     into one allocation goal, named after its last member).
 
     Returns ``(mission, groups, skipped)``: ``groups`` maps each allocation goal
     name to its member goal names (dependency order); ``skipped`` lists
     ``{"goal", "reason"}`` for goals that cannot be sent (no capable robot, no position).
-    ``energy`` (a :class:`dhrta.alloc.capabilities.EnergyInfo`) adds the robots' battery
+    ``energy`` (a :class:`dhrta.alloc.resources.EnergyInfo`) adds the robots' battery
     model and the recharge points, which the core's makespan estimate counts.
-    ``data`` (a :class:`dhrta.alloc.capabilities.DataInfo`) with ``data_model`` (the
+    ``data`` (a :class:`dhrta.alloc.resources.DataInfo`) with ``data_model`` (the
     default) gives the core the robots' buffers (capacity, ``data_initial``
     units at the start), each goal's data units and the surface points (with
     the emptying action's duration), so its estimate counts a broadcast detour
@@ -98,6 +100,11 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
             v = travel_distance[idx[a]][idx[b]]
             if v is not None:
                 return float(v)
+        if travel_durations:  # seconds: the slowest robot's view, as a distance at speed 1
+            vals = [m[idx[a]][idx[b]] for m in travel_durations.values()
+                    if a in idx and b in idx and m[idx[a]][idx[b]] is not None]
+            if vals:
+                return float(max(vals))
         return math.dist(positions[a], positions[b])
 
     # expected offloads per robot: a robot's share of the data, U/n, over its
@@ -178,7 +185,11 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
                                  "initial": float(max(0.0, (data_initial or {}).get(r["name"], 0.0) or 0.0))}
     mission = {"robots": robots, "goals": goals,
                "waypoints": {n: [float(v) for v in p] for n, p in positions.items()},
-               "settings": {"gamma": float(gamma), "improve": bool(improve)}}
+               "settings": {"improve": bool(improve)}}
+    if gamma is not None:
+        mission["settings"]["gamma"] = float(gamma)
+    if seed is not None:
+        mission["settings"]["seed"] = int(seed)
     if surf_points:
         mission["surface_points"] = surf_points
     if improve_budget_s is not None:
@@ -190,17 +201,22 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
         else:
             for r in robots:
                 r.pop("energy", None)
-    if travel_names is not None and travel_distance is not None:
-        mission["travel"] = {"waypoints": list(travel_names),
-                             "distance": [[-1.0 if v is None else float(v) for v in row]
-                                          for row in travel_distance]}
+    def rows(m):
+        return [[-1.0 if v is None else float(v) for v in row] for row in m]
+
+    if travel_names is not None and (travel_distance is not None or travel_durations):
+        mission["travel"] = {"waypoints": list(travel_names)}
+        if travel_distance is not None:
+            mission["travel"]["distance"] = rows(travel_distance)
+        if travel_durations:
+            mission["travel"]["durations"] = {r: rows(m) for r, m in travel_durations.items()}
     return mission, groups, skipped
 
 
 def run_allocator(mission: dict, binary: Optional[str] = None, timeout_s: float = 60.0,
-                  gamma: Optional[float] = None, seed: Optional[int] = None,
-                  improve: bool = True, workdir: Optional[str] = None) -> Allocation:
-    """Run dhrta_allocate on ``mission``; AllocationError on any failure."""
+                  workdir: Optional[str] = None) -> Allocation:
+    """Run dhrta_allocate on ``mission`` (its settings travel inside it, once);
+    AllocationError on any failure."""
     binary = binary or find_allocator()
     if binary is None:
         raise AllocationError("dhrta_allocate is not built: run `make build` (or set "
@@ -213,12 +229,6 @@ def run_allocator(mission: dict, binary: Optional[str] = None, timeout_s: float 
         with open(inp, "w", encoding="utf-8") as fh:
             json.dump(mission, fh)
         argv = [binary, "--mission", inp, "--json", "--out", out]
-        if gamma is not None:
-            argv += ["--gamma", repr(float(gamma))]
-        if seed is not None:
-            argv += ["--seed", str(int(seed))]
-        if not improve:
-            argv.append("--no-improve")
         try:
             proc = subprocess.run(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                   timeout=timeout_s, text=True)

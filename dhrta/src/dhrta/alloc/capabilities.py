@@ -261,9 +261,11 @@ class Analyzer:
                 yield a, b
 
     # -- binding search over static atoms -------------------------------------
-    def solutions(self, a: Action, binding: Dict[str, str]) -> Iterable[Dict[str, str]]:
+    def solutions(self, a: Action, binding: Dict[str, str],
+                  limit: int = MAX_SOLUTIONS) -> Iterable[Dict[str, str]]:
         """Bindings extending ``binding`` that satisfy the action's positive static
-        precondition atoms (top-level conjuncts), with parameter types checked."""
+        precondition atoms (top-level conjuncts), with parameter types checked
+        (at most ``limit`` of them)."""
         w = self.world
         for v, o in binding.items():
             t = a.param_type(v)
@@ -283,7 +285,7 @@ class Analyzer:
         count = [0]
 
         def rec(b, remaining):
-            if count[0] >= MAX_SOLUTIONS:
+            if count[0] >= limit:
                 return
             if not remaining:
                 count[0] += 1
@@ -662,169 +664,3 @@ def robot_speeds(domain: Domain, problem: Problem, caps: Capabilities,
         if d and d > 0:
             out[r] = dist / d
     return out
-
-
-@dataclass
-class EnergyInfo:
-    """A robot resource the mover consumes and some action refills (a battery)."""
-    function: str                       # e.g. energy
-    refill_action: str                  # e.g. refuel
-    robots: Dict[str, Dict[str, float]]  # per robot: capacity, initial, per_metre, per_action_second
-    recharge_points: List[Dict]          # {name, waypoint, rate}
-
-
-def infer_energy(domain: Domain, problem: Problem, caps: Capabilities,
-                 distances: Dict[Tuple[str, str], float]) -> Optional[EnergyInfo]:
-    """Read a battery model off the domain, when there is one: a function ``F(?robot)``
-    that the mover decreases by an amount proportional to the distance (its
-    ``per_metre`` is that amount over the distance of a known pair), and that
-    another action sets back with ``(assign (F ?robot) CAPACITY)``; that action's
-    possible locations are the recharge points, its rate capacity / duration.
-    None when the domain has no such function."""
-    if not caps.mover_action or not distances or not caps.at_predicate:
-        return None
-    from dhrta.pddl.model import numeric_effects
-    mover = domain.action(caps.mover_action)
-    an = Analyzer(domain, problem, caps.robot_type)
-    rp = an.robot_param(mover)
-    add = next((l for p, l in effect_literals(mover.effect) if p and l[0] == caps.at_predicate), None)
-    dele = next((l for p, l in effect_literals(mover.effect) if not p and l[0] == caps.at_predicate), None)
-    if rp is None or add is None or dele is None:
-        return None
-    ri, li = caps.at_positions
-    to_v, from_v = add[1 + li], dele[1 + li]
-    (wa, wb), dist = max(distances.items(), key=lambda kv: kv[1])
-    if dist <= 0:
-        return None
-    for op, lhs, expr in numeric_effects(mover.effect):
-        if op != "decrease" or not isinstance(lhs, tuple) or lhs[1:] != (rp,):
-            continue
-        fname = lhs[0]
-        for a in domain.actions:
-            if a.name == mover.name:
-                continue
-            arp = an.robot_param(a)
-            refill = next((e for o, l, e in numeric_effects(a.effect)
-                           if o == "assign" and isinstance(l, tuple) and l == (fname, arp)), None)
-            if refill is None or arp is None:
-                continue
-            robots = {}
-            for r in caps.robots:
-                b = {rp: r, from_v: wa, to_v: wb}
-                used = an.number(expr, b)
-                cap = an.number(refill, {arp: r})
-                init = an.world.fluents.get((fname, r))
-                if used is None or cap is None or cap <= 0 or init is None:
-                    robots = {}
-                    break
-                robots[r] = {"capacity": cap, "initial": min(max(init, 0.0), cap),
-                             "per_metre": used / dist, "per_action_second": 0.0}
-            if not robots:
-                continue
-            # the refill action's locations: its (at ?robot ?wp) with the static atoms satisfied
-            loc_var = None
-            for at in atoms_in(a.condition):
-                if at[0] == caps.at_predicate and len(at) > max(ri, li) + 1 and at[1 + ri] == arp:
-                    loc_var = at[1 + li]
-            if loc_var is None:
-                continue
-            points = set()
-            for r in caps.robots[:1]:
-                for s in an.solutions(a, {arp: r}):
-                    if loc_var in s:
-                        points.add(s[loc_var])
-            if not points:
-                continue
-            dur = an.duration(a, {arp: caps.robots[0]}) or 60.0
-            rate = max(v["capacity"] for v in robots.values()) / max(dur, 1e-6)
-            return EnergyInfo(fname, a.name, robots,
-                              [{"name": p, "waypoint": p, "rate": rate} for p in sorted(points)])
-    return None
-
-
-@dataclass
-class DataInfo:
-    """A robot buffer the goal actions fill and some action empties (recorded data)."""
-    function: str
-    empty_action: str
-    capacity: Dict[str, float]     # per robot
-    usage: Dict[str, float]        # per goal name: units its achieving action adds
-    points: List[str]              # locations where the buffer can be emptied
-    empty_duration: float
-
-
-def infer_data(domain: Domain, problem: Problem, caps: Capabilities) -> Optional[DataInfo]:
-    """Read a data-buffer model off the domain, when there is one: a function
-    ``D(?robot)`` that goal-achieving actions increase, bounded by a precondition
-    ``(< (D ?robot) CAP)`` (or ``<=``), and that another action sets to 0 with
-    ``(assign (D ?robot) 0)`` at the locations its static preconditions allow.
-    None when the domain has no such function."""
-    from dhrta.pddl.model import COMPARATORS, numeric_effects
-    if not caps.at_predicate or not caps.goals:
-        return None
-    an = Analyzer(domain, problem, caps.robot_type)
-    ri, li = caps.at_positions
-    r0 = caps.robots[0]
-    # candidate functions: increased by an achieving action of some goal
-    usage_by_action: Dict[Tuple[str, str], float] = {}
-    bound: Dict[str, Tree] = {}
-    for g in caps.goals:
-        for a_name in g.actions:
-            a = domain.action(a_name)
-            rp = an.robot_param(a)
-            if rp is None:
-                continue
-            for op, lhs, expr in numeric_effects(a.effect):
-                if op == "increase" and isinstance(lhs, tuple) and lhs[1:] == (rp,):
-                    v = an.number(expr, {rp: r0})
-                    if v is not None and v > 0:
-                        usage_by_action[(a_name, lhs[0])] = v
-            for c in atoms_in_comparisons(a.condition):
-                if c[0] in ("<", "<=") and isinstance(c[1], tuple) and c[1][1:] == (rp,):
-                    bound[c[1][0]] = (c[0], c[2], rp)
-    for fname in sorted({f for _, f in usage_by_action}):
-        if fname not in bound:
-            continue
-        op, cap_expr, rp = bound[fname]
-        capacity = {}
-        for r in caps.robots:
-            v = an.number(cap_expr, {rp: r})
-            if v is None or v <= 0:
-                break
-            capacity[r] = v
-        if len(capacity) != len(caps.robots):
-            continue
-        for a in domain.actions:
-            arp = an.robot_param(a)
-            if arp is None or not any(o == "assign" and isinstance(l, tuple) and l == (fname, arp)
-                                      and an.number(e, {}) == 0 for o, l, e in numeric_effects(a.effect)):
-                continue
-            loc_var = next((at[1 + li] for at in atoms_in(a.condition)
-                            if at[0] == caps.at_predicate and len(at) > max(ri, li) + 1
-                            and at[1 + ri] == arp), None)
-            if loc_var is None:
-                continue
-            points = sorted({s[loc_var] for s in an.solutions(a, {arp: r0}) if loc_var in s})
-            if not points:
-                continue
-            usage = {}
-            for g in caps.goals:
-                usage[g.name] = max([usage_by_action.get((n, fname), 0.0) for n in g.actions] or [0.0])
-            return DataInfo(fname, a.name, capacity, usage, points,
-                            an.duration(a, {arp: r0}) or 0.0)
-    return None
-
-
-def atoms_in_comparisons(f):
-    """Every numeric comparison in a condition."""
-    from dhrta.pddl.model import COMPARATORS
-    if not isinstance(f, tuple) or not f:
-        return
-    h = f[0]
-    if h in ("and", "or"):
-        for x in f[1:]:
-            yield from atoms_in_comparisons(x)
-    elif h in ("at", "over") and len(f) == 3 and f[1] in TIME_SPECS:
-        yield from atoms_in_comparisons(f[2])
-    elif h in COMPARATORS and len(f) == 3:
-        yield f

@@ -42,8 +42,8 @@ import time
 from typing import Dict, List, Optional, Sequence, TextIO, Tuple
 
 from dhrta.alloc.allocator import AllocationError, build_mission, find_allocator, run_allocator
-from dhrta.alloc.capabilities import (CapabilityError, infer_capabilities, infer_data, infer_energy,
-                           robot_speeds)
+from dhrta.alloc.capabilities import CapabilityError, infer_capabilities, robot_speeds
+from dhrta.alloc.model import infer_model
 from dhrta.pddl import PddlError, read_domain, read_problem, write_problem
 from dhrta.pddl.model import Domain, Problem, check_name, is_valid_name
 from dhrta.pddl.writer import atomic_write
@@ -103,8 +103,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "or a command template with {domain} {problem} [{plan}]")
     p.add_argument("--timeout", type=float, default=60.0,
                    help="planning budget in seconds, per robot (dhrta) or for the whole problem")
-    p.add_argument("--gamma", type=float, default=0.45, help="DHRTA weight of makespan vs distance")
-    p.add_argument("--seed", type=int, default=1, help="allocation (k-means) seed")
+    p.add_argument("--gamma", type=float, default=None,
+                   help="DHRTA weight of makespan vs distance (default: the allocation core's)")
+    p.add_argument("--seed", type=int, default=None, help="allocation (k-means) seed (default: the core's)")
     p.add_argument("--no-improve", action="store_true", help="skip the allocation improvement phase")
     p.add_argument("--improve-budget", type=float, default=1.0,
                    help="wall-clock safety net of the allocation improvement, s (default 1; the "
@@ -199,7 +200,7 @@ class Run:
                              "identifiers (a letter, then letters, digits, '-' or '_')")
         if a.timeout <= 0:
             raise InputError("--timeout must be > 0")
-        if not 0.0 <= a.gamma <= 1.0:
+        if a.gamma is not None and not 0.0 <= a.gamma <= 1.0:
             raise InputError("--gamma must be in [0, 1]")
         from dhrta.planning import make_planner
         try:
@@ -280,6 +281,10 @@ class Run:
             except PositionError as exc:
                 raise InputError(str(exc)) from exc
             source = "mds"
+        elif self.model.travel is not None:
+            # travel read off the movement actions: points for Robot Distribution only
+            pos = self.model.travel.embedding()
+            names, matrix, source = list(self.model.travel.locations), None, "domain"
         else:
             raise InputError("no waypoint positions: give --waypoints W.csv (the problem has no "
                              "distance function to recover them from)")
@@ -289,30 +294,43 @@ class Run:
         from dhrta.planning import PlanJob, format_plan, merge_plans, plan_makespan, plan_many, validate_plan
         caps, prob, dom, args = self.caps, self.problem, self.domain, self.args
         t_alloc = time.monotonic()
-        pos, names, matrix, pos_source, dfun = self.positions()
+        dfun = distance_function(dom, caps.location_type)
         dists = {}
         if dfun:
             dists = {(k[1], k[2]): v for k, v in prob.fluents().items()
                      if k[0] == dfun and len(k) == 3}
-        speeds = robot_speeds(dom, prob, caps, dists)
+        self.model = model = infer_model(dom, prob, caps, dists or None, energy=not args.no_energy,
+                                         data=not args.no_data)
+        pos, names, matrix, pos_source, dfun = self.positions()
+        domain_travel = pos_source == "domain"
+        speeds = ({r: 1.0 for r in caps.robots} if domain_travel
+                  else robot_speeds(dom, prob, caps, dists))
         starts = caps.robot_start(prob)
-        energy = None if args.no_energy else infer_energy(dom, prob, caps, dists)
-        data = None if args.no_data else infer_data(dom, prob, caps)
+        energy, data = model.energy, model.data
+        if model.unmodelled:
+            self.log("warning: resource(s) %s limit the robots but are not modelled by the "
+                     "allocation" % ", ".join(model.unmodelled))
+        if model.cooperation:
+            self.log("not decomposable: %d goals (%s)" % (
+                len(model.cooperation), "; ".join(c.to_dict()["literal"] + " " + c.reason
+                                                  for c in model.cooperation[:5])))
         fl = prob.fluents() if data is not None else {}
         data_initial = {r: fl.get((data.function, r), 0.0) for r in caps.robots} if data is not None else None
         mission, groups, skipped = build_mission(caps, pos, starts, speeds,
-                                                 names if matrix is not None else None, matrix,
+                                                 names if (matrix is not None or domain_travel) else None,
+                                                 matrix,
                                                  gamma=args.gamma, improve=not args.no_improve,
                                                  energy=energy, data=data,
                                                  improve_budget_s=args.improve_budget,
-                                                 data_initial=data_initial)
+                                                 data_initial=data_initial, seed=args.seed,
+                                                 travel_durations=(model.travel.time if domain_travel
+                                                                   else None))
         binary = find_allocator(self.env)
         if binary is None:
             raise ToolError("dhrta_allocate is not built: run `make build` (or set DHRTA_ALLOCATE, "
                             "or source a devel space)")
         try:
-            alloc = run_allocator(mission, binary, gamma=args.gamma, seed=args.seed,
-                                  improve=not args.no_improve, workdir=self.out)
+            alloc = run_allocator(mission, binary, workdir=self.out)
         except AllocationError as exc:
             raise ToolError(str(exc)) from exc
         allocation_s = time.monotonic() - t_alloc
@@ -341,7 +359,8 @@ class Run:
             robot_goals[r] = lst
         alloc_yaml = {
             "mode": "dhrta", "domain": self.domain_path, "problem": self.problem_path,
-            "robot_type": caps.robot_type, "positions": pos_source, "gamma": args.gamma,
+            "robot_type": caps.robot_type, "positions": pos_source,
+            "gamma": (alloc.raw.get("settings") or {}).get("gamma", args.gamma),
             "energy_model": (None if energy is None else
                              {"function": energy.function, "refill_action": energy.refill_action,
                               "recharge_points": [p["waypoint"] for p in energy.recharge_points]}),
@@ -433,6 +452,9 @@ class Run:
             "robots": robots, "validation": v.message,
             "estimated_makespan": round(alloc.estimated_makespan, 6),
             "positions": pos_source,
+            "unmodelled_resources": list(model.unmodelled),
+            "not_decomposable": [c.to_dict() for c in model.cooperation],
+            "allocation_model": model.summary(),
             "time_s": {"allocation": round(allocation_s, 6), "planning": round(planning, 6),
                        "validation": round(validation, 6),
                        "total": round(time.monotonic() - self.t0, 6)},
