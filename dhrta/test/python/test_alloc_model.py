@@ -1,0 +1,133 @@
+"""The allocation model read off foreign domains (IPC 2002 fixtures in data/ipc2002):
+travel from the movers, achievement chains, resources, goals that are not decomposable."""
+import os
+
+import pytest
+
+from dhrta.alloc.capabilities import infer_capabilities
+from dhrta.alloc.model import infer_model
+from dhrta.alloc.resources import unmodelled_resources
+from dhrta.pddl import read_domain, read_problem
+from dhrta.pddl.parser import parse_domain, parse_problem
+
+DATA = os.path.join(os.path.dirname(__file__), "data", "ipc2002")
+
+
+def load(name, instance):
+    d = read_domain(os.path.join(DATA, name, "domain.pddl"))
+    p = read_problem(os.path.join(DATA, name, instance), d)
+    caps = infer_capabilities(d, p)
+    return d, p, caps
+
+
+def test_rovers_graph_travel_per_rover_and_unreachable_waypoints():
+    d, p, caps = load("rovers", "instance-3.pddl")
+    m = infer_model(d, p, caps)
+    t = m.travel
+    assert t.movers == ["navigate"]
+    # rover0 may only traverse 1<->0 and 1<->3 (and needs visibility): waypoint2 is out of reach
+    assert t.cost("rover0", "waypoint1", "waypoint0") == 5.0
+    assert t.cost("rover0", "waypoint0", "waypoint3") == 10.0   # two legs of 5 s
+    assert t.cost("rover0", "waypoint1", "waypoint2") is None
+    assert t.cost("rover1", "waypoint1", "waypoint2") == 15.0   # 1-0-3-2
+    soil = caps.goal("g00_communicated_soil_data_waypoint2")
+    assert soil.robots == ["rover1"]  # reachability is a capability constraint
+
+
+def test_rovers_chain_sample_then_communicate_with_store_and_energy():
+    d, p, caps = load("rovers", "instance-3.pddl")
+    m = infer_model(d, p, caps)
+    rock = m.chains["g01_communicated_rock_data_waypoint0"]["rover0"]
+    assert [s.action for s in rock.steps] == ["sample_rock", "communicate_rock_data"]
+    assert rock.steps[0].place == "waypoint0"
+    # communicated from a point visible from the lander at waypoint0 (not waypoint0 itself)
+    assert rock.steps[1].place in ("waypoint1", "waypoint3")
+    assert rock.restores == ["drop"]            # the store is emptied again
+    assert rock.work == 8 + 10 + 1              # sample + communicate + drop
+    assert rock.travel == 5.0
+    assert caps.goal("g01_communicated_rock_data_waypoint0").durations["rover0"] == 24.0
+    image = m.chains["g02_communicated_image_data_objective0_colour"]
+    assert list(image) == ["rover1"]            # only camera1 supports colour
+    assert [s.action for s in image["rover1"].steps] == ["calibrate", "take_image", "communicate_image_data"]
+    e = m.energy
+    assert e.function == "energy" and e.refill_action == "recharge"
+    assert [pt["waypoint"] for pt in e.recharge_points] == ["waypoint0", "waypoint1"]  # in_sun
+    assert e.robots["rover0"]["capacity"] == 80.0
+    assert e.robots["rover0"]["per_metre"] == pytest.approx(8.0 / 5.0)  # per second of travel
+    assert e.recharge_points[0]["rate"] == pytest.approx(80.0 / (80.0 / 15.0))  # rover0's rate
+    assert m.stores == [{"restore_action": "drop", "goals": 3}]  # (goal, robot) pairs
+    assert m.unmodelled == [] and m.cooperation == []
+
+
+def test_satellite_final_pointing_goal_and_slew_travel():
+    d, p, caps = load("satellite", "instance-3.pddl")
+    m = infer_model(d, p, caps)
+    g = caps.goal("g00_pointing_satellite0_phenomenon5")
+    assert g.robots == ["satellite0"] and g.durations == {"satellite0": 0.0}
+    assert m.final_goals() == ["g00_pointing_satellite0_phenomenon5"]
+    fl = p.fluents()
+    assert m.travel.cost("satellite1", "star0", "star1") <= fl[("slew_time", "star1", "star0")]
+    img = m.chains["g01_have_image_star3_infrared0"]["satellite0"]
+    assert [s.action for s in img.steps] == ["switch_on", "calibrate", "take_image"]
+    assert img.steps[-1].place == "star3"
+
+
+def test_zenotravel_fuel_with_refuel_everywhere():
+    d, p, caps = load("zenotravel", "instance-2.pddl")
+    m = infer_model(d, p, None or caps)
+    e = m.energy
+    assert e.function == "fuel" and e.refill_action == "refuel"
+    assert sorted(pt["waypoint"] for pt in e.recharge_points) == ["city0", "city1", "city2"]
+    r = e.robots["plane1"]
+    assert r["capacity"] == 6830 and r["initial"] == 1773
+    # the fastest mover (zoom) sets the travel times; its fuel per second is fast-burn * fast-speed
+    assert sorted(m.travel.movers) == ["fly", "zoom"]
+    assert r["per_metre"] == pytest.approx(11 * 287)
+    person = m.chains["g01_at_person1_city1"]["plane1"]
+    assert [s.action for s in person.steps] == ["board", "debark"]
+    assert person.steps[-1].place == "city1"
+
+
+def test_driverlog_goals_needing_a_driver_are_not_decomposable():
+    d, p, caps = load("driverlog", "instance-1.pddl")
+    m = infer_model(d, p, caps)
+    coop = {c.goal: c for c in m.cooperation}
+    assert "g01_at_truck1_s1" in coop
+    assert coop["g01_at_truck1_s1"].agent_types == ["truck", "driver"]
+    assert caps.goal("g01_at_truck1_s1").robots == []
+    assert caps.goal("g01_at_truck1_s1").reason.startswith("not decomposable")
+
+
+UNMODELLED_DOMAIN = """
+(define (domain tank)
+ (:requirements :typing :durative-actions :fluents)
+ (:types robot place)
+ (:predicates (at ?r - robot ?p - place) (done ?p - place))
+ (:functions (oil ?r - robot))
+ (:durative-action go :parameters (?r - robot ?a - place ?b - place)
+  :duration (= ?duration 3)
+  :condition (at start (at ?r ?a))
+  :effect (and (at start (not (at ?r ?a))) (at end (at ?r ?b))))
+ (:durative-action work :parameters (?r - robot ?p - place)
+  :duration (= ?duration 4)
+  :condition (and (over all (at ?r ?p)) (at start (>= (oil ?r) 1)))
+  :effect (and (at end (done ?p)) (at end (decrease (oil ?r) 1)))))
+"""
+UNMODELLED_PROBLEM = """
+(define (problem t1) (:domain tank)
+ (:objects r1 - robot p1 p2 - place)
+ (:init (at r1 p1) (= (oil r1) 2))
+ (:goal (and (done p2))))
+"""
+
+
+def test_a_limiting_fluent_nothing_models_is_reported():
+    d = parse_domain(UNMODELLED_DOMAIN)
+    p = parse_problem(UNMODELLED_PROBLEM, d)
+    caps = infer_capabilities(d, p)
+    m = infer_model(d, p, caps)
+    assert m.energy is None
+    assert m.unmodelled == ["oil"]
+    assert m.summary()["unmodelled_resources"] == ["oil"]
+    assert unmodelled_resources(d, caps, ["oil"]) == []
+    assert m.travel.cost("r1", "p1", "p2") == 3.0
