@@ -9,6 +9,8 @@ add_library(dhrta_core
   src/core/improve.cpp
   src/core/random_mission.cpp
   src/core/energy.cpp
+  src/core/allocation_config.cpp
+  src/core/distance_matrix.cpp
 )
 target_include_directories(dhrta_core PUBLIC include)
 

@@ -2,11 +2,8 @@
 # goal_allocation services, their conversions, the rostest and a plain gtest.
 # Included by dhrta/CMakeLists.txt after allocation_core.cmake.
 
-# msg <-> core conversions, the distance-matrix travel time, config checks and
-# the server class (everything but main()).
+# msg <-> core conversions and the server class (everything but main()).
 add_library(dhrta_allocation_ros
-  src/nodes/allocation_config.cpp
-  src/nodes/distance_matrix.cpp
   src/nodes/conversions.cpp
   src/nodes/allocation_server.cpp
 )

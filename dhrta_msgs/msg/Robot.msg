@@ -10,3 +10,6 @@ float64 energy_capacity           # battery capacity (any unit, e.g. Wh), >= 0; 
 float64 energy_used               # already used at the start, in [0, energy_capacity]; 0 = full
 float64 energy_per_metre          # consumption per metre travelled, >= 0
 float64 energy_per_action_second  # consumption per second of goal execution, >= 0
+# Optional data-buffer model (ours): goals add Goal.data units, emptied at a surface point.
+float64 data_capacity             # buffer capacity, units, >= 0; 0 = no data limit
+float64 data_initial              # units in the buffer at the start, >= 0

@@ -9,3 +9,6 @@ float64 travel        # estimated travel time of this robot, s
 int32 recharges          # recharge detours in the estimate
 float64 recharge_time    # time spent recharging in the estimate, s
 bool energy_feasible     # false: some goal cannot be reached even after recharging
+# Data model only (robots with data_capacity > 0; whole-DHRTA requests):
+int32 broadcasts         # buffer-emptying detours in the estimate
+float64 broadcast_time   # time spent broadcasting in the estimate, s

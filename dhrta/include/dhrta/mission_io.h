@@ -17,7 +17,7 @@
 ///   waypoints: [dock, poi1]
 ///   distance: [[0, 12.5], [12.5, 0]]   # negative or null = unreachable
 ///   durations: {auv1: [[0, 9], [9, 0]]}  # optional per-robot seconds, override distance/speed
-/// settings: {gamma: 0.45, k: 0, seed: 1, improve: true, improve_time_budget_s: 0.05,
+/// settings: {gamma: 0.45, k: 0, seed: 1, improve: true, improve_time_budget_s: 0.5,
 ///            improve_max_iterations: 1000}
 /// # optional energy model (ours): per robot, plus recharge points
 /// #   robots[i].energy: {capacity: 5000, initial: 4000, per_metre: 1.0, per_action_second: 2.0}

@@ -3,6 +3,7 @@
 /// Allocation (Eqs. 4-5) of Carreno, Pairet, Petillot, Petrick, ICAPS 2020.
 
 #include "dhrta/allocation.h"
+#include "dhrta/allocation_config.h"
 #include "allocation_internal.h"
 
 #include <algorithm>
@@ -327,20 +328,9 @@ double routeMakespan(const Mission& mission, const TravelTimeFn& travel, std::si
 
 Status validate(const Mission& mission, const AllocationConfig& config)
 {
-  if (!(config.gamma >= 0.0 && config.gamma <= 1.0))
-    return Status::error("config: gamma must be in [0, 1] (got " + num(config.gamma) + ")");
-  if (config.k < 0)
-    return Status::error("config: k must be >= 0 (0 = number of robots), got " + std::to_string(config.k));
-  if (config.k > 1000000)
-    return Status::error("config: k must be <= 1000000, got " + std::to_string(config.k));
-  if (config.kmeans_max_iterations < 1)
-    return Status::error("config: kmeans_max_iterations must be >= 1");
-  if (config.kmeans_restarts < 0 || config.kmeans_restarts > 1000)
-    return Status::error("config: kmeans_restarts must be in [0, 1000] (0 = auto)");
-  if (!(config.improve_time_budget_s >= 0.0))
-    return Status::error("config: improve_time_budget_s must be >= 0 (got " + num(config.improve_time_budget_s) + ")");
-  if (config.improve_max_iterations < 0)
-    return Status::error("config: improve_max_iterations must be >= 0");
+  const Status config_ok = checkAllocationConfig(config, "", "config: ");
+  if (!config_ok.ok)
+    return config_ok;
   if (mission.robots.empty())
     return Status::error("mission has no robots");
   if (mission.goals.empty())

@@ -2,7 +2,7 @@
 /// \file allocation_internal.h
 /// \brief Helpers shared by the allocation core's translation units (not installed).
 
-#include "dhrta/allocation.h"
+#include "dhrta/allocation_types.h"
 
 #include <vector>
 

@@ -3,7 +3,8 @@
 /// 2020): recharge detours counted in a robot's estimated makespan so that
 /// the improvement phase sees the cost of energy limits.
 
-#include "dhrta/allocation.h"
+#include "dhrta/energy.h"
+#include "dhrta/route.h"
 #include "allocation_internal.h"
 
 #include <algorithm>

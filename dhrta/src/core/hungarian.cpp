@@ -3,7 +3,7 @@
 /// al., ICAPS 2020, Eq. 2): Hungarian algorithm (Kuhn 1955; Munkres 1957) in
 /// its O(n^2 m) potentials form, on rectangular matrices.
 
-#include "dhrta/allocation.h"
+#include "dhrta/assignment.h"
 
 #include <limits>
 

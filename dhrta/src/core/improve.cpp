@@ -3,7 +3,9 @@
 /// deterministic local search over the GA result against the estimated
 /// mission makespan (max over robots of travel + execution time).
 
-#include "dhrta/allocation.h"
+#include "dhrta/improve.h"
+#include "dhrta/energy.h"
+#include "dhrta/route.h"
 #include "allocation_internal.h"
 
 #include <algorithm>

@@ -2,7 +2,7 @@
 /// \brief k-means with k-means++ seeding, the clustering step of Robot
 /// Distribution (Carreno et al., ICAPS 2020, Eq. 1).
 
-#include "dhrta/allocation.h"
+#include "dhrta/kmeans.h"
 
 #include <algorithm>
 #include <cassert>

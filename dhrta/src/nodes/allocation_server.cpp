@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "dhrta/ros/allocation_config.h"
+#include "dhrta/allocation_config.h"
 #include "dhrta/ros/conversions.h"
-#include "dhrta/ros/distance_matrix.h"
+#include "dhrta/distance_matrix.h"
 
 namespace dhrta
 {
@@ -94,7 +94,7 @@ void serveRobotsDistribution(const AllocationConfig& config, const dhrta_msgs::R
                              dhrta_msgs::RobotsDistribution::Response* res)
 {
   const Mission mission = toMission(req.robots, req.goals);
-  const DistanceMatrix matrix = toCore(req.distances);
+  const DistanceMatrix matrix = toCore(req.distances, req.robot_travel);
   Status st = checkRobotMessages(req.robots);
   if (st.ok)
     st = validate(mission, config);
@@ -111,11 +111,14 @@ void serveRobotsDistribution(const AllocationConfig& config, const dhrta_msgs::R
   res->message = st.ok ? "ok" : st.message;
 }
 
-void serveGoalAllocation(const AllocationConfig& config, const dhrta_msgs::GoalAllocation::Request& req,
+void serveGoalAllocation(const AllocationConfig& node_config, const dhrta_msgs::GoalAllocation::Request& req,
                          dhrta_msgs::GoalAllocation::Response* res)
 {
-  Mission mission = toMission(req.robots, req.goals, req.recharge_points);
-  const DistanceMatrix matrix = toCore(req.distances);
+  Mission mission = toMission(req.robots, req.goals, req.recharge_points, req.surface_points);
+  const DistanceMatrix matrix = toCore(req.distances, req.robot_travel);
+  AllocationConfig config = node_config;
+  if (req.use_gamma)
+    config.gamma = req.gamma;  // the mission's own; validate() checks it
   Status st = checkRobotMessages(req.robots);
   if (st.ok)
     st = validate(mission, config);

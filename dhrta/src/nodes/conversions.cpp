@@ -41,6 +41,8 @@ Robot toCore(const dhrta_msgs::Robot& msg)
   out.energy.initial = msg.energy_used > 0.0 ? msg.energy_capacity - msg.energy_used : -1.0;  // < 0 = full
   out.energy.per_metre = msg.energy_per_metre;
   out.energy.per_action_second = msg.energy_per_action_second;
+  out.data.capacity = msg.data_capacity;
+  out.data.initial = msg.data_initial;
   return out;
 }
 
@@ -77,19 +79,34 @@ Goal toCore(const dhrta_msgs::Goal& msg)
   out.position = toCore(msg.position);
   out.capability = msg.capability;
   out.duration = msg.duration;
+  out.data = msg.data;
   return out;
 }
 
-DistanceMatrix toCore(const dhrta_msgs::WaypointDistances& msg)
+SurfacePoint toCore(const dhrta_msgs::SurfacePoint& msg)
+{
+  SurfacePoint out;
+  out.name = msg.name;
+  out.position = toCore(msg.position);
+  out.duration = msg.duration;
+  return out;
+}
+
+DistanceMatrix toCore(const dhrta_msgs::WaypointDistances& msg, const std::vector<dhrta_msgs::RobotTravel>& robot_travel)
 {
   DistanceMatrix out;
   out.names = msg.names;
   out.metres = msg.metres;
+  for (const auto& t : robot_travel)
+  {
+    out.seconds[t.robot] = t.seconds;
+  }
   return out;
 }
 
 Mission toMission(const std::vector<dhrta_msgs::Robot>& robots, const std::vector<dhrta_msgs::Goal>& goals,
-                  const std::vector<dhrta_msgs::RechargePoint>& recharge_points)
+                  const std::vector<dhrta_msgs::RechargePoint>& recharge_points,
+                  const std::vector<dhrta_msgs::SurfacePoint>& surface_points)
 {
   Mission mission;
   mission.robots.reserve(robots.size());
@@ -105,6 +122,10 @@ Mission toMission(const std::vector<dhrta_msgs::Robot>& robots, const std::vecto
   for (const auto& c : recharge_points)
   {
     mission.recharge_points.push_back(toCore(c));
+  }
+  for (const auto& p : surface_points)
+  {
+    mission.surface_points.push_back(toCore(p));
   }
   return mission;
 }
@@ -240,6 +261,8 @@ dhrta_msgs::RobotAllocation robotAllocation(const Mission& mission, std::size_t 
   out.recharges = a.recharges;
   out.recharge_time = a.recharge_time;
   out.energy_feasible = a.energy_feasible;
+  out.broadcasts = a.broadcasts;
+  out.broadcast_time = a.broadcast_time;
   return out;
 }
 

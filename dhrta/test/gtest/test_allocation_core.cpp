@@ -790,14 +790,14 @@ TEST(BadInput, EachCaseNamesTheItem)
 
   AllocationConfig cfg;
   cfg.k = -1;
-  EXPECT_EQ(errorOf(goodMission(), cfg), "config: k must be >= 0 (0 = number of robots), got -1");
+  EXPECT_EQ(errorOf(goodMission(), cfg), "config: k = -1 is negative (number of regions; 0 = number of robots)");
   cfg = AllocationConfig();
   cfg.gamma = 1.5;
-  EXPECT_EQ(errorOf(goodMission(), cfg), "config: gamma must be in [0, 1] (got 1.5)");
+  EXPECT_EQ(errorOf(goodMission(), cfg), "config: gamma = 1.5 is outside [0, 1] (Eq. 5 weight of makespan vs distance)");
   cfg.gamma = -0.1;
-  EXPECT_EQ(errorOf(goodMission(), cfg), "config: gamma must be in [0, 1] (got -0.1)");
+  EXPECT_EQ(errorOf(goodMission(), cfg), "config: gamma = -0.1 is outside [0, 1] (Eq. 5 weight of makespan vs distance)");
   cfg.gamma = nan;
-  EXPECT_NE(errorOf(goodMission(), cfg).find("config: gamma must be in [0, 1]"), std::string::npos);
+  EXPECT_NE(errorOf(goodMission(), cfg).find("config: gamma = "), std::string::npos);
 }
 
 TEST(BadInput, GoalAllocationRejectsABadState)

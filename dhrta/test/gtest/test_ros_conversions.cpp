@@ -9,10 +9,10 @@
 
 #include <gtest/gtest.h>
 
-#include "dhrta/ros/allocation_config.h"
+#include "dhrta/allocation_config.h"
 #include "dhrta/ros/allocation_server.h"
 #include "dhrta/ros/conversions.h"
-#include "dhrta/ros/distance_matrix.h"
+#include "dhrta/distance_matrix.h"
 
 namespace
 {
@@ -182,6 +182,35 @@ TEST_F(MatrixTest, DistanceOverSpeedUnreachableAndEuclideanFallback)
   EXPECT_TRUE(std::isinf(t(0, kGoal0, kGoal1)));  // -1 = unreachable
   EXPECT_DOUBLE_EQ(t(1, kStart1, kGoal0), 2.5);  // no start waypoint: 5 m Euclidean at 2 m/s
   EXPECT_DOUBLE_EQ(t(0, kGoal0, kGoal0), 0.0);
+}
+
+TEST_F(MatrixTest, PerRobotSecondsOverrideDistanceOverSpeed)
+{
+  dhrta::DistanceMatrix m = matrix_;
+  m.seconds["r1"] = {0, 7, -1,  //
+                     7, 0, 3,   //
+                     -1, 3, 0};
+  ASSERT_TRUE(dhrta::checkDistanceMatrix(mission_, m).ok);
+  const dhrta::TravelTimeFn t = dhrta::matrixTravelTime(mission_, m);
+  EXPECT_DOUBLE_EQ(t(0, kStart0, kGoal0), 7.0);   // its own seconds, not 100 m / 1 m/s
+  EXPECT_TRUE(std::isinf(t(0, kStart0, kGoal1)));  // unreachable for r1 only
+  EXPECT_DOUBLE_EQ(t(1, kGoal1, kGoal0), 25.0);   // r2 keeps distance / speed
+  // every robot with seconds: no metres needed
+  m.metres.clear();
+  m.seconds["r2"] = m.seconds["r1"];
+  EXPECT_TRUE(dhrta::checkDistanceMatrix(mission_, m).ok);
+  m.seconds.erase("r2");
+  EXPECT_FALSE(dhrta::checkDistanceMatrix(mission_, m).ok);  // r2 would have nothing
+  m = matrix_;
+  m.seconds["ghost"] = std::vector<double>(9, 1.0);
+  dhrta::Status st = dhrta::checkDistanceMatrix(mission_, m);
+  ASSERT_FALSE(st.ok);
+  EXPECT_TRUE(contains(st.message, "'ghost'")) << st.message;
+  m = matrix_;
+  m.seconds["r1"] = {0, 1};
+  st = dhrta::checkDistanceMatrix(mission_, m);
+  ASSERT_FALSE(st.ok);
+  EXPECT_TRUE(contains(st.message, "need 9")) << st.message;
 }
 
 TEST_F(MatrixTest, EmptyMatrixIsEuclidean)
@@ -412,6 +441,36 @@ TEST(Handlers, EnergyModelReachesTheEstimate)
   dhrta::serveGoalAllocation(config, req, &res);
   EXPECT_FALSE(res.success);
   EXPECT_TRUE(contains(res.message, "energy_used")) << res.message;
+}
+
+TEST(Handlers, DataModelAndRequestGammaReachTheCore)
+{
+  const dhrta::AllocationConfig config;
+  dhrta_msgs::GoalAllocation::Request req;
+  req.robots = {robotMsg("auv1", "a", 0, 0)};
+  req.goals = {goalMsg("east", "a", 40, 0), goalMsg("west", "a", -40, 0)};
+  // a 1-unit buffer, each goal records 1 unit, a surface point at the start
+  // taking 5 s: the second goal needs a broadcast detour
+  req.robots[0].data_capacity = 1.0;
+  req.goals[0].data = 1.0;
+  req.goals[1].data = 1.0;
+  dhrta_msgs::SurfacePoint sp;
+  sp.name = "surface";
+  sp.duration = 5.0;
+  req.surface_points = {sp};
+  dhrta_msgs::GoalAllocation::Response res;
+  dhrta::serveGoalAllocation(config, req, &res);
+  ASSERT_TRUE(res.success) << res.message;
+  EXPECT_EQ(res.allocations[0].broadcasts, 1);
+  EXPECT_NEAR(res.allocations[0].broadcast_time, 5.0, 1e-9);
+  EXPECT_GT(res.allocations[0].makespan, 120.0);
+
+  req.use_gamma = true;
+  req.gamma = 2.0;
+  res = dhrta_msgs::GoalAllocation::Response();
+  dhrta::serveGoalAllocation(config, req, &res);
+  EXPECT_FALSE(res.success);
+  EXPECT_TRUE(contains(res.message, "gamma = 2")) << res.message;
 }
 
 int main(int argc, char** argv)

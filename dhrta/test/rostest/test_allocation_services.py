@@ -15,7 +15,7 @@ import rospy
 import rostest
 import roslib.packages
 from geometry_msgs.msg import Point
-from dhrta_msgs.msg import Goal, Robot, RobotAllocationState, WaypointDistances
+from dhrta_msgs.msg import Goal, Robot, RobotAllocationState, RobotTravel, WaypointDistances
 from dhrta_msgs.srv import GoalAllocation, GoalAllocationRequest, RobotsDistribution, RobotsDistributionRequest
 
 PKG = "dhrta"
@@ -54,7 +54,7 @@ class AllocationServicesTest(unittest.TestCase):
         import yaml
         with open(os.path.join(roslib.packages.get_pkg_dir(PKG), "config", "allocation.yaml")) as f:
             expected = yaml.safe_load(f)
-        self.assertIn("gamma", expected)
+        self.assertIn("k", expected)  # gamma is left to the core default
         for key, value in expected.items():
             self.assertEqual(rospy.get_param("/dhrta/allocation/" + key), value, key)
 
@@ -116,6 +116,38 @@ class AllocationServicesTest(unittest.TestCase):
         image_region = [r for r in res.regions if r.id == region["i1"]][0]
         self.assertEqual(list(image_region.weights), [0, 0, 2])  # x1 counts for nobody
         self.assertEqual(image_region.robot, "auv3")
+
+    # -- a mission's own gamma and per-robot travel -------------------------
+    def test_mission_gamma_reaches_the_node(self):
+        robots = [robot("auv1", ["survey"], 0, 0), robot("auv2", ["survey"], 50, 0)]
+        goals = [goal("done", "survey", 5, 0), goal("g", "survey", 10, 0, duration=0.0)]
+        state = [RobotAllocationState(robot="auv1", position=Point(0, 0, 0), makespan=100.0, travel=60.0,
+                                      goals=["done"])]
+        # the node's gamma gives g to auv2 (see test_goal_allocation_from_initial_state);
+        # gamma 0 (distance only) gives it to the nearer auv1
+        res = self.ga(GoalAllocationRequest(robots=robots, goals=goals, initial_state=state,
+                                            use_gamma=True, gamma=0.0))
+        self.assertTrue(res.success, res.message)
+        self.assertEqual({a.robot: list(a.goals) for a in res.allocations}, {"auv1": ["done", "g"], "auv2": []})
+        res = self.ga(GoalAllocationRequest(robots=robots, goals=goals, use_gamma=True, gamma=1.5))
+        self.assertFalse(res.success)
+        self.assertIn("gamma", res.message)
+
+    def test_per_robot_travel_times_narrow_the_capable_robots(self):
+        robots = [robot("auv1", ["survey"], 0, 0, waypoint="a"), robot("auv2", ["survey"], 0, 0, waypoint="b")]
+        goals = [Goal(name="g", type="task", waypoint="c", position=Point(1, 0, 0), capability="survey",
+                      duration=1.0)]
+        names = ["a", "b", "c"]
+        # auv1 is next to c but cannot get there; auv2 takes 30 s
+        t1 = [0, -1, -1, -1, 0, -1, -1, -1, 0]
+        t2 = [0, -1, -1, -1, 0, 30, -1, 30, 0]
+        res = self.ga(GoalAllocationRequest(robots=robots, goals=goals,
+                                            distances=WaypointDistances(names=names, metres=[]),
+                                            robot_travel=[RobotTravel(robot="auv1", seconds=t1),
+                                                          RobotTravel(robot="auv2", seconds=t2)]))
+        self.assertTrue(res.success, res.message)
+        self.assertEqual({a.robot: list(a.goals) for a in res.allocations}, {"auv1": [], "auv2": ["g"]})
+        self.assertAlmostEqual(res.makespan, 31.0, places=6)
 
     # -- GA only, from a given state (reallocation) ---------------------------
     def test_goal_allocation_from_initial_state(self):

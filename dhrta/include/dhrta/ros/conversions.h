@@ -9,6 +9,8 @@
 #include <dhrta_msgs/WaypointDistances.h>
 #include <dhrta_msgs/Goal.h>
 #include <dhrta_msgs/RechargePoint.h>
+#include <dhrta_msgs/RobotTravel.h>
+#include <dhrta_msgs/SurfacePoint.h>
 #include <dhrta_msgs/GoalAllocation.h>
 #include <dhrta_msgs/Robot.h>
 #include <dhrta_msgs/RobotAllocationState.h>
@@ -16,7 +18,7 @@
 #include <geometry_msgs/Point.h>
 
 #include "dhrta/allocation.h"
-#include "dhrta/ros/distance_matrix.h"
+#include "dhrta/distance_matrix.h"
 
 namespace dhrta
 {
@@ -27,15 +29,19 @@ geometry_msgs::Point toMsg(const Point& p);
 Robot toCore(const dhrta_msgs::Robot& msg);
 RechargePoint toCore(const dhrta_msgs::RechargePoint& msg);
 Goal toCore(const dhrta_msgs::Goal& msg);
-DistanceMatrix toCore(const dhrta_msgs::WaypointDistances& msg);
+SurfacePoint toCore(const dhrta_msgs::SurfacePoint& msg);
+/// The matrix of a request, with every robot's own travel times (RobotTravel).
+DistanceMatrix toCore(const dhrta_msgs::WaypointDistances& msg,
+                      const std::vector<dhrta_msgs::RobotTravel>& robot_travel = {});
 
 /// What the core cannot see once converted: energy_used must be finite and in
 /// [0, energy_capacity] for a robot with an energy model (capacity > 0).
 Status checkRobotMessages(const std::vector<dhrta_msgs::Robot>& robots);
 
-/// The mission of a request: robots, goals and recharge points in request order.
+/// The mission of a request: robots, goals, recharge and surface points in request order.
 Mission toMission(const std::vector<dhrta_msgs::Robot>& robots, const std::vector<dhrta_msgs::Goal>& goals,
-                  const std::vector<dhrta_msgs::RechargePoint>& recharge_points = {});
+                  const std::vector<dhrta_msgs::RechargePoint>& recharge_points = {},
+                  const std::vector<dhrta_msgs::SurfacePoint>& surface_points = {});
 
 /// Turn a request's initial state into the core's Goal Allocation state.
 /// Every robot starts at its start with zero makespan; a robot with an entry

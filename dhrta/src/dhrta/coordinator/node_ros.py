@@ -318,11 +318,16 @@ class MissionCoordinatorNode:
                  for d in m.docks]
         return robots, goals, WaypointDistances(names=names, metres=flat), docks
 
+    def allocation_settings(self) -> dict:
+        """The mission's own allocation settings, sent with every request."""
+        from dhrta.alloc.request import request_settings
+        return request_settings(self.mission.planning.gamma)
+
     def allocate(self) -> None:
         from dhrta_msgs.srv import GoalAllocation
         robots, goals, dist, docks = self.allocation_request()
         res = self.call("/dhrta/goal_allocation", GoalAllocation, robots=robots, goals=goals, distances=dist,
-                        initial_state=[], recharge_points=docks)
+                        initial_state=[], recharge_points=docks, **self.allocation_settings())
         if not res.success:
             raise RuntimeError("goal allocation failed: %s" % res.message)
         self.allocation = {a.robot: list(a.goals) for a in res.allocations}
@@ -330,9 +335,6 @@ class MissionCoordinatorNode:
             self.allocation.setdefault(v.name, [])
         import rospy
         node_gamma = rospy.get_param("/dhrta/allocation/gamma", None)
-        if isinstance(node_gamma, (int, float)) and abs(node_gamma - self.mission.planning.gamma) > 1e-9:
-            _emit("[mission] note: the allocation node uses gamma %g (its allocation.yaml); the mission file "
-                  "says %g" % (node_gamma, self.mission.planning.gamma))
         unalloc = {u.goal: u.reason for u in res.unallocated}
         regions = {g.name: int(r) for g, r in zip(goals, res.goal_region)}
         self.tracker.set_allocation(self.allocation, unalloc, {
@@ -719,7 +721,8 @@ class MissionCoordinatorNode:
                     for s in req.initial_state]
             try:
                 res = self.call("/dhrta/goal_allocation", GoalAllocation, robots=robots, goals=goals,
-                                distances=dist, initial_state=init, recharge_points=docks)
+                                distances=dist, initial_state=init, recharge_points=docks,
+                                **self.allocation_settings())
                 if res.success:
                     allocations = {a.robot: list(a.goals) for a in res.allocations}
                     unalloc = {u.goal: u.reason for u in res.unallocated}

@@ -1,7 +1,7 @@
 /// \file distance_matrix.cpp
-/// \brief Travel time over a waypoint distance matrix (see dhrta/ros/distance_matrix.h).
+/// \brief Travel time over a waypoint distance matrix (see dhrta/distance_matrix.h).
 
-#include "dhrta/ros/distance_matrix.h"
+#include "dhrta/distance_matrix.h"
 
 #include <cmath>
 #include <limits>
@@ -36,7 +36,28 @@ Status checkDistanceMatrix(const Mission& mission, const DistanceMatrix& matrix)
     return Status::success();
   }
   const std::size_t n = matrix.names.size();
-  if (matrix.metres.size() != n * n)
+  for (const auto& kv : matrix.seconds)
+  {
+    bool known = false;
+    for (const Robot& r : mission.robots)
+      known = known || r.name == kv.first;
+    if (!known)
+      return Status::error("robot travel: '" + kv.first + "' is not one of the request's robots");
+    if (kv.second.size() != n * n)
+    {
+      std::ostringstream msg;
+      msg << "robot travel '" << kv.first << "': " << n << " waypoint names need " << n * n
+          << " travel times (row-major n*n), got " << kv.second.size();
+      return Status::error(msg.str());
+    }
+    for (double v : kv.second)
+      if (std::isnan(v))
+        return Status::error("robot travel '" + kv.first + "': a travel time is NaN");
+  }
+  bool all_seconds = !mission.robots.empty();
+  for (const Robot& r : mission.robots)
+    all_seconds = all_seconds && matrix.seconds.count(r.name) > 0;
+  if (!(matrix.metres.empty() && all_seconds) && matrix.metres.size() != n * n)
   {
     std::ostringstream msg;
     msg << "distance matrix: " << n << " waypoint names need " << n * n << " distances (row-major n*n), got "
@@ -55,7 +76,7 @@ Status checkDistanceMatrix(const Mission& mission, const DistanceMatrix& matrix)
       return Status::error("distance matrix: duplicate waypoint name '" + matrix.names[i] + "'");
     }
   }
-  for (std::size_t i = 0; i < n; ++i)
+  for (std::size_t i = 0; i < n && !matrix.metres.empty(); ++i)
   {
     for (std::size_t j = 0; j < n; ++j)
     {
@@ -110,6 +131,14 @@ TravelTimeFn matrixTravelTime(const Mission& mission, const DistanceMatrix& matr
     goal_index->push_back(lookup(goal.waypoint));
   }
   auto metres = std::make_shared<std::vector<double>>(matrix.metres);
+  // per robot index: its own seconds, or null
+  auto seconds = std::make_shared<std::vector<std::shared_ptr<const std::vector<double>>>>();
+  for (const Robot& robot : mission.robots)
+  {
+    const auto it = matrix.seconds.find(robot.name);
+    seconds->push_back(it == matrix.seconds.end() ? nullptr
+                                                  : std::make_shared<const std::vector<double>>(it->second));
+  }
   const std::size_t n = matrix.names.size();
   const Mission* m = &mission;
 
@@ -126,6 +155,11 @@ TravelTimeFn matrixTravelTime(const Mission& mission, const DistanceMatrix& matr
     if (i == kNone || j == kNone)
     {
       return euclidean(robot, from, to);
+    }
+    if (const auto& own = (*seconds)[robot])
+    {
+      const double t = (*own)[i * n + j];
+      return t < 0.0 ? std::numeric_limits<double>::infinity() : t;
     }
     const double d = (*metres)[i * n + j];
     if (d < 0.0)

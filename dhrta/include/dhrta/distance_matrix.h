@@ -6,10 +6,11 @@
 /// 2020, Eq. 5).  Plain C++, no ROS: the allocation services use it when a
 /// request carries a matrix.
 
+#include <map>
 #include <string>
 #include <vector>
 
-#include "dhrta/allocation.h"
+#include "dhrta/allocation_types.h"
 
 namespace dhrta
 {
@@ -18,14 +19,18 @@ namespace dhrta
 struct DistanceMatrix
 {
   std::vector<std::string> names;  ///< n unique waypoint names
-  std::vector<double> metres;      ///< n*n: metres[i*n + j] = distance names[i] -> names[j]
-
+  std::vector<double> metres;      ///< n*n: metres[i*n + j] = distance names[i] -> names[j]; may be empty with seconds
+  /// Per robot name, its own n*n travel times in seconds (negative = unreachable):
+  /// they override metres / speed for that robot.
+  std::map<std::string, std::vector<double>> seconds;
   /// No matrix at all: allocation uses Euclidean distance.
-  bool empty() const { return names.empty() && metres.empty(); }
+  bool empty() const { return names.empty() && metres.empty() && seconds.empty(); }
 };
 
-/// Check a matrix against a mission: n*n entries, unique non-empty names, no
-/// NaN, every goal waypoint named, every non-empty robot start_waypoint named.
+/// Check a matrix against a mission: n*n entries (metres, and every robot's
+/// seconds, which must name a robot of the mission; metres may be empty when
+/// every robot has seconds), unique non-empty names, no NaN, every goal
+/// waypoint named, every non-empty robot start_waypoint named.
 /// An empty matrix is valid.  The message names the offending waypoint/goal/robot.
 Status checkDistanceMatrix(const Mission& mission, const DistanceMatrix& matrix);
 
