@@ -149,6 +149,38 @@ class AllocationServicesTest(unittest.TestCase):
         self.assertEqual({a.robot: list(a.goals) for a in res.allocations}, {"auv1": [], "auv2": ["g"]})
         self.assertAlmostEqual(res.makespan, 31.0, places=6)
 
+    # -- one model: the service and dhrta_allocate agree ------------------------
+    def test_mission_allocates_as_the_offline_tool_does(self):
+        from dhrta.alloc.allocator import run_allocator
+        from dhrta.alloc.mission_input import mission_allocation_input
+        from dhrta.alloc.request_ros import goal_allocation_fields
+        from dhrta.alloc.resources import domain_data_model
+        from dhrta.mission.model import load_mission
+        from dhrta.mission.pddl import TravelMatrix, euclidean_matrix
+        from dhrta.pddl import read_domain
+        root = os.path.dirname(roslib.packages.get_pkg_dir(PKG))
+        mission = load_mission(os.path.join(root, "pddl", "missions", "default.yaml"))
+        base = euclidean_matrix(mission)
+        matrices = {}
+        for k, v in enumerate(mission.vehicles):  # per-vehicle paths: each a little longer
+            matrices[v.name] = TravelMatrix(base.names, [[None if x is None else x * (1.0 + 0.1 * k)
+                                                          for x in row] for row in base.lengths])
+        data = domain_data_model(read_domain(os.path.join(root, "pddl", "dhrta_auv.pddl")))
+        mdict = mission_allocation_input(mission, matrices, data)
+        self.assertTrue(mdict["surface_points"] and any(g.get("data") for g in mdict["goals"]))
+        offline = run_allocator(mdict)
+        fields = goal_allocation_fields(mdict)
+        self.assertTrue(all(r.data_capacity > 0 for r in fields["robots"]))
+        self.assertEqual(len(fields["robot_travel"]), len(mission.vehicles))
+        self.assertTrue(fields["use_gamma"])
+        res = self.ga(GoalAllocationRequest(initial_state=[], **fields))
+        self.assertTrue(res.success, res.message)
+        online = {a.robot: list(a.goals) for a in res.allocations}
+        self.assertEqual(online, {r: a.goals for r, a in offline.robots.items()})
+        for a in res.allocations:
+            self.assertAlmostEqual(a.makespan, offline.robots[a.robot].makespan, places=6)
+        self.assertAlmostEqual(res.makespan, offline.estimated_makespan, places=6)
+
     # -- GA only, from a given state (reallocation) ---------------------------
     def test_goal_allocation_from_initial_state(self):
         robots = [robot("auv1", ["survey"], 0, 0), robot("auv2", ["survey"], 50, 0)]

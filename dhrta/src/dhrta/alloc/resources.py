@@ -283,3 +283,52 @@ def unmodelled_resources(domain: Domain, caps: Capabilities, modelled: Sequence[
                 (low if op in (">", ">=") else high if op in ("<", "<=") else set()).add(side[0])
     limiting = (dec & low) | (inc & high)
     return sorted(limiting - set(modelled))
+
+
+@dataclass
+class DomainDataModel:
+    """The data buffer as the domain alone says it (no problem needed): the
+    units each goal predicate records and what emptying takes."""
+    function: str
+    units: Dict[str, float]   # goal predicate -> units its achieving action adds
+    empty_action: str
+    empty_duration: float
+
+
+def domain_data_model(domain: Domain) -> Optional[DomainDataModel]:
+    """A robot fluent that actions increase by a constant while adding a goal
+    fact, bounded by a ``<``/``<=`` precondition, and that another action assigns
+    0 in a constant time; None when the domain has none."""
+    for fname in sorted(domain.functions):
+        units: Dict[str, float] = {}
+        bounded = False
+        for a in domain.actions:
+            inc = [e for o, l, e in numeric_effects(a.effect)
+                   if o == "increase" and isinstance(l, tuple) and l[0] == fname]
+            if not inc:
+                continue
+            bounded = bounded or any(c[0] in ("<", "<=") and isinstance(c[1], tuple) and c[1][0] == fname
+                                     for c in atoms_in_comparisons(a.condition))
+            try:
+                v = float(inc[0])
+            except (TypeError, ValueError):
+                continue
+            for pos, lit in effect_literals(a.effect):
+                if pos:
+                    units[lit[0]] = max(units.get(lit[0], 0.0), v)
+        if not units or not bounded:
+            continue
+        for a in domain.actions:
+            if any(o == "assign" and isinstance(l, tuple) and l[0] == fname and str(e) in ("0", "0.0")
+                   for o, l, e in numeric_effects(a.effect)):
+                dur = 0.0
+                from dhrta.pddl.model import conjuncts, strip_time
+                for c in conjuncts(a.duration):
+                    c = strip_time(c)
+                    if isinstance(c, tuple) and len(c) == 3 and c[0] == "=":
+                        try:
+                            dur = float(c[2])
+                        except (TypeError, ValueError):
+                            dur = 0.0
+                return DomainDataModel(fname, units, a.name, dur)
+    return None

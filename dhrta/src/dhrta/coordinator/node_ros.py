@@ -297,37 +297,20 @@ class MissionCoordinatorNode:
                 _emit("[mission] %s: %d unreachable pairs, e.g. %s" % (
                     v.name, len(bad), ", ".join("%s->%s" % p for p in bad[:5])))
 
-    def allocation_request(self):
-        from dhrta_msgs.msg import Goal, RechargePoint, Robot, WaypointDistances
-        from geometry_msgs.msg import Point
-        m = self.mission
-        names = self.mission.relevant_waypoints()
-        flat: List[float] = []
-        for a in names:
-            for b in names:
-                vals = [mx.length(a, b) for mx in self.matrices.values()]
-                ok = [x for x in vals if x is not None]
-                flat.append(sum(ok) / len(ok) if ok else -1.0)
-        robots = [Robot(name=v.name, capabilities=list(v.capabilities), start=Point(*v.position),
-                        start_waypoint=v.start_waypoint, speed=v.speed, energy_capacity=v.energy.capacity,
-                        energy_used=v.energy.capacity - v.energy.initial, energy_per_metre=v.energy.per_metre,
-                        energy_per_action_second=v.energy.per_action_second) for v in m.vehicles]
-        goals = [Goal(name=g.name, type=g.type, waypoint=g.waypoint, position=Point(*m.waypoints[g.waypoint].position),
-                      capability=g.type, duration=g.duration) for g in m.goals]
-        docks = [RechargePoint(name=d.name, position=Point(*m.waypoints[d.waypoint].position), rate=d.rate)
-                 for d in m.docks]
-        return robots, goals, WaypointDistances(names=names, metres=flat), docks
-
-    def allocation_settings(self) -> dict:
-        """The mission's own allocation settings, sent with every request."""
-        from dhrta.alloc.request import request_settings
-        return request_settings(self.mission.planning.gamma)
+    def allocation_request(self, robots=None, goals=None) -> dict:
+        """GoalAllocation request fields (all but initial_state): the mission's
+        allocation input, the one ``dhrta_allocate`` reads offline."""
+        from dhrta.alloc.mission_input import mission_allocation_input
+        from dhrta.alloc.request_ros import goal_allocation_fields
+        from dhrta.alloc.resources import domain_data_model
+        mdict = mission_allocation_input(self.mission, self.matrices, domain_data_model(self.domain))
+        return goal_allocation_fields(mdict, robots, goals)
 
     def allocate(self) -> None:
         from dhrta_msgs.srv import GoalAllocation
-        robots, goals, dist, docks = self.allocation_request()
-        res = self.call("/dhrta/goal_allocation", GoalAllocation, robots=robots, goals=goals, distances=dist,
-                        initial_state=[], recharge_points=docks, **self.allocation_settings())
+        fields = self.allocation_request()
+        goals = fields["goals"]
+        res = self.call("/dhrta/goal_allocation", GoalAllocation, initial_state=[], **fields)
         if not res.success:
             raise RuntimeError("goal allocation failed: %s" % res.message)
         self.allocation = {a.robot: list(a.goals) for a in res.allocations}
@@ -713,16 +696,12 @@ class MissionCoordinatorNode:
         allocations: Dict[str, List[str]] = {}
         unalloc: Dict[str, str] = {}
         if req.to_reallocate:
-            robots, goals, dist, docks = self.allocation_request()
-            robots = [r for r in robots if r.name in req.robots]
-            goals = [g for g in goals if g.name in req.goals]
+            fields = self.allocation_request(req.robots, req.goals)
             init = [RobotAllocationState(robot=s.name, position=Point(*s.position), waypoint=s.waypoint,
                                          makespan=s.makespan, travel=s.travel, goals=s.goals)
                     for s in req.initial_state]
             try:
-                res = self.call("/dhrta/goal_allocation", GoalAllocation, robots=robots, goals=goals,
-                                distances=dist, initial_state=init, recharge_points=docks,
-                                **self.allocation_settings())
+                res = self.call("/dhrta/goal_allocation", GoalAllocation, initial_state=init, **fields)
                 if res.success:
                     allocations = {a.robot: list(a.goals) for a in res.allocations}
                     unalloc = {u.goal: u.reason for u in res.unallocated}
