@@ -131,3 +131,12 @@ def test_a_limiting_fluent_nothing_models_is_reported():
     assert m.summary()["unmodelled_resources"] == ["oil"]
     assert unmodelled_resources(d, caps, ["oil"]) == []
     assert m.travel.cost("r1", "p1", "p2") == 3.0
+
+
+def test_rovers_goal_actions_use_energy_per_second_of_work():
+    d, p, caps = load("rovers", "instance-3.pddl")
+    m = infer_model(d, p, caps)
+    # the image chain: calibrate 2 + take_image 1 + communicate 6 over 5 + 7 + 15 s;
+    # soil/rock: sample 3 or 5 + communicate 4 over their work (with the drop)
+    rates = [(2 + 1 + 6) / 27.0, (3 + 4) / 21.0, (5 + 4) / 19.0]
+    assert m.energy.robots["rover1"]["per_action_second"] == pytest.approx(max(rates))

@@ -106,6 +106,8 @@ def infer_model(domain: Domain, problem: Problem, caps: Capabilities,
         g.durations = {r: d for r, d in g.durations.items() if r in keep}
     e = infer_energy(domain, problem, caps, dict(distances or {}), None if distances else travel) \
         if energy else None
+    if e is not None and not distances:
+        _action_consumption(domain, an, e, chains)
     d = infer_data(domain, problem, caps) if data else None
     modelled = [x.function for x in (e, d) if x is not None]
     unmodelled = unmodelled_resources(domain, caps, modelled)
@@ -113,3 +115,29 @@ def infer_model(domain: Domain, problem: Problem, caps: Capabilities,
         unmodelled = [u for u in unmodelled if u not in modelled]
     return AllocationModel(caps, travel, chains, coop, e, d, sorted(stores.values(), key=lambda s: s["restore_action"]),
                            unmodelled)
+
+
+def _action_consumption(domain: Domain, an: Analyzer, energy: EnergyInfo,
+                        chains: Dict[str, Dict[str, Chain]]) -> None:
+    """Per robot, the energy its goal chains' steps use per second of work (the
+    largest over its chains), as the model's ``per_action_second``."""
+    from dhrta.pddl.model import numeric_effects
+    for r, model in energy.robots.items():
+        rates = []
+        for per in chains.values():
+            ch = per.get(r)
+            if ch is None or ch.work <= 0:
+                continue
+            used = 0.0
+            for st in ch.steps:
+                a = domain.action(st.action)
+                if a is None:
+                    continue
+                b = {p: v for (p, _), v in zip(a.params, st.args) if not v.startswith("?")}
+                for op, lhs, expr in numeric_effects(a.effect):
+                    if op == "decrease" and isinstance(lhs, tuple) and lhs[0] == energy.function:
+                        v = an.number(expr, b)
+                        used += v if v is not None else 0.0
+            rates.append(used / ch.work)
+        if rates:
+            model["per_action_second"] = max(rates)
