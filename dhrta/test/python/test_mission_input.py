@@ -46,3 +46,23 @@ def test_per_vehicle_travel_and_resources_reach_the_input():
     assert img["data"] == 1.0
     alloc = run_allocator(d)
     assert sorted(g for r in alloc.robots.values() for g in r.goals) == sorted(g.name for g in mission.goals)
+
+
+def test_request_fields_carry_the_same_model():
+    from dhrta.alloc.request_ros import goal_allocation_fields
+    mission, data = small()
+    base = euclidean_matrix(mission)
+    d = mission_allocation_input(mission, {v.name: base for v in mission.vehicles}, data)
+    f = goal_allocation_fields(d)
+    assert [r.name for r in f["robots"]] == [v.name for v in mission.vehicles]
+    auv3 = f["robots"][2]
+    assert (auv3.energy_capacity, auv3.energy_used, auv3.data_capacity) == (1000.0, 100.0, 10.0)
+    n = len(d["travel"]["waypoints"])
+    assert [len(t.seconds) for t in f["robot_travel"]] == [n * n] * 3
+    assert f["use_gamma"] and f["gamma"] == mission.planning.gamma
+    assert [s.duration for s in f["surface_points"]] == [10.0]
+    # a reallocation among some robots and goals keeps only theirs
+    some = goal_allocation_fields(d, robots=["auv2"], goals=[mission.goals[0].name])
+    assert [r.name for r in some["robots"]] == ["auv2"]
+    assert [t.robot for t in some["robot_travel"]] == ["auv2"]
+    assert [g.name for g in some["goals"]] == [mission.goals[0].name]
