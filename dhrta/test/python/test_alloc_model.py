@@ -140,3 +140,12 @@ def test_rovers_goal_actions_use_energy_per_second_of_work():
     # soil/rock: sample 3 or 5 + communicate 4 over their work (with the drop)
     rates = [(2 + 1 + 6) / 27.0, (3 + 4) / 21.0, (5 + 4) / 19.0]
     assert m.energy.robots["rover1"]["per_action_second"] == pytest.approx(max(rates))
+
+
+def test_rovers_lander_channel_is_a_shared_lock():
+    d, p, caps = load("rovers", "instance-3.pddl")
+    m = infer_model(d, p, caps)
+    assert m.shared == [{"fact": "(channel_free general)",
+                         "actions": ["communicate_image_data", "communicate_rock_data", "communicate_soil_data"]}]
+    d, p, caps = load("zenotravel", "instance-2.pddl")
+    assert infer_model(d, p, caps).shared == []

@@ -135,6 +135,9 @@ class ChainFinder:
         self._memo: Dict[Tuple, Optional[Tuple]] = {}
         self._restore: Dict[str, Optional[Tuple[str, float]]] = {}
         self.mover_needs: Dict[str, Set[str]] = {}
+        # facts of no robot that a step holds for its duration (deleted, then added
+        # back): a lock every robot shares, e.g. a lander's free channel
+        self.shared: Dict[Tuple[str, ...], Set[str]] = {}
 
     # -- helpers ------------------------------------------------------------
     def _types(self, a, atom) -> List[str]:
@@ -316,6 +319,9 @@ class ChainFinder:
                 if other and not any(self._matches(g, f) for f in self.world.by_pred.get(g[0], ())):
                     needs.add(other)
                 continue
+            if (g in self.world.facts and at in deleted and at in added
+                    and robot not in g[1:] and g not in self.goal_set):
+                self.shared.setdefault(g, set()).add(a.name)
             if g in self.world.facts or g in produced:
                 # consumed here and restored by another action of the robot: a unit store
                 if at in deleted and at not in added and g not in self.goal_set:
@@ -347,11 +353,17 @@ class ChainFinder:
         return steps, work + d, restores, needs, produced
 
 
-def goal_chains(analyzer, caps, travel=None) -> Tuple[Dict[str, Dict[str, Chain]], List[Cooperation]]:
+def goal_chains(analyzer, caps, travel=None,
+                shared: Optional[Dict[Tuple[str, ...], Set[str]]] = None
+                ) -> Tuple[Dict[str, Dict[str, Chain]], List[Cooperation]]:
     """Per goal name and capable robot its cheapest :class:`Chain`, and the goals
     that need another agent.  A position goal of the robot (its ``at``-style
-    predicate: a final pointing or parking) is a chain with no work, marked final."""
+    predicate: a final pointing or parking) is a chain with no work, marked final.
+    ``shared``, when given, receives the locks the chains' steps hold (fact ->
+    action names): facts of no robot a step deletes and adds back."""
     finder = ChainFinder(analyzer, caps, travel, [g.literal for g in caps.goals])
+    if shared is not None:
+        finder.shared = shared
     chains: Dict[str, Dict[str, Chain]] = {}
     coop: List[Cooperation] = []
     for g in caps.goals:

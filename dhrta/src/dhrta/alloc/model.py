@@ -14,7 +14,9 @@ one call that the offline tool and the planning side use.
   they get no capable robot, with the reason, and are planned centrally);
 * ``energy``, ``data``: the resource models (:mod:`dhrta.alloc.resources`);
   ``stores``: the unit stores the chains restore; ``unmodelled``: limiting robot
-  fluents no model covers (reported, with a warning, by the caller).
+  fluents no model covers (reported, with a warning, by the caller); ``shared``:
+  facts of no robot that the chains' steps hold while they run (a lander's free
+  channel): per-robot plans that overlap on them must be serialised when merged.
 """
 from __future__ import annotations
 
@@ -38,6 +40,7 @@ class AllocationModel:
     data: Optional[DataInfo] = None
     stores: List[dict] = field(default_factory=list)
     unmodelled: List[str] = field(default_factory=list)
+    shared: List[dict] = field(default_factory=list)  # {"fact", "actions"}: locks all robots share
 
     def non_decomposable(self) -> List[str]:
         """Names of the goals that need more than one agent."""
@@ -65,6 +68,7 @@ class AllocationModel:
             "unmodelled_resources": list(self.unmodelled),
             "not_decomposable": [c.to_dict() for c in self.cooperation],
             "final_goals": self.final_goals(),
+            "shared_resources": self.shared,
         }
 
 
@@ -79,7 +83,8 @@ def infer_model(domain: Domain, problem: Problem, caps: Capabilities,
     travel = None
     if caps.location_type:
         travel = infer_travel(domain, problem, an, caps.robots, caps.location_type, caps.at_predicate)
-    chains, coop = goal_chains(an, caps, travel)
+    locks: Dict[Tuple[str, ...], set] = {}
+    chains, coop = goal_chains(an, caps, travel, locks)
     coop_by = {c.goal: c for c in coop}
     stores: Dict[str, dict] = {}
     for g in caps.goals:
@@ -113,8 +118,9 @@ def infer_model(domain: Domain, problem: Problem, caps: Capabilities,
     unmodelled = unmodelled_resources(domain, caps, modelled)
     if not energy:
         unmodelled = [u for u in unmodelled if u not in modelled]
-    return AllocationModel(caps, travel, chains, coop, e, d, sorted(stores.values(), key=lambda s: s["restore_action"]),
-                           unmodelled)
+    shared = [{"fact": "(" + " ".join(f) + ")", "actions": sorted(acts)} for f, acts in sorted(locks.items())]
+    return AllocationModel(caps, travel, chains, coop, e, d,
+                           sorted(stores.values(), key=lambda s: s["restore_action"]), unmodelled, shared)
 
 
 def _action_consumption(domain: Domain, an: Analyzer, energy: EnergyInfo,
