@@ -10,12 +10,9 @@ Usage (also ``python -m dhrta.planning.plan_tool``)::
 
 No ROS inside; the script ``dhrta/scripts/dhrta_plan`` calls :func:`main`.
 
-dhrta mode: capabilities, achievement chains, durations, robot type, travel,
-battery and data-buffer models are read from the domain (:mod:`dhrta.alloc.model`);
-waypoint positions come from ``--waypoints``, from the distance function by MDS
-(:mod:`dhrta.alloc.positions`), or else from an MDS embedding of the travel times
-the movement actions give (:mod:`dhrta.alloc.travel`, whose per-robot times are then
-the allocation's travel costs);
+dhrta mode: capabilities, durations, robot type, battery and data-buffer models
+are read from the domain (:mod:`dhrta.alloc.capabilities`); waypoint positions come
+from ``--waypoints`` or from the distance function by MDS (:mod:`dhrta.alloc.positions`);
 ``dhrta_allocate`` distributes the goals (:mod:`dhrta.alloc.allocator`); every robot
 gets its own problem (:mod:`dhrta.planning.split`), planned in a pool sized to the cores;
 every per-robot plan is validated against its problem and the merged plan
