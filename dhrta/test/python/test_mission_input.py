@@ -66,3 +66,17 @@ def test_request_fields_carry_the_same_model():
     assert [r.name for r in some["robots"]] == ["auv2"]
     assert [t.robot for t in some["robot_travel"]] == ["auv2"]
     assert [g.name for g in some["goals"]] == [mission.goals[0].name]
+
+
+def test_reallocation_request_with_the_robots_state():
+    from dhrta.alloc.request_ros import goal_allocation_request
+    from dhrta.coordinator.recovery import RobotSnapshot
+    mission, data = small()
+    base = euclidean_matrix(mission)
+    snap = RobotSnapshot("auv3", (1.0, 2.0, -10.0), waypoint="", makespan=40.0, travel=30.0, goals=["g1"])
+    req = goal_allocation_request(mission, {v.name: base for v in mission.vehicles}, ["auv1", "auv3"],
+                                  ["g1", "g2"], [snap], data)
+    assert [r.name for r in req["robots"]] == ["auv1", "auv3"]
+    assert [g.name for g in req["goals"]] == ["g1", "g2"]
+    (st,) = req["initial_state"]
+    assert (st.robot, st.position.y, st.makespan, list(st.goals)) == ("auv3", 2.0, 40.0, ["g1"])

@@ -61,3 +61,20 @@ def goal_allocation_fields(mission: dict, robots: Optional[Sequence[str]] = None
                                              duration=float(p.get("duration", 0.0)))
                                 for p in mission.get("surface_points") or []],
                 robot_travel=per, **request_settings(settings.get("gamma")))
+
+
+def goal_allocation_request(mission, matrices, robots: Sequence[str], goals: Sequence[str],
+                            initial_state: Sequence = (), data=None) -> Dict:
+    """The whole GoalAllocation request of a mission for ``goals`` over ``robots``
+    (:func:`dhrta.alloc.mission_input.mission_allocation_input` of the mission,
+    its vehicles' path-length ``matrices`` and the domain's ``data`` model, a
+    :class:`dhrta.alloc.resources.DomainDataModel`), with ``initial_state``
+    (snapshots with name, position, waypoint, makespan, travel, goals) for a
+    reallocation."""
+    from dhrta_msgs.msg import RobotAllocationState
+    from dhrta.alloc.mission_input import mission_allocation_input
+    fields = goal_allocation_fields(mission_allocation_input(mission, matrices, data), robots, goals)
+    fields["initial_state"] = [RobotAllocationState(robot=s.name, position=_point(s.position), waypoint=s.waypoint,
+                                                    makespan=s.makespan, travel=s.travel, goals=list(s.goals))
+                               for s in initial_state]
+    return fields

@@ -297,20 +297,22 @@ class MissionCoordinatorNode:
                 _emit("[mission] %s: %d unreachable pairs, e.g. %s" % (
                     v.name, len(bad), ", ".join("%s->%s" % p for p in bad[:5])))
 
-    def allocation_request(self, robots=None, goals=None) -> dict:
-        """GoalAllocation request fields (all but initial_state): the mission's
-        allocation input, the one ``dhrta_allocate`` reads offline."""
-        from dhrta.alloc.mission_input import mission_allocation_input
-        from dhrta.alloc.request_ros import goal_allocation_fields
+    def allocation_request(self, robots=None, goals=None, initial_state=()) -> dict:
+        """The GoalAllocation request: the mission's allocation input, the one
+        ``dhrta_allocate`` reads offline."""
+        from dhrta.alloc.request_ros import goal_allocation_request
         from dhrta.alloc.resources import domain_data_model
-        mdict = mission_allocation_input(self.mission, self.matrices, domain_data_model(self.domain))
-        return goal_allocation_fields(mdict, robots, goals)
+        return goal_allocation_request(self.mission, self.matrices,
+                                       [v.name for v in self.mission.vehicles] if robots is None else robots,
+                                       [g.name for g in self.mission.goals] if goals is None else goals,
+                                       initial_state,
+                                       domain_data_model(self.domain))
 
     def allocate(self) -> None:
         from dhrta_msgs.srv import GoalAllocation
         fields = self.allocation_request()
         goals = fields["goals"]
-        res = self.call("/dhrta/goal_allocation", GoalAllocation, initial_state=[], **fields)
+        res = self.call("/dhrta/goal_allocation", GoalAllocation, **fields)
         if not res.success:
             raise RuntimeError("goal allocation failed: %s" % res.message)
         self.allocation = {a.robot: list(a.goals) for a in res.allocations}
@@ -680,9 +682,7 @@ class MissionCoordinatorNode:
         """Reallocate the lost robot's open goals (GoalAllocation, GA from the
         others' current state); the robots that gain goals replan."""
         import rospy
-        from dhrta_msgs.msg import RobotAllocationState
         from dhrta_msgs.srv import GoalAllocation
-        from geometry_msgs.msg import Point
         tr = self.tracker
         with self.flock:
             if robot in self.handled_lost:
@@ -696,12 +696,9 @@ class MissionCoordinatorNode:
         allocations: Dict[str, List[str]] = {}
         unalloc: Dict[str, str] = {}
         if req.to_reallocate:
-            fields = self.allocation_request(req.robots, req.goals)
-            init = [RobotAllocationState(robot=s.name, position=Point(*s.position), waypoint=s.waypoint,
-                                         makespan=s.makespan, travel=s.travel, goals=s.goals)
-                    for s in req.initial_state]
+            fields = self.allocation_request(req.robots, req.goals, req.initial_state)
             try:
-                res = self.call("/dhrta/goal_allocation", GoalAllocation, initial_state=init, **fields)
+                res = self.call("/dhrta/goal_allocation", GoalAllocation, **fields)
                 if res.success:
                     allocations = {a.robot: list(a.goals) for a in res.allocations}
                     unalloc = {u.goal: u.reason for u in res.unallocated}
