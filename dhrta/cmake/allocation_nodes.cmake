@@ -1,4 +1,4 @@
-# Thin ROS service nodes over dhrta_core (issue 2): the robots_distribution and
+# Thin ROS service nodes over dhrta_core: the robots_distribution and
 # goal_allocation services, their conversions, the rostest and a plain gtest.
 # Included by dhrta/CMakeLists.txt after allocation_core.cmake.
 
