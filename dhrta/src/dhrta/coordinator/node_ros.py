@@ -57,37 +57,6 @@ from dhrta.rosplan.kb_client_ros import KnowledgeBaseClient
 STATUS_WAIT_S = 3.0
 
 
-def goal_allocation_request(mission: Mission, matrices: Dict[str, TravelMatrix], robots: Sequence[str],
-                            goals: Sequence[str], initial_state: Sequence[RobotSnapshot]) -> Dict[str, Any]:
-    """The ``/dhrta/goal_allocation`` request (dhrta_msgs/GoalAllocation) for
-    ``goals`` over ``robots``: the mission's vehicles and goals, the mean path
-    length between the relevant waypoints over the vehicles' matrices (-1 where
-    none reaches), the docks, and the robots' initial state."""
-    from dhrta_msgs.msg import Goal, RechargePoint, Robot, RobotAllocationState, WaypointDistances
-    from geometry_msgs.msg import Point
-    names = mission.relevant_waypoints()
-    flat: List[float] = []
-    for a in names:
-        for b in names:
-            vals = [mx.length(a, b) for mx in matrices.values()]
-            ok = [x for x in vals if x is not None]
-            flat.append(sum(ok) / len(ok) if ok else -1.0)
-    rs, gs = set(robots), set(goals)
-    return dict(
-        robots=[Robot(name=v.name, capabilities=list(v.capabilities), start=Point(*v.position),
-                      start_waypoint=v.start_waypoint, speed=v.speed, energy_capacity=v.energy.capacity,
-                      energy_used=v.energy.capacity - v.energy.initial, energy_per_metre=v.energy.per_metre,
-                      energy_per_action_second=v.energy.per_action_second) for v in mission.vehicles if v.name in rs],
-        goals=[Goal(name=g.name, type=g.type, waypoint=g.waypoint, position=Point(*mission.waypoints[g.waypoint].position),
-                    capability=g.type, duration=g.duration) for g in mission.goals if g.name in gs],
-        distances=WaypointDistances(names=names, metres=flat),
-        initial_state=[RobotAllocationState(robot=s.name, position=Point(*s.position), waypoint=s.waypoint,
-                                            makespan=s.makespan, travel=s.travel, goals=s.goals)
-                       for s in initial_state],
-        recharge_points=[RechargePoint(name=d.name, position=Point(*mission.waypoints[d.waypoint].position),
-                                       rate=d.rate) for d in mission.docks])
-
-
 class RosStackClient(StackClient):
     """:class:`dhrta.coordinator.client.StackClient` over the ROS graph."""
 
@@ -95,6 +64,13 @@ class RosStackClient(StackClient):
         self.cfg = cfg
         self.kbs: Dict[str, KnowledgeBaseClient] = {}
         self.plan_pubs: Dict[str, Any] = {}
+        self._domain = None
+
+    def domain(self):
+        """The mission's domain (read once), for the allocation's data model."""
+        if self._domain is None:
+            self._domain = read_domain(self.cfg.domain_path)
+        return self._domain
 
     def _call(self, name: str, srv, **kw):
         try:
@@ -185,19 +161,17 @@ class RosStackClient(StackClient):
 
     def allocate(self, mission, matrices, robots, goals, initial_state) -> AllocationOutcome:
         from dhrta_msgs.srv import GoalAllocation
-        req = goal_allocation_request(mission, matrices, robots, goals, initial_state)
+        from dhrta.alloc.request_ros import goal_allocation_request
+        from dhrta.alloc.resources import domain_data_model
+        req = goal_allocation_request(mission, matrices, robots, goals, initial_state,
+                                      domain_data_model(self.domain()))
         res = self._call("/dhrta/goal_allocation", GoalAllocation, **req)
         if not res.success:
             return AllocationOutcome(False, res.message)
         out = AllocationOutcome(True, allocations={a.robot: list(a.goals) for a in res.allocations},
                                 unallocated={u.goal: u.reason for u in res.unallocated})
-        node_gamma = rospy.get_param("/dhrta/allocation/gamma", None)
-        if isinstance(node_gamma, (int, float)) and abs(node_gamma - mission.planning.gamma) > 1e-9:
-            out.notes.append("the allocation node uses gamma %g (its allocation.yaml); the mission file says %g"
-                             % (node_gamma, mission.planning.gamma))
         out.info = {
-            "gamma_mission": mission.planning.gamma,
-            "gamma_allocation_node": node_gamma,
+            "gamma": mission.planning.gamma,
             "estimated_makespan": res.makespan,
             "estimated_makespan_before_improvement": res.makespan_before_improvement,
             "goal_region": {g.name: int(r) for g, r in zip(req["goals"], res.goal_region)},
