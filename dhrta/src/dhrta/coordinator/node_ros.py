@@ -39,14 +39,14 @@ from __future__ import annotations
 import os
 import sys
 import time
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 import rospy
 
 from dhrta.coordinator.client import AllocationOutcome, PlanOutcome, StackClient, StackUnavailable, VehicleLost
 from dhrta.coordinator.config import EXIT_BAD_MISSION, CoordinatorConfig, CoordinatorConfigError
 from dhrta.coordinator.core import Coordinator, coordinator_for, emit_stdout
-from dhrta.coordinator.recovery import ResumeRefused, RobotSnapshot
+from dhrta.coordinator.recovery import ResumeRefused
 from dhrta.mission.model import Mission, MissionError, load_mission
 from dhrta.mission.pddl import TravelMatrix
 from dhrta.pddl.parser import read_domain
