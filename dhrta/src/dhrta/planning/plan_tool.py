@@ -85,6 +85,32 @@ class ToolError(Exception):
     """A tool failed: exit status 1."""
 
 
+class NotDecomposable(Exception):
+    """The goals cannot be allocated to robots: the whole problem is planned centrally."""
+
+
+def _process_age() -> float:
+    """Seconds since this process started (interpreter start-up and imports), 0 if unknown."""
+    try:
+        with open("/proc/self/stat") as fh:
+            start = int(fh.read().rsplit(")", 1)[1].split()[19]) / os.sysconf("SC_CLK_TCK")
+        with open("/proc/uptime") as fh:
+            return max(0.0, float(fh.read().split()[0]) - start)
+    except (OSError, ValueError, IndexError):
+        return 0.0
+
+
+def _uses_workers(planner) -> bool:
+    """Whether ``planner`` (or a part of a portfolio) plans in the warm kairos workers."""
+    parts = [planner] + [getattr(planner, "fast", None)] + list(getattr(planner, "improvers", []))
+    return any(getattr(p, "in_process", lambda: False)() for p in parts if p is not None)
+
+
+def _goal_count(problem: Problem) -> int:
+    from dhrta.pddl.model import conjuncts
+    return len(list(conjuncts(problem.goal)))
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="dhrta_plan", formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -99,10 +125,12 @@ def build_parser() -> argparse.ArgumentParser:
                                        "from the problem's distance function by MDS)")
     p.add_argument("--mode", choices=("dhrta", "centralised", "centralized"), default="dhrta")
     p.add_argument("--planner", default="portfolio",
-                   help="portfolio (default), portfolio-full, kairos, kairos-fast, lpg, lpg-quality, "
+                   help="portfolio (default), portfolio-full, kairos, kairos-fast, kairos-first, lpg, lpg-quality, "
                         "or a command template with {domain} {problem} [{plan}]")
     p.add_argument("--timeout", type=float, default=60.0,
-                   help="planning budget in seconds, per robot (dhrta) or for the whole problem")
+                   help="planning budget in seconds for the whole problem, both modes (dhrta: the "
+                        "per-robot plans get up to 30%% of it, reallocation the next 10%%, the "
+                        "central fallback what is left)")
     p.add_argument("--gamma", type=float, default=0.45, help="DHRTA weight of makespan vs distance")
     p.add_argument("--seed", type=int, default=1, help="allocation (k-means) seed")
     p.add_argument("--no-improve", action="store_true", help="skip the allocation improvement phase")
@@ -127,6 +155,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-prune", action="store_true",
                    help="keep every location in the per-robot problems (default: drop those "
                         "that cannot matter to the robot, when movement is free between any two)")
+    p.add_argument("--fallback-planner",
+                   help="planner of the central fallback (default: --planner); plan_bench gives it "
+                        "the centralised baseline's planner")
+    p.add_argument("--profile", action="store_true",
+                   help="print the time breakdown per robot on stderr (PDDL writing, sequencing, "
+                        "queueing, waiting for a planner worker, planner calls by kind, validation); "
+                        "it is in the summary's 'profile' either way")
     p.add_argument("--json", action="store_true", help="print the summary as the last stdout line")
     return p
 
@@ -176,6 +211,8 @@ class Run:
         self.stderr = stderr
         self.env = os.environ if env is None else env
         self.t0 = time.monotonic()
+        self.startup_s = _process_age()
+        self.validation_s = 0.0
         self.summary: Dict = {}
 
     def log(self, msg: str) -> None:
@@ -204,15 +241,20 @@ class Run:
         from dhrta.planning import make_planner
         try:
             self.planner = make_planner(a.planner)
+            self.fallback_planner = make_planner(a.fallback_planner) if a.fallback_planner else self.planner
         except ValueError as exc:
             raise InputError(str(exc)) from exc
         overrides = _load_yaml(a.capabilities) if a.capabilities else None
+        self.caps, self.caps_error = None, ""
         try:
             self.caps = infer_capabilities(self.domain, self.problem,
                                            robot_type=a.robot_type.lower() if a.robot_type else None,
                                            overrides=overrides)
         except CapabilityError as exc:
-            raise InputError(str(exc)) from exc
+            if overrides or a.robot_type:
+                raise InputError(str(exc)) from exc
+            # no robots to allocate to: the problem is planned centrally
+            self.caps_error = str(exc)
 
     def write_summary(self) -> None:
         atomic_write(os.path.join(self.out, "summary.json"), json.dumps(self.summary, indent=2) + "\n")
@@ -235,7 +277,7 @@ class Run:
         else:
             self.log(f"centralised planning {res.status}: {res.message}")
         robots = {}
-        for r in caps.robots:
+        for r in (caps.robots if caps else []):
             acts = [x for x in res.actions if r in x.args]
             robots[r] = {"goals": [], "actions": len(acts),
                          "makespan": round(max((x.end for x in acts), default=0.0), 6),
@@ -244,7 +286,8 @@ class Run:
         self.summary = {
             "mode": "centralised", "planner": self.args.planner, "solved": res.solved, "valid": valid,
             "makespan": round(res.makespan, 6) if res.solved else None,
-            "goals": len(caps.goals) + len(caps.other_goals), "unallocated": [],
+            "goals": _goal_count(self.problem) if caps is None else len(caps.goals) + len(caps.other_goals),
+            "unallocated": [],
             "robots": robots, "status": res.status, "message": res.message or vmsg,
             "validation": vmsg,
             "time_s": {"allocation": 0.0, "planning": round(planning, 6),
@@ -281,12 +324,41 @@ class Run:
                 raise InputError(str(exc)) from exc
             source = "mds"
         else:
-            raise InputError("no waypoint positions: give --waypoints W.csv (the problem has no "
-                             "distance function to recover them from)")
+            raise NotDecomposable("no waypoint positions (give --waypoints W.csv; the problem has no "
+                                  "distance function to recover them from)")
         return pos, names, matrix, source, dfun
 
     def dhrta(self) -> int:
-        from dhrta.planning import PlanJob, format_plan, merge_plans, plan_makespan, plan_many, validate_plan
+        """Allocate and plan per robot; where that is impossible, plan centrally."""
+        try:
+            if self.caps is None:
+                raise NotDecomposable(self.caps_error)
+            self.warm_workers()
+            return self.dhrta_decomposed()
+        except NotDecomposable as exc:
+            return self.not_decomposable(str(exc))
+
+    def warm_workers(self) -> None:
+        """Start the planner workers now: they import kairos while the goals are allocated."""
+        from dhrta.planning import workers
+        if _uses_workers(self.planner) and workers.available():
+            workers.shared_pool().warm(min(len(self.caps.robots), os.cpu_count() or 1))
+
+    def not_decomposable(self, reason: str) -> int:
+        """The whole problem centrally with the whole budget; reported as not decomposable."""
+        self.log(f"not decomposable: {reason}")
+        self.planner = self.fallback_planner
+        code = self.centralised()
+        n = self.summary.get("goals") or 0
+        self.summary.update(mode="dhrta", strategy=self.args.strategy,
+                            not_decomposable={"goals": n, "reasons": [reason]},
+                            fallback={"used": True, "reason": reason, "status": self.summary.get("status"),
+                                      "valid": self.summary.get("valid"), "makespan": self.summary.get("makespan")})
+        self.write_summary()
+        return code
+
+    def dhrta_decomposed(self) -> int:
+        from dhrta.planning import plan_makespan
         caps, prob, dom, args = self.caps, self.problem, self.domain, self.args
         t_alloc = time.monotonic()
         pos, names, matrix, pos_source, dfun = self.positions()
@@ -358,66 +430,45 @@ class Run:
         }
         atomic_write(os.path.join(self.out, "allocation.yaml"), _yaml_dump(alloc_yaml))
         # per-robot problems
-        jobs, problems = [], {}
-        pruning = None if args.no_prune else location_pruning(dom, caps)
-        for r in caps.robots:
-            if not robot_goals[r]:
-                continue
-            check_name(r, "robot")
-            rdir = os.path.join(self.out, r)
-            os.makedirs(rdir, exist_ok=True)
-            rp = robot_problem(dom, prob, r, caps.robots, [caps.goal(g).literal for g in robot_goals[r]])
-            rp = prune_locations(dom, rp, r, pruning)
-            path = os.path.join(rdir, "problem.pddl")
-            atomic_write(path, write_problem(rp))
-            problems[r] = (rp, path)
-            jobs.append(PlanJob(r, self.domain_path, path, rdir))
+        self.pruning = None if args.no_prune else location_pruning(dom, caps)
+        self.robot_goals = robot_goals
+        self.profile = {r: _new_profile() for r in caps.robots}
+        self.checks: Dict = {}
         t_plan = time.monotonic()
-        if args.strategy in ("sequenced", "best") and jobs:
-            results = plan_sequenced_many(jobs, {r: problems[r][0] for r in problems}, dom,
-                                          self.planner, args.timeout, batch=max(1, args.batch),
-                                          log=self.log, pruning=pruning,
-                                          also_whole=args.strategy == "best",
-                                          targets=None if inflated else
-                                          {r: ra.makespan for r, ra in alloc.robots.items()
-                                           if ra.makespan > 0})
-        else:
-            results = plan_many(jobs, self.planner, args.timeout)
+        self.t_plan = t_plan
+        self.deadline = t_plan + args.timeout
+        targets = None if inflated else {r: ra.makespan for r, ra in alloc.robots.items() if ra.makespan > 0}
+        jobs = {r: self.robot_job(r, [caps.goal(g).literal for g in robot_goals[r]], r)
+                for r in caps.robots if robot_goals[r]}
+        results = self.plan_robots(jobs, t_plan + PHASE_ROBOTS * args.timeout, targets)
+        merged, v = self.merge_and_validate(results)
+        bad = self.bad_robots(results, v)
+        reallocated: List[Dict] = []
+        if bad and time.monotonic() < t_plan + PHASE_REALLOC * args.timeout:
+            reallocated = self.reallocate(bad, results, pos, speeds, starts, t_plan + PHASE_REALLOC * args.timeout)
+            if reallocated:
+                merged, v = self.merge_and_validate(results)
+                bad = self.bad_robots(results, v)
         planning = time.monotonic() - t_plan
-        robots, plans = {}, {}
+        fallback = None
+        if not (v.valid and not bad and not unallocated):
+            fallback = self.central_fallback("unsolved robots: " + ", ".join(sorted(bad)) if bad else
+                                             "unallocated goals" if unallocated else "merged plan invalid")
+        robots = {}
         all_ok = True
-        for r, res in results.items():
-            if res.solved:
-                plan_file = os.path.join(self.out, r, "plan.txt")
-                if not os.path.isfile(plan_file) or res.plan_file != plan_file:
-                    atomic_write(plan_file, format_plan(res.actions))
-                plans[r] = res.actions
-        merged = merge_plans(plans)
-        merged_file = os.path.join(self.out, "plan.txt")
-        atomic_write(merged_file, format_plan(merged))
-        # the per-robot plans and the merged one are validated at once (pool sized to the cores)
-        t_val = time.monotonic()
-        from concurrent.futures import ThreadPoolExecutor
-        with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
-            checks = {r: pool.submit(validate_plan, self.domain_path, problems[r][1],
-                                     os.path.join(self.out, r, "plan.txt")) for r in plans}
-            merged_check = pool.submit(validate_plan, self.domain_path, self.problem_path, merged_file)
-            checks = {r: f.result() for r, f in checks.items()}
-            v = merged_check.result()
-        validation = time.monotonic() - t_val
         for r in caps.robots:
             entry = {"goals": [_lit(caps.goal(g).literal) for g in robot_goals[r]],
                      "makespan": 0.0, "plan_time": 0.0, "status": "idle", "valid": True}
             res = results.get(r)
             if res is not None:
-                entry.update(status=res.status, plan_time=round(res.time_s, 6),
-                             planner=res.planner)
+                entry.update(status=res.status, plan_time=round(res.time_s, 6), planner=res.planner)
                 if res.solved:
-                    entry.update(makespan=round(res.makespan, 6), valid=checks[r].valid)
+                    ok = self.checks[r].valid if r in self.checks else v.valid
+                    entry.update(makespan=round(res.makespan, 6), valid=ok)
                     if res.message:
                         entry["message"] = res.message
-                    if not checks[r].valid:
-                        entry["message"] = checks[r].message
+                    if not ok:
+                        entry["message"] = self.checks[r].message
                         all_ok = False
                 else:
                     entry.update(valid=False, message=res.message)
@@ -425,22 +476,280 @@ class Run:
                     all_ok = False
             robots[r] = entry
         solved = all(robots[r]["status"] in ("solved", "idle") for r in robots)
+        makespan = round(plan_makespan(merged), 6) if merged else None
+        valid = v.valid
+        if fallback is not None and fallback["valid"]:
+            solved, valid, all_ok, makespan = True, True, True, fallback["makespan"]
+        for r in caps.robots:
+            self.profile[r] = _round_profile(self.profile[r])
         self.summary = {
             "mode": "dhrta", "planner": args.planner, "strategy": args.strategy,
-            "solved": solved, "valid": v.valid,
-            "makespan": round(plan_makespan(merged), 6) if plans else None,
+            "solved": solved, "valid": valid,
+            "makespan": makespan,
             "goals": len(caps.goals) + len(caps.other_goals), "unallocated": unallocated,
+            "not_decomposable": _not_decomposable(unallocated),
+            "reallocated": reallocated, "fallback": fallback,
             "robots": robots, "validation": v.message,
             "estimated_makespan": round(alloc.estimated_makespan, 6),
             "positions": pos_source,
-            "time_s": {"allocation": round(allocation_s, 6), "planning": round(planning, 6),
-                       "validation": round(validation, 6),
+            "profile": self.profile,
+            "time_s": {"startup": round(self.startup_s, 6), "allocation": round(allocation_s, 6),
+                       "planning": round(planning, 6),
+                       "validation": round(self.validation_s, 6),
+                       "fallback": round(fallback["time_s"], 6) if fallback else 0.0,
                        "total": round(time.monotonic() - self.t0, 6)},
         }
         self.write_summary()
-        if solved and all_ok and v.valid and not unallocated:
+        if args.profile:
+            self.print_profile()
+        if valid and (fallback is not None or (solved and all_ok and not unallocated)):
             return EXIT_OK
         return EXIT_PARTIAL
+
+    # ------------------------------------------------------------------
+    def robot_job(self, r: str, goals: List[Tuple[str, ...]], tag: str):
+        """Write robot ``r``'s problem with ``goals`` (in this order) to OUT/tag/."""
+        from dhrta.planning import PlanJob
+        t = time.monotonic()
+        check_name(r, "robot")
+        rdir = os.path.join(self.out, tag)
+        os.makedirs(rdir, exist_ok=True)
+        rp = robot_problem(self.domain, self.problem, r, self.caps.robots, goals)
+        rp = prune_locations(self.domain, rp, r, self.pruning)
+        path = os.path.join(rdir, "problem.pddl")
+        atomic_write(path, write_problem(rp))
+        self.profile[r]["pddl_write_s"] += time.monotonic() - t
+        return PlanJob(r, self.domain_path, path, rdir), rp
+
+    def plan_robots(self, jobs: Dict, phase_end: float, targets: Optional[Dict[str, float]]) -> Dict:
+        """Plan every job (robot -> (PlanJob, Problem)) in threads as many as the
+        planner workers; nothing runs past ``phase_end``."""
+        from concurrent.futures import ThreadPoolExecutor
+        from dhrta.planning.planners import PlanResult
+        args = self.args
+        submitted = time.monotonic()
+
+        def run(r):
+            job, rp = jobs[r]
+            prof = self.profile[r]
+            t0 = time.monotonic()
+            prof["queued_s"] += t0 - submitted
+            budget = min(args.timeout, phase_end - t0)
+            if budget <= 0.05:
+                return PlanResult("timeout", planner=getattr(self.planner, "name", "?"),
+                                  message="no time left in the per-robot phase")
+            try:
+                return plan_robot(job, rp, self.domain, self.planner, budget, args.strategy,
+                                  max(1, args.batch), self.log, self.pruning,
+                                  (targets or {}).get(r), prof)
+            except Exception as exc:  # one robot's failure must not lose the others
+                return PlanResult("error", time_s=time.monotonic() - t0, planner=getattr(self.planner, "name", "?"),
+                                  message=f"{type(exc).__name__}: {exc}")
+
+        if not jobs:
+            return {}
+        workers = max(1, min(os.cpu_count() or 1, len(jobs)))
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            futs = {r: pool.submit(run, r) for r in jobs}
+            return {r: f.result() for r, f in futs.items()}
+
+    def merge_and_validate(self, results: Dict):
+        """Write the per-robot plans and the merged one; validate the merged plan once."""
+        from dhrta.planning import format_plan, merge_plans, validate_plan
+        plans = {}
+        for r, res in results.items():
+            if res.solved:
+                plan_file = os.path.join(self.out, r, "plan.txt")
+                if res.plan_file != plan_file:
+                    atomic_write(plan_file, format_plan(res.actions))
+                    res.plan_file = plan_file
+                plans[r] = res.actions
+        merged = merge_plans(plans)
+        merged_file = os.path.join(self.out, "plan.txt")
+        atomic_write(merged_file, format_plan(merged))
+        t = time.monotonic()
+        v = validate_plan(self.domain_path, self.problem_path, merged_file)
+        self.validation_s += time.monotonic() - t
+        self.checks = {}
+        return merged, v
+
+    def bad_robots(self, results: Dict, merged_check) -> set:
+        """Robots without a plan, and, when the merged plan is invalid, those whose own
+        plan fails validation against their own problem (checked in parallel)."""
+        from concurrent.futures import ThreadPoolExecutor
+        from dhrta.planning import validate_plan
+        bad = {r for r, res in results.items() if not res.solved}
+        if merged_check.valid:
+            return bad
+        solved = [r for r, res in results.items() if res.solved]
+        t = time.monotonic()
+        with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
+            futs = {r: pool.submit(validate_plan, self.domain_path,
+                                   os.path.join(os.path.dirname(results[r].plan_file), "problem.pddl")
+                                   if os.path.isfile(os.path.join(os.path.dirname(results[r].plan_file),
+                                                                  "problem.pddl"))
+                                   else os.path.join(self.out, r, "problem.pddl"),
+                                   results[r].plan_file) for r in solved}
+            self.checks = {r: f.result() for r, f in futs.items()}
+        spent = time.monotonic() - t
+        self.validation_s += spent
+        for r in solved:
+            self.profile[r]["validation_s"] += spent / max(1, len(solved))
+        return bad | {r for r, c in self.checks.items() if not c.valid}
+
+    def reallocate(self, bad: set, results: Dict, pos, speeds, starts, phase_end: float) -> List[Dict]:
+        """Give the goals of the ``bad`` robots to the others by the Goal Allocation cost
+        (gamma * makespan + (1 - gamma) * distance, greedily in the failed robot's order)
+        and replan the robots that got goals; a robot whose replan fails keeps its
+        earlier plan (never a worse answer), and its new goals stay unsolved."""
+        caps, gamma = self.caps, self.args.gamma
+        ok = [r for r in caps.robots if r not in bad]
+        span = {r: (results[r].makespan if r in results else 0.0) for r in ok}
+        last = {}
+        for r in ok:
+            goals = self.robot_goals[r]
+            wps = [caps.goal(g).waypoint for g in goals if caps.goal(g).waypoint]
+            last[r] = wps[-1] if wps else starts.get(r)
+
+        def dist(a, b):
+            if a is None or b is None or a not in pos or b not in pos:
+                return 0.0
+            return sum((x - y) ** 2 for x, y in zip(pos[a], pos[b])) ** 0.5
+
+        moved: Dict[str, List[str]] = {}
+        out = []
+        for b in sorted(bad):
+            for g in self.robot_goals[b]:
+                info = caps.goal(g)
+                best = None
+                for r in ok:
+                    if r not in info.robots:
+                        continue
+                    d = dist(last[r], info.waypoint)
+                    ms = span[r] + d / max(1e-9, speeds.get(r, 1.0)) + info.durations.get(r, 0.0)
+                    cost = gamma * ms + (1.0 - gamma) * d
+                    if best is None or cost < best[0]:
+                        best = (cost, r, ms)
+                if best is None:
+                    out.append({"goal": _lit(info.literal), "from": b, "to": None})
+                    continue
+                _, r, ms = best
+                span[r], last[r] = ms, info.waypoint or last[r]
+                moved.setdefault(r, []).append(g)
+                out.append({"goal": _lit(info.literal), "from": b, "to": r})
+        if not moved:
+            return out
+        self.log("reallocating %d goal(s) of %s" % (sum(map(len, moved.values())), ", ".join(sorted(bad))))
+        jobs = {r: self.robot_job(r, [caps.goal(g).literal for g in self.robot_goals[r] + gs],
+                                  os.path.join(r, "realloc")) for r, gs in moved.items()}
+        new = self.plan_robots(jobs, phase_end, None)
+        for r, res in new.items():
+            if res.solved:
+                self.robot_goals[r] = self.robot_goals[r] + moved[r]
+                results[r] = res
+                for e in out:
+                    if e["to"] == r:
+                        e["replanned"] = True
+            else:
+                for e in out:
+                    if e["to"] == r:
+                        e["replanned"] = False
+        for b in bad:
+            gone = {g for r, gs in moved.items() if new.get(r) is not None and new[r].solved for g in gs}
+            self.robot_goals[b] = [g for g in self.robot_goals[b] if g not in gone]
+            if not self.robot_goals[b]:
+                results.pop(b, None)
+        return out
+
+    def central_fallback(self, reason: str) -> Optional[Dict]:
+        """Plan the whole problem centrally with what is left of the budget."""
+        from dhrta.planning import format_plan, validate_plan
+        left = self.deadline - time.monotonic()
+        if left <= 0.1:
+            return {"used": False, "reason": reason, "status": "no time left", "valid": False,
+                    "makespan": None, "time_s": 0.0}
+        t = time.monotonic()
+        self.log(f"{reason}: planning the whole problem centrally ({left:.1f} s left)")
+        work = os.path.join(self.out, "centralised")
+        res = self.fallback_planner.solve(self.domain_path, self.problem_path, work, left)
+        out = {"used": True, "reason": reason, "status": res.status, "planner": res.planner,
+               "valid": False, "makespan": None, "message": res.message}
+        if res.solved:
+            plan_file = os.path.join(work, "plan.txt")
+            v = validate_plan(self.domain_path, self.problem_path, plan_file)
+            out.update(valid=v.valid, validation=v.message)
+            if v.valid:
+                out["makespan"] = round(res.makespan, 6)
+                atomic_write(os.path.join(self.out, "plan.txt"), format_plan(res.actions))
+        out["time_s"] = time.monotonic() - t
+        return out
+
+    def print_profile(self) -> None:
+        """The per-robot time breakdown, on stderr."""
+        t = self.summary["time_s"]
+        print("dhrta_plan profile (s): " + ", ".join(f"{k} {v:.3f}" for k, v in t.items()), file=self.stderr)
+        print("%-10s %7s %7s %7s %7s %7s  %s" % ("robot", "pddl", "seq", "queued", "wait", "valid",
+                                                "planner calls (kind: n, s)"), file=self.stderr)
+        for r, p in self.summary["profile"].items():
+            calls = "; ".join(f"{k}: {n}, {p['planner_s'].get(k, 0.0):.3f}" for k, n in p["calls"].items())
+            print("%-10s %7.3f %7.3f %7.3f %7.3f %7.3f  %s" % (r, p["pddl_write_s"], p["sequencing_s"],
+                                                          p["queued_s"], p["wait_s"], p["validation_s"], calls),
+                  file=self.stderr)
+
+
+#: shares of the budget: the per-robot phase ends at PHASE_ROBOTS, reallocation at
+#: PHASE_REALLOC; the central fallback gets the rest (at least 60% of it)
+PHASE_ROBOTS, PHASE_REALLOC = 0.3, 0.4
+
+
+def _new_profile() -> Dict:
+    return {"pddl_write_s": 0.0, "sequencing_s": 0.0, "queued_s": 0.0, "wait_s": 0.0, "validation_s": 0.0,
+            "calls": {}, "planner_s": {}}
+
+
+def _round_profile(p: Dict) -> Dict:
+    return {k: (round(v, 6) if isinstance(v, float) else
+                {kk: round(vv, 6) for kk, vv in v.items()} if k == "planner_s" else v) for k, v in p.items()}
+
+
+def _account(prof: Dict, res) -> None:
+    from dhrta.planning.planners import call_profile
+    for c in call_profile(res):
+        kind = c["kind"] + ("" if c.get("in_process") else " (process)")
+        prof["calls"][kind] = prof["calls"].get(kind, 0) + 1
+        spent = c.get("time_s", c.get("process_s", 0.0)) - c.get("wait_s", 0.0)
+        prof["planner_s"][kind] = prof["planner_s"].get(kind, 0.0) + spent
+        prof["wait_s"] += c.get("wait_s", 0.0)
+
+
+class _Profiled:
+    """A planner whose calls are accounted in one robot's profile."""
+
+    def __init__(self, planner, prof: Optional[Dict]):
+        self.planner, self.prof = planner, prof
+        self.name = getattr(planner, "name", "?")
+
+    def solve(self, domain, problem, out_dir, timeout_s):
+        res = self.planner.solve(domain, problem, out_dir, timeout_s)
+        if self.prof is not None:
+            _account(self.prof, res)
+        return res
+
+
+def _not_decomposable(unallocated: List[Dict]) -> Dict:
+    return {"goals": len(unallocated), "reasons": sorted({u.get("reason", "") for u in unallocated})}
+
+
+def plan_robot(job, rproblem: Problem, domain: Domain, planner, timeout_s: float, strategy: str = "best",
+               batch: int = 1, log=None, pruning=None, target: Optional[float] = None,
+               profile: Optional[Dict] = None):
+    """One robot's plan by ``strategy`` (whole, sequenced or best)."""
+    planner = _Profiled(planner, profile)
+    if strategy == "whole":
+        return planner.solve(job.domain, job.problem, job.out_dir, timeout_s)
+    if strategy == "sequenced":
+        return plan_sequenced(job, rproblem, domain, planner, timeout_s, batch, log, pruning, profile=profile)
+    return _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning, target, profile)
 
 
 SEQ_GAP_S = 0.01  # seconds between the end of one batch's plan and the next one's start
@@ -465,11 +774,13 @@ def _chunks(goals, batch: int, problem: Problem, location_type: Optional[str]):
 
 
 def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: float,
-                   batch: int = 1, log=None, pruning=None):
+                   batch: int = 1, log=None, pruning=None, profile: Optional[Dict] = None):
     """Plan a robot's goals in the order listed in ``rproblem`` (the allocation's
     visiting order), ``batch`` goals at a time (goals at one location together): each batch is planned from the end
     state of the previous ones (simulated, timed initial literals shifted), and
-    the plans are concatenated.  When a batch fails it is retried together with
+    the plans are concatenated.  Every batch keeps the goals of the earlier ones, so
+    a state goal that a later batch undoes (a satellite turned away from its final
+    ``pointing``) is restored before the end.  When a batch fails it is retried together with
     the previous batch; when that fails too, all the goals are planned at once
     from the initial state.  Returns a PlanResult (plan in ``job.out_dir/plan.txt``)."""
     from dhrta.pddl.model import conjuncts
@@ -495,21 +806,27 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
     def step(goal_list, acts, off, tag):
         nonlocal calls
         calls += 1
+        t = time.monotonic()
         facts, fluents = simulate(domain, rproblem, acts, until=off) if acts else (
             set(rproblem.facts()), rproblem.fluents())
         p = with_init_state(rproblem, sorted(facts), fluents, off, goal_list)
         p = prune_locations(domain, p, job.name, pruning)
+        t1 = time.monotonic()
         sdir = os.path.join(seq_dir, tag)
         os.makedirs(sdir, exist_ok=True)
         path = os.path.join(sdir, "problem.pddl")
         atomic_write(path, write_problem(p))
+        if profile is not None:
+            profile["sequencing_s"] += t1 - t
+            profile["pddl_write_s"] += time.monotonic() - t1
         left = deadline - time.monotonic()
         if left <= 0.05:
             return None
         return planner.solve(job.domain, path, sdir, left)
 
     while i < len(chunks):
-        res = step(chunks[i], actions, offset, "b%02d" % i)
+        earlier = [g for c in chunks[:i] for g in c]
+        res = step(earlier + chunks[i], actions, offset, "b%02d" % i)
         if res is not None and res.solved:
             history.append((list(actions), offset))
             shifted = [TimedAction(a.start + offset, a.name, a.args, a.duration) for a in res.actions]
@@ -547,8 +864,14 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
                       message=f"sequenced: {calls} planner calls")
 
 
-def _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning, target=None):
-    from dhrta.planning import format_plan
+def _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning, target=None, profile=None):
+    """All the robot's goals in one call (half the budget at most, its plan written at
+    once); then, unless that plan is already as short as ``target`` (the allocation's
+    estimate of this robot's makespan), the sequenced plan in the allocation's order
+    with the rest of the budget.  Of two different plans the shorter one that passes
+    validation against the robot's problem is kept: never an invalid plan when the
+    other candidate is valid."""
+    from dhrta.planning import format_plan, validate_plan
     t0 = time.monotonic()
     wdir = os.path.join(job.out_dir, "whole")
     os.makedirs(wdir, exist_ok=True)
@@ -562,14 +885,25 @@ def _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning
     if left > 0.1 and not good_enough:
         sjob = type(job)(job.name, job.domain, job.problem, os.path.join(job.out_dir, "seq"))
         os.makedirs(sjob.out_dir, exist_ok=True)
-        seq = plan_sequenced(sjob, rproblem, domain, planner, left, batch, log, pruning)
-    cands = [r for r in (whole, seq) if r is not None and r.solved]
+        seq = plan_sequenced(sjob, rproblem, domain, planner, left, batch, log, pruning, profile=profile)
+    cands = sorted([r for r in (whole, seq) if r is not None and r.solved], key=lambda r: r.makespan)
+    if len(cands) == 2 and [a for a in cands[0].actions] != [a for a in cands[1].actions]:
+        t = time.monotonic()
+        first = validate_plan(job.domain, job.problem, cands[0].plan_file)
+        if not first.valid:
+            second = validate_plan(job.domain, job.problem, cands[1].plan_file)
+            cands = [cands[1]] if second.valid else cands
+            if log:
+                log(f"{job.name}: the shorter plan failed validation"
+                    + ("; keeping the other one" if second.valid else "; so did the other one"))
+        if profile is not None:
+            profile["validation_s"] += time.monotonic() - t
     elapsed = time.monotonic() - t0
     if not cands:
         res = seq if seq is not None else whole
         res.time_s = elapsed
         return res
-    best = min(cands, key=lambda r: r.makespan)
+    best = cands[0]
     atomic_write(plan_file, format_plan(best.actions))
     best.plan_file = plan_file
     best.time_s = elapsed
@@ -577,36 +911,6 @@ def _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning
     other = [f"{'sequenced' if r is seq else 'whole'} {r.makespan:.1f}" for r in cands if r is not best]
     best.message = f"best: {tag} {best.makespan:.1f}" + (f" (vs {other[0]})" if other else "")
     return best
-
-
-def plan_sequenced_many(jobs, problems: Dict[str, Problem], domain: Domain, planner,
-                        timeout_s: float, batch: int = 1, log=None, workers: Optional[int] = None,
-                        pruning=None, also_whole: bool = False,
-                        targets: Optional[Dict[str, float]] = None):
-    """:func:`plan_sequenced` for every job, in a pool sized to the cores.  With
-    ``also_whole`` each robot is first planned in one call (half the budget at
-    most, the plan written at once), then sequenced with the rest of the budget,
-    and the plan with the smaller makespan is kept; the sequenced run is skipped
-    when the one-call plan is already as short as ``targets[robot]`` (the
-    allocation's estimate of that robot's makespan)."""
-    from concurrent.futures import ThreadPoolExecutor
-    from dhrta.planning.planners import PlanResult
-
-    def run(job):
-        t0 = time.monotonic()
-        try:
-            if not also_whole:
-                return plan_sequenced(job, problems[job.name], domain, planner, timeout_s, batch, log, pruning)
-            return _best_of_both(job, problems[job.name], domain, planner, timeout_s, batch, log, pruning,
-                                 (targets or {}).get(job.name))
-        except Exception as exc:  # one robot's failure must not lose the others
-            return PlanResult("error", time_s=time.monotonic() - t0, planner=getattr(planner, "name", "?"),
-                              message=f"{type(exc).__name__}: {exc}")
-
-    workers = max(1, min(workers or os.cpu_count() or 1, len(jobs) or 1))
-    with ThreadPoolExecutor(max_workers=workers) as pool:
-        futs = {j.name: pool.submit(run, j) for j in jobs}
-        return {n: f.result() for n, f in futs.items()}
 
 
 def main(argv: Optional[Sequence[str]] = None, stdout: Optional[TextIO] = None,

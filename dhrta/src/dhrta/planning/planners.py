@@ -19,6 +19,13 @@ Planner specs accepted by :func:`make_planner`:
     ``kairos solve`` with its default search, anytime (plans FILE.1, FILE.2, ...).
 ``kairos-fast``
     ``kairos solve --search goals --no-anytime``.
+``kairos-first``
+    ``kairos solve --no-anytime`` (kairos' default search, its first plan): the
+    centralised baseline of ``plan_bench``.
+
+Single-plan Kairos runs (``kairos-fast``, ``kairos-first``, the portfolio's
+first step) go to warm worker processes that call kairos' Python API
+(:mod:`dhrta.planning.workers`), with the same hard deadline.
 ``lpg`` / ``lpg-quality``
     LPG-td from the ``up-lpg`` package (``-n 1`` / ``-n 50``, a run of improving plans).
 a command template
@@ -90,7 +97,7 @@ __all__ = [
 ]
 
 SOLVED, TIMEOUT, UNSOLVABLE, ERROR = "solved", "timeout", "unsolvable", "error"
-PLANNER_NAMES = ("portfolio", "portfolio-full", "kairos", "kairos-fast", "lpg", "lpg-quality")
+PLANNER_NAMES = ("portfolio", "portfolio-full", "kairos", "kairos-fast", "kairos-first", "lpg", "lpg-quality")
 #: seconds a planner's own time limit is set below our hard deadline, so it
 #: normally stops by itself and leaves only complete plan files
 _SELF_STOP_MARGIN_S = 0.3
@@ -107,6 +114,8 @@ class PlanResult:
     time_s: float = 0.0
     planner: str = ""
     message: str = ""
+    #: one entry per planner call: {"kind", "in_process", "wait_s", "load_s", "solve_s"} or {"kind", "process_s"}
+    profile: List[dict] = field(default_factory=list)
 
     @property
     def solved(self) -> bool:
@@ -125,6 +134,11 @@ class Planner(ABC):
         Every temporary file stays inside ``out_dir``. Never raises for an
         expected failure (timeout, unsolvable, crash, missing binary).
         """
+
+
+def call_profile(res: PlanResult) -> List[dict]:
+    """The planner calls behind ``res``: its own profile, else one external process."""
+    return list(res.profile) or [{"kind": res.planner, "in_process": False, "process_s": res.time_s}]
 
 
 def _solved(actions: List[TimedAction], out_dir: str, elapsed: float, planner: str, message: str = "") -> PlanResult:
@@ -213,7 +227,7 @@ class KairosPlanner(Planner):
 
     def __init__(self, name: str = "kairos", search: Optional[str] = None, anytime: bool = True,
                  threads: Optional[int] = 1, seed: Optional[int] = 0, no_improvement_s: Optional[float] = None,
-                 binary: Optional[str] = None, extra: Sequence[str] = ()):
+                 binary: Optional[str] = None, extra: Sequence[str] = (), use_workers: bool = True):
         self.name = name
         self.search = search
         self.anytime = anytime
@@ -222,6 +236,31 @@ class KairosPlanner(Planner):
         self.no_improvement_s = no_improvement_s
         self.binary = binary
         self.extra = list(extra)
+        self.use_workers = use_workers
+        self.pool = None  # default: the process-wide pool of dhrta.planning.workers
+
+    def _solve_in_worker(self, domain: str, problem: str, out_dir: str, timeout_s: float) -> PlanResult:
+        from dhrta.planning import workers
+        pool = self.pool or workers.shared_pool()
+        ans = pool.solve(domain, problem, self.search, _inner_timeout(timeout_s), seed=self.seed,
+                         grace_s=max(0.0, timeout_s - _inner_timeout(timeout_s)))
+        prof = {"kind": self.name, "in_process": True, "time_s": ans.get("time_s", 0.0),
+                "wait_s": ans.get("wait_s", 0.0),
+                "load_s": ans.get("load_s", 0.0), "solve_s": ans.get("solve_s", 0.0)}
+        status = ans.get("status", ERROR)
+        if status == SOLVED and ans.get("plan"):
+            actions = [TimedAction(float(t), str(n).lower(), tuple(str(a).lower() for a in args), float(d))
+                       for t, n, args, d in ans["plan"]]
+            res = _solved(actions, out_dir, ans["time_s"], self.name)
+        elif status == SOLVED:
+            res = PlanResult(ERROR, time_s=ans["time_s"], planner=self.name, message="kairos returned an empty plan")
+        else:
+            msg = ans.get("message") or ("%s: no plan within %.1f s" % (self.name, timeout_s) if status == TIMEOUT
+                                         else status)
+            res = PlanResult(status if status in (TIMEOUT, UNSOLVABLE) else ERROR, time_s=ans["time_s"],
+                             planner=self.name, message=msg)
+        res.profile = [prof]
+        return res
 
     def argv(self, domain: str, problem: str, output: str, timeout_s: float) -> List[str]:
         argv = [self.binary or kairos_binary(), "solve", os.path.abspath(domain), os.path.abspath(problem),
@@ -237,8 +276,17 @@ class KairosPlanner(Planner):
             argv += ["--no-improvement", "%.3f" % self.no_improvement_s]
         return argv + self.extra
 
+    def in_process(self) -> bool:
+        """Whether this run goes to a warm worker (kairos' Python API) instead of a
+        ``kairos solve`` process: a single-plan run of the installed kairos."""
+        from dhrta.planning import workers
+        return (self.use_workers and not self.anytime and not self.binary and not self.extra
+                and workers.available())
+
     def solve(self, domain: str, problem: str, out_dir: str, timeout_s: float) -> PlanResult:
         os.makedirs(out_dir, exist_ok=True)
+        if self.in_process():
+            return self._solve_in_worker(domain, problem, out_dir, timeout_s)
         base = os.path.join(out_dir, self.name + ".plan")
         for old in glob.glob(base + "*"):
             os.remove(old)
@@ -439,7 +487,7 @@ class PortfolioPlanner(Planner):
         first = self.fast.solve(domain, problem, os.path.join(out_dir, self.fast.name), fast_budget)
         if first.status == UNSOLVABLE:  # proved: no other strategy can do better
             return PlanResult(UNSOLVABLE, time_s=time.monotonic() - t0, planner=first.planner,
-                              message=first.message)
+                              message=first.message, profile=call_profile(first))
         results = [(first, None)]
         if first.solved:
             window = end - time.monotonic()
@@ -469,11 +517,14 @@ class PortfolioPlanner(Planner):
             pool = valid or [r for r, _ in solved]
             best = min(pool, key=lambda r: r.makespan)  # min keeps the earlier one on ties
             note = "" if valid or len(solved) == 1 else " (no candidate passed kairos validate)"
-            return _solved(best.actions, out_dir, elapsed, best.planner, trail + note)
-        statuses = {r.status for r, _ in results}
-        status = TIMEOUT if statuses == {TIMEOUT} or (TIMEOUT in statuses and ERROR not in statuses) else ERROR
-        return PlanResult(status, time_s=elapsed, planner=self.name,
-                          message=trail + "\n" + "\n".join(r.message for r, _ in results if r.message))
+            out = _solved(best.actions, out_dir, elapsed, best.planner, trail + note)
+        else:
+            statuses = {r.status for r, _ in results}
+            status = TIMEOUT if statuses == {TIMEOUT} or (TIMEOUT in statuses and ERROR not in statuses) else ERROR
+            out = PlanResult(status, time_s=elapsed, planner=self.name,
+                             message=trail + "\n" + "\n".join(r.message for r, _ in results if r.message))
+        out.profile = [p for r, _ in results for p in call_profile(r)]
+        return out
 
 
 def make_planner(spec: str = "portfolio", seed: Optional[int] = 0) -> Planner:
@@ -493,6 +544,8 @@ def make_planner(spec: str = "portfolio", seed: Optional[int] = 0) -> Planner:
             improve_factor=4.0 if spec == "portfolio" else None, name=spec)
     if spec == "kairos":
         return KairosPlanner("kairos", anytime=True, threads=threads, seed=seed)
+    if spec == "kairos-first":
+        return KairosPlanner("kairos-first", anytime=False, threads=threads, seed=seed)
     if spec == "kairos-fast":
         return KairosPlanner("kairos-fast", search="goals", anytime=False, threads=threads, seed=seed)
     if spec == "lpg":
