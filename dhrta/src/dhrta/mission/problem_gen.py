@@ -328,12 +328,37 @@ def make_suite_problem(seed, i):
     """Problem ``p{i+1:02d}`` of the suite with ``seed``."""
     rng = random.Random(seed * 1009 + i)
     n_regions, n_goals, low_energy, small_data = suite_params(i)
+    return _build_problem(rng, "p%02d" % (i + 1), seed, n_regions, n_goals, FLEET, low_energy,
+                          (lambda r: max(2, n_goals // 8 - r.randint(0, 1))) if small_data else None)
+
+
+def make_sized_problem(seed, n_robots, n_goals):
+    """One problem of any size: ``n_robots`` AUVs (classes R1..R5 in turn, so every
+    goal has a capable robot), ``n_goals`` goals in about one region per 9 goals,
+    and limits that bind: no robot's initial charge reaches the farthest POI (a
+    recharge is needed), and each buffer holds fewer data than half a fair share
+    of the goals (broadcasts are needed) once a robot has more than two goals."""
+    if n_robots < 1 or n_goals < 1:
+        raise ValueError("--robots and --goals must be at least 1")
+    rng = random.Random(seed * 7919 + n_robots * 1009 + n_goals)
+    n_regions = max(1, int(round(n_goals / 9.0)))
+    fleet = [("auv%d" % (k + 1), "R%d" % (k % 5 + 1)) for k in range(n_robots)]
+    cap = max(2, n_goals // (2 * n_robots))
+    return _build_problem(rng, "r%d_g%d_s%d" % (n_robots, n_goals, seed), seed, n_regions, n_goals, fleet,
+                          True, lambda r: cap, strict_energy=False)
+
+
+def _build_problem(rng, pname, seed, n_regions, n_goals, fleet, low_energy, data_capacity,
+                   strict_energy=True):
+    """A problem of the suite's kind; ``data_capacity(rng)`` gives a small buffer, or None for 20."""
+    small_data = data_capacity is not None
     half = 600.0 * math.sqrt(n_regions)            # area grows with the regions
     seabed = -100.0
     centres = _region_centres(rng, n_regions, half, min_sep=350.0)
     # goals per region: at least 3, the rest at random
-    per = [3] * n_regions
-    for _ in range(n_goals - 3 * n_regions):
+    base = min(3, n_goals // n_regions)
+    per = [base] * n_regions
+    for _ in range(n_goals - base * n_regions):
         per[rng.randrange(n_regions)] += 1
     waypoints, regions, all_pois = {}, {}, []
     # the support ship: robots are deployed from it, at the centre, near the surface
@@ -363,18 +388,17 @@ def make_suite_problem(seed, i):
         surface.append("surface%d" % (j + 1))
     # energy: a robot goes ~ range_m metres on a full battery
     robots = []
-    for name, klass in FLEET:
+    for rname, klass in fleet:
         speed = round(rng.uniform(1.2, 2.0), 1)
         epm = round(rng.uniform(0.008, 0.012), 4)
         cap = 100.0
-        r = Robot(name, klass, "deploy", speed=speed, energy=cap, energy_capacity=cap,
+        r = Robot(rname, klass, "deploy", speed=speed, energy=cap, energy_capacity=cap,
                   energy_per_metre=epm, recharge_rate=1.0, data=0,
-                  data_capacity=(max(2, n_goals // 8 - rng.randint(0, 1)) if small_data
-                                 else 20))
+                  data_capacity=data_capacity(rng) if small_data else 20)
         robots.append(r)
-    pb = Problem("p%02d" % (i + 1), robots, waypoints, goals, docks, surface, valves,
+    pb = Problem(pname, robots, waypoints, goals, docks, surface, valves,
                  regions=regions)
-    _set_energy(pb, low_energy, rng)
+    _set_energy(pb, low_energy, rng, strict=strict_energy)
     pb.comment = ("dhrta make_problems seed %d problem %s: %d goals, %d regions, %d robots,"
                   " %d docks, %d surface points%s%s"
                   % (seed, pb.name, len(goals), n_regions, len(robots), len(docks),
@@ -383,7 +407,7 @@ def make_suite_problem(seed, i):
     return pb
 
 
-def _set_energy(pb, low_energy, rng):
+def _set_energy(pb, low_energy, rng, strict=True):
     """Battery capacity that makes every problem solvable, and in ``low_energy``
     problems an initial charge that makes it infeasible without a refuel.
 
@@ -394,7 +418,9 @@ def _set_energy(pb, low_energy, rng):
     initial charge reaches the nearest dock from the start.
     Infeasible without refuel (low energy): for the POI farthest from the start,
     every robot's initial charge is less than the straight-line trip there
-    (distances are Euclidean, so no route is shorter).
+    (distances are Euclidean, so no route is shorter); unless ``strict`` is
+    False and the targets are too close to the dock for that (a robot then
+    starts full).
     """
     wp = pb.waypoints
     need = 0.0
@@ -410,6 +436,9 @@ def _set_energy(pb, low_energy, rng):
         if low_energy:
             far = max(distance(wp[r.start], wp[p]) for p in pb.pois)
             hi = far * r.energy_per_metre * 0.95
+            if hi <= lo and not strict:
+                r.energy = r.energy_capacity  # the targets are too close to the dock to need a recharge
+                continue
             r.energy = math.ceil(max(lo, hi * rng.uniform(0.6, 1.0)) * 10.0) / 10.0
             assert lo <= r.energy < far * r.energy_per_metre, "low-energy bounds"
         else:
@@ -548,6 +577,9 @@ def main(argv=None):
     ap.add_argument("--seed", type=int, default=1, help="suite seed (default 1)")
     ap.add_argument("--examples", action="store_true",
                     help="write the pddl/examples problems to --out instead of the suite")
+    ap.add_argument("--robots", type=int, help="with --goals: write one problem of this many AUVs "
+                    "(DIR/rR_gG_sS.pddl + waypoints CSV + domain.pddl) instead of the suite")
+    ap.add_argument("--goals", type=int, help="with --robots: the number of goals of that problem")
     # rosrun/roslaunch may append __name:= style remappings
     args = ap.parse_args([a for a in (sys.argv[1:] if argv is None else argv)
                           if not a.startswith("__")])
@@ -555,6 +587,18 @@ def main(argv=None):
         if args.examples:
             for p in make_examples(args.out):
                 print(p)
+            return 0
+        if args.robots is not None or args.goals is not None:
+            if args.robots is None or args.goals is None:
+                ap.error("--robots and --goals go together")
+            if args.robots < 1 or args.goals < 1:
+                ap.error("--robots and --goals must be at least 1")
+            pb = make_sized_problem(args.seed, args.robots, args.goals)
+            os.makedirs(args.out, exist_ok=True)
+            shutil.copyfile(domain_path(), os.path.join(args.out, "domain.pddl"))
+            path, _ = save_problem(pb, args.out)
+            print("%s: %d goals, %d robots, %d docks, %d surface points" % (
+                path, len(pb.goals), len(pb.robots), len(pb.docks), len(pb.surface)))
             return 0
         suite = generate_suite(args.out, args.seed)
     except OSError as e:

@@ -38,6 +38,7 @@ import argparse
 import json
 import os
 import sys
+import threading
 import time
 from typing import Dict, List, Optional, Sequence, TextIO, Tuple
 
@@ -49,7 +50,7 @@ from dhrta.pddl.model import Domain, Problem, check_name, is_valid_name
 from dhrta.pddl.writer import atomic_write
 from dhrta.alloc.positions import (PositionError, distance_function, distance_matrix,
                         positions_from_distances, read_waypoints_csv)
-from dhrta.planning.split import location_pruning, prune_locations, robot_problem
+from dhrta.planning.split import location_pruning, owners, prune_locations, robot_problem
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT, EXIT_PARTIAL = 0, 1, 2, 3
 
@@ -434,18 +435,20 @@ class Run:
         self.robot_goals = robot_goals
         self.profile = {r: _new_profile() for r in caps.robots}
         self.checks: Dict = {}
-        t_plan = time.monotonic()
-        self.t_plan = t_plan
-        self.deadline = t_plan + args.timeout
+        self.owners = None
         targets = None if inflated else {r: ra.makespan for r, ra in alloc.robots.items() if ra.makespan > 0}
-        jobs = {r: self.robot_job(r, [caps.goal(g).literal for g in robot_goals[r]], r)
-                for r in caps.robots if robot_goals[r]}
-        results = self.plan_robots(jobs, t_plan + PHASE_ROBOTS * args.timeout, targets)
+        t_plan = time.monotonic()
+        self.owners = owners(prob, caps.robots)
+        jobs = {r: ([caps.goal(g).literal for g in robot_goals[r]], r) for r in caps.robots if robot_goals[r]}
+        # the budget counts from here, as the centralised planner's starts with its call
+        self.deadline = time.monotonic() + args.timeout
+        t_budget = self.deadline - args.timeout
+        results = self.plan_robots(jobs, t_budget + PHASE_ROBOTS * args.timeout, targets)
         merged, v = self.merge_and_validate(results)
         bad = self.bad_robots(results, v)
         reallocated: List[Dict] = []
-        if bad and time.monotonic() < t_plan + PHASE_REALLOC * args.timeout:
-            reallocated = self.reallocate(bad, results, pos, speeds, starts, t_plan + PHASE_REALLOC * args.timeout)
+        if bad and time.monotonic() < t_budget + PHASE_REALLOC * args.timeout:
+            reallocated = self.reallocate(bad, results, pos, speeds, starts, t_budget + PHASE_REALLOC * args.timeout)
             if reallocated:
                 merged, v = self.merge_and_validate(results)
                 bad = self.bad_robots(results, v)
@@ -514,7 +517,7 @@ class Run:
         check_name(r, "robot")
         rdir = os.path.join(self.out, tag)
         os.makedirs(rdir, exist_ok=True)
-        rp = robot_problem(self.domain, self.problem, r, self.caps.robots, goals)
+        rp = robot_problem(self.domain, self.problem, r, self.caps.robots, goals, own=self.owners)
         rp = prune_locations(self.domain, rp, r, self.pruning)
         path = os.path.join(rdir, "problem.pddl")
         atomic_write(path, write_problem(rp))
@@ -522,36 +525,49 @@ class Run:
         return PlanJob(r, self.domain_path, path, rdir), rp
 
     def plan_robots(self, jobs: Dict, phase_end: float, targets: Optional[Dict[str, float]]) -> Dict:
-        """Plan every job (robot -> (PlanJob, Problem)) in threads as many as the
-        planner workers; nothing runs past ``phase_end``."""
+        """Write and plan every robot's problem (robot -> (goals, directory under OUT))
+        in threads as many as the planner workers, so one robot's problem is written
+        while another plans; nothing runs past ``phase_end``."""
         from concurrent.futures import ThreadPoolExecutor
         from dhrta.planning.planners import PlanResult
         args = self.args
         submitted = time.monotonic()
+        workers = max(1, min(os.cpu_count() or 1, len(jobs)))
+        # the robots with the most goals first; each gets a fair share of what is left
+        # of the phase, so that one slow robot cannot starve those queued behind it
+        order = sorted(jobs, key=lambda r: -len(jobs[r][0]))
+        waiting = [len(order)]
+        lock = threading.Lock()
 
         def run(r):
-            job, rp = jobs[r]
             prof = self.profile[r]
             t0 = time.monotonic()
             prof["queued_s"] += t0 - submitted
-            budget = min(args.timeout, phase_end - t0)
+            with lock:
+                share = (phase_end - t0) * min(workers, waiting[0]) / max(1, waiting[0])
+                waiting[0] -= 1
+            job, rp = self.robot_job(r, *jobs[r])
+            budget = min(args.timeout, share - (time.monotonic() - t0), phase_end - time.monotonic())
             if budget <= 0.05:
-                return PlanResult("timeout", planner=getattr(self.planner, "name", "?"),
-                                  message="no time left in the per-robot phase")
-            try:
-                return plan_robot(job, rp, self.domain, self.planner, budget, args.strategy,
-                                  max(1, args.batch), self.log, self.pruning,
-                                  (targets or {}).get(r), prof)
-            except Exception as exc:  # one robot's failure must not lose the others
-                return PlanResult("error", time_s=time.monotonic() - t0, planner=getattr(self.planner, "name", "?"),
-                                  message=f"{type(exc).__name__}: {exc}")
+                res = PlanResult("timeout", planner=getattr(self.planner, "name", "?"),
+                                 message="no time left in the per-robot phase")
+            else:
+                try:
+                    res = plan_robot(job, rp, self.domain, self.planner, budget, args.strategy,
+                                     max(1, args.batch), self.log, self.pruning,
+                                     (targets or {}).get(r), prof)
+                except Exception as exc:  # one robot's failure must not lose the others
+                    res = PlanResult("error", time_s=time.monotonic() - t0,
+                                     planner=getattr(self.planner, "name", "?"),
+                                     message=f"{type(exc).__name__}: {exc}")
+            res.problem_file = job.problem
+            return res
 
         if not jobs:
             return {}
-        workers = max(1, min(os.cpu_count() or 1, len(jobs)))
         with ThreadPoolExecutor(max_workers=workers) as pool:
-            futs = {r: pool.submit(run, r) for r in jobs}
-            return {r: f.result() for r, f in futs.items()}
+            futs = {r: pool.submit(run, r) for r in order}
+            return {r: futs[r].result() for r in jobs}
 
     def merge_and_validate(self, results: Dict):
         """Write the per-robot plans and the merged one; validate the merged plan once."""
@@ -585,10 +601,7 @@ class Run:
         t = time.monotonic()
         with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
             futs = {r: pool.submit(validate_plan, self.domain_path,
-                                   os.path.join(os.path.dirname(results[r].plan_file), "problem.pddl")
-                                   if os.path.isfile(os.path.join(os.path.dirname(results[r].plan_file),
-                                                                  "problem.pddl"))
-                                   else os.path.join(self.out, r, "problem.pddl"),
+                                   getattr(results[r], "problem_file", os.path.join(self.out, r, "problem.pddl")),
                                    results[r].plan_file) for r in solved}
             self.checks = {r: f.result() for r, f in futs.items()}
         spent = time.monotonic() - t
@@ -640,8 +653,8 @@ class Run:
         if not moved:
             return out
         self.log("reallocating %d goal(s) of %s" % (sum(map(len, moved.values())), ", ".join(sorted(bad))))
-        jobs = {r: self.robot_job(r, [caps.goal(g).literal for g in self.robot_goals[r] + gs],
-                                  os.path.join(r, "realloc")) for r, gs in moved.items()}
+        jobs = {r: ([caps.goal(g).literal for g in self.robot_goals[r] + gs], os.path.join(r, "realloc"))
+                for r, gs in moved.items()}
         new = self.plan_robots(jobs, phase_end, None)
         for r, res in new.items():
             if res.solved:

@@ -14,10 +14,30 @@ windows of the world) passes through unchanged.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+import functools
+from dataclasses import dataclass, field
 from typing import Dict, Iterable, List, Optional, Sequence, Set, Tuple
 
 from dhrta.pddl.model import ARITHMETIC, Domain, Problem, arithmetic, check_name, symbols_in
+
+
+def _flatten(t, out: List[str]) -> None:
+    for x in t:
+        if type(x) is tuple:
+            _flatten(x, out)
+        elif isinstance(x, str):
+            out.append(x)
+
+
+@functools.lru_cache(maxsize=1 << 20)
+def _syms(entry) -> frozenset:
+    """The symbols of one :init entry (cached: a problem of 100k distances is split
+    for every robot and every sequenced batch)."""
+    if isinstance(entry, str):
+        return frozenset((entry,))
+    out: List[str] = []
+    _flatten(entry, out)
+    return frozenset(out)
 
 
 def owners(problem: Problem, robots: Iterable[str]) -> Dict[str, str]:
@@ -25,30 +45,32 @@ def owners(problem: Problem, robots: Iterable[str]) -> Dict[str, str]:
     robots = set(robots)
     mentions: Dict[str, List[Set[str]]] = {}
     for e in problem.init:
-        syms = set(symbols_in(e))
+        syms = _syms(e)
         rs = syms & robots
         for s in syms:
             if s in problem.objects and s not in robots:
                 mentions.setdefault(s, []).append(rs)
     out = {}
     for o, lists in mentions.items():
-        common = set.intersection(*lists) if lists else set()
+        common = lists[0].intersection(*lists[1:]) if lists else set()
         if len(common) == 1:
             out[o] = next(iter(common))
     return out
 
 
 def robot_problem(domain: Domain, problem: Problem, robot: str, robots: Sequence[str],
-                  goals: Sequence[Tuple[str, ...]], name: Optional[str] = None) -> Problem:
-    """The problem of ``robot`` alone with ``goals`` (ground atoms, kept in this order)."""
+                  goals: Sequence[Tuple[str, ...]], name: Optional[str] = None,
+                  own: Optional[Dict[str, str]] = None) -> Problem:
+    """The problem of ``robot`` alone with ``goals`` (ground atoms, kept in this order);
+    ``own`` is :func:`owners` of the problem when the caller already has it."""
     if robot not in robots:
         raise ValueError(f"{robot!r} is not one of the robots {list(robots)}")
-    own = owners(problem, robots)
+    own = owners(problem, robots) if own is None else own
     keep_goal_syms = {s for g in goals for s in g[1:]}
     pruned = {r for r in robots if r != robot}
     pruned |= {o for o, r in own.items() if r != robot and o not in keep_goal_syms}
     objects = {o: t for o, t in problem.objects.items() if o not in pruned}
-    init = tuple(e for e in problem.init if not (set(symbols_in(e)) & pruned))
+    init = tuple(e for e in problem.init if _syms(e).isdisjoint(pruned))
     metric = problem.metric
     if metric is not None and set(symbols_in(metric)) & pruned:
         metric = None
@@ -238,6 +260,9 @@ class LocationPruning:
     location_type: str
     support_predicates: Set[str]     # static predicates of the non-goal actions (docks, surface points)
     distance_function: Optional[str]
+    #: the location pairs with a known distance, read once from the first problem pruned
+    #: (the distances are static: every robot problem and batch of one run has the same)
+    known: Optional[Set[Tuple[str, str]]] = field(default=None, repr=False)
 
 
 def location_pruning(domain: Domain, caps) -> Optional[LocationPruning]:
@@ -280,20 +305,26 @@ def prune_locations(domain: Domain, problem: Problem, robot: str, info: Optional
     goal_syms = {s for g in conjuncts(problem.goal) if isinstance(g, tuple) for s in symbols_in(g)}
     keep = locs & goal_syms
     anchors = goal_syms | {robot}
-    for f in problem.facts():
-        syms = set(f[1:])
-        if f[0] in info.support_predicates or syms & anchors:
+    for f in problem.init:
+        if not isinstance(f, tuple) or not f or f[0] == "=" or (
+                f[0] == "at" and len(f) == 3 and isinstance(f[2], tuple)):
+            continue  # facts only: function values and timed literals do not anchor
+        syms = _syms(f)
+        if f[0] in info.support_predicates or not syms.isdisjoint(anchors):
             keep |= syms & locs
     drop = locs - keep
     if not drop:
         return problem
     if info.distance_function:
-        known = {(k[1], k[2]) for k in problem.fluents() if k[0] == info.distance_function and len(k) == 3}
+        if info.known is None:
+            info.known = {(k[1], k[2]) for k in problem.fluents()
+                          if k[0] == info.distance_function and len(k) == 3}
+        known = info.known
         for a in keep:
             for b in keep:
                 if a != b and (a, b) not in known and (b, a) not in known:
                     return problem
     objects = {o: t for o, t in problem.objects.items() if o not in drop}
-    init = tuple(e for e in problem.init if not (set(symbols_in(e)) & drop))
+    init = tuple(e for e in problem.init if _syms(e).isdisjoint(drop))
     return Problem(name=problem.name, domain_name=problem.domain_name, requirements=problem.requirements,
                    objects=objects, init=init, goal=problem.goal, metric=problem.metric)
