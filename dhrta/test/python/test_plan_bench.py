@@ -83,7 +83,10 @@ def test_table_and_last_line_json(suite, tmp_path):
     # every problem, numeric order, both modes each, one after the other, same planner and budget
     assert [c[:2] for c in calls] == [(p, m) for p in ("p01", "p02", "p03", "p04", "p10")
                                       for m in ("dhrta", "centralised")]
-    assert {c[2] for c in calls} == {"kairos-fast"} and {c[3] for c in calls} == {7.0}
+    # dhrta plans with --planner, the centralised baseline with --central-planner (kairos-first)
+    assert {c[2] for c in calls if c[1] == "dhrta"} == {"kairos-fast"}
+    assert {c[2] for c in calls if c[1] == "centralised"} == {"kairos-first"}
+    assert {c[3] for c in calls} == {7.0}
     assert all(c[4].endswith("_waypoints.csv") for c in calls)
     assert len({c[5] for c in calls}) == len(calls)  # own out dir per run
     assert summary["problems"] == 5
@@ -98,13 +101,16 @@ def test_table_and_last_line_json(suite, tmp_path):
     assert per["p02"]["centralised"]["makespan"] is None and not per["p02"]["centralised"]["solved"]
     assert per["p10"]["dhrta"]["solved"] and not per["p10"]["dhrta"]["valid"]
     assert per["p10"]["dhrta"]["makespan"] is None and per["p10"]["makespan_ratio"] is None
-    assert "kairos validate rejects" in per["p10"]["dhrta"]["message"]
+    assert "validators reject" in per["p10"]["dhrta"]["message"]
     assert "tool exploded" in per["p04"]["dhrta"]["message"]
     assert per["p01"]["dhrta"]["makespan"] == pytest.approx(60.0)
     # the table: a header, a rule, one row per problem
     table = [l for l in lines[:-1] if l.startswith("p")]
     assert [l.split()[0] for l in table] == ["problem", "p01", "p02", "p03", "p04", "p10"]
     assert "0.600" in table[1]
+    # total wall times over every problem, whatever was solved
+    assert summary["total_wall_s"]["dhrta"] > 0 and summary["total_wall_ratio"] is not None
+    assert "total wall time" in out
     assert json.loads(results.read_text()) == summary
 
 
@@ -130,6 +136,37 @@ def test_bad_input(tmp_path):
     err = io.StringIO()
     assert plan_bench.main([str(tmp_path)], runner=fake_runner([]), stdout=io.StringIO(), stderr=err) == 2
     assert "no pNN.pddl" in err.getvalue()
+
+
+def test_ipc_layout_and_not_decomposable(tmp_path):
+    d = tmp_path / "ipc"
+    (d / "instances").mkdir(parents=True)
+    shutil.copy(os.path.join(DATA, "domain.pddl"), d / "domain.pddl")
+    for n in (10, 2, 1):
+        shutil.copy(os.path.join(DATA, "p_one.pddl"), d / "instances" / ("instance-%d.pddl" % n))
+    (d / "instances" / "notes.txt").write_text("not an instance\n")
+    assert [p["name"] for p in plan_bench.find_problems(str(d))] == ["instance-1", "instance-2", "instance-10"]
+    seen = []
+
+    def runner(domain, problem, waypoints, mode, planner, timeout_s, out_dir):
+        seen.append((mode, waypoints))
+        os.makedirs(out_dir, exist_ok=True)
+        with open(os.path.join(out_dir, "plan.txt"), "w") as f:
+            f.write(PLAN % 10.0)
+        s = {"solved": True, "valid": True, "makespan": 10.0, "time_s": {"total": 1.0}}
+        if mode == "dhrta":
+            s.update(not_decomposable={"goals": 3, "reasons": ["needs a truck and a driver"]},
+                     fallback={"used": True, "valid": True})
+        return s
+
+    out = io.StringIO()
+    assert plan_bench.main([str(d), "--work", str(tmp_path / "w")], runner=runner, validator=fake_validator,
+                           stdout=out, stderr=io.StringIO()) == 0
+    summary = json.loads(out.getvalue().splitlines()[-1])
+    assert seen == [(m, None) for _ in range(3) for m in ("dhrta", "centralised")]
+    assert summary["not_decomposable"] == {"problems": 3, "goals": 9, "central_fallback_used": 3}
+    assert summary["modes"]["dhrta"]["valid"] == 3 and summary["geomean_makespan_ratio"] == pytest.approx(1.0)
+    assert "nd 3" in out.getvalue()
 
 
 def test_real_runner_argv_and_summary(monkeypatch, tmp_path):

@@ -1,14 +1,21 @@
 """plan_bench: DHRTA+TP against centralised temporal planning on a problem suite.
 
-``rosrun dhrta plan_bench DIR [--planner P] [--timeout S] [--out RESULTS.json]``
+``rosrun dhrta plan_bench DIR [--planner P] [--central-planner C] [--timeout S] [--out RESULTS.json]``
 
-DIR holds ``domain.pddl``, ``pNN.pddl`` and ``pNN_waypoints.csv`` (as written
-by ``make_problems``). For every problem both modes run, one after the other
-(never at the same time, so neither steals the other's cores), through the
-``dhrta_plan`` tool as a child process::
+DIR holds ``domain.pddl`` and either ``pNN.pddl`` with ``pNN_waypoints.csv`` (as
+written by ``make_problems``; also any ``NAME.pddl`` with its ``NAME_waypoints.csv``)
+or, in the IPC layout, ``instances/instance-N.pddl``. For every problem both
+modes run, one after the other (never at the same time, so neither steals the
+other's cores), under the same budget ``S``, through the ``dhrta_plan`` tool as a
+child process::
 
-    <python> -m dhrta.planning.plan_tool --domain D --problem P --out OUT --waypoints W
-             --mode dhrta|centralised --planner P --timeout S --json
+    <python> -m dhrta.planning.plan_tool --domain D --problem P --out OUT [--waypoints W]
+             --mode dhrta --planner P --fallback-planner C --timeout S --json
+    <python> -m dhrta.planning.plan_tool ... --mode centralised --planner C --timeout S --json
+
+The centralised baseline ``C`` (default ``kairos-first``: ``kairos solve
+--no-anytime``) is also dhrta's planner for the goals it plans centrally (not
+decomposable, or left unsolved by the robots).
 
 whose last stdout line is its JSON summary. A run counts as *solved* only
 when the tool says so and its merged plan ``OUT/plan.txt`` exists and parses;
@@ -22,12 +29,14 @@ of the child (interpreter start-up included) is reported next to it.
 
 Output: a table, then as the LAST stdout line one JSON object::
 
-    {"planner", "timeout_s", "problems", "modes": {mode: {"solved", "valid"}},
+    {"planner", "central_planner", "timeout_s", "problems", "modes": {mode: {"solved", "valid"}},
      "both_valid", "geomean_makespan_ratio", "geomean_time_ratio",
-     "geomean_wall_ratio", "per_problem": [...]}
+     "geomean_wall_ratio", "total_wall_s": {mode: S}, "total_wall_ratio",
+     "not_decomposable": {"problems", "goals", "central_fallback_used"}, "per_problem": [...]}
 
 ratios being dhrta / centralised, geometric means over the problems that both
-modes solved validly (null when there is none). Exit status: 0 when the
+modes solved validly (null when there is none); the total wall ratio is over
+every problem, and every row has its own wall ratio. Exit status: 0 when the
 benchmark ran (whatever the planners did), 2 for bad input.
 
 No rospy here: the script in ``scripts/`` only calls :func:`main`.
@@ -76,7 +85,7 @@ def tool_deadline(timeout_s: float) -> float:
 
 
 def run_plan_tool(domain: str, problem: str, waypoints: Optional[str], mode: str, planner: str,
-                  timeout_s: float, out_dir: str) -> dict:
+                  timeout_s: float, out_dir: str, fallback_planner: Optional[str] = None) -> dict:
     """The default runner: ``dhrta_plan`` as a child process with a hard deadline.
 
     Returns the tool's JSON summary plus ``_wall_s``, ``_exit`` and, when the
@@ -84,6 +93,8 @@ def run_plan_tool(domain: str, problem: str, waypoints: Optional[str], mode: str
     """
     argv = [sys.executable, "-m", "dhrta.planning.plan_tool", "--domain", domain, "--problem", problem,
             "--out", out_dir, "--mode", mode, "--planner", planner, "--timeout", repr(float(timeout_s)), "--json"]
+    if fallback_planner and mode == "dhrta":
+        argv[-1:-1] = ["--fallback-planner", fallback_planner]
     if waypoints:
         argv[argv.index("--mode"):argv.index("--mode")] = ["--waypoints", waypoints]
     env = dict(os.environ)
@@ -113,8 +124,22 @@ def _default_validator(domain: str, problem: str, plan_file: str):
     return v.valid, v.message
 
 
+_INSTANCE = re.compile(r"^instance-(\d+)\.pddl$")
+
+
 def find_problems(suite_dir: str) -> List[dict]:
-    """The suite's problems (``pNN.pddl`` in numeric order) with waypoints and goal counts."""
+    """The suite's problems with waypoints and goal counts: in the IPC layout
+    ``instances/instance-N.pddl`` (numeric order); else ``pNN.pddl`` and any
+    ``NAME.pddl`` that has a ``NAME_waypoints.csv`` (``make_problems --robots``)."""
+    inst = os.path.join(suite_dir, "instances")
+    if os.path.isdir(inst):
+        found = []
+        for name in os.listdir(inst):
+            m = _INSTANCE.match(name)
+            if m:
+                found.append({"name": name[:-5], "index": int(m.group(1)), "problem": os.path.join(inst, name),
+                              "waypoints": None, "goals": None})
+        return sorted(found, key=lambda p: p["index"])
     goals: Dict[str, int] = {}
     meta = os.path.join(suite_dir, "suite.json")
     if os.path.isfile(meta):
@@ -127,10 +152,11 @@ def find_problems(suite_dir: str) -> List[dict]:
     found = []
     for name in os.listdir(suite_dir):
         m = _PROBLEM.match(name)
-        if m:
-            stem = name[:-5]
-            wp = os.path.join(suite_dir, stem + "_waypoints.csv")
-            found.append({"name": stem, "index": int(m.group(1)), "problem": os.path.join(suite_dir, name),
+        stem = name[:-5]
+        wp = os.path.join(suite_dir, stem + "_waypoints.csv")
+        if m or (name.endswith(".pddl") and name != "domain.pddl" and os.path.isfile(wp)):
+            found.append({"name": stem, "index": int(m.group(1)) if m else 10 ** 9,
+                          "problem": os.path.join(suite_dir, name),
                           "waypoints": wp if os.path.isfile(wp) else None, "goals": goals.get(name)})
     return sorted(found, key=lambda p: (p["index"], p["name"]))
 
@@ -154,8 +180,12 @@ def _number(x) -> Optional[float]:
 
 def evaluate_run(domain: str, problem: str, summary: dict, out_dir: str, validator: Validator) -> dict:
     """One mode's row: solved/valid/makespan/time, checked against the plan file itself."""
+    nd = summary.get("not_decomposable")
+    fb = summary.get("fallback")
     row = {"solved": False, "valid": False, "makespan": None, "time_s": None, "wall_s": _number(summary.get("_wall_s")),
-           "tool_makespan": _number(summary.get("makespan")), "exit": summary.get("_exit"), "message": ""}
+           "tool_makespan": _number(summary.get("makespan")), "exit": summary.get("_exit"), "message": "",
+           "not_decomposable": nd.get("goals", 0) if isinstance(nd, dict) else 0,
+           "fallback": bool(isinstance(fb, dict) and fb.get("used") and fb.get("valid"))}
     times = summary.get("time_s")
     if isinstance(times, dict):
         row["time_s"] = _number(times.get("total"))
@@ -186,7 +216,7 @@ def evaluate_run(domain: str, problem: str, summary: dict, out_dir: str, validat
         return row
     ok, message = validator(domain, problem, plan_file)
     if not ok:
-        row["message"] = "kairos validate rejects the merged plan: %s" % tail(message, 3)
+        row["message"] = "the validators reject the merged plan (kairos validate rejects it): %s" % tail(message, 3)
         return row
     row["valid"] = True
     row["makespan"] = plan_makespan(actions)
@@ -206,17 +236,24 @@ def _ratio(a: Optional[float], b: Optional[float]) -> Optional[float]:
     return a / b
 
 
-def summarise(rows: List[dict], planner: str, timeout_s: float) -> dict:
+def summarise(rows: List[dict], planner: str, timeout_s: float, central_planner: Optional[str] = None) -> dict:
     """The final JSON object from the per-problem rows."""
     both = [r for r in rows if all(r[m]["valid"] for m in MODES)]
     for r in rows:
         ok = r in both
         r["makespan_ratio"] = _ratio(r["dhrta"]["makespan"], r["centralised"]["makespan"]) if ok else None
         r["time_ratio"] = _ratio(r["dhrta"]["time_s"], r["centralised"]["time_s"]) if ok else None
-        r["wall_ratio"] = _ratio(r["dhrta"]["wall_s"], r["centralised"]["wall_s"]) if ok else None
+        r["wall_ratio"] = _ratio(r["dhrta"]["wall_s"], r["centralised"]["wall_s"])
+    walls = {m: sum(r[m]["wall_s"] or 0.0 for r in rows) for m in MODES}
     return {
         "planner": planner,
+        "central_planner": central_planner or planner,
         "timeout_s": timeout_s,
+        "total_wall_s": walls,
+        "total_wall_ratio": _ratio(walls["dhrta"], walls["centralised"]),
+        "not_decomposable": {"problems": sum(1 for r in rows if r["dhrta"].get("not_decomposable")),
+                             "goals": sum(r["dhrta"].get("not_decomposable") or 0 for r in rows),
+                             "central_fallback_used": sum(1 for r in rows if r["dhrta"].get("fallback"))},
         "problems": len(rows),
         "modes": {m: {"solved": sum(1 for r in rows if r[m]["solved"]),
                       "valid": sum(1 for r in rows if r[m]["valid"])} for m in MODES},
@@ -233,26 +270,37 @@ def _fmt(x, spec="%.1f") -> str:
 
 
 def format_table(rows: List[dict]) -> str:
-    head = ("%-8s %5s | %-10s %8s %6s %5s | %-10s %8s %6s %5s | %6s %6s" %
-            ("problem", "goals", "dhrta ms", "time", "solved", "valid", "central ms", "time", "solved", "valid",
-             "ms x", "time x"))
+    fmt = "%-11s %5s | %-10s %8s %7s %6s %5s %8s | %-10s %8s %7s %6s %5s | %6s %6s %6s"
+    head = fmt % ("problem", "goals", "dhrta ms", "time", "wall", "solved", "valid", "fallback",
+                  "central ms", "time", "wall", "solved", "valid", "ms x", "time x", "wall x")
     out = [head, "-" * len(head)]
     for r in rows:
         cells = []
         for m in MODES:
             c = r[m]
-            cells += [_fmt(c["makespan"]), _fmt(c["time_s"], "%.2f"), "yes" if c["solved"] else "no",
-                      "yes" if c["valid"] else "no"]
-        out.append("%-8s %5s | %-10s %8s %6s %5s | %-10s %8s %6s %5s | %6s %6s" % tuple(
+            cells += [_fmt(c["makespan"]), _fmt(c["time_s"], "%.2f"), _fmt(c["wall_s"], "%.2f"),
+                      "yes" if c["solved"] else "no", "yes" if c["valid"] else "no"]
+            if m == "dhrta":
+                nd = c.get("not_decomposable") or 0
+                cells.append(("nd %d" % nd if nd else "central") if c.get("fallback") else ("nd %d" % nd if nd else "-"))
+        out.append(fmt % tuple(
             [r["problem"], _fmt(r.get("goals"), "%d")] + cells +
-            [_fmt(r.get("makespan_ratio"), "%.3f"), _fmt(r.get("time_ratio"), "%.3f")]))
+            [_fmt(r.get("makespan_ratio"), "%.3f"), _fmt(r.get("time_ratio"), "%.3f"),
+             _fmt(r.get("wall_ratio"), "%.3f")]))
     return "\n".join(out)
 
 
 def run_bench(suite_dir: str, planner: str = "portfolio", timeout_s: float = 60.0, work_dir: Optional[str] = None,
               runner: Runner = run_plan_tool, validator: Validator = _default_validator,
-              problems: Optional[Sequence[str]] = None, log=None) -> dict:
-    """Run both modes on every problem of ``suite_dir``; returns the summary object."""
+              problems: Optional[Sequence[str]] = None, log=None, central_planner: Optional[str] = None) -> dict:
+    """Run both modes on every problem of ``suite_dir``; returns the summary object.
+    dhrta plans with ``planner``; centralised (and dhrta's central fallback, so that
+    both have the same planner for the whole problem) with ``central_planner``
+    (default: ``planner``)."""
+    central_planner = central_planner or planner
+    if runner is run_plan_tool:
+        import functools
+        runner = functools.partial(run_plan_tool, fallback_planner=central_planner)
     domain = os.path.join(suite_dir, "domain.pddl")
     found = find_problems(suite_dir)
     if problems:
@@ -265,7 +313,8 @@ def run_bench(suite_dir: str, planner: str = "portfolio", timeout_s: float = 60.
             out_dir = os.path.join(work_dir, p["name"], mode)
             t0 = time.monotonic()
             try:
-                summary = runner(domain, p["problem"], p["waypoints"], mode, planner, timeout_s, out_dir)
+                summary = runner(domain, p["problem"], p["waypoints"], mode,
+                                 planner if mode == "dhrta" else central_planner, timeout_s, out_dir)
             except Exception as exc:  # one broken run must not lose the benchmark
                 summary = {"_error": "%s: %s" % (type(exc).__name__, exc)}
             if not isinstance(summary, dict):
@@ -280,7 +329,7 @@ def run_bench(suite_dir: str, planner: str = "portfolio", timeout_s: float = 60.
                     p["name"], mode, c["solved"], c["valid"], _fmt(c["makespan"]), _fmt(c["time_s"], "%.2f"),
                     c["message"]))
         rows.append(row)
-    result = summarise(rows, planner, timeout_s)
+    result = summarise(rows, planner, timeout_s, central_planner)
     result["work_dir"] = work_dir
     return result
 
@@ -290,8 +339,12 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool,
     stdout = stdout or sys.stdout
     stderr = stderr or sys.stderr
     ap = argparse.ArgumentParser(prog="plan_bench", description=__doc__.split("\n\n")[0])
-    ap.add_argument("dir", help="suite directory: domain.pddl, pNN.pddl, pNN_waypoints.csv")
-    ap.add_argument("--planner", default="portfolio", help="planner name or template, same for both modes")
+    ap.add_argument("dir", help="suite directory: domain.pddl with pNN.pddl (+ pNN_waypoints.csv), or the "
+                                "IPC layout domain.pddl + instances/instance-N.pddl")
+    ap.add_argument("--planner", default="portfolio", help="dhrta's planner (name or template)")
+    ap.add_argument("--central-planner", default="kairos-first",
+                    help="the centralised baseline's planner, also dhrta's central fallback (default "
+                         "kairos-first: `kairos solve --no-anytime`)")
     ap.add_argument("--timeout", type=float, default=60.0, help="planner budget in seconds (default 60)")
     ap.add_argument("--out", help="write the final JSON object to this file too")
     ap.add_argument("--work", help="directory for the tool outputs (default: a new temporary directory)")
@@ -302,7 +355,7 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool,
         stderr.write("plan_bench: %s has no domain.pddl\n" % args.dir)
         return 2
     if not find_problems(args.dir):
-        stderr.write("plan_bench: %s has no pNN.pddl problems\n" % args.dir)
+        stderr.write("plan_bench: %s has no pNN.pddl problems (nor instances/instance-N.pddl)\n" % args.dir)
         return 2
     if not (args.timeout > 0):
         stderr.write("plan_bench: --timeout must be positive\n")
@@ -323,7 +376,7 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool,
         signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))
 
     result = run_bench(args.dir, args.planner, args.timeout, work_dir=args.work, runner=runner,
-                       validator=validator, problems=args.problems, log=log)
+                       validator=validator, problems=args.problems, log=log, central_planner=args.central_planner)
     stdout.write(format_table(result["per_problem"]) + "\n")
     m = result["modes"]
     stdout.write("dhrta: %d/%d solved, %d valid; centralised: %d/%d solved, %d valid; "
@@ -331,6 +384,12 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool,
                      m["dhrta"]["solved"], result["problems"], m["dhrta"]["valid"], m["centralised"]["solved"],
                      result["problems"], m["centralised"]["valid"], _fmt(result["geomean_makespan_ratio"], "%.3f"),
                      _fmt(result["geomean_time_ratio"], "%.3f"), result["both_valid"]))
+    nd = result["not_decomposable"]
+    stdout.write("total wall time: dhrta %.1f s, centralised %.1f s, ratio %s; not decomposable: %d goals in %d "
+                 "problems; central fallback used on %d\n" % (
+                     result["total_wall_s"]["dhrta"], result["total_wall_s"]["centralised"],
+                     _fmt(result["total_wall_ratio"], "%.3f"), nd["goals"], nd["problems"],
+                     nd["central_fallback_used"]))
     text = json.dumps(result, sort_keys=True)
     if args.out:
         atomic_write(args.out, json.dumps(result, indent=2, sort_keys=True) + "\n")
