@@ -249,3 +249,124 @@ def test_missing_allocator_is_a_clear_error(tmp_path, monkeypatch):
                            "--out", str(tmp_path / "o"), "--planner", "kairos-fast"],
                           stdout=io.StringIO(), stderr=err, env={})
     assert code == 1 and "dhrta_allocate is not built" in err.getvalue()
+
+
+SAT_DOMAIN = os.path.join(HERE, "data", "planning", "satellite_domain.pddl")
+SAT_POINTING = os.path.join(HERE, "data", "planning", "satellite_pointing.pddl")
+
+
+def test_sequenced_keeps_earlier_state_goals(tmp_path):
+    # batch 1 turns the satellite to Phenomenon4, batch 2 images Star5 (turning away):
+    # batch 2 keeps the pointing goal, so it still holds at the end
+    from dhrta.pddl import read_domain, read_problem
+    from dhrta.planning import PlanJob, make_planner
+    d = read_domain(SAT_DOMAIN)
+    p = read_problem(SAT_POINTING, d)
+    res = plan_tool.plan_sequenced(PlanJob("satellite0", SAT_DOMAIN, SAT_POINTING, str(tmp_path)), p, d,
+                                   make_planner("kairos-fast"), 60.0)
+    assert res.solved, res.message
+    assert validate_plan(SAT_DOMAIN, SAT_POINTING, res.plan_file).valid
+    turns = [a for a in res.actions if a.name == "turn_to"]
+    assert turns[-1].args[1] == "phenomenon4"
+    assert any(a.name == "take_image" for a in res.actions)
+
+
+class _ShortInvalidWhole:
+    """kairos-fast, except that the one-call plan is a short plan that achieves nothing."""
+
+    def __init__(self):
+        from dhrta.planning import make_planner
+        self.real = make_planner("kairos-fast")
+        self.name = "short-invalid"
+
+    def solve(self, domain, problem, out_dir, timeout_s):
+        from dhrta.planning.planners import _solved
+        from dhrta.planning.plan import TimedAction
+        if os.path.basename(out_dir) == "whole":
+            return _solved([TimedAction(0.0, "turn_to", ("satellite0", "star5", "phenomenon6"), 29.32)],
+                           out_dir, 0.0, self.name)
+        return self.real.solve(domain, problem, out_dir, timeout_s)
+
+
+def test_best_never_keeps_an_invalid_plan_over_a_valid_one(tmp_path):
+    from dhrta.pddl import read_domain, read_problem
+    from dhrta.planning import PlanJob
+    d = read_domain(SAT_DOMAIN)
+    p = read_problem(SAT_POINTING, d)
+    res = plan_tool._best_of_both(PlanJob("satellite0", SAT_DOMAIN, SAT_POINTING, str(tmp_path)), p, d,
+                                  _ShortInvalidWhole(), 60.0, 1, None, None)
+    assert res.solved and "best: sequenced" in res.message
+    assert len(res.actions) > 1
+    assert validate_plan(SAT_DOMAIN, SAT_POINTING, str(tmp_path / "plan.txt")).valid
+
+
+class _RefusesRobot:
+    """kairos-fast for every problem but those of one robot's own directory."""
+
+    def __init__(self, robot):
+        from dhrta.planning import make_planner
+        self.real = make_planner("kairos-fast")
+        self.name = "refuses-" + robot
+        self.robot = robot
+
+    def solve(self, domain, problem, out_dir, timeout_s):
+        from dhrta.planning.planners import PlanResult
+        if (os.sep + self.robot + os.sep) in problem:
+            return PlanResult("unsolvable", planner=self.name, message="refused")
+        return self.real.solve(domain, problem, out_dir, timeout_s)
+
+
+@needs_allocator
+def test_unsolved_robot_goals_are_reallocated_or_planned_centrally(tmp_path, monkeypatch):
+    import dhrta.planning as planning
+    refuser = _RefusesRobot("auv2")
+    monkeypatch.setattr(planning, "make_planner", lambda spec: refuser)
+    problem = os.path.join(EX, "small.pddl")
+    out = tmp_path / "o"
+    code, summary, err = run("--domain", DOMAIN, "--problem", problem, "--out", str(out), "--timeout", "60",
+                             "--json")
+    assert code == 0, err
+    assert summary["solved"] and summary["valid"]
+    assert summary["robots"]["auv2"]["status"] == "unsolvable"
+    moved = summary["reallocated"]
+    assert moved and {m["from"] for m in moved} == {"auv2"}
+    # goals auv1 can do went to auv1; the rest (if any) were planned centrally
+    caps_of_auv1 = [m for m in moved if m["to"] == "auv1"]
+    if len(caps_of_auv1) < len(moved):
+        assert summary["fallback"]["used"] and summary["fallback"]["valid"]
+    assert validate_plan(DOMAIN, problem, str(out / "plan.txt")).valid
+
+
+def test_not_decomposable_problem_is_planned_centrally(tmp_path):
+    dom, prob = tmp_path / "d.pddl", tmp_path / "p.pddl"
+    dom.write_text("(define (domain flag) (:requirements :strips :durative-actions) (:predicates (done))\n"
+                   " (:durative-action finish :parameters () :duration (= ?duration 1)\n"
+                   "  :condition () :effect (at end (done))))\n")
+    prob.write_text("(define (problem flag1) (:domain flag) (:init) (:goal (done)))\n")
+    code, summary, err = run("--domain", str(dom), "--problem", str(prob), "--out", str(tmp_path / "o"),
+                             "--planner", "kairos-fast", "--json")
+    assert code == 0, err
+    assert summary["mode"] == "dhrta" and summary["valid"] and summary["fallback"]["used"]
+    assert summary["not_decomposable"]["goals"] == 1
+    assert "robot type" in summary["not_decomposable"]["reasons"][0]
+
+
+def test_profile_accounts_the_planner_calls(tmp_path):
+    problem = os.path.join(EX, "small.pddl")
+    code, summary, err = run("--domain", DOMAIN, "--problem", problem, "--out", str(tmp_path / "o"),
+                             "--planner", "kairos-fast", "--profile", "--json")
+    assert code == 0, err
+    prof = summary["profile"]
+    busy = [r for r, v in summary["robots"].items() if v["goals"]]
+    assert busy and all(sum(prof[r]["calls"].values()) >= 1 for r in busy)
+    assert all("kairos-fast" in prof[r]["calls"] for r in busy)  # in-process calls
+    assert "planner calls" in err and {"startup", "allocation", "planning", "validation"} <= set(summary["time_s"])
+
+
+def test_importing_the_tool_loads_no_planner():
+    import subprocess
+    code = ("import sys, dhrta.planning.plan_tool; "
+            "print(','.join(m for m in ('kairos', 'numpy', 'yaml') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                         env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)))
+    assert out.stdout.strip() == ""

@@ -543,11 +543,12 @@ class Run:
             prof = self.profile[r]
             t0 = time.monotonic()
             prof["queued_s"] += t0 - submitted
-            with lock:
-                share = (phase_end - t0) * min(workers, waiting[0]) / max(1, waiting[0])
-                waiting[0] -= 1
             job, rp = self.robot_job(r, *jobs[r])
-            budget = min(args.timeout, share - (time.monotonic() - t0), phase_end - time.monotonic())
+            t1 = time.monotonic()
+            with lock:
+                share = (phase_end - t1) * min(workers, waiting[0]) / max(1, waiting[0])
+                waiting[0] -= 1
+            budget = min(args.timeout, share)
             if budget <= 0.05:
                 res = PlanResult("timeout", planner=getattr(self.planner, "name", "?"),
                                  message="no time left in the per-robot phase")

@@ -46,12 +46,15 @@ def available() -> bool:
         return False
 
 
+WORKER_ARGV = (sys.executable, "-m", "dhrta.planning.workers")
+
+
 class _Worker:
-    def __init__(self):
+    def __init__(self, argv=WORKER_ARGV):
         env = dict(os.environ)
         here = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
         env["PYTHONPATH"] = os.pathsep.join([here] + [p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p])
-        self.proc = subprocess.Popen([sys.executable, "-m", "dhrta.planning.workers"], stdin=subprocess.PIPE,
+        self.proc = subprocess.Popen(list(argv), stdin=subprocess.PIPE,
                                      stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, start_new_session=True,
                                      close_fds=True, env=env)
         self.buf = b""
@@ -109,8 +112,9 @@ class _Worker:
 class WorkerPool:
     """A fixed number of warm kairos workers shared by threads."""
 
-    def __init__(self, size: Optional[int] = None):
+    def __init__(self, size: Optional[int] = None, argv=WORKER_ARGV):
         self.size = max(1, size or os.cpu_count() or 1)
+        self.argv = argv  # the worker command (tests give a stand-in)
         self._idle: List[_Worker] = []
         self._started = 0
         self._cv = threading.Condition()
@@ -126,7 +130,7 @@ class WorkerPool:
 
     def _spawn(self) -> _Worker:
         t = time.monotonic()
-        w = _Worker()
+        w = _Worker(self.argv)
         self._started += 1
         self.stats["start_s"] += time.monotonic() - t
         return w
