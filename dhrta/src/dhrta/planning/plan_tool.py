@@ -16,7 +16,8 @@ from ``--waypoints`` or from the distance function by MDS (:mod:`dhrta.alloc.pos
 ``dhrta_allocate`` distributes the goals (:mod:`dhrta.alloc.allocator`); every robot
 gets its own problem (:mod:`dhrta.planning.split`), planned in a pool sized to the cores;
 every per-robot plan is validated against its problem and the merged plan
-against the input problem (``kairos validate``).
+against the input problem by VAL and ``kairos validate`` (both must accept;
+``"validation": {"val": ..., "kairos": ...}`` in the JSON).
 
 Per-robot planning keeps the allocation's visiting order: Kairos' ``goals``
 search does not keep the order goals are listed in (it goes nearest-next, see
@@ -269,12 +270,12 @@ class Run:
         os.makedirs(work, exist_ok=True)
         res = self.planner.solve(self.domain_path, self.problem_path, work, self.args.timeout)
         planning = time.monotonic() - t_plan
-        valid, vmsg = False, ""
+        valid, vmsg, verdicts = False, "", None
         if res.solved:
             from dhrta.planning import format_plan
             atomic_write(os.path.join(self.out, "plan.txt"), format_plan(res.actions))
             v = validate_plan(self.domain_path, self.problem_path, os.path.join(self.out, "plan.txt"))
-            valid, vmsg = v.valid, v.message
+            valid, vmsg, verdicts = v.valid, v.message, v.to_json()
         else:
             self.log(f"centralised planning {res.status}: {res.message}")
         robots = {}
@@ -290,7 +291,7 @@ class Run:
             "goals": _goal_count(self.problem) if caps is None else len(caps.goals) + len(caps.other_goals),
             "unallocated": [],
             "robots": robots, "status": res.status, "message": res.message or vmsg,
-            "validation": vmsg,
+            "validation": verdicts, "validation_message": vmsg,
             "time_s": {"allocation": 0.0, "planning": round(planning, 6),
                        "total": round(time.monotonic() - self.t0, 6)},
         }
@@ -467,7 +468,8 @@ class Run:
                 entry.update(status=res.status, plan_time=round(res.time_s, 6), planner=res.planner)
                 if res.solved:
                     ok = self.checks[r].valid if r in self.checks else v.valid
-                    entry.update(makespan=round(res.makespan, 6), valid=ok)
+                    entry.update(makespan=round(res.makespan, 6), valid=ok,
+                                 validation=(self.checks[r] if r in self.checks else v).to_json())
                     if res.message:
                         entry["message"] = res.message
                     if not ok:
@@ -492,7 +494,7 @@ class Run:
             "goals": len(caps.goals) + len(caps.other_goals), "unallocated": unallocated,
             "not_decomposable": _not_decomposable(unallocated),
             "reallocated": reallocated, "fallback": fallback,
-            "robots": robots, "validation": v.message,
+            "robots": robots, "validation": v.to_json(), "validation_message": v.message,
             "estimated_makespan": round(alloc.estimated_makespan, 6),
             "positions": pos_source,
             "profile": self.profile,
@@ -691,7 +693,7 @@ class Run:
         if res.solved:
             plan_file = os.path.join(work, "plan.txt")
             v = validate_plan(self.domain_path, self.problem_path, plan_file)
-            out.update(valid=v.valid, validation=v.message)
+            out.update(valid=v.valid, validation=v.to_json(), validation_message=v.message)
             if v.valid:
                 out["makespan"] = round(res.makespan, 6)
                 atomic_write(os.path.join(self.out, "plan.txt"), format_plan(res.actions))
