@@ -341,7 +341,7 @@ def test_not_decomposable_problem_is_planned_centrally(tmp_path):
     dom, prob = tmp_path / "d.pddl", tmp_path / "p.pddl"
     dom.write_text("(define (domain flag) (:requirements :strips :durative-actions) (:predicates (done))\n"
                    " (:durative-action finish :parameters () :duration (= ?duration 1)\n"
-                   "  :condition () :effect (at end (done))))\n")
+                   "  :condition (and) :effect (at end (done))))\n")
     prob.write_text("(define (problem flag1) (:domain flag) (:init) (:goal (done)))\n")
     code, summary, err = run("--domain", str(dom), "--problem", str(prob), "--out", str(tmp_path / "o"),
                              "--planner", "kairos-fast", "--json")

@@ -44,8 +44,8 @@ import time
 from typing import Dict, List, Optional, Sequence, TextIO, Tuple
 
 from dhrta.alloc.allocator import AllocationError, build_mission, find_allocator, run_allocator
-from dhrta.alloc.capabilities import (CapabilityError, infer_capabilities, infer_data, infer_energy,
-                           robot_speeds)
+from dhrta.alloc.capabilities import CapabilityError, infer_capabilities, robot_speeds
+from dhrta.alloc.model import infer_model
 from dhrta.pddl import PddlError, read_domain, read_problem, write_problem
 from dhrta.pddl.model import Domain, Problem, check_name, is_valid_name
 from dhrta.pddl.writer import atomic_write
@@ -133,8 +133,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="planning budget in seconds for the whole problem, both modes (dhrta: the "
                         "per-robot plans get up to 30%% of it, reallocation the next 10%%, the "
                         "central fallback what is left)")
-    p.add_argument("--gamma", type=float, default=0.45, help="DHRTA weight of makespan vs distance")
-    p.add_argument("--seed", type=int, default=1, help="allocation (k-means) seed")
+    p.add_argument("--gamma", type=float, default=None,
+                   help="DHRTA weight of makespan vs distance (default: the allocation core's)")
+    p.add_argument("--seed", type=int, default=None, help="allocation (k-means) seed (default: the core's)")
     p.add_argument("--no-improve", action="store_true", help="skip the allocation improvement phase")
     p.add_argument("--improve-budget", type=float, default=1.0,
                    help="wall-clock safety net of the allocation improvement, s (default 1; the "
@@ -238,7 +239,7 @@ class Run:
                              "identifiers (a letter, then letters, digits, '-' or '_')")
         if a.timeout <= 0:
             raise InputError("--timeout must be > 0")
-        if not 0.0 <= a.gamma <= 1.0:
+        if a.gamma is not None and not 0.0 <= a.gamma <= 1.0:
             raise InputError("--gamma must be in [0, 1]")
         from dhrta.planning import make_planner
         try:
@@ -325,6 +326,10 @@ class Run:
             except PositionError as exc:
                 raise InputError(str(exc)) from exc
             source = "mds"
+        elif self.model.travel is not None:
+            # travel read off the movement actions: points for Robot Distribution only
+            pos = self.model.travel.embedding()
+            names, matrix, source = list(self.model.travel.locations), None, "domain"
         else:
             raise NotDecomposable("no waypoint positions (give --waypoints W.csv; the problem has no "
                                   "distance function to recover them from)")
@@ -363,30 +368,43 @@ class Run:
         from dhrta.planning import plan_makespan
         caps, prob, dom, args = self.caps, self.problem, self.domain, self.args
         t_alloc = time.monotonic()
-        pos, names, matrix, pos_source, dfun = self.positions()
+        dfun = distance_function(dom, caps.location_type)
         dists = {}
         if dfun:
             dists = {(k[1], k[2]): v for k, v in prob.fluents().items()
                      if k[0] == dfun and len(k) == 3}
-        speeds = robot_speeds(dom, prob, caps, dists)
+        self.model = model = infer_model(dom, prob, caps, dists or None, energy=not args.no_energy,
+                                         data=not args.no_data)
+        pos, names, matrix, pos_source, dfun = self.positions()
+        domain_travel = pos_source == "domain"
+        speeds = ({r: 1.0 for r in caps.robots} if domain_travel
+                  else robot_speeds(dom, prob, caps, dists))
         starts = caps.robot_start(prob)
-        energy = None if args.no_energy else infer_energy(dom, prob, caps, dists)
-        data = None if args.no_data else infer_data(dom, prob, caps)
+        energy, data = model.energy, model.data
+        if model.unmodelled:
+            self.log("warning: resource(s) %s limit the robots but are not modelled by the "
+                     "allocation" % ", ".join(model.unmodelled))
+        if model.cooperation:
+            self.log("not decomposable: %d goals (%s)" % (
+                len(model.cooperation), "; ".join(c.to_dict()["literal"] + " " + c.reason
+                                                  for c in model.cooperation[:5])))
         fl = prob.fluents() if data is not None else {}
         data_initial = {r: fl.get((data.function, r), 0.0) for r in caps.robots} if data is not None else None
         mission, groups, skipped = build_mission(caps, pos, starts, speeds,
-                                                 names if matrix is not None else None, matrix,
+                                                 names if (matrix is not None or domain_travel) else None,
+                                                 matrix,
                                                  gamma=args.gamma, improve=not args.no_improve,
                                                  energy=energy, data=data,
                                                  improve_budget_s=args.improve_budget,
-                                                 data_initial=data_initial)
+                                                 data_initial=data_initial, seed=args.seed,
+                                                 travel_durations=(model.travel.time if domain_travel
+                                                                   else None))
         binary = find_allocator(self.env)
         if binary is None:
             raise ToolError("dhrta_allocate is not built: run `make build` (or set DHRTA_ALLOCATE, "
                             "or source a devel space)")
         try:
-            alloc = run_allocator(mission, binary, gamma=args.gamma, seed=args.seed,
-                                  improve=not args.no_improve, workdir=self.out)
+            alloc = run_allocator(mission, binary, workdir=self.out)
         except AllocationError as exc:
             raise ToolError(str(exc)) from exc
         allocation_s = time.monotonic() - t_alloc
@@ -415,7 +433,8 @@ class Run:
             robot_goals[r] = lst
         alloc_yaml = {
             "mode": "dhrta", "domain": self.domain_path, "problem": self.problem_path,
-            "robot_type": caps.robot_type, "positions": pos_source, "gamma": args.gamma,
+            "robot_type": caps.robot_type, "positions": pos_source,
+            "gamma": (alloc.raw.get("settings") or {}).get("gamma", args.gamma),
             "energy_model": (None if energy is None else
                              {"function": energy.function, "refill_action": energy.refill_action,
                               "recharge_points": [p["waypoint"] for p in energy.recharge_points]}),
@@ -431,6 +450,7 @@ class Run:
             "unallocated": [{"goal": u["literal"], "reason": u["reason"]} for u in unallocated],
         }
         atomic_write(os.path.join(self.out, "allocation.yaml"), _yaml_dump(alloc_yaml))
+        self.gamma = alloc_yaml["gamma"] if alloc_yaml["gamma"] is not None else 0.45
         # per-robot problems
         self.pruning = None if args.no_prune else location_pruning(dom, caps)
         self.robot_goals = robot_goals
@@ -492,11 +512,13 @@ class Run:
             "solved": solved, "valid": valid,
             "makespan": makespan,
             "goals": len(caps.goals) + len(caps.other_goals), "unallocated": unallocated,
-            "not_decomposable": _not_decomposable(unallocated),
+            "not_decomposable": _not_decomposable(unallocated, model.cooperation),
             "reallocated": reallocated, "fallback": fallback,
             "robots": robots, "validation": v.to_json(), "validation_message": v.message,
             "estimated_makespan": round(alloc.estimated_makespan, 6),
             "positions": pos_source,
+            "unmodelled_resources": list(model.unmodelled),
+            "allocation_model": model.summary(),
             "profile": self.profile,
             "time_s": {"startup": round(self.startup_s, 6), "allocation": round(allocation_s, 6),
                        "planning": round(planning, 6),
@@ -618,7 +640,7 @@ class Run:
         (gamma * makespan + (1 - gamma) * distance, greedily in the failed robot's order)
         and replan the robots that got goals; a robot whose replan fails keeps its
         earlier plan (never a worse answer), and its new goals stay unsolved."""
-        caps, gamma = self.caps, self.args.gamma
+        caps, gamma = self.caps, self.gamma
         ok = [r for r in caps.robots if r not in bad]
         span = {r: (results[r].makespan if r in results else 0.0) for r in ok}
         last = {}
@@ -752,8 +774,12 @@ class _Profiled:
         return res
 
 
-def _not_decomposable(unallocated: List[Dict]) -> Dict:
-    return {"goals": len(unallocated), "reasons": sorted({u.get("reason", "") for u in unallocated})}
+def _not_decomposable(unallocated: List[Dict], cooperation=()) -> Dict:
+    """The goals no single robot can be given: those that need agents to cooperate
+    (``details``: which goals, which agent types) and the other unallocated ones."""
+    details = [c.to_dict() for c in cooperation]
+    n = max(len(unallocated), len(details))
+    return {"goals": n, "reasons": sorted({u.get("reason", "") for u in unallocated}), "details": details}
 
 
 def plan_robot(job, rproblem: Problem, domain: Domain, planner, timeout_s: float, strategy: str = "best",
