@@ -172,3 +172,35 @@ def test_determinism_across_processes(tmp_path, suite_dir):
                    capture_output=True, timeout=120)
     for f in _files(suite_dir):
         assert (out / f).read_bytes() == open(os.path.join(suite_dir, f), "rb").read(), f
+
+
+@pytest.mark.parametrize("robots,goals", [(1, 1), (3, 20), (20, 400)])
+def test_sized_problem_counts_and_binding_limits(robots, goals):
+    pb = pg.make_sized_problem(SEED, robots, goals)
+    assert len(pb.robots) == robots and len(pb.goals) == goals
+    # every goal has a capable robot
+    for pred, _ in pb.goals:
+        assert pg.capable_robots(pb, pred)
+    wp = pb.waypoints
+    far = max(pb.pois, key=lambda p: pg.distance(wp["deploy"], wp[p]))
+    for r in pb.robots:
+        assert r.energy <= r.energy_capacity
+        assert 2 * max(pg.dock_distance(pb, t) for t in pb.pois) <= r.energy_capacity / r.energy_per_metre
+        if goals >= 20:
+            # no robot reaches the farthest target on its initial charge: a recharge binds
+            assert r.energy < pg.distance(wp[r.start], wp[far]) * r.energy_per_metre
+            # a buffer holds less than a fair share of the data: broadcasts bind
+            assert r.data_capacity < goals / robots
+
+
+def test_sized_problem_from_the_command_line(tmp_path):
+    out = tmp_path / "one"
+    assert pg.main(["--robots", "4", "--goals", "30", "--seed", "3", "--out", str(out)]) == 0
+    assert sorted(os.listdir(out)) == ["domain.pddl", "r4_g30_s3.pddl", "r4_g30_s3_waypoints.csv"]
+    objs, facts, nums, goals = _parse(str(out / "r4_g30_s3.pddl"))
+    assert len(goals) == 30 and len(objs["auv"]) == 4
+    again = tmp_path / "two"
+    assert pg.main(["--robots", "4", "--goals", "30", "--seed", "3", "--out", str(again)]) == 0
+    assert (again / "r4_g30_s3.pddl").read_bytes() == (out / "r4_g30_s3.pddl").read_bytes()
+    with pytest.raises(SystemExit):
+        pg.main(["--robots", "4", "--out", str(tmp_path / "bad")])

@@ -379,7 +379,9 @@ def _build_problem(rng, pname, seed, n_regions, n_goals, fleet, low_energy, data
     order = list(range(n_regions))
     rng.shuffle(order)
     for j in range(n_docks):
-        c = centres[order[j % n_regions]]
+        # any-size problems: the first dock by the support ship, so that a charge
+        # short of the farthest target always leaves the nearest dock in reach
+        c = (0.0, 0.0) if (j == 0 and not strict_energy) else centres[order[j % n_regions]]
         waypoints["dock%d" % (j + 1)] = (round(c[0] + 30.0, 1), round(c[1] - 30.0, 1), seabed)
         docks.append("dock%d" % (j + 1))
     for j in range(n_docks):
