@@ -41,17 +41,15 @@ import os
 import sys
 import threading
 import time
-from typing import Dict, List, Optional, Sequence, TextIO, Tuple
+from typing import TYPE_CHECKING, Dict, List, Optional, Sequence, TextIO, Tuple
 
-from dhrta.alloc.allocator import AllocationError, build_mission, find_allocator, run_allocator
-from dhrta.alloc.capabilities import CapabilityError, infer_capabilities, robot_speeds
-from dhrta.alloc.model import infer_model
-from dhrta.pddl import PddlError, read_domain, read_problem, write_problem
-from dhrta.pddl.model import Domain, Problem, check_name, is_valid_name
-from dhrta.pddl.writer import atomic_write
-from dhrta.alloc.positions import (PositionError, distance_function, distance_matrix,
-                        positions_from_distances, read_waypoints_csv)
-from dhrta.planning.split import location_pruning, owners, prune_locations, robot_problem
+from dhrta.util.fsutil import atomic_write
+
+if TYPE_CHECKING:
+    from dhrta.pddl.model import Domain, Problem
+
+# The reader, the allocation and the planners are imported where they are first
+# needed, so that --help and bad arguments answer at once.
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT, EXIT_PARTIAL = 0, 1, 2, 3
 
@@ -223,6 +221,9 @@ class Run:
 
     # ------------------------------------------------------------------
     def load(self):
+        from dhrta.alloc.capabilities import CapabilityError, infer_capabilities
+        from dhrta.pddl import PddlError, read_domain, read_problem
+        from dhrta.pddl.model import is_valid_name
         a = self.args
         self.out = check_writable(a.out)
         self.domain_path = os.path.abspath(a.domain)
@@ -301,6 +302,8 @@ class Run:
 
     # ------------------------------------------------------------------
     def positions(self):
+        from dhrta.alloc.positions import (PositionError, distance_function, distance_matrix,
+                                           positions_from_distances, read_waypoints_csv)
         caps, prob, dom = self.caps, self.problem, self.domain
         loc_type = caps.location_type
         names = prob.objects_of_type(dom, loc_type) if loc_type else []
@@ -365,6 +368,11 @@ class Run:
         return code
 
     def dhrta_decomposed(self) -> int:
+        from dhrta.alloc.allocator import AllocationError, build_mission, find_allocator, run_allocator
+        from dhrta.alloc.capabilities import robot_speeds
+        from dhrta.alloc.model import infer_model
+        from dhrta.alloc.positions import distance_function
+        from dhrta.planning.split import location_pruning, owners
         from dhrta.planning import plan_makespan
         caps, prob, dom, args = self.caps, self.problem, self.domain, self.args
         t_alloc = time.monotonic()
@@ -537,6 +545,9 @@ class Run:
     def robot_job(self, r: str, goals: List[Tuple[str, ...]], tag: str):
         """Write robot ``r``'s problem with ``goals`` (in this order) to OUT/tag/."""
         from dhrta.planning import PlanJob
+        from dhrta.pddl import write_problem
+        from dhrta.pddl.model import check_name
+        from dhrta.planning.split import prune_locations, robot_problem
         t = time.monotonic()
         check_name(r, "robot")
         rdir = os.path.join(self.out, tag)
@@ -825,6 +836,7 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
     ``pointing``) is restored before the end.  When a batch fails it is retried together with
     the previous batch; when that fails too, all the goals are planned at once
     from the initial state.  Returns a PlanResult (plan in ``job.out_dir/plan.txt``)."""
+    from dhrta.pddl import write_problem
     from dhrta.pddl.model import conjuncts
     from dhrta.planning import format_plan, plan_makespan
     from dhrta.planning.planners import PlanResult
