@@ -370,3 +370,33 @@ def test_importing_the_tool_loads_no_planner():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
                          env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)))
     assert out.stdout.strip() == ""
+
+
+IPC = os.path.join(HERE, "data", "ipc2002")
+
+
+def test_failing_step_is_read_from_either_validator():
+    k = ("plan.txt:7: error: step 7 (communicate_rock_data rover0 general waypoint0 waypoint1 waypoint0) "
+         "at 18.001: at start condition false: (channel_free general) is false")
+    val = ("(communicate_rock_data rover0 general waypoint0 waypoint1 waypoint0) - start has an unsatisfied "
+           "precondition at time 18.001")
+    expect = ("communicate_rock_data", ("rover0", "general", "waypoint0", "waypoint1", "waypoint0"), 18.001)
+    assert plan_tool._failing_step(k) == expect and plan_tool._failing_step(val) == expect
+    assert plan_tool._failing_step("plan valid") is None
+
+
+@needs_allocator
+def test_rovers_sharing_the_lander_channel_wait_for_it(tmp_path):
+    # two rovers' own plans are valid, but both talk to the one lander at once in the
+    # merged plan: the merge is repaired by a wait, not thrown away
+    dom, prob = os.path.join(IPC, "rovers", "domain.pddl"), os.path.join(IPC, "rovers", "instance-3.pddl")
+    out = tmp_path / "o"
+    code, summary, err = run("--domain", dom, "--problem", prob, "--out", str(out), "--planner", "kairos-fast",
+                             "--timeout", "60", "--json")
+    assert code == 0, err
+    assert summary["valid"] and summary["fallback"] is None
+    busy = [r for r, v in summary["robots"].items() if v["goals"]]
+    assert len(busy) == 2
+    assert "merged plan repaired" in err
+    assert any("waits for shared resources" in v.get("message", "") for v in summary["robots"].values())
+    assert validate_plan(dom, prob, str(out / "plan.txt")).valid

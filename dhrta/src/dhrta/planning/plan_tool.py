@@ -38,6 +38,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import sys
 import threading
 import time
@@ -475,6 +476,8 @@ class Run:
         results = self.plan_robots(jobs, t_budget + PHASE_ROBOTS * args.timeout, targets)
         merged, v = self.merge_and_validate(results)
         bad = self.bad_robots(results, v)
+        if not v.valid and not bad:
+            merged, v = self.repair_interactions(results, merged, v, t_budget + PHASE_REALLOC * args.timeout)
         reallocated: List[Dict] = []
         if bad and time.monotonic() < t_budget + PHASE_REALLOC * args.timeout:
             reallocated = self.reallocate(bad, results, pos, speeds, starts, t_budget + PHASE_REALLOC * args.timeout)
@@ -625,6 +628,67 @@ class Run:
         self.checks = {}
         return merged, v
 
+    def repair_interactions(self, results: Dict, merged, v, until: float):
+        """Robots whose own plans are valid but clash in the merged plan over a shared
+        resource (one lander channel, one dock): the robot of the first failing step
+        waits, from that step on, until the other robots' steps under way then have
+        ended; repeated while the merged plan fails that way and time is left.  Each
+        try is checked by ``kairos validate``, the result by every validator."""
+        from dhrta.planning import format_plan, merge_plans, validate_plan
+        from dhrta.planning.plan import TimedAction
+        from dhrta.planning.validate import validate_with_kairos
+        robots = set(self.caps.robots)
+        acts = {r: list(res.actions) for r, res in results.items() if res.solved}
+        message = v.message
+        merged_file = os.path.join(self.out, "plan.txt")
+        tries, shifted = 0, 0
+        limit = 4 * sum(len(a) for a in acts.values())
+        while tries < limit and time.monotonic() < until:
+            tries += 1
+            step = _failing_step(message)
+            if step is None:
+                break
+            name, args, t = step
+            owner = next((a for a in args if a in robots), None)
+            if owner not in acts:
+                break
+            failing = [a for a in acts[owner] if a.name == name and tuple(a.args) == args
+                       and (abs(a.start - t) < 2e-3 or abs(a.start + a.duration - t) < 2e-3)]
+            if not failing:
+                break
+            a0 = failing[0]
+            busy = [b.start + b.duration for r, lst in acts.items() if r != owner for b in lst
+                    if b.start < a0.start + a0.duration - 1e-9 and b.start + b.duration > a0.start + 1e-9]
+            if not busy:
+                break  # not a clash with a step under way: nothing to wait for
+            delay = max(busy) - a0.start + SEQ_GAP_S
+            acts[owner] = [TimedAction(a.start + delay, a.name, a.args, a.duration)
+                           if a.start >= a0.start - 1e-9 else a for a in acts[owner]]
+            shifted += 1
+            atomic_write(merged_file, format_plan(merge_plans(acts)))
+            t0 = time.monotonic()
+            k = validate_with_kairos(self.domain_path, self.problem_path, merged_file)
+            self.validation_s += time.monotonic() - t0
+            if k.valid:
+                break
+            message = k.message
+        if not shifted:
+            return merged, v
+        t0 = time.monotonic()
+        v2 = validate_plan(self.domain_path, self.problem_path, merged_file)
+        self.validation_s += time.monotonic() - t0
+        if not v2.valid:
+            atomic_write(merged_file, format_plan(merged))  # keep what was there
+            return merged, v
+        from dhrta.planning import plan_makespan
+        for r, lst in acts.items():
+            res = results[r]
+            res.actions, res.makespan = lst, plan_makespan(lst)
+            atomic_write(os.path.join(self.out, r, "plan.txt"), format_plan(lst))
+            res.message = (res.message + "; " if res.message else "") + "waits for shared resources"
+        self.log(f"merged plan repaired: {shifted} wait(s) for shared resources")
+        return merge_plans(acts), v2
+
     def bad_robots(self, results: Dict, merged_check) -> set:
         """Robots without a plan, and, when the merged plan is invalid, those whose own
         plan fails validation against their own problem (checked in parallel)."""
@@ -749,6 +813,23 @@ class Run:
 #: shares of the budget: the per-robot phase ends at PHASE_ROBOTS, reallocation at
 #: PHASE_REALLOC; the central fallback gets the rest (at least 60% of it)
 PHASE_ROBOTS, PHASE_REALLOC = 0.3, 0.4
+
+
+_KAIROS_STEP = re.compile(r"step \d+ \(([^()]+)\) at ([-+0-9.eE]+):")
+_VAL_STEP = re.compile(r"\(([^()]+)\) - (?:start|end) has an unsatisfied precondition at time ([-+0-9.eE]+)")
+
+
+def _failing_step(message: str):
+    """``(action, args, time)`` of the first failing step a validator names, or None."""
+    for rx in (_KAIROS_STEP, _VAL_STEP):
+        m = rx.search(message or "")
+        if m:
+            words = m.group(1).lower().split()
+            try:
+                return words[0], tuple(words[1:]), float(m.group(2))
+            except ValueError:
+                return None
+    return None
 
 
 def _new_profile() -> Dict:
