@@ -6,26 +6,54 @@ Usage (also ``python -m dhrta.planning.plan_tool``)::
   dhrta_plan --domain D --problem P --out DIR [--waypoints W.csv]
              [--mode dhrta|centralised] [--planner NAME|TEMPLATE] [--timeout S]
              [--gamma G] [--robot-type T] [--capabilities YAML]
-             [--strategy sequenced|whole] [--batch N] [--json]
+             [--strategy best|sequenced|whole] [--batch N] [--fallback-planner P]
+             [--profile] [--json]
 
 No ROS inside; the script ``dhrta/scripts/dhrta_plan`` calls :func:`main`.
 
-dhrta mode: capabilities, durations, robot type, battery and data-buffer models
-are read from the domain (:mod:`dhrta.alloc.capabilities`); waypoint positions come
-from ``--waypoints`` or from the distance function by MDS (:mod:`dhrta.alloc.positions`);
-``dhrta_allocate`` distributes the goals (:mod:`dhrta.alloc.allocator`); every robot
-gets its own problem (:mod:`dhrta.planning.split`), planned in a pool sized to the cores;
-every per-robot plan is validated against its problem and the merged plan
-against the input problem by VAL and ``kairos validate`` (both must accept;
-``"validation": {"val": ..., "kairos": ...}`` in the JSON).
+dhrta mode: capabilities, durations, robot type, travel, battery and data-buffer
+models are read from the domain (:mod:`dhrta.alloc.model`); waypoint positions come
+from ``--waypoints``, from the distance function by MDS (:mod:`dhrta.alloc.positions`)
+or from the movement actions' travel times; ``dhrta_allocate`` distributes the goals
+(:mod:`dhrta.alloc.allocator`); every robot gets its own problem
+(:mod:`dhrta.planning.split`), written and planned in threads as many as the
+cores, the planner calls going to warm kairos workers (:mod:`dhrta.planning.workers`).
+The merged plan is validated once against the input problem by VAL and ``kairos
+validate`` (both must accept; ``"validation": {"val": ..., "kairos": ...}`` in
+the JSON); the per-robot plans only when it fails, to find the culprit.
+
+Never a worse answer than it had, within one budget (``--timeout``, counted from
+the first robot's problem, the same as the centralised planner gets):
+
+1. the per-robot plans, in the first 30% of the budget, the robots with the
+   most goals first, each with a fair share of what is left;
+2. robots whose own plans are valid but clash over a shared resource in the
+   merged plan (one lander channel) wait for it, step by step;
+3. a robot left without a valid plan has its goals reallocated to the others by
+   the Goal Allocation cost and those robots replan (until 40%); a replan that
+   fails keeps the robot's earlier plan;
+4. what is still unsolved (goals no robot can be given alone: "not
+   decomposable", and the rest) makes the whole problem be planned centrally
+   (``--fallback-planner``, default ``--planner``) with the rest of the budget,
+   and that plan is kept when it is valid.  A problem whose goals cannot be
+   allocated at all (no robot type, no travel model) is planned centrally from
+   the start with the whole budget.
+
+``--profile`` prints, per robot, the time spent writing PDDL, sequencing,
+queued for a thread, waiting for a planner worker, in planner calls by kind
+(in-process or a process), and validating; ``summary.json`` has it as ``profile``
+and ``time_s`` (with ``startup``: the interpreter's start and imports).
 
 Per-robot planning keeps the allocation's visiting order: Kairos' ``goals``
 search does not keep the order goals are listed in (it goes nearest-next, see
 :mod:`dhrta.planning.planners`), so ``--strategy sequenced`` plans the goals one
 batch at a time in the allocation's order, each batch from the simulated end
 state of the previous ones (time windows shifted), with only the locations that
-matter to that batch; ``best`` (default) also plans all the robot's goals in
-one call and keeps the shorter plan.  Measured with kairos-fast, 60 s, on this
+matter to that batch, and keeping the goals of the earlier batches (a state goal
+such as a satellite's final ``pointing`` still holds at the end); ``best``
+(default) first plans all the robot's goals in one call, runs the sequenced
+strategy only when that plan is longer than the allocation's estimate, and keeps
+the shorter plan that passes validation.  Measured before the warm workers with kairos-fast, 60 s, on this
 2-core machine (dhrta / centralised, geometric means over the 9 problems of the
 seed-1 ``make_problems`` suite that centralised planning solved; dhrta solved
 and validated 12/12 with each strategy): best 0.64x makespan, 0.42x time
@@ -59,14 +87,19 @@ outputs (DIR):
   allocation.yaml         the goals of every robot, in visiting order, and the unallocated ones
   <robot>/problem.pddl    that robot's problem (dhrta mode)
   <robot>/plan.txt        that robot's plan, written as soon as it is found
-  plan.txt                the merged plan, IPC format "t: (action args) [d]"
+  plan.txt                the merged plan, IPC format "t: (action args) [d]" (or the
+                          central fallback's plan when that was needed)
+  centralised/            the central fallback's work (dhrta mode, when used)
   summary.json            mode, planner, solved, valid, makespan, goals, unallocated,
-                          robots {goals, makespan, plan_time, status, valid}, time_s
+                          not_decomposable {goals, reasons, details}, reallocated,
+                          fallback {used, reason, status, valid, makespan},
+                          robots {goals, makespan, plan_time, status, valid},
+                          profile {robot: ...}, time_s
   With --json the summary is also printed as the last line of stdout.
 
 exit status:
   0  every robot with goals has a plan, each valid, and the merged plan is valid
-     for the input problem
+     for the input problem; or the central fallback's plan is valid
   1  a tool failed (dhrta_allocate not built, crashed or rejected its input)
   2  bad input: PDDL syntax error (FILE:LINE:COL), undefined predicate/object/type
      in :init or :goal, arity mismatch, bad waypoints CSV or capabilities YAML,
@@ -473,20 +506,30 @@ class Run:
         # the budget counts from here, as the centralised planner's starts with its call
         self.deadline = time.monotonic() + args.timeout
         t_budget = self.deadline - args.timeout
-        results = self.plan_robots(jobs, t_budget + PHASE_ROBOTS * args.timeout, targets)
-        merged, v = self.merge_and_validate(results)
-        bad = self.bad_robots(results, v)
-        if not v.valid and not bad:
-            merged, v = self.repair_interactions(results, merged, v, t_budget + PHASE_REALLOC * args.timeout)
-        reallocated: List[Dict] = []
-        if bad and time.monotonic() < t_budget + PHASE_REALLOC * args.timeout:
-            reallocated = self.reallocate(bad, results, pos, speeds, starts, t_budget + PHASE_REALLOC * args.timeout)
-            if reallocated:
-                merged, v = self.merge_and_validate(results)
-                bad = self.bad_robots(results, v)
-        planning = time.monotonic() - t_plan
         fallback = None
-        if not (v.valid and not bad and not unallocated):
+        reallocated: List[Dict] = []
+        if unallocated:
+            # goals no robot can be given alone: the robots' plans could not be the
+            # answer, so the whole problem is planned centrally first, with the whole
+            # budget; the robots plan only if that fails (a partial answer)
+            fallback = self.central_fallback("not decomposable: %d goals" % len(unallocated))
+        if fallback is not None and fallback["valid"]:
+            results, merged, v, bad = {}, [], fallback["_check"], set()
+        else:
+            results = self.plan_robots(jobs, max(time.monotonic(), t_budget + PHASE_ROBOTS * args.timeout)
+                                       if fallback is None else self.deadline, targets)
+            merged, v = self.merge_and_validate(results)
+            bad = self.bad_robots(results, v)
+            if not v.valid and not bad:
+                merged, v = self.repair_interactions(results, merged, v, t_budget + PHASE_REALLOC * args.timeout)
+            if bad and time.monotonic() < t_budget + PHASE_REALLOC * args.timeout:
+                reallocated = self.reallocate(bad, results, pos, speeds, starts,
+                                              t_budget + PHASE_REALLOC * args.timeout)
+                if reallocated:
+                    merged, v = self.merge_and_validate(results)
+                    bad = self.bad_robots(results, v)
+        planning = time.monotonic() - t_plan
+        if fallback is None and not (v.valid and not bad and not unallocated):
             fallback = self.central_fallback("unsolved robots: " + ", ".join(sorted(bad)) if bad else
                                              "unallocated goals" if unallocated else "merged plan invalid")
         robots = {}
@@ -514,6 +557,8 @@ class Run:
         solved = all(robots[r]["status"] in ("solved", "idle") for r in robots)
         makespan = round(plan_makespan(merged), 6) if merged else None
         valid = v.valid
+        if fallback is not None:
+            fallback.pop("_check", None)
         if fallback is not None and fallback["valid"]:
             solved, valid, all_ok, makespan = True, True, True, fallback["makespan"]
         for r in caps.robots:
@@ -594,7 +639,8 @@ class Run:
                 try:
                     res = plan_robot(job, rp, self.domain, self.planner, budget, args.strategy,
                                      max(1, args.batch), self.log, self.pruning,
-                                     (targets or {}).get(r), prof)
+                                     (targets or {}).get(r), prof,
+                                     None if self.fallback_planner is self.planner else self.fallback_planner)
                 except Exception as exc:  # one robot's failure must not lose the others
                     res = PlanResult("error", time_s=time.monotonic() - t0,
                                      planner=getattr(self.planner, "name", "?"),
@@ -789,8 +835,10 @@ class Run:
                "valid": False, "makespan": None, "message": res.message}
         if res.solved:
             plan_file = os.path.join(work, "plan.txt")
+            tv = time.monotonic()
             v = validate_plan(self.domain_path, self.problem_path, plan_file)
-            out.update(valid=v.valid, validation=v.to_json(), validation_message=v.message)
+            self.validation_s += time.monotonic() - tv
+            out.update(valid=v.valid, validation=v.to_json(), validation_message=v.message, _check=v)
             if v.valid:
                 out["makespan"] = round(res.makespan, 6)
                 atomic_write(os.path.join(self.out, "plan.txt"), format_plan(res.actions))
@@ -876,14 +924,15 @@ def _not_decomposable(unallocated: List[Dict], cooperation=()) -> Dict:
 
 def plan_robot(job, rproblem: Problem, domain: Domain, planner, timeout_s: float, strategy: str = "best",
                batch: int = 1, log=None, pruning=None, target: Optional[float] = None,
-               profile: Optional[Dict] = None):
+               profile: Optional[Dict] = None, other=None):
     """One robot's plan by ``strategy`` (whole, sequenced or best)."""
     planner = _Profiled(planner, profile)
+    other = _Profiled(other, profile) if other is not None else None
     if strategy == "whole":
         return planner.solve(job.domain, job.problem, job.out_dir, timeout_s)
     if strategy == "sequenced":
         return plan_sequenced(job, rproblem, domain, planner, timeout_s, batch, log, pruning, profile=profile)
-    return _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning, target, profile)
+    return _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning, target, profile, other)
 
 
 SEQ_GAP_S = 0.01  # seconds between the end of one batch's plan and the next one's start
@@ -999,11 +1048,13 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
                       message=f"sequenced: {calls} planner calls")
 
 
-def _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning, target=None, profile=None):
+def _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning, target=None, profile=None,
+                  other=None):
     """All the robot's goals in one call (half the budget at most, its plan written at
     once); then, unless that plan is already as short as ``target`` (the allocation's
-    estimate of this robot's makespan), the sequenced plan in the allocation's order
-    with the rest of the budget.  Of two different plans the shorter one that passes
+    estimate of this robot's makespan), the ``other`` planner (the central fallback's,
+    when it differs) on the same problem for a short while, and the sequenced plan in
+    the allocation's order with the rest of the budget.  Of two different plans the shorter one that passes
     validation against the robot's problem is kept: never an invalid plan when the
     other candidate is valid."""
     from dhrta.planning import format_plan, validate_plan
@@ -1017,20 +1068,29 @@ def _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning
     left = timeout_s - (time.monotonic() - t0)
     seq = None
     good_enough = whole.solved and target is not None and whole.makespan <= target * 1.001 + 1e-6
+    alt = None
+    if left > 0.1 and other is not None:
+        # the other planner's search on the robot's whole problem, briefly
+        adir = os.path.join(job.out_dir, "whole-" + getattr(other, "name", "other"))
+        cap = min(left * 0.5, 0.25 + 3.0 * whole.time_s)
+        alt = other.solve(job.domain, job.problem, adir, cap)
+        left = timeout_s - (time.monotonic() - t0)
     if left > 0.1 and not good_enough:
         sjob = type(job)(job.name, job.domain, job.problem, os.path.join(job.out_dir, "seq"))
         os.makedirs(sjob.out_dir, exist_ok=True)
         seq = plan_sequenced(sjob, rproblem, domain, planner, left, batch, log, pruning, profile=profile)
-    cands = sorted([r for r in (whole, seq) if r is not None and r.solved], key=lambda r: r.makespan)
-    if len(cands) == 2 and [a for a in cands[0].actions] != [a for a in cands[1].actions]:
+    cands = sorted([r for r in (whole, alt, seq) if r is not None and r.solved], key=lambda r: r.makespan)
+    if len(cands) > 1:
+        # the shortest plan that passes validation (one check when the shortest does)
         t = time.monotonic()
-        first = validate_plan(job.domain, job.problem, cands[0].plan_file)
-        if not first.valid:
-            second = validate_plan(job.domain, job.problem, cands[1].plan_file)
-            cands = [cands[1]] if second.valid else cands
+        keep = None
+        for c in cands:
+            if validate_plan(job.domain, job.problem, c.plan_file).valid:
+                keep = c
+                break
             if log:
-                log(f"{job.name}: the shorter plan failed validation"
-                    + ("; keeping the other one" if second.valid else "; so did the other one"))
+                log(f"{job.name}: a plan of makespan {c.makespan:.1f} failed validation")
+        cands = [keep] if keep is not None else cands
         if profile is not None:
             profile["validation_s"] += time.monotonic() - t
     elapsed = time.monotonic() - t0
@@ -1042,9 +1102,11 @@ def _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning
     atomic_write(plan_file, format_plan(best.actions))
     best.plan_file = plan_file
     best.time_s = elapsed
-    tag = "sequenced" if best is seq else "whole"
-    other = [f"{'sequenced' if r is seq else 'whole'} {r.makespan:.1f}" for r in cands if r is not best]
-    best.message = f"best: {tag} {best.makespan:.1f}" + (f" (vs {other[0]})" if other else "")
+    def tag(r):
+        return "sequenced" if r is seq else ("whole " + r.planner) if r is alt else "whole"
+
+    rest = [f"{tag(r)} {r.makespan:.1f}" for r in (whole, alt, seq) if r is not None and r.solved and r is not best]
+    best.message = f"best: {tag(best)} {best.makespan:.1f}" + (f" (vs {', '.join(rest)})" if rest else "")
     return best
 
 

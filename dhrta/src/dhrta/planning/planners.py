@@ -248,12 +248,11 @@ class KairosPlanner(Planner):
                 "wait_s": ans.get("wait_s", 0.0),
                 "load_s": ans.get("load_s", 0.0), "solve_s": ans.get("solve_s", 0.0)}
         status = ans.get("status", ERROR)
-        if status == SOLVED and ans.get("plan"):
+        if status == SOLVED:
+            # an empty plan is an answer: the goals hold from the start
             actions = [TimedAction(float(t), str(n).lower(), tuple(str(a).lower() for a in args), float(d))
-                       for t, n, args, d in ans["plan"]]
-            res = _solved(actions, out_dir, ans["time_s"], self.name)
-        elif status == SOLVED:
-            res = PlanResult(ERROR, time_s=ans["time_s"], planner=self.name, message="kairos returned an empty plan")
+                       for t, n, args, d in ans.get("plan") or []]
+            res = _solved(actions, out_dir, ans["time_s"], self.name, "" if actions else "the goals hold already")
         else:
             msg = ans.get("message") or ("%s: no plan within %.1f s" % (self.name, timeout_s) if status == TIMEOUT
                                          else status)
