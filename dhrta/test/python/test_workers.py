@@ -57,6 +57,7 @@ def test_worker_past_its_deadline_is_killed_and_replaced(tmp_path):
     pool = WorkerPool(1, argv=HANGS)
     try:
         pool.warm()
+        assert pool._idle[0].wait_ready(None)  # started, whatever the load: only the request hangs
         hung = pool._idle[0].proc.pid
         ans = pool.solve(DOMAIN, SMALL, None, 0.3, grace_s=0.2)
         assert ans["status"] == "timeout" and "killed" in ans["message"]

@@ -682,7 +682,18 @@ class Run:
         try is checked by ``kairos validate``, the result by every validator."""
         from dhrta.planning import format_plan, merge_plans, validate_plan
         from dhrta.planning.plan import TimedAction
+        from dhrta.planning import workers
         from dhrta.planning.validate import validate_with_kairos
+
+        def quick(text, path):
+            # kairos' validator in a warm worker (milliseconds), else as a process
+            if workers.available():
+                ans = workers.shared_pool().validate(self.domain_path, self.problem_path, text)
+                if ans is not None:
+                    return ans
+            k = validate_with_kairos(self.domain_path, self.problem_path, path)
+            return {"valid": k.valid, "message": k.message}
+
         robots = set(self.caps.robots)
         acts = {r: list(res.actions) for r, res in results.items() if res.solved}
         message = v.message
@@ -704,20 +715,23 @@ class Run:
                 break
             a0 = failing[0]
             busy = [b.start + b.duration for r, lst in acts.items() if r != owner for b in lst
-                    if b.start < a0.start + a0.duration - 1e-9 and b.start + b.duration > a0.start + 1e-9]
+                    if b.start < a0.start + a0.duration - 1e-9 and b.start + b.duration > a0.start - 2e-3]
             if not busy:
-                break  # not a clash with a step under way: nothing to wait for
-            delay = max(busy) - a0.start + SEQ_GAP_S
+                break  # not a clash with a step under way (or just ending): nothing to wait for
+            # up to the first end among them; if another one holds the resource the
+            # next check says so and the robot waits again
+            delay = max(0.0, min(busy) - a0.start) + SEQ_GAP_S
             acts[owner] = [TimedAction(a.start + delay, a.name, a.args, a.duration)
                            if a.start >= a0.start - 1e-9 else a for a in acts[owner]]
             shifted += 1
-            atomic_write(merged_file, format_plan(merge_plans(acts)))
+            text = format_plan(merge_plans(acts))
+            atomic_write(merged_file, text)
             t0 = time.monotonic()
-            k = validate_with_kairos(self.domain_path, self.problem_path, merged_file)
+            k = quick(text, merged_file)
             self.validation_s += time.monotonic() - t0
-            if k.valid:
+            if k["valid"]:
                 break
-            message = k.message
+            message = k["message"]
         if not shifted:
             return merged, v
         t0 = time.monotonic()
@@ -864,12 +878,14 @@ PHASE_ROBOTS, PHASE_REALLOC = 0.3, 0.4
 
 
 _KAIROS_STEP = re.compile(r"step \d+ \(([^()]+)\) at ([-+0-9.eE]+):")
+# two steps that may not happen at once: the second one waits
+_KAIROS_PAIR = re.compile(r"and the (?:start|end) of step \d+ \(([^()]+)\) at ([-+0-9.eE]+)")
 _VAL_STEP = re.compile(r"\(([^()]+)\) - (?:start|end) has an unsatisfied precondition at time ([-+0-9.eE]+)")
 
 
 def _failing_step(message: str):
     """``(action, args, time)`` of the first failing step a validator names, or None."""
-    for rx in (_KAIROS_STEP, _VAL_STEP):
+    for rx in (_KAIROS_PAIR, _KAIROS_STEP, _VAL_STEP):
         m = rx.search(message or "")
         if m:
             words = m.group(1).lower().split()
@@ -1116,6 +1132,10 @@ def main(argv: Optional[Sequence[str]] = None, stdout: Optional[TextIO] = None,
     stdout = stdout or sys.stdout
     stderr = stderr or sys.stderr
     args = build_parser().parse_args(None if argv is None else list(argv))
+    if threading.current_thread() is threading.main_thread():
+        import signal
+        # SIGTERM (a benchmark's deadline) exits through atexit: the planner workers go too
+        signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))
     run = Run(args, stdout, stderr, env)
     try:
         run.load()

@@ -12,6 +12,9 @@ and answers one JSON line on stdout::
     {"status": "solved"|"timeout"|"unsolvable"|"error", "plan": [[start, name, [args], dur], ...],
      "message": TEXT, "load_s": S, "solve_s": S}
 
+or, for ``{"op": "validate", "domain": PATH, "problem": PATH, "plan": TEXT}``,
+``{"valid": BOOL, "message": TEXT}`` from kairos' own validator.
+
 Domains are parsed once per worker (cached by path and modification time).
 The hard deadline stays with the caller: :meth:`WorkerPool.solve` waits for the
 answer until its deadline, then kills the worker's whole process group, reaps
@@ -116,6 +119,7 @@ class WorkerPool:
         self.size = max(1, size or os.cpu_count() or 1)
         self.argv = argv  # the worker command (tests give a stand-in)
         self._idle: List[_Worker] = []
+        self._all: List[_Worker] = []  # idle or busy: every one is killed on close
         self._started = 0
         self._cv = threading.Condition()
         self._closed = False
@@ -131,6 +135,7 @@ class WorkerPool:
     def _spawn(self) -> _Worker:
         t = time.monotonic()
         w = _Worker(self.argv)
+        self._all.append(w)
         self._started += 1
         self.stats["start_s"] += time.monotonic() - t
         return w
@@ -196,16 +201,39 @@ class WorkerPool:
         ans["time_s"] = time.monotonic() - t0
         return ans
 
+    def validate(self, domain: str, problem: str, plan_text: str, timeout_s: float = 10.0) -> Optional[dict]:
+        """``{"valid", "message"}`` from kairos' own validator in a warm worker (a
+        quick check between two repairs; the final word stays with every validator),
+        or None when no answer came in time."""
+        t0 = time.monotonic()
+        w = self._acquire()
+        req = {"op": "validate", "domain": os.path.abspath(domain), "problem": os.path.abspath(problem),
+               "plan": plan_text}
+        try:
+            ans = w.request(req, t0 + timeout_s)
+        except (EOFError, OSError, ValueError):
+            ans = None
+        if ans is None:
+            self._discard(w)
+            return None
+        self._release(w)
+        return ans
+
     def _discard(self, w: _Worker) -> None:
         w.kill()
+        with self._cv:
+            if w in self._all:
+                self._all.remove(w)
         self._release(None)
 
     def close(self) -> None:
+        """Kill every worker, busy ones too (their callers get a dead-worker error)."""
         with self._cv:
             self._closed = True
             idle, self._idle = self._idle, []
             self._started -= len(idle)
-        for w in idle:
+            every, self._all = self._all, []
+        for w in every:
             w.kill()
 
 
@@ -239,12 +267,27 @@ def _serve() -> None:
     out.write(b'{"ready": true}\n')
     out.flush()
     domains: Dict[tuple, object] = {}
+    texts: Dict[str, str] = {}
+
+    def text(path):
+        if path not in texts:
+            with open(path, encoding="utf-8", errors="replace") as fh:
+                texts[path] = fh.read()
+        return texts[path]
+
     for line in sys.stdin.buffer:
         if not line.strip():
             continue
         try:
             req = json.loads(line)
             t0 = time.monotonic()
+            if req.get("op") == "validate":
+                rep = kairos.validate_plan(text(req["domain"]), text(req["problem"]), kairos.parse_plan(req["plan"]))
+                ans = {"valid": bool(rep.valid), "message": "\n".join(str(d) for d in (rep.diagnostics or [])[:5]),
+                       "solve_s": time.monotonic() - t0}
+                out.write((json.dumps(ans) + "\n").encode())
+                out.flush()
+                continue
             key = (req["domain"], os.path.getmtime(req["domain"]))
             dom = domains.get(key)
             if dom is None:
