@@ -1064,16 +1064,29 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
                       message=f"sequenced: {calls} planner calls")
 
 
+def _quick_check(domain: str, problem: str, plan_file: str) -> bool:
+    """kairos' validator in a warm worker (milliseconds) to choose between candidate
+    plans; every validator judges the merged plan later.  Without workers, every
+    validator here too."""
+    from dhrta.planning import validate_plan, workers
+    if workers.available():
+        with open(plan_file, encoding="utf-8") as fh:
+            ans = workers.shared_pool().validate(domain, problem, fh.read())
+        if ans is not None:
+            return bool(ans["valid"])
+    return validate_plan(domain, problem, plan_file).valid
+
+
 def _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning, target=None, profile=None,
                   other=None):
     """All the robot's goals in one call (half the budget at most, its plan written at
-    once); then, unless that plan is already as short as ``target`` (the allocation's
-    estimate of this robot's makespan), the ``other`` planner (the central fallback's,
+    once); then the ``other`` planner (the central fallback's,
     when it differs) on the same problem for a short while, and the sequenced plan in
-    the allocation's order with the rest of the budget.  Of two different plans the shorter one that passes
+    the allocation's order with the rest of the budget (unless the robot has one
+    batch only).  Of the plans the shortest one that passes
     validation against the robot's problem is kept: never an invalid plan when the
     other candidate is valid."""
-    from dhrta.planning import format_plan, validate_plan
+    from dhrta.planning import format_plan
     t0 = time.monotonic()
     wdir = os.path.join(job.out_dir, "whole")
     os.makedirs(wdir, exist_ok=True)
@@ -1083,12 +1096,18 @@ def _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning
         atomic_write(plan_file, format_plan(whole.actions))  # nothing planned is lost
     left = timeout_s - (time.monotonic() - t0)
     seq = None
-    good_enough = whole.solved and target is not None and whole.makespan <= target * 1.001 + 1e-6
+    # the sequenced plan can differ only when there is more than one batch; it runs even
+    # when the one-call plan meets the allocation's estimate (the estimate is not a
+    # lower bound: skipping it lost makespan on the make_problems suite)
+    from dhrta.pddl.model import conjuncts
+    goals = [tuple(g) for g in conjuncts(rproblem.goal)]
+    one_batch = len(_chunks(goals, batch, rproblem, pruning.location_type if pruning else None)) <= 1
+    good_enough = whole.solved and (one_batch or (whole.makespan <= 1e-9))
     alt = None
     if left > 0.1 and other is not None:
         # the other planner's search on the robot's whole problem, briefly
         adir = os.path.join(job.out_dir, "whole-" + getattr(other, "name", "other"))
-        cap = min(left * 0.5, 0.25 + 3.0 * whole.time_s)
+        cap = min(left * 0.5, 0.1 + 2.0 * whole.time_s)
         alt = other.solve(job.domain, job.problem, adir, cap)
         left = timeout_s - (time.monotonic() - t0)
     if left > 0.1 and not good_enough:
@@ -1101,7 +1120,7 @@ def _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning
         t = time.monotonic()
         keep = None
         for c in cands:
-            if validate_plan(job.domain, job.problem, c.plan_file).valid:
+            if _quick_check(job.domain, job.problem, c.plan_file):
                 keep = c
                 break
             if log:
