@@ -51,9 +51,10 @@ batch at a time in the allocation's order, each batch from the simulated end
 state of the previous ones (time windows shifted), with only the locations that
 matter to that batch, and keeping the goals of the earlier batches (a state goal
 such as a satellite's final ``pointing`` still holds at the end); ``best``
-(default) first plans all the robot's goals in one call, runs the sequenced
-strategy only when that plan is longer than the allocation's estimate, and keeps
-the shorter plan that passes validation.  Measured before the warm workers with kairos-fast, 60 s, on this
+(default) plans all the robot's goals in one call, then (with
+``--fallback-planner``) the same problem briefly with the central planner's
+search, then the sequenced strategy (when the robot has more than one batch), and
+keeps the shortest plan that passes kairos' validator.  Measured before the warm workers with kairos-fast, 60 s, on this
 2-core machine (dhrta / centralised, geometric means over the 9 problems of the
 seed-1 ``make_problems`` suite that centralised planning solved; dhrta solved
 and validated 12/12 with each strategy): best 0.64x makespan, 0.42x time
@@ -528,6 +529,9 @@ class Run:
                 if reallocated:
                     merged, v = self.merge_and_validate(results)
                     bad = self.bad_robots(results, v)
+                    if not v.valid and not bad:
+                        merged, v = self.repair_interactions(
+                            results, merged, v, max(t_budget + PHASE_REALLOC * args.timeout, time.monotonic() + 2.0))
         planning = time.monotonic() - t_plan
         if fallback is None and not (v.valid and not bad and not unallocated):
             fallback = self.central_fallback("unsolved robots: " + ", ".join(sorted(bad)) if bad else
