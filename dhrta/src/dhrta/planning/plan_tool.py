@@ -620,10 +620,11 @@ class Run:
         args = self.args
         submitted = time.monotonic()
         workers = max(1, min(os.cpu_count() or 1, len(jobs)))
-        # the robots with the most goals first; each gets a fair share of what is left
-        # of the phase, so that one slow robot cannot starve those queued behind it
+        # the robots with the most goals first; each gets a share of what is left of
+        # the phase in proportion to its goals, so that one slow robot cannot starve
+        # those queued behind it
         order = sorted(jobs, key=lambda r: -len(jobs[r][0]))
-        waiting = [len(order)]
+        waiting = [len(order), sum(max(1, len(jobs[r][0])) for r in order)]  # robots, their goals
         lock = threading.Lock()
 
         def run(r):
@@ -633,8 +634,11 @@ class Run:
             job, rp = self.robot_job(r, *jobs[r])
             t1 = time.monotonic()
             with lock:
-                share = (phase_end - t1) * min(workers, waiting[0]) / max(1, waiting[0])
+                # what is left of the phase, times the threads, split by goal counts
+                mine = max(1, len(jobs[r][0]))
+                share = (phase_end - t1) * min(workers, waiting[0]) * mine / max(1, waiting[1])
                 waiting[0] -= 1
+                waiting[1] -= mine
             budget = min(args.timeout, share)
             if budget <= 0.05:
                 res = PlanResult("timeout", planner=getattr(self.planner, "name", "?"),
