@@ -14,7 +14,9 @@ one call that the offline tool and the planning side use.
   they get no capable robot, with the reason, and are planned centrally);
 * ``energy``, ``data``: the resource models (:mod:`dhrta.alloc.resources`);
   ``stores``: the unit stores the chains restore; ``unmodelled``: limiting robot
-  fluents no model covers (reported, with a warning, by the caller).
+  fluents no model covers (reported, with a warning, by the caller); ``shared``:
+  facts of no robot that the chains' steps hold while they run (a lander's free
+  channel): per-robot plans that overlap on them must be serialised when merged.
 """
 from __future__ import annotations
 
@@ -38,6 +40,7 @@ class AllocationModel:
     data: Optional[DataInfo] = None
     stores: List[dict] = field(default_factory=list)
     unmodelled: List[str] = field(default_factory=list)
+    shared: List[dict] = field(default_factory=list)  # {"fact", "actions"}: locks all robots share
 
     def non_decomposable(self) -> List[str]:
         """Names of the goals that need more than one agent."""
@@ -65,6 +68,7 @@ class AllocationModel:
             "unmodelled_resources": list(self.unmodelled),
             "not_decomposable": [c.to_dict() for c in self.cooperation],
             "final_goals": self.final_goals(),
+            "shared_resources": self.shared,
         }
 
 
@@ -79,7 +83,8 @@ def infer_model(domain: Domain, problem: Problem, caps: Capabilities,
     travel = None
     if caps.location_type:
         travel = infer_travel(domain, problem, an, caps.robots, caps.location_type, caps.at_predicate)
-    chains, coop = goal_chains(an, caps, travel)
+    locks: Dict[Tuple[str, ...], set] = {}
+    chains, coop = goal_chains(an, caps, travel, locks)
     coop_by = {c.goal: c for c in coop}
     stores: Dict[str, dict] = {}
     for g in caps.goals:
@@ -106,10 +111,39 @@ def infer_model(domain: Domain, problem: Problem, caps: Capabilities,
         g.durations = {r: d for r, d in g.durations.items() if r in keep}
     e = infer_energy(domain, problem, caps, dict(distances or {}), None if distances else travel) \
         if energy else None
+    if e is not None and not distances:
+        _action_consumption(domain, an, e, chains)
     d = infer_data(domain, problem, caps) if data else None
     modelled = [x.function for x in (e, d) if x is not None]
     unmodelled = unmodelled_resources(domain, caps, modelled)
     if not energy:
         unmodelled = [u for u in unmodelled if u not in modelled]
-    return AllocationModel(caps, travel, chains, coop, e, d, sorted(stores.values(), key=lambda s: s["restore_action"]),
-                           unmodelled)
+    shared = [{"fact": "(" + " ".join(f) + ")", "actions": sorted(acts)} for f, acts in sorted(locks.items())]
+    return AllocationModel(caps, travel, chains, coop, e, d,
+                           sorted(stores.values(), key=lambda s: s["restore_action"]), unmodelled, shared)
+
+
+def _action_consumption(domain: Domain, an: Analyzer, energy: EnergyInfo,
+                        chains: Dict[str, Dict[str, Chain]]) -> None:
+    """Per robot, the energy its goal chains' steps use per second of work (the
+    largest over its chains), as the model's ``per_action_second``."""
+    from dhrta.pddl.model import numeric_effects
+    for r, model in energy.robots.items():
+        rates = []
+        for per in chains.values():
+            ch = per.get(r)
+            if ch is None or ch.work <= 0:
+                continue
+            used = 0.0
+            for st in ch.steps:
+                a = domain.action(st.action)
+                if a is None:
+                    continue
+                b = {p: v for (p, _), v in zip(a.params, st.args) if not v.startswith("?")}
+                for op, lhs, expr in numeric_effects(a.effect):
+                    if op == "decrease" and isinstance(lhs, tuple) and lhs[0] == energy.function:
+                        v = an.number(expr, b)
+                        used += v if v is not None else 0.0
+            rates.append(used / ch.work)
+        if rates:
+            model["per_action_second"] = max(rates)

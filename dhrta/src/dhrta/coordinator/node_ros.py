@@ -297,32 +297,22 @@ class MissionCoordinatorNode:
                 _emit("[mission] %s: %d unreachable pairs, e.g. %s" % (
                     v.name, len(bad), ", ".join("%s->%s" % p for p in bad[:5])))
 
-    def allocation_request(self):
-        from dhrta_msgs.msg import Goal, RechargePoint, Robot, WaypointDistances
-        from geometry_msgs.msg import Point
-        m = self.mission
-        names = self.mission.relevant_waypoints()
-        flat: List[float] = []
-        for a in names:
-            for b in names:
-                vals = [mx.length(a, b) for mx in self.matrices.values()]
-                ok = [x for x in vals if x is not None]
-                flat.append(sum(ok) / len(ok) if ok else -1.0)
-        robots = [Robot(name=v.name, capabilities=list(v.capabilities), start=Point(*v.position),
-                        start_waypoint=v.start_waypoint, speed=v.speed, energy_capacity=v.energy.capacity,
-                        energy_used=v.energy.capacity - v.energy.initial, energy_per_metre=v.energy.per_metre,
-                        energy_per_action_second=v.energy.per_action_second) for v in m.vehicles]
-        goals = [Goal(name=g.name, type=g.type, waypoint=g.waypoint, position=Point(*m.waypoints[g.waypoint].position),
-                      capability=g.type, duration=g.duration) for g in m.goals]
-        docks = [RechargePoint(name=d.name, position=Point(*m.waypoints[d.waypoint].position), rate=d.rate)
-                 for d in m.docks]
-        return robots, goals, WaypointDistances(names=names, metres=flat), docks
+    def allocation_request(self, robots=None, goals=None, initial_state=()) -> dict:
+        """The GoalAllocation request: the mission's allocation input, the one
+        ``dhrta_allocate`` reads offline."""
+        from dhrta.alloc.request_ros import goal_allocation_request
+        from dhrta.alloc.resources import domain_data_model
+        return goal_allocation_request(self.mission, self.matrices,
+                                       [v.name for v in self.mission.vehicles] if robots is None else robots,
+                                       [g.name for g in self.mission.goals] if goals is None else goals,
+                                       initial_state,
+                                       domain_data_model(self.domain))
 
     def allocate(self) -> None:
         from dhrta_msgs.srv import GoalAllocation
-        robots, goals, dist, docks = self.allocation_request()
-        res = self.call("/dhrta/goal_allocation", GoalAllocation, robots=robots, goals=goals, distances=dist,
-                        initial_state=[], recharge_points=docks)
+        fields = self.allocation_request()
+        goals = fields["goals"]
+        res = self.call("/dhrta/goal_allocation", GoalAllocation, **fields)
         if not res.success:
             raise RuntimeError("goal allocation failed: %s" % res.message)
         self.allocation = {a.robot: list(a.goals) for a in res.allocations}
@@ -330,9 +320,6 @@ class MissionCoordinatorNode:
             self.allocation.setdefault(v.name, [])
         import rospy
         node_gamma = rospy.get_param("/dhrta/allocation/gamma", None)
-        if isinstance(node_gamma, (int, float)) and abs(node_gamma - self.mission.planning.gamma) > 1e-9:
-            _emit("[mission] note: the allocation node uses gamma %g (its allocation.yaml); the mission file "
-                  "says %g" % (node_gamma, self.mission.planning.gamma))
         unalloc = {u.goal: u.reason for u in res.unallocated}
         regions = {g.name: int(r) for g, r in zip(goals, res.goal_region)}
         self.tracker.set_allocation(self.allocation, unalloc, {
@@ -714,9 +701,7 @@ class MissionCoordinatorNode:
         """Reallocate the lost robot's open goals (GoalAllocation, GA from the
         others' current state); the robots that gain goals replan."""
         import rospy
-        from dhrta_msgs.msg import RobotAllocationState
         from dhrta_msgs.srv import GoalAllocation
-        from geometry_msgs.msg import Point
         tr = self.tracker
         with self.flock:
             if robot in self.handled_lost:
@@ -730,15 +715,9 @@ class MissionCoordinatorNode:
         allocations: Dict[str, List[str]] = {}
         unalloc: Dict[str, str] = {}
         if req.to_reallocate:
-            robots, goals, dist, docks = self.allocation_request()
-            robots = [r for r in robots if r.name in req.robots]
-            goals = [g for g in goals if g.name in req.goals]
-            init = [RobotAllocationState(robot=s.name, position=Point(*s.position), waypoint=s.waypoint,
-                                         makespan=s.makespan, travel=s.travel, goals=s.goals)
-                    for s in req.initial_state]
+            fields = self.allocation_request(req.robots, req.goals, req.initial_state)
             try:
-                res = self.call("/dhrta/goal_allocation", GoalAllocation, robots=robots, goals=goals,
-                                distances=dist, initial_state=init, recharge_points=docks)
+                res = self.call("/dhrta/goal_allocation", GoalAllocation, **fields)
                 if res.success:
                     allocations = {a.robot: list(a.goals) for a in res.allocations}
                     unalloc = {u.goal: u.reason for u in res.unallocated}
