@@ -6,26 +6,55 @@ Usage (also ``python -m dhrta.planning.plan_tool``)::
   dhrta_plan --domain D --problem P --out DIR [--waypoints W.csv]
              [--mode dhrta|centralised] [--planner NAME|TEMPLATE] [--timeout S]
              [--gamma G] [--robot-type T] [--capabilities YAML]
-             [--strategy sequenced|whole] [--batch N] [--json]
+             [--strategy best|sequenced|whole] [--batch N] [--fallback-planner P]
+             [--profile] [--json]
 
 No ROS inside; the script ``dhrta/scripts/dhrta_plan`` calls :func:`main`.
 
-dhrta mode: capabilities, durations, robot type, battery and data-buffer models
-are read from the domain (:mod:`dhrta.alloc.capabilities`); waypoint positions come
-from ``--waypoints`` or from the distance function by MDS (:mod:`dhrta.alloc.positions`);
-``dhrta_allocate`` distributes the goals (:mod:`dhrta.alloc.allocator`); every robot
-gets its own problem (:mod:`dhrta.planning.split`), planned in a pool sized to the cores;
-every per-robot plan is validated against its problem and the merged plan
-against the input problem by VAL and ``kairos validate`` (both must accept;
-``"validation": {"val": ..., "kairos": ...}`` in the JSON).
+dhrta mode: capabilities, durations, robot type, travel, battery and data-buffer
+models are read from the domain (:mod:`dhrta.alloc.model`); waypoint positions come
+from ``--waypoints``, from the distance function by MDS (:mod:`dhrta.alloc.positions`)
+or from the movement actions' travel times; ``dhrta_allocate`` distributes the goals
+(:mod:`dhrta.alloc.allocator`); every robot gets its own problem
+(:mod:`dhrta.planning.split`), written and planned in threads as many as the
+cores, the planner calls going to warm kairos workers (:mod:`dhrta.planning.workers`).
+The merged plan is validated once against the input problem by VAL and ``kairos
+validate`` (both must accept; ``"validation": {"val": ..., "kairos": ...}`` in
+the JSON); the per-robot plans only when it fails, to find the culprit.
+
+Never a worse answer than it had, within one budget (``--timeout``, counted from
+the first robot's problem, the same as the centralised planner gets):
+
+1. the per-robot plans, in the first 30% of the budget, the robots with the
+   most goals first, each with a fair share of what is left;
+2. robots whose own plans are valid but clash over a shared resource in the
+   merged plan (one lander channel) wait for it, step by step;
+3. a robot left without a valid plan has its goals reallocated to the others by
+   the Goal Allocation cost and those robots replan (until 40%); a replan that
+   fails keeps the robot's earlier plan;
+4. what is still unsolved (goals no robot can be given alone: "not
+   decomposable", and the rest) makes the whole problem be planned centrally
+   (``--fallback-planner``, default ``--planner``) with the rest of the budget,
+   and that plan is kept when it is valid.  A problem whose goals cannot be
+   allocated at all (no robot type, no travel model) is planned centrally from
+   the start with the whole budget.
+
+``--profile`` prints, per robot, the time spent writing PDDL, sequencing,
+queued for a thread, waiting for a planner worker, in planner calls by kind
+(in-process or a process), and validating; ``summary.json`` has it as ``profile``
+and ``time_s`` (with ``startup``: the interpreter's start and imports).
 
 Per-robot planning keeps the allocation's visiting order: Kairos' ``goals``
 search does not keep the order goals are listed in (it goes nearest-next, see
 :mod:`dhrta.planning.planners`), so ``--strategy sequenced`` plans the goals one
 batch at a time in the allocation's order, each batch from the simulated end
 state of the previous ones (time windows shifted), with only the locations that
-matter to that batch; ``best`` (default) also plans all the robot's goals in
-one call and keeps the shorter plan.  Measured with kairos-fast, 60 s, on this
+matter to that batch, and keeping the goals of the earlier batches (a state goal
+such as a satellite's final ``pointing`` still holds at the end); ``best``
+(default) plans all the robot's goals in one call, then (with
+``--fallback-planner``) the same problem briefly with the central planner's
+search, then the sequenced strategy (when the robot has more than one batch), and
+keeps the shortest plan that passes kairos' validator.  Measured before the warm workers with kairos-fast, 60 s, on this
 2-core machine (dhrta / centralised, geometric means over the 9 problems of the
 seed-1 ``make_problems`` suite that centralised planning solved; dhrta solved
 and validated 12/12 with each strategy): best 0.64x makespan, 0.42x time
@@ -38,20 +67,20 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import sys
+import threading
 import time
-from typing import Dict, List, Optional, Sequence, TextIO, Tuple
+from typing import TYPE_CHECKING, Dict, List, Optional, Sequence, TextIO, Tuple
 
-from dhrta.alloc.allocator import AllocationError, build_mission, find_allocator, run_allocator
-from dhrta.alloc.capabilities import CapabilityError, infer_capabilities, robot_speeds
-from dhrta.alloc.model import infer_model
-from dhrta.pddl import PddlError, read_domain, read_problem, write_problem
-from dhrta.pddl.model import Domain, Problem, check_name, is_valid_name
-from dhrta.pddl.writer import atomic_write
-from dhrta.alloc.positions import (PositionError, distance_function, distance_matrix,
-                        positions_from_distances, read_waypoints_csv)
-from dhrta.planning.split import location_pruning, prune_locations, robot_problem
 from dhrta.util.cli import add_version
+from dhrta.util.fsutil import atomic_write
+
+if TYPE_CHECKING:
+    from dhrta.pddl.model import Domain, Problem
+
+# The reader, the allocation and the planners are imported where they are first
+# needed, so that --help and bad arguments answer at once.
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT, EXIT_PARTIAL = 0, 1, 2, 3
 
@@ -60,14 +89,19 @@ outputs (DIR):
   allocation.yaml         the goals of every robot, in visiting order, and the unallocated ones
   <robot>/problem.pddl    that robot's problem (dhrta mode)
   <robot>/plan.txt        that robot's plan, written as soon as it is found
-  plan.txt                the merged plan, IPC format "t: (action args) [d]"
+  plan.txt                the merged plan, IPC format "t: (action args) [d]" (or the
+                          central fallback's plan when that was needed)
+  centralised/            the central fallback's work (dhrta mode, when used)
   summary.json            mode, planner, solved, valid, makespan, goals, unallocated,
-                          robots {goals, makespan, plan_time, status, valid}, time_s
+                          not_decomposable {goals, reasons, details}, reallocated,
+                          fallback {used, reason, status, valid, makespan},
+                          robots {goals, makespan, plan_time, status, valid},
+                          profile {robot: ...}, time_s
   With --json the summary is also printed as the last line of stdout.
 
 exit status:
   0  every robot with goals has a plan, each valid, and the merged plan is valid
-     for the input problem
+     for the input problem; or the central fallback's plan is valid
   1  a tool failed (dhrta_allocate not built, crashed or rejected its input)
   2  bad input: PDDL syntax error (FILE:LINE:COL), undefined predicate/object/type
      in :init or :goal, arity mismatch, bad waypoints CSV or capabilities YAML,
@@ -87,6 +121,32 @@ class ToolError(Exception):
     """A tool failed: exit status 1."""
 
 
+class NotDecomposable(Exception):
+    """The goals cannot be allocated to robots: the whole problem is planned centrally."""
+
+
+def _process_age() -> float:
+    """Seconds since this process started (interpreter start-up and imports), 0 if unknown."""
+    try:
+        with open("/proc/self/stat") as fh:
+            start = int(fh.read().rsplit(")", 1)[1].split()[19]) / os.sysconf("SC_CLK_TCK")
+        with open("/proc/uptime") as fh:
+            return max(0.0, float(fh.read().split()[0]) - start)
+    except (OSError, ValueError, IndexError):
+        return 0.0
+
+
+def _uses_workers(planner) -> bool:
+    """Whether ``planner`` (or a part of a portfolio) plans in the warm kairos workers."""
+    parts = [planner] + [getattr(planner, "fast", None)] + list(getattr(planner, "improvers", []))
+    return any(getattr(p, "in_process", lambda: False)() for p in parts if p is not None)
+
+
+def _goal_count(problem: Problem) -> int:
+    from dhrta.pddl.model import conjuncts
+    return len(list(conjuncts(problem.goal)))
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="dhrta_plan", formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -102,10 +162,12 @@ def build_parser() -> argparse.ArgumentParser:
                                        "from the problem's distance function by MDS)")
     p.add_argument("--mode", choices=("dhrta", "centralised", "centralized"), default="dhrta")
     p.add_argument("--planner", default="portfolio",
-                   help="portfolio (default), portfolio-full, kairos, kairos-fast, lpg, lpg-quality, "
+                   help="portfolio (default), portfolio-full, kairos, kairos-fast, kairos-first, lpg, lpg-quality, "
                         "or a command template with {domain} {problem} [{plan}]")
     p.add_argument("--timeout", type=float, default=60.0,
-                   help="planning budget in seconds, per robot (dhrta) or for the whole problem")
+                   help="planning budget in seconds for the whole problem, both modes (dhrta: the "
+                        "per-robot plans get up to 30%% of it, reallocation the next 10%%, the "
+                        "central fallback what is left)")
     p.add_argument("--gamma", type=float, default=None,
                    help="DHRTA weight of makespan vs distance (default: the allocation core's)")
     p.add_argument("--seed", type=int, default=None, help="allocation (k-means) seed (default: the core's)")
@@ -131,6 +193,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-prune", action="store_true",
                    help="keep every location in the per-robot problems (default: drop those "
                         "that cannot matter to the robot, when movement is free between any two)")
+    p.add_argument("--fallback-planner",
+                   help="planner of the central fallback (default: --planner); plan_bench gives it "
+                        "the centralised baseline's planner")
+    p.add_argument("--profile", action="store_true",
+                   help="print the time breakdown per robot on stderr (PDDL writing, sequencing, "
+                        "queueing, waiting for a planner worker, planner calls by kind, validation); "
+                        "it is in the summary's 'profile' either way")
     p.add_argument("--json", action="store_true", help="print the summary as the last stdout line")
     return p
 
@@ -180,6 +249,8 @@ class Run:
         self.stderr = stderr
         self.env = os.environ if env is None else env
         self.t0 = time.monotonic()
+        self.startup_s = _process_age()
+        self.validation_s = 0.0
         self.summary: Dict = {}
 
     def log(self, msg: str) -> None:
@@ -187,6 +258,9 @@ class Run:
 
     # ------------------------------------------------------------------
     def load(self):
+        from dhrta.alloc.capabilities import CapabilityError, infer_capabilities
+        from dhrta.pddl import PddlError, read_domain, read_problem
+        from dhrta.pddl.model import is_valid_name
         a = self.args
         self.out = check_writable(a.out)
         self.domain_path = os.path.abspath(a.domain)
@@ -208,15 +282,20 @@ class Run:
         from dhrta.planning import make_planner
         try:
             self.planner = make_planner(a.planner)
+            self.fallback_planner = make_planner(a.fallback_planner) if a.fallback_planner else self.planner
         except ValueError as exc:
             raise InputError(str(exc)) from exc
         overrides = _load_yaml(a.capabilities) if a.capabilities else None
+        self.caps, self.caps_error = None, ""
         try:
             self.caps = infer_capabilities(self.domain, self.problem,
                                            robot_type=a.robot_type.lower() if a.robot_type else None,
                                            overrides=overrides)
         except CapabilityError as exc:
-            raise InputError(str(exc)) from exc
+            if overrides or a.robot_type:
+                raise InputError(str(exc)) from exc
+            # no robots to allocate to: the problem is planned centrally
+            self.caps_error = str(exc)
 
     def write_summary(self) -> None:
         atomic_write(os.path.join(self.out, "summary.json"), json.dumps(self.summary, indent=2) + "\n")
@@ -239,7 +318,7 @@ class Run:
         else:
             self.log(f"centralised planning {res.status}: {res.message}")
         robots = {}
-        for r in caps.robots:
+        for r in (caps.robots if caps else []):
             acts = [x for x in res.actions if r in x.args]
             robots[r] = {"goals": [], "actions": len(acts),
                          "makespan": round(max((x.end for x in acts), default=0.0), 6),
@@ -248,7 +327,8 @@ class Run:
         self.summary = {
             "mode": "centralised", "planner": self.args.planner, "solved": res.solved, "valid": valid,
             "makespan": round(res.makespan, 6) if res.solved else None,
-            "goals": len(caps.goals) + len(caps.other_goals), "unallocated": [],
+            "goals": _goal_count(self.problem) if caps is None else len(caps.goals) + len(caps.other_goals),
+            "unallocated": [],
             "robots": robots, "status": res.status, "message": res.message or vmsg,
             "validation": verdicts, "validation_message": vmsg,
             "time_s": {"allocation": 0.0, "planning": round(planning, 6),
@@ -259,6 +339,8 @@ class Run:
 
     # ------------------------------------------------------------------
     def positions(self):
+        from dhrta.alloc.positions import (PositionError, distance_function, distance_matrix,
+                                           positions_from_distances, read_waypoints_csv)
         caps, prob, dom = self.caps, self.problem, self.domain
         loc_type = caps.location_type
         names = prob.objects_of_type(dom, loc_type) if loc_type else []
@@ -289,12 +371,46 @@ class Run:
             pos = self.model.travel.embedding()
             names, matrix, source = list(self.model.travel.locations), None, "domain"
         else:
-            raise InputError("no waypoint positions: give --waypoints W.csv (the problem has no "
-                             "distance function to recover them from)")
+            raise NotDecomposable("no waypoint positions (give --waypoints W.csv; the problem has no "
+                                  "distance function to recover them from)")
         return pos, names, matrix, source, dfun
 
     def dhrta(self) -> int:
-        from dhrta.planning import PlanJob, format_plan, merge_plans, plan_makespan, plan_many, validate_plan
+        """Allocate and plan per robot; where that is impossible, plan centrally."""
+        try:
+            if self.caps is None:
+                raise NotDecomposable(self.caps_error)
+            self.warm_workers()
+            return self.dhrta_decomposed()
+        except NotDecomposable as exc:
+            return self.not_decomposable(str(exc))
+
+    def warm_workers(self) -> None:
+        """Start the planner workers now: they import kairos while the goals are allocated."""
+        from dhrta.planning import workers
+        if _uses_workers(self.planner) and workers.available():
+            workers.shared_pool().warm(min(len(self.caps.robots), os.cpu_count() or 1))
+
+    def not_decomposable(self, reason: str) -> int:
+        """The whole problem centrally with the whole budget; reported as not decomposable."""
+        self.log(f"not decomposable: {reason}")
+        self.planner = self.fallback_planner
+        code = self.centralised()
+        n = self.summary.get("goals") or 0
+        self.summary.update(mode="dhrta", strategy=self.args.strategy,
+                            not_decomposable={"goals": n, "reasons": [reason]},
+                            fallback={"used": True, "reason": reason, "status": self.summary.get("status"),
+                                      "valid": self.summary.get("valid"), "makespan": self.summary.get("makespan")})
+        self.write_summary()
+        return code
+
+    def dhrta_decomposed(self) -> int:
+        from dhrta.alloc.allocator import AllocationError, build_mission, find_allocator, run_allocator
+        from dhrta.alloc.capabilities import robot_speeds
+        from dhrta.alloc.model import infer_model
+        from dhrta.alloc.positions import distance_function
+        from dhrta.planning.split import location_pruning, owners
+        from dhrta.planning import plan_makespan
         caps, prob, dom, args = self.caps, self.problem, self.domain, self.args
         t_alloc = time.monotonic()
         dfun = distance_function(dom, caps.location_type)
@@ -379,68 +495,65 @@ class Run:
             "unallocated": [{"goal": u["literal"], "reason": u["reason"]} for u in unallocated],
         }
         atomic_write(os.path.join(self.out, "allocation.yaml"), _yaml_dump(alloc_yaml))
+        self.gamma = alloc_yaml["gamma"] if alloc_yaml["gamma"] is not None else 0.45
         # per-robot problems
-        jobs, problems = [], {}
-        pruning = None if args.no_prune else location_pruning(dom, caps)
-        for r in caps.robots:
-            if not robot_goals[r]:
-                continue
-            check_name(r, "robot")
-            rdir = os.path.join(self.out, r)
-            os.makedirs(rdir, exist_ok=True)
-            rp = robot_problem(dom, prob, r, caps.robots, [caps.goal(g).literal for g in robot_goals[r]])
-            rp = prune_locations(dom, rp, r, pruning)
-            path = os.path.join(rdir, "problem.pddl")
-            atomic_write(path, write_problem(rp))
-            problems[r] = (rp, path)
-            jobs.append(PlanJob(r, self.domain_path, path, rdir))
+        self.pruning = None if args.no_prune else location_pruning(dom, caps)
+        self.robot_goals = robot_goals
+        self.profile = {r: _new_profile() for r in caps.robots}
+        self.checks: Dict = {}
+        self.owners = None
+        targets = None if inflated else {r: ra.makespan for r, ra in alloc.robots.items() if ra.makespan > 0}
         t_plan = time.monotonic()
-        if args.strategy in ("sequenced", "best") and jobs:
-            results = plan_sequenced_many(jobs, {r: problems[r][0] for r in problems}, dom,
-                                          self.planner, args.timeout, batch=max(1, args.batch),
-                                          log=self.log, pruning=pruning,
-                                          also_whole=args.strategy == "best",
-                                          targets=None if inflated else
-                                          {r: ra.makespan for r, ra in alloc.robots.items()
-                                           if ra.makespan > 0})
+        self.owners = owners(prob, caps.robots)
+        jobs = {r: ([caps.goal(g).literal for g in robot_goals[r]], r) for r in caps.robots if robot_goals[r]}
+        # the budget counts from here, as the centralised planner's starts with its call
+        self.deadline = time.monotonic() + args.timeout
+        t_budget = self.deadline - args.timeout
+        fallback = None
+        reallocated: List[Dict] = []
+        if unallocated:
+            # goals no robot can be given alone: the robots' plans could not be the
+            # answer, so the whole problem is planned centrally first, with the whole
+            # budget; the robots plan only if that fails (a partial answer)
+            fallback = self.central_fallback("not decomposable: %d goals" % len(unallocated))
+        if fallback is not None and fallback["valid"]:
+            results, merged, v, bad = {}, [], fallback["_check"], set()
         else:
-            results = plan_many(jobs, self.planner, args.timeout)
+            results = self.plan_robots(jobs, max(time.monotonic(), t_budget + PHASE_ROBOTS * args.timeout)
+                                       if fallback is None else self.deadline, targets)
+            merged, v = self.merge_and_validate(results)
+            bad = self.bad_robots(results, v)
+            if not v.valid and not bad:
+                merged, v = self.repair_interactions(results, merged, v, t_budget + PHASE_REALLOC * args.timeout)
+            if bad and time.monotonic() < t_budget + PHASE_REALLOC * args.timeout:
+                reallocated = self.reallocate(bad, results, pos, speeds, starts,
+                                              t_budget + PHASE_REALLOC * args.timeout)
+                if reallocated:
+                    merged, v = self.merge_and_validate(results)
+                    bad = self.bad_robots(results, v)
+                    if not v.valid and not bad:
+                        merged, v = self.repair_interactions(
+                            results, merged, v, max(t_budget + PHASE_REALLOC * args.timeout, time.monotonic() + 2.0))
         planning = time.monotonic() - t_plan
-        robots, plans = {}, {}
+        if fallback is None and not (v.valid and not bad and not unallocated):
+            fallback = self.central_fallback("unsolved robots: " + ", ".join(sorted(bad)) if bad else
+                                             "unallocated goals" if unallocated else "merged plan invalid")
+        robots = {}
         all_ok = True
-        for r, res in results.items():
-            if res.solved:
-                plan_file = os.path.join(self.out, r, "plan.txt")
-                if not os.path.isfile(plan_file) or res.plan_file != plan_file:
-                    atomic_write(plan_file, format_plan(res.actions))
-                plans[r] = res.actions
-        merged = merge_plans(plans)
-        merged_file = os.path.join(self.out, "plan.txt")
-        atomic_write(merged_file, format_plan(merged))
-        # the per-robot plans and the merged one are validated at once (pool sized to the cores)
-        t_val = time.monotonic()
-        from concurrent.futures import ThreadPoolExecutor
-        with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
-            checks = {r: pool.submit(validate_plan, self.domain_path, problems[r][1],
-                                     os.path.join(self.out, r, "plan.txt")) for r in plans}
-            merged_check = pool.submit(validate_plan, self.domain_path, self.problem_path, merged_file)
-            checks = {r: f.result() for r, f in checks.items()}
-            v = merged_check.result()
-        validation = time.monotonic() - t_val
         for r in caps.robots:
             entry = {"goals": [_lit(caps.goal(g).literal) for g in robot_goals[r]],
                      "makespan": 0.0, "plan_time": 0.0, "status": "idle", "valid": True}
             res = results.get(r)
             if res is not None:
-                entry.update(status=res.status, plan_time=round(res.time_s, 6),
-                             planner=res.planner)
+                entry.update(status=res.status, plan_time=round(res.time_s, 6), planner=res.planner)
                 if res.solved:
-                    entry.update(makespan=round(res.makespan, 6), valid=checks[r].valid,
-                                 validation=checks[r].to_json())
+                    ok = self.checks[r].valid if r in self.checks else v.valid
+                    entry.update(makespan=round(res.makespan, 6), valid=ok,
+                                 validation=(self.checks[r] if r in self.checks else v).to_json())
                     if res.message:
                         entry["message"] = res.message
-                    if not checks[r].valid:
-                        entry["message"] = checks[r].message
+                    if not ok:
+                        entry["message"] = self.checks[r].message
                         all_ok = False
                 else:
                     entry.update(valid=False, message=res.message)
@@ -448,25 +561,404 @@ class Run:
                     all_ok = False
             robots[r] = entry
         solved = all(robots[r]["status"] in ("solved", "idle") for r in robots)
+        makespan = round(plan_makespan(merged), 6) if merged else None
+        valid = v.valid
+        if fallback is not None:
+            fallback.pop("_check", None)
+        if fallback is not None and fallback["valid"]:
+            solved, valid, all_ok, makespan = True, True, True, fallback["makespan"]
+        for r in caps.robots:
+            self.profile[r] = _round_profile(self.profile[r])
         self.summary = {
             "mode": "dhrta", "planner": args.planner, "strategy": args.strategy,
-            "solved": solved, "valid": v.valid,
-            "makespan": round(plan_makespan(merged), 6) if plans else None,
+            "solved": solved, "valid": valid,
+            "makespan": makespan,
             "goals": len(caps.goals) + len(caps.other_goals), "unallocated": unallocated,
+            "not_decomposable": _not_decomposable(unallocated, model.cooperation),
+            "reallocated": reallocated, "fallback": fallback,
             "robots": robots, "validation": v.to_json(), "validation_message": v.message,
             "estimated_makespan": round(alloc.estimated_makespan, 6),
             "positions": pos_source,
             "unmodelled_resources": list(model.unmodelled),
-            "not_decomposable": [c.to_dict() for c in model.cooperation],
             "allocation_model": model.summary(),
-            "time_s": {"allocation": round(allocation_s, 6), "planning": round(planning, 6),
-                       "validation": round(validation, 6),
+            "profile": self.profile,
+            "time_s": {"startup": round(self.startup_s, 6), "allocation": round(allocation_s, 6),
+                       "planning": round(planning, 6),
+                       "validation": round(self.validation_s, 6),
+                       "fallback": round(fallback["time_s"], 6) if fallback else 0.0,
                        "total": round(time.monotonic() - self.t0, 6)},
         }
         self.write_summary()
-        if solved and all_ok and v.valid and not unallocated:
+        if args.profile:
+            self.print_profile()
+        if valid and (fallback is not None or (solved and all_ok and not unallocated)):
             return EXIT_OK
         return EXIT_PARTIAL
+
+    # ------------------------------------------------------------------
+    def robot_job(self, r: str, goals: List[Tuple[str, ...]], tag: str):
+        """Write robot ``r``'s problem with ``goals`` (in this order) to OUT/tag/."""
+        from dhrta.planning import PlanJob
+        from dhrta.pddl import write_problem
+        from dhrta.pddl.model import check_name
+        from dhrta.planning.split import prune_locations, robot_problem
+        t = time.monotonic()
+        check_name(r, "robot")
+        rdir = os.path.join(self.out, tag)
+        os.makedirs(rdir, exist_ok=True)
+        rp = robot_problem(self.domain, self.problem, r, self.caps.robots, goals, own=self.owners)
+        rp = prune_locations(self.domain, rp, r, self.pruning)
+        path = os.path.join(rdir, "problem.pddl")
+        atomic_write(path, write_problem(rp))
+        self.profile[r]["pddl_write_s"] += time.monotonic() - t
+        return PlanJob(r, self.domain_path, path, rdir), rp
+
+    def plan_robots(self, jobs: Dict, phase_end: float, targets: Optional[Dict[str, float]]) -> Dict:
+        """Write and plan every robot's problem (robot -> (goals, directory under OUT))
+        in threads as many as the planner workers, so one robot's problem is written
+        while another plans; nothing runs past ``phase_end``."""
+        from concurrent.futures import ThreadPoolExecutor
+        from dhrta.planning.planners import PlanResult
+        args = self.args
+        submitted = time.monotonic()
+        workers = max(1, min(os.cpu_count() or 1, len(jobs)))
+        # the robots with the most goals first; each gets a share of what is left of
+        # the phase in proportion to its goals, so that one slow robot cannot starve
+        # those queued behind it
+        order = sorted(jobs, key=lambda r: -len(jobs[r][0]))
+        waiting = [len(order), sum(max(1, len(jobs[r][0])) for r in order)]  # robots, their goals
+        lock = threading.Lock()
+
+        def run(r):
+            prof = self.profile[r]
+            t0 = time.monotonic()
+            prof["queued_s"] += t0 - submitted
+            job, rp = self.robot_job(r, *jobs[r])
+            t1 = time.monotonic()
+            with lock:
+                # what is left of the phase, times the threads, split by goal counts
+                mine = max(1, len(jobs[r][0]))
+                share = (phase_end - t1) * min(workers, waiting[0]) * mine / max(1, waiting[1])
+                waiting[0] -= 1
+                waiting[1] -= mine
+            budget = min(args.timeout, share)
+            if budget <= 0.05:
+                res = PlanResult("timeout", planner=getattr(self.planner, "name", "?"),
+                                 message="no time left in the per-robot phase")
+            else:
+                try:
+                    res = plan_robot(job, rp, self.domain, self.planner, budget, args.strategy,
+                                     max(1, args.batch), self.log, self.pruning,
+                                     (targets or {}).get(r), prof,
+                                     None if self.fallback_planner is self.planner else self.fallback_planner)
+                except Exception as exc:  # one robot's failure must not lose the others
+                    res = PlanResult("error", time_s=time.monotonic() - t0,
+                                     planner=getattr(self.planner, "name", "?"),
+                                     message=f"{type(exc).__name__}: {exc}")
+            res.problem_file = job.problem
+            return res
+
+        if not jobs:
+            return {}
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            futs = {r: pool.submit(run, r) for r in order}
+            return {r: futs[r].result() for r in jobs}
+
+    def merge_and_validate(self, results: Dict):
+        """Write the per-robot plans and the merged one; validate the merged plan once."""
+        from dhrta.planning import format_plan, merge_plans, validate_plan
+        plans = {}
+        for r, res in results.items():
+            if res.solved:
+                plan_file = os.path.join(self.out, r, "plan.txt")
+                if res.plan_file != plan_file:
+                    atomic_write(plan_file, format_plan(res.actions))
+                    res.plan_file = plan_file
+                plans[r] = res.actions
+        merged = merge_plans(plans)
+        merged_file = os.path.join(self.out, "plan.txt")
+        atomic_write(merged_file, format_plan(merged))
+        t = time.monotonic()
+        v = validate_plan(self.domain_path, self.problem_path, merged_file)
+        self.validation_s += time.monotonic() - t
+        self.checks = {}
+        return merged, v
+
+    def repair_interactions(self, results: Dict, merged, v, until: float):
+        """Robots whose own plans are valid but clash in the merged plan over a shared
+        resource (one lander channel, one dock): the robot of the first failing step
+        waits, from that step on, until the other robots' steps under way then have
+        ended; repeated while the merged plan fails that way and time is left.  Each
+        try is checked by ``kairos validate``, the result by every validator."""
+        from dhrta.planning import format_plan, merge_plans, validate_plan
+        from dhrta.planning.plan import TimedAction
+        from dhrta.planning import workers
+        from dhrta.planning.validate import validate_with_kairos
+
+        def quick(text, path):
+            # kairos' validator in a warm worker (milliseconds), else as a process
+            if workers.available():
+                ans = workers.shared_pool().validate(self.domain_path, self.problem_path, text)
+                if ans is not None:
+                    return ans
+            k = validate_with_kairos(self.domain_path, self.problem_path, path)
+            return {"valid": k.valid, "message": k.message}
+
+        robots = set(self.caps.robots)
+        acts = {r: list(res.actions) for r, res in results.items() if res.solved}
+        message = v.message
+        merged_file = os.path.join(self.out, "plan.txt")
+        tries, shifted = 0, 0
+        limit = 4 * sum(len(a) for a in acts.values())
+        while tries < limit and time.monotonic() < until:
+            tries += 1
+            step = _failing_step(message)
+            if step is None:
+                break
+            name, args, t = step
+            owner = next((a for a in args if a in robots), None)
+            if owner not in acts:
+                break
+            failing = [a for a in acts[owner] if a.name == name and tuple(a.args) == args
+                       and (abs(a.start - t) < 2e-3 or abs(a.start + a.duration - t) < 2e-3)]
+            if not failing:
+                break
+            a0 = failing[0]
+            busy = [b.start + b.duration for r, lst in acts.items() if r != owner for b in lst
+                    if b.start < a0.start + a0.duration - 1e-9 and b.start + b.duration > a0.start - 2e-3]
+            if not busy:
+                break  # not a clash with a step under way (or just ending): nothing to wait for
+            # up to the first end among them; if another one holds the resource the
+            # next check says so and the robot waits again
+            delay = max(0.0, min(busy) - a0.start) + SEQ_GAP_S
+            acts[owner] = [TimedAction(a.start + delay, a.name, a.args, a.duration)
+                           if a.start >= a0.start - 1e-9 else a for a in acts[owner]]
+            shifted += 1
+            text = format_plan(merge_plans(acts))
+            atomic_write(merged_file, text)
+            t0 = time.monotonic()
+            k = quick(text, merged_file)
+            self.validation_s += time.monotonic() - t0
+            if k["valid"]:
+                break
+            message = k["message"]
+        if not shifted:
+            return merged, v
+        t0 = time.monotonic()
+        v2 = validate_plan(self.domain_path, self.problem_path, merged_file)
+        self.validation_s += time.monotonic() - t0
+        if not v2.valid:
+            atomic_write(merged_file, format_plan(merged))  # keep what was there
+            return merged, v
+        from dhrta.planning import plan_makespan
+        for r, lst in acts.items():
+            res = results[r]
+            res.actions, res.makespan = lst, plan_makespan(lst)
+            atomic_write(os.path.join(self.out, r, "plan.txt"), format_plan(lst))
+            res.message = (res.message + "; " if res.message else "") + "waits for shared resources"
+        self.log(f"merged plan repaired: {shifted} wait(s) for shared resources")
+        return merge_plans(acts), v2
+
+    def bad_robots(self, results: Dict, merged_check) -> set:
+        """Robots without a plan, and, when the merged plan is invalid, those whose own
+        plan fails validation against their own problem (checked in parallel)."""
+        from concurrent.futures import ThreadPoolExecutor
+        from dhrta.planning import validate_plan
+        bad = {r for r, res in results.items() if not res.solved}
+        if merged_check.valid:
+            return bad
+        solved = [r for r, res in results.items() if res.solved]
+        t = time.monotonic()
+        with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
+            futs = {r: pool.submit(validate_plan, self.domain_path,
+                                   getattr(results[r], "problem_file", os.path.join(self.out, r, "problem.pddl")),
+                                   results[r].plan_file) for r in solved}
+            self.checks = {r: f.result() for r, f in futs.items()}
+        spent = time.monotonic() - t
+        self.validation_s += spent
+        for r in solved:
+            self.profile[r]["validation_s"] += spent / max(1, len(solved))
+        return bad | {r for r, c in self.checks.items() if not c.valid}
+
+    def reallocate(self, bad: set, results: Dict, pos, speeds, starts, phase_end: float) -> List[Dict]:
+        """Give the goals of the ``bad`` robots to the others by the Goal Allocation cost
+        (gamma * makespan + (1 - gamma) * distance, greedily in the failed robot's order)
+        and replan the robots that got goals; a robot whose replan fails keeps its
+        earlier plan (never a worse answer), and its new goals stay unsolved."""
+        caps, gamma = self.caps, self.gamma
+        ok = [r for r in caps.robots if r not in bad]
+        span = {r: (results[r].makespan if r in results else 0.0) for r in ok}
+        last = {}
+        for r in ok:
+            goals = self.robot_goals[r]
+            wps = [caps.goal(g).waypoint for g in goals if caps.goal(g).waypoint]
+            last[r] = wps[-1] if wps else starts.get(r)
+
+        def dist(a, b):
+            if a is None or b is None or a not in pos or b not in pos:
+                return 0.0
+            return sum((x - y) ** 2 for x, y in zip(pos[a], pos[b])) ** 0.5
+
+        moved: Dict[str, List[str]] = {}
+        out = []
+        for b in sorted(bad):
+            for g in self.robot_goals[b]:
+                info = caps.goal(g)
+                best = None
+                for r in ok:
+                    if r not in info.robots:
+                        continue
+                    d = dist(last[r], info.waypoint)
+                    ms = span[r] + d / max(1e-9, speeds.get(r, 1.0)) + info.durations.get(r, 0.0)
+                    cost = gamma * ms + (1.0 - gamma) * d
+                    if best is None or cost < best[0]:
+                        best = (cost, r, ms)
+                if best is None:
+                    out.append({"goal": _lit(info.literal), "from": b, "to": None})
+                    continue
+                _, r, ms = best
+                span[r], last[r] = ms, info.waypoint or last[r]
+                moved.setdefault(r, []).append(g)
+                out.append({"goal": _lit(info.literal), "from": b, "to": r})
+        if not moved:
+            return out
+        self.log("reallocating %d goal(s) of %s" % (sum(map(len, moved.values())), ", ".join(sorted(bad))))
+        jobs = {r: ([caps.goal(g).literal for g in self.robot_goals[r] + gs], os.path.join(r, "realloc"))
+                for r, gs in moved.items()}
+        new = self.plan_robots(jobs, phase_end, None)
+        for r, res in new.items():
+            if res.solved:
+                self.robot_goals[r] = self.robot_goals[r] + moved[r]
+                results[r] = res
+                for e in out:
+                    if e["to"] == r:
+                        e["replanned"] = True
+            else:
+                for e in out:
+                    if e["to"] == r:
+                        e["replanned"] = False
+        for b in bad:
+            gone = {g for r, gs in moved.items() if new.get(r) is not None and new[r].solved for g in gs}
+            self.robot_goals[b] = [g for g in self.robot_goals[b] if g not in gone]
+            if not self.robot_goals[b]:
+                results.pop(b, None)
+        return out
+
+    def central_fallback(self, reason: str) -> Optional[Dict]:
+        """Plan the whole problem centrally with what is left of the budget."""
+        from dhrta.planning import format_plan, validate_plan
+        left = self.deadline - time.monotonic()
+        if left <= 0.1:
+            return {"used": False, "reason": reason, "status": "no time left", "valid": False,
+                    "makespan": None, "time_s": 0.0}
+        t = time.monotonic()
+        self.log(f"{reason}: planning the whole problem centrally ({left:.1f} s left)")
+        work = os.path.join(self.out, "centralised")
+        res = self.fallback_planner.solve(self.domain_path, self.problem_path, work, left)
+        out = {"used": True, "reason": reason, "status": res.status, "planner": res.planner,
+               "valid": False, "makespan": None, "message": res.message}
+        if res.solved:
+            plan_file = os.path.join(work, "plan.txt")
+            tv = time.monotonic()
+            v = validate_plan(self.domain_path, self.problem_path, plan_file)
+            self.validation_s += time.monotonic() - tv
+            out.update(valid=v.valid, validation=v.to_json(), validation_message=v.message, _check=v)
+            if v.valid:
+                out["makespan"] = round(res.makespan, 6)
+                atomic_write(os.path.join(self.out, "plan.txt"), format_plan(res.actions))
+        out["time_s"] = time.monotonic() - t
+        return out
+
+    def print_profile(self) -> None:
+        """The per-robot time breakdown, on stderr."""
+        t = self.summary["time_s"]
+        print("dhrta_plan profile (s): " + ", ".join(f"{k} {v:.3f}" for k, v in t.items()), file=self.stderr)
+        print("%-10s %7s %7s %7s %7s %7s  %s" % ("robot", "pddl", "seq", "queued", "wait", "valid",
+                                                "planner calls (kind: n, s)"), file=self.stderr)
+        for r, p in self.summary["profile"].items():
+            calls = "; ".join(f"{k}: {n}, {p['planner_s'].get(k, 0.0):.3f}" for k, n in p["calls"].items())
+            print("%-10s %7.3f %7.3f %7.3f %7.3f %7.3f  %s" % (r, p["pddl_write_s"], p["sequencing_s"],
+                                                          p["queued_s"], p["wait_s"], p["validation_s"], calls),
+                  file=self.stderr)
+
+
+#: shares of the budget: the per-robot phase ends at PHASE_ROBOTS, reallocation at
+#: PHASE_REALLOC; the central fallback gets the rest (at least 60% of it)
+PHASE_ROBOTS, PHASE_REALLOC = 0.3, 0.4
+
+
+_KAIROS_STEP = re.compile(r"step \d+ \(([^()]+)\) at ([-+0-9.eE]+):")
+# two steps that may not happen at once: the second one waits
+_KAIROS_PAIR = re.compile(r"and the (?:start|end) of step \d+ \(([^()]+)\) at ([-+0-9.eE]+)")
+_VAL_STEP = re.compile(r"\(([^()]+)\) - (?:start|end) has an unsatisfied precondition at time ([-+0-9.eE]+)")
+
+
+def _failing_step(message: str):
+    """``(action, args, time)`` of the first failing step a validator names, or None."""
+    for rx in (_KAIROS_PAIR, _KAIROS_STEP, _VAL_STEP):
+        m = rx.search(message or "")
+        if m:
+            words = m.group(1).lower().split()
+            try:
+                return words[0], tuple(words[1:]), float(m.group(2))
+            except ValueError:
+                return None
+    return None
+
+
+def _new_profile() -> Dict:
+    return {"pddl_write_s": 0.0, "sequencing_s": 0.0, "queued_s": 0.0, "wait_s": 0.0, "validation_s": 0.0,
+            "calls": {}, "planner_s": {}}
+
+
+def _round_profile(p: Dict) -> Dict:
+    return {k: (round(v, 6) if isinstance(v, float) else
+                {kk: round(vv, 6) for kk, vv in v.items()} if k == "planner_s" else v) for k, v in p.items()}
+
+
+def _account(prof: Dict, res) -> None:
+    from dhrta.planning.planners import call_profile
+    for c in call_profile(res):
+        kind = c["kind"] + ("" if c.get("in_process") else " (process)")
+        prof["calls"][kind] = prof["calls"].get(kind, 0) + 1
+        spent = c.get("time_s", c.get("process_s", 0.0)) - c.get("wait_s", 0.0)
+        prof["planner_s"][kind] = prof["planner_s"].get(kind, 0.0) + spent
+        prof["wait_s"] += c.get("wait_s", 0.0)
+
+
+class _Profiled:
+    """A planner whose calls are accounted in one robot's profile."""
+
+    def __init__(self, planner, prof: Optional[Dict]):
+        self.planner, self.prof = planner, prof
+        self.name = getattr(planner, "name", "?")
+
+    def solve(self, domain, problem, out_dir, timeout_s):
+        res = self.planner.solve(domain, problem, out_dir, timeout_s)
+        if self.prof is not None:
+            _account(self.prof, res)
+        return res
+
+
+def _not_decomposable(unallocated: List[Dict], cooperation=()) -> Dict:
+    """The goals no single robot can be given: those that need agents to cooperate
+    (``details``: which goals, which agent types) and the other unallocated ones."""
+    details = [c.to_dict() for c in cooperation]
+    n = max(len(unallocated), len(details))
+    return {"goals": n, "reasons": sorted({u.get("reason", "") for u in unallocated}), "details": details}
+
+
+def plan_robot(job, rproblem: Problem, domain: Domain, planner, timeout_s: float, strategy: str = "best",
+               batch: int = 1, log=None, pruning=None, target: Optional[float] = None,
+               profile: Optional[Dict] = None, other=None):
+    """One robot's plan by ``strategy`` (whole, sequenced or best)."""
+    planner = _Profiled(planner, profile)
+    other = _Profiled(other, profile) if other is not None else None
+    if strategy == "whole":
+        return planner.solve(job.domain, job.problem, job.out_dir, timeout_s)
+    if strategy == "sequenced":
+        return plan_sequenced(job, rproblem, domain, planner, timeout_s, batch, log, pruning, profile=profile)
+    return _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning, target, profile, other)
 
 
 SEQ_GAP_S = 0.01  # seconds between the end of one batch's plan and the next one's start
@@ -491,13 +983,16 @@ def _chunks(goals, batch: int, problem: Problem, location_type: Optional[str]):
 
 
 def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: float,
-                   batch: int = 1, log=None, pruning=None):
+                   batch: int = 1, log=None, pruning=None, profile: Optional[Dict] = None):
     """Plan a robot's goals in the order listed in ``rproblem`` (the allocation's
     visiting order), ``batch`` goals at a time (goals at one location together): each batch is planned from the end
     state of the previous ones (simulated, timed initial literals shifted), and
-    the plans are concatenated.  When a batch fails it is retried together with
+    the plans are concatenated.  Every batch keeps the goals of the earlier ones, so
+    a state goal that a later batch undoes (a satellite turned away from its final
+    ``pointing``) is restored before the end.  When a batch fails it is retried together with
     the previous batch; when that fails too, all the goals are planned at once
     from the initial state.  Returns a PlanResult (plan in ``job.out_dir/plan.txt``)."""
+    from dhrta.pddl import write_problem
     from dhrta.pddl.model import conjuncts
     from dhrta.planning import format_plan, plan_makespan
     from dhrta.planning.planners import PlanResult
@@ -521,21 +1016,27 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
     def step(goal_list, acts, off, tag):
         nonlocal calls
         calls += 1
+        t = time.monotonic()
         facts, fluents = simulate(domain, rproblem, acts, until=off) if acts else (
             set(rproblem.facts()), rproblem.fluents())
         p = with_init_state(rproblem, sorted(facts), fluents, off, goal_list)
         p = prune_locations(domain, p, job.name, pruning)
+        t1 = time.monotonic()
         sdir = os.path.join(seq_dir, tag)
         os.makedirs(sdir, exist_ok=True)
         path = os.path.join(sdir, "problem.pddl")
         atomic_write(path, write_problem(p))
+        if profile is not None:
+            profile["sequencing_s"] += t1 - t
+            profile["pddl_write_s"] += time.monotonic() - t1
         left = deadline - time.monotonic()
         if left <= 0.05:
             return None
         return planner.solve(job.domain, path, sdir, left)
 
     while i < len(chunks):
-        res = step(chunks[i], actions, offset, "b%02d" % i)
+        earlier = [g for c in chunks[:i] for g in c]
+        res = step(earlier + chunks[i], actions, offset, "b%02d" % i)
         if res is not None and res.solved:
             history.append((list(actions), offset))
             shifted = [TimedAction(a.start + offset, a.name, a.args, a.duration) for a in res.actions]
@@ -573,7 +1074,28 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
                       message=f"sequenced: {calls} planner calls")
 
 
-def _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning, target=None):
+def _quick_check(domain: str, problem: str, plan_file: str) -> bool:
+    """kairos' validator in a warm worker (milliseconds) to choose between candidate
+    plans; every validator judges the merged plan later.  Without workers, every
+    validator here too."""
+    from dhrta.planning import validate_plan, workers
+    if workers.available():
+        with open(plan_file, encoding="utf-8") as fh:
+            ans = workers.shared_pool().validate(domain, problem, fh.read())
+        if ans is not None:
+            return bool(ans["valid"])
+    return validate_plan(domain, problem, plan_file).valid
+
+
+def _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning, target=None, profile=None,
+                  other=None):
+    """All the robot's goals in one call (half the budget at most, its plan written at
+    once); then the ``other`` planner (the central fallback's,
+    when it differs) on the same problem for a short while, and the sequenced plan in
+    the allocation's order with the rest of the budget (unless the robot has one
+    batch only).  Of the plans the shortest one that passes
+    validation against the robot's problem is kept: never an invalid plan when the
+    other candidate is valid."""
     from dhrta.planning import format_plan
     t0 = time.monotonic()
     wdir = os.path.join(job.out_dir, "whole")
@@ -584,55 +1106,53 @@ def _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning
         atomic_write(plan_file, format_plan(whole.actions))  # nothing planned is lost
     left = timeout_s - (time.monotonic() - t0)
     seq = None
-    good_enough = whole.solved and target is not None and whole.makespan <= target * 1.001 + 1e-6
+    # the sequenced plan can differ only when there is more than one batch; it runs even
+    # when the one-call plan meets the allocation's estimate (the estimate is not a
+    # lower bound: skipping it lost makespan on the make_problems suite)
+    from dhrta.pddl.model import conjuncts
+    goals = [tuple(g) for g in conjuncts(rproblem.goal)]
+    one_batch = len(_chunks(goals, batch, rproblem, pruning.location_type if pruning else None)) <= 1
+    good_enough = whole.solved and (one_batch or (whole.makespan <= 1e-9))
+    alt = None
+    if left > 0.1 and other is not None:
+        # the other planner's search on the robot's whole problem, briefly
+        adir = os.path.join(job.out_dir, "whole-" + getattr(other, "name", "other"))
+        cap = min(left * 0.5, 0.1 + 2.0 * whole.time_s)
+        alt = other.solve(job.domain, job.problem, adir, cap)
+        left = timeout_s - (time.monotonic() - t0)
     if left > 0.1 and not good_enough:
         sjob = type(job)(job.name, job.domain, job.problem, os.path.join(job.out_dir, "seq"))
         os.makedirs(sjob.out_dir, exist_ok=True)
-        seq = plan_sequenced(sjob, rproblem, domain, planner, left, batch, log, pruning)
-    cands = [r for r in (whole, seq) if r is not None and r.solved]
+        seq = plan_sequenced(sjob, rproblem, domain, planner, left, batch, log, pruning, profile=profile)
+    cands = sorted([r for r in (whole, alt, seq) if r is not None and r.solved], key=lambda r: r.makespan)
+    if len(cands) > 1:
+        # the shortest plan that passes validation (one check when the shortest does)
+        t = time.monotonic()
+        keep = None
+        for c in cands:
+            if _quick_check(job.domain, job.problem, c.plan_file):
+                keep = c
+                break
+            if log:
+                log(f"{job.name}: a plan of makespan {c.makespan:.1f} failed validation")
+        cands = [keep] if keep is not None else cands
+        if profile is not None:
+            profile["validation_s"] += time.monotonic() - t
     elapsed = time.monotonic() - t0
     if not cands:
         res = seq if seq is not None else whole
         res.time_s = elapsed
         return res
-    best = min(cands, key=lambda r: r.makespan)
+    best = cands[0]
     atomic_write(plan_file, format_plan(best.actions))
     best.plan_file = plan_file
     best.time_s = elapsed
-    tag = "sequenced" if best is seq else "whole"
-    other = [f"{'sequenced' if r is seq else 'whole'} {r.makespan:.1f}" for r in cands if r is not best]
-    best.message = f"best: {tag} {best.makespan:.1f}" + (f" (vs {other[0]})" if other else "")
+    def tag(r):
+        return "sequenced" if r is seq else ("whole " + r.planner) if r is alt else "whole"
+
+    rest = [f"{tag(r)} {r.makespan:.1f}" for r in (whole, alt, seq) if r is not None and r.solved and r is not best]
+    best.message = f"best: {tag(best)} {best.makespan:.1f}" + (f" (vs {', '.join(rest)})" if rest else "")
     return best
-
-
-def plan_sequenced_many(jobs, problems: Dict[str, Problem], domain: Domain, planner,
-                        timeout_s: float, batch: int = 1, log=None, workers: Optional[int] = None,
-                        pruning=None, also_whole: bool = False,
-                        targets: Optional[Dict[str, float]] = None):
-    """:func:`plan_sequenced` for every job, in a pool sized to the cores.  With
-    ``also_whole`` each robot is first planned in one call (half the budget at
-    most, the plan written at once), then sequenced with the rest of the budget,
-    and the plan with the smaller makespan is kept; the sequenced run is skipped
-    when the one-call plan is already as short as ``targets[robot]`` (the
-    allocation's estimate of that robot's makespan)."""
-    from concurrent.futures import ThreadPoolExecutor
-    from dhrta.planning.planners import PlanResult
-
-    def run(job):
-        t0 = time.monotonic()
-        try:
-            if not also_whole:
-                return plan_sequenced(job, problems[job.name], domain, planner, timeout_s, batch, log, pruning)
-            return _best_of_both(job, problems[job.name], domain, planner, timeout_s, batch, log, pruning,
-                                 (targets or {}).get(job.name))
-        except Exception as exc:  # one robot's failure must not lose the others
-            return PlanResult("error", time_s=time.monotonic() - t0, planner=getattr(planner, "name", "?"),
-                              message=f"{type(exc).__name__}: {exc}")
-
-    workers = max(1, min(workers or os.cpu_count() or 1, len(jobs) or 1))
-    with ThreadPoolExecutor(max_workers=workers) as pool:
-        futs = {j.name: pool.submit(run, j) for j in jobs}
-        return {n: f.result() for n, f in futs.items()}
 
 
 def main(argv: Optional[Sequence[str]] = None, stdout: Optional[TextIO] = None,
@@ -641,6 +1161,10 @@ def main(argv: Optional[Sequence[str]] = None, stdout: Optional[TextIO] = None,
     stdout = stdout or sys.stdout
     stderr = stderr or sys.stderr
     args = build_parser().parse_args(None if argv is None else list(argv))
+    if threading.current_thread() is threading.main_thread():
+        import signal
+        # SIGTERM (a benchmark's deadline) exits through atexit: the planner workers go too
+        signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))
     run = Run(args, stdout, stderr, env)
     try:
         run.load()
