@@ -17,7 +17,7 @@ from dhrta.mission.model import load_mission
 from dhrta.mission.pddl import ACTION_OF_PREDICATE, euclidean_matrix
 from dhrta.pddl import read_domain, read_problem
 from dhrta.planning import TimedAction
-from dhrta.rosplan.kb import ADD_KNOWLEDGE, Knowledge, KnowledgeBase, Update
+from dhrta.rosplan.kb import ADD_KNOWLEDGE, REMOVE_KNOWLEDGE, Knowledge, KnowledgeBase, Update
 
 ROOT = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 SMALL = os.path.join(ROOT, "pddl", "missions", "small.yaml")
@@ -331,3 +331,34 @@ def test_centralised_failure_stops_the_fleet_and_replans_the_rest_together(tmp_p
     assert "fleet-stop" in [e["kind"] for e in tr.events]
     assert tr.goals["g7"].status == "achieved" and tr.goals["g7"].robot == "auv3"
     assert tr.goals["g6"].status == "unachievable"
+
+
+class CutTurnFleet(FakeFleet):
+    """auv1's first dispatch is cut short during a valve turn: the old state of
+    valve v1 (bop1_n) is gone from its knowledge base, the new one never came."""
+
+    def __init__(self, *a, **kw):
+        super().__init__(*a, **kw)
+        self.valves = {"v1": "closed", "v2": "open"}
+
+    def dispatch(self, robot):
+        if robot == "auv1" and self.count("dispatch", "auv1") == 0:
+            self._log("dispatch", robot, "cut turn")
+            kb = self.kbs[robot]
+            gone = Update(REMOVE_KNOWLEDGE, Knowledge.fact("valve_in_state", ["bop1_n", "valve_closed"]))
+            assert kb.update_array([gone])[0]
+            return False, "action turn_valve failed: cancelled"
+        return super().dispatch(robot)
+
+    def world_state(self):
+        return {"valves": dict(self.valves)}
+
+
+def test_a_valve_turn_cut_short_gets_the_simulators_valve_state_before_replanning(tmp_path):
+    cfg, m, d, fleet = _setup(tmp_path, cls=CutTurnFleet)
+    core = coordinator_for(cfg, m, d, fleet, emit=lambda line: None)
+    assert core.run() == EXIT_OK
+    assert ("valve_in_state", "bop1_n", "valve_closed") in fleet.kbs["auv1"].state.facts
+    ev = [e for e in core.tracker.events if e["kind"] == "valve-state"]
+    assert len(ev) == 1 and ev[0]["robot"] == "auv1" and "v1" in ev[0]["info"]
+    assert fleet.count("plan", "auv1") == 2

@@ -301,12 +301,36 @@ class Coordinator:
                 wps = [n for n, t in kb.instances("waypoint") if n in self.positions()]
                 if wps:
                     ups += self.position_updates(robot, wps, props)
+            ups += self.valve_updates(robot, props)
             if ups:
                 ok, msg = kb.update_array(ups)
                 if not ok:
                     self.emit("[mission] robot %s: knowledge base refused its state: %s" % (robot, msg))
         except UNAVAILABLE as exc:
             self.emit("[mission] robot %s: knowledge base unavailable: %s" % (robot, exc))
+
+    def valve_updates(self, robot: str, props) -> List[Update]:
+        """A valve turn cut short leaves its valve in no state in the knowledge base
+        (the turn deletes the old state at start, adds the new one at end): the
+        state the simulator records for it."""
+        valves = {p[1] for p in props if p[0] == "valve_at" and len(p) == 2}
+        known = {p[1] for p in props if p[0] == "valve_in_state" and len(p) == 3}
+        missing = [v for v in self.mission.valves() if v.waypoint in valves - known]
+        if not missing:
+            return []
+        try:
+            states = self.client.world_state().get("valves") or {}
+        except UNAVAILABLE as exc:
+            self.emit("[mission] robot %s: valve state unknown: %s" % (robot, exc))
+            return []
+        ups = []
+        for v in missing:
+            st = states.get(v.name)
+            if st in ("open", "closed"):
+                ups.append(Update(ADD_KNOWLEDGE, Knowledge.fact("valve_in_state", [v.waypoint, "valve_" + st])))
+                self.tracker.event("valve-state", robot, "valve %s at %s is %s (the simulator's record)"
+                                   % (v.name, v.waypoint, st))
+        return ups
 
     def last_pose(self, robot: str) -> Tuple[float, float, float]:
         p = self.tracker.robots[robot].poses
