@@ -56,9 +56,7 @@ class Coordinator:
         self.domain = domain
         self.client = client
         self.emit = emit
-        if planners is None:
-            from dhrta.planning import make_planner as planners
-        self.planners = planners
+        self._planners = planners
         self.matrices: Dict[str, TravelMatrix] = {}
         self.wall0 = time.monotonic()
         f = mission.failures
@@ -79,6 +77,14 @@ class Coordinator:
         self.tracker = MissionTracker(mission, client.now, emit, status_path)
         self.tracker.timing["planner"] = self.planner_name
         self.tracker.timing["planner_timeout_s"] = self.planner_timeout
+
+    @property
+    def planners(self) -> Callable:
+        """Planner name -> planner (imported on first use: only the centralised mode plans here)."""
+        if self._planners is None:
+            from dhrta.planning import make_planner
+            self._planners = make_planner
+        return self._planners
 
     @property
     def planner_name(self) -> str:
