@@ -34,13 +34,15 @@ PY_MODULES = {
     "dhrta": "dhrta", "yaml": "python3-yaml", "numpy": "python3-numpy",
     "matplotlib": "python3-matplotlib", "pytest": "python3-pytest", "catkin_pkg": "python3-catkin-pkg",
 }
+#: Python modules from PyPI (no rosdep key): their pip package must be pinned in requirements.txt
+PIP_MODULES = {"kairos": "kairos-planner"}
 #: C++ include prefix (``#include <prefix/...>``) -> its package.xml key
 CPP_PREFIXES = {
     "ros": "roscpp", "actionlib": "actionlib", "actionlib_msgs": "actionlib_msgs", "std_msgs": "std_msgs",
     "std_srvs": "std_srvs", "geometry_msgs": "geometry_msgs", "nav_msgs": "nav_msgs",
     "visualization_msgs": "visualization_msgs", "rosgraph_msgs": "rosgraph_msgs", "sensor_msgs": "sensor_msgs",
     "diagnostic_msgs": "diagnostic_msgs", "tf2_ros": "tf2_ros", "dhrta_msgs": "dhrta_msgs",
-    "Eigen": "eigen", "yaml-cpp": "yaml-cpp", "ompl": "ompl", "gtest": "gtest",
+    "dhrta_yaml": "dhrta_yaml", "Eigen": "eigen", "yaml-cpp": "yaml-cpp", "ompl": "ompl", "gtest": "gtest",
     "sys": None, "bits": None,   # the C library
 }
 #: ROS command-line tools the code runs -> the package that provides them
@@ -52,6 +54,12 @@ _INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^>"]+)[>"]', re.M)
 _TOOL_CALL = re.compile(r'[\[(]\s*"(%s)"' % "|".join(TOOLS))
 _LAUNCH_PKG = re.compile(r'\bpkg="([A-Za-z0-9_]+)"|\$\(find ([A-Za-z0-9_]+)\)')
 _MSG_FIELD = re.compile(r"^\s*([A-Za-z0-9_]+)/[A-Za-z0-9_]+(\[\d*\])?\s+\w+", re.M)
+
+
+def pinned_pip():
+    """Names of the packages requirements.txt pins."""
+    with open(os.path.join(REPO, "requirements.txt"), encoding="utf-8") as f:
+        return {re.split(r"[=<>!~ ]", ln.strip())[0] for ln in f if ln.strip() and not ln.startswith("#")}
 
 
 def packages():
@@ -116,7 +124,12 @@ def uses(pkg_dir, name):
                 continue    # catkin_python_setup's, run at build time by catkin
             if is_python(path):
                 for mod, line in python_imports(path):
-                    if mod in sys.stdlib_module_names or mod in own_python or mod == "__future__":
+                    local = os.path.isfile(os.path.join(d, mod + ".py"))   # a test's helper module beside it
+                    if mod in sys.stdlib_module_names or mod in own_python or mod == "__future__" or local:
+                        continue
+                    if mod in PIP_MODULES:
+                        assert PIP_MODULES[mod] in pinned_pip(), "%s:%d imports %s: pin %s in requirements.txt" % (
+                            where, line, mod, PIP_MODULES[mod])
                         continue
                     assert mod in PY_MODULES, "%s:%d imports %s: map it in PY_MODULES (and declare it)" % (
                         where, line, mod)
