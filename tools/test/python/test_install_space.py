@@ -70,7 +70,7 @@ def test_dhrta_plan_from_the_install_space(install_space, tmp_path):
                      " --problem $(rospack find dhrta_pddl)/examples/small.pddl --out plan --json")
     assert res.returncode == 0, res.stdout
     out = json.loads(res.stdout.strip().splitlines()[-1])
-    assert out["validation"] == "plan valid" and out["exit_status"] == 0
+    assert out["validation"]["val"]["valid"] and out["validation"]["kairos"]["valid"] and out["exit_status"] == 0
     assert os.path.isdir(str(tmp_path / "plan"))
 
 

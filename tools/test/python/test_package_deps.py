@@ -40,7 +40,7 @@ CPP_PREFIXES = {
     "std_srvs": "std_srvs", "geometry_msgs": "geometry_msgs", "nav_msgs": "nav_msgs",
     "visualization_msgs": "visualization_msgs", "rosgraph_msgs": "rosgraph_msgs", "sensor_msgs": "sensor_msgs",
     "diagnostic_msgs": "diagnostic_msgs", "tf2_ros": "tf2_ros", "dhrta_msgs": "dhrta_msgs",
-    "Eigen": "eigen", "yaml-cpp": "yaml-cpp", "ompl": "ompl", "gtest": "gtest",
+    "Eigen": "eigen", "yaml-cpp": "yaml-cpp", "ompl": "ompl", "gtest": "gtest", "dhrta_yaml": "dhrta_yaml",
     "sys": None, "bits": None,   # the C library
 }
 #: ROS command-line tools the code runs -> the package that provides them
@@ -118,6 +118,8 @@ def uses(pkg_dir, name):
                 for mod, line in python_imports(path):
                     if mod in sys.stdlib_module_names or mod in own_python or mod == "__future__":
                         continue
+                    if os.path.isfile(os.path.join(d, mod + ".py")):
+                        continue    # a module beside it (the tests' shared helpers)
                     assert mod in PY_MODULES, "%s:%d imports %s: map it in PY_MODULES (and declare it)" % (
                         where, line, mod)
                     out.append((PY_MODULES[mod], r, "%s:%d import %s" % (where, line, mod)))
