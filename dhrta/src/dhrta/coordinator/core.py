@@ -58,9 +58,7 @@ class Coordinator:
         self.client = client
         self.emit = emit
         self._planners = planners
-        if validator is None:
-            from dhrta.planning.validate import validate_plan as validator
-        self.validator = validator
+        self._validator = validator
         self.matrices: Dict[str, TravelMatrix] = {}
         self.wall0 = time.monotonic()
         f = mission.failures
@@ -97,7 +95,10 @@ class Coordinator:
         if not problem or not plan_file:
             from dhrta.planning.validate import ValidationResult
             return ValidationResult(False, "no problem or plan file to check")
-        return self.validator(self.cfg.domain_path, problem, plan_file)
+        if self._validator is None:
+            from dhrta.planning.validate import validate_plan
+            self._validator = validate_plan
+        return self._validator(self.cfg.domain_path, problem, plan_file)
 
     def archive_previous(self, status_path: str) -> str:
         """Move the previous run's goal status file and report into
