@@ -6,8 +6,11 @@
      of the mission file (fleet_launcher: /<auv>/knowledge_base, ...,
      /<auv>/action_executor) and the mission coordinator, which is required: the
      launch ends when the mission ends. Every AUV writes to $(arg data_dir)/<auv>/.
-     fast:=true runs the simulator as fast as possible (speed_factor is then only
-     the executors' bound on waits); headless:=false starts rviz when installed. -->
+     fast:=true runs the simulator in lock-step as fast as the nodes keep up (no wall
+     pacing; speed_factor unused); without it mission time runs at speed_factor x wall
+     time, in lock-step too (the clock stops at each action's time and each task's end
+     until the nodes have reacted), so both give the same makespans; headless:=false
+     starts rviz when installed. -->
 <launch>
   <arg name="mission"/>
   <!-- nodes run in ~/.ros: a relative mission path is taken relative to the shell's $PWD -->
@@ -39,7 +42,7 @@
   <node pkg="auv_sim" type="auv_sim_node" name="auv_sim" required="true">
     <param name="mission" value="$(arg mission_path)"/>
     <param name="speed_factor" value="$(arg speed_factor)"/>
-    <param name="fast_as_possible" value="$(arg fast)"/>
+    <param name="fast" value="$(arg fast)"/>
   </node>
   <node pkg="auv_sim" type="navigation_node" name="navigation_node" ns="navigation" required="true">
     <param name="mission" value="$(arg mission_path)"/>

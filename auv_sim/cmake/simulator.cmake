@@ -13,7 +13,8 @@ add_library(auv_sim_core
   src/sim/controller.cpp
   src/sim/energy.cpp
   src/sim/world.cpp
-  src/sim/simulator.cpp)
+  src/sim/simulator.cpp
+  src/sim/lockstep.cpp)
 target_link_libraries(auv_sim_core auv_mission)
 
 # actionlib is not among the package-wide catkin components; found here.
@@ -24,7 +25,8 @@ target_include_directories(auv_sim_node PRIVATE ${actionlib_INCLUDE_DIRS})
 target_link_libraries(auv_sim_node auv_sim_core ${catkin_LIBRARIES} ${actionlib_LIBRARIES})
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t test_mission_loader test_sim_kinematics test_sim_energy test_sim_controller test_sim_world)
+  foreach(t test_mission_loader test_sim_kinematics test_sim_energy test_sim_controller test_sim_world
+           test_sim_lockstep)
     if(EXISTS ${PROJECT_SOURCE_DIR}/test/gtest/${t}.cpp)
       catkin_add_gtest(${t} test/gtest/${t}.cpp)
       if(TARGET ${t})

@@ -32,6 +32,8 @@ namespace auv_sim
 
 constexpr double kStraightTolerance = 0.5;  ///< m
 constexpr double kCurvedTolerance = 2.0;    ///< m
+/// A path starting more than this off the heading (rad): turn on the spot first.
+constexpr double kStartTurnInPlace = 0.5;
 
 /// Tuning of the path follower.
 struct FollowerConfig

@@ -17,15 +17,25 @@
 ///   /sim/world_state                 dhrta_msgs/WorldState, latched, on change
 ///   /sim/markers                     visualization_msgs/MarkerArray (vehicles, structures,
 ///                                    valves, waypoints, docks, surface points, paths)
+///   /sim/lockstep                    dhrta_msgs/LockstepAck in: the nodes' side of the handshake
 /// Private parameters (read once, checked; ROS_FATAL and exit on a bad value):
-///   ~mission (string, required)  ~speed_factor (1.0, sim s per wall s)  ~fast_as_possible (false)
-///   ~dt (0.05 sim s)  ~publish_rate (10 wall Hz)  ~tick_rate (100 wall Hz)
-///   ~fast_steps_per_tick (2000)  ~action_radius (5 m)  ~acceptance_radius (2 m)  ~lookahead (6 m)
+///   ~mission (string, required)  ~speed_factor (1.0, sim s per wall s)
+///   ~fast (false; ~fast_as_possible is the old name): no wall-clock pacing
+///   ~lockstep (true)  ~lockstep_timeout (5 wall s)  ~dt (0.05 sim s)
+///   ~state_rate (2 Hz of sim time: pose_gt, TF, battery, status)  ~publish_rate (10 wall Hz: markers,
+///   action feedback)  ~tick_rate (100 wall Hz)  ~fast_steps_per_tick (2000: the most steps between
+///   two /clock messages in fast mode)  ~action_radius (5 m)  ~acceptance_radius (2 m)  ~lookahead (6 m)
 ///
-/// The loop is paced by wall time (ros::WallTime): each tick advances the
-/// simulation by speed_factor x the wall time elapsed (or by fast_steps_per_tick
-/// steps when fast_as_possible), publishes /clock, polls the running tasks and
-/// answers the action servers; no callback blocks.
+/// Each loop iteration advances the simulation, publishes /clock, polls the running
+/// tasks and answers the action servers; no callback blocks. Without ~fast it is
+/// paced by wall time (speed_factor x the wall time elapsed); with ~fast it runs as
+/// far as it may at once. With ~lockstep (lockstep.h) it advances only while every
+/// node that reported on /sim/lockstep has reacted to everything sent to it, stops
+/// at each node's wake time and at each task's end (publishing the state and the
+/// result there), and in fast mode stands still while no task runs and no node
+/// waits for a time: so mission time never runs ahead of the nodes, at any speed.
+/// A handshake that stays unbalanced for ~lockstep_timeout wall seconds (a lost
+/// message) is overridden with a warning; a hold is never overridden.
 
 #include <memory>
 #include <string>
@@ -40,6 +50,9 @@
 #include <ros/ros.h>
 #include <tf2_ros/transform_broadcaster.h>
 
+#include <dhrta_msgs/LockstepAck.h>
+
+#include "auv_sim/lockstep.h"
 #include "auv_sim/simulator.h"
 
 namespace auv_sim
@@ -50,8 +63,11 @@ struct SimRosConfig
 {
   std::string mission_path;
   double speed_factor = 1.0;
-  bool fast_as_possible = false;
-  double publish_rate = 10.0;  ///< wall Hz: pose_gt, battery, status, TF, markers, feedback
+  bool fast = false;
+  bool lockstep = true;
+  double lockstep_timeout = 5.0;  ///< wall s
+  double state_rate = 2.0;     ///< sim Hz: pose_gt, battery, status, TF
+  double publish_rate = 10.0;  ///< wall Hz: markers, action feedback
   double tick_rate = 100.0;    ///< wall Hz of the loop
   int fast_steps_per_tick = 2000;
   SimConfig sim;
@@ -92,6 +108,10 @@ private:
   bool onGetWorld(dhrta_msgs::SimGetWorldState::Request& req, dhrta_msgs::SimGetWorldState::Response& res);
 
   void pollTasks(bool feedback);
+  bool taskEnded() const;
+  bool taskRunning() const;
+  void onAck(const dhrta_msgs::LockstepAck::ConstPtr& msg);
+  void publishClock();
   void publishState();
   void publishMarkers();
   void publishWorldIfChanged();
@@ -105,6 +125,8 @@ private:
   std::vector<VehicleIO> io_;
   ros::Publisher clock_pub_, markers_pub_, world_pub_;
   ros::ServiceServer fail_srv_, world_srv_;
+  ros::Subscriber ack_sub_;
+  Lockstep lockstep_;
   tf2_ros::TransformBroadcaster tf_;
   unsigned long world_revision_ = ~0ul;
 };

@@ -136,6 +136,11 @@ KinematicCommand PathFollower::update(const Vector6& eta, const KinematicLimits&
   // Goal behind and close: turn on the spot (hover-capable AUV) instead of orbiting.
   if (last && std::abs(heading_error) > M_PI / 2.0 && dist_goal < 2.0 * lim.turning_radius)
     surge = 0.0;
+  // Starting a path that lies behind: turn towards it on the spot first, as the
+  // navigation costs assume (a leg leaves heading along its bearing), instead of
+  // flying a loop of the turning radius that no plan counted.
+  if (segment_ == 0 && covered_ < 1e-3 && std::abs(heading_error) > kStartTurnInPlace)
+    surge = 0.0;
   cmd.surge = surge;
   cmd.yaw_rate = cfg_.yaw_gain * heading_error;
   return cmd;

@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#include <ros/callback_queue.h>
 
 #include <Eigen/Geometry>
 
@@ -47,7 +50,11 @@ std::string SimRosConfig::load(const ros::NodeHandle& pnh, SimRosConfig& c)
   if (!pnh.getParam("mission", c.mission_path) || c.mission_path.empty())
     return "~mission (path of the mission YAML) is required";
   pnh.param("speed_factor", c.speed_factor, c.speed_factor);
-  pnh.param("fast_as_possible", c.fast_as_possible, c.fast_as_possible);
+  pnh.param("fast_as_possible", c.fast, c.fast);
+  pnh.param("fast", c.fast, c.fast);
+  pnh.param("lockstep", c.lockstep, c.lockstep);
+  pnh.param("lockstep_timeout", c.lockstep_timeout, c.lockstep_timeout);
+  pnh.param("state_rate", c.state_rate, c.state_rate);
   pnh.param("publish_rate", c.publish_rate, c.publish_rate);
   pnh.param("tick_rate", c.tick_rate, c.tick_rate);
   pnh.param("fast_steps_per_tick", c.fast_steps_per_tick, c.fast_steps_per_tick);
@@ -57,8 +64,10 @@ std::string SimRosConfig::load(const ros::NodeHandle& pnh, SimRosConfig& c)
   pnh.param("lookahead", c.sim.follower.lookahead, c.sim.follower.lookahead);
   if (!(c.speed_factor > 0.0) || !std::isfinite(c.speed_factor))
     return "~speed_factor must be > 0";
-  if (!(c.publish_rate > 0.0) || !(c.tick_rate > 0.0))
-    return "~publish_rate and ~tick_rate must be > 0";
+  if (!(c.publish_rate > 0.0) || !(c.tick_rate > 0.0) || !(c.state_rate > 0.0))
+    return "~publish_rate, ~state_rate and ~tick_rate must be > 0";
+  if (!(c.lockstep_timeout > 0.0))
+    return "~lockstep_timeout must be > 0";
   if (c.fast_steps_per_tick < 1)
     return "~fast_steps_per_tick must be >= 1";
   const std::string bad = c.sim.validate();
@@ -74,6 +83,8 @@ SimRos::SimRos(ros::NodeHandle nh, const SimRosConfig& cfg, const Mission& missi
   world_pub_ = nh_.advertise<dhrta_msgs::WorldState>("/sim/world_state", 1, true);
   fail_srv_ = nh_.advertiseService("/sim/fail_vehicle", &SimRos::onFail, this);
   world_srv_ = nh_.advertiseService("/sim/get_world_state", &SimRos::onGetWorld, this);
+  if (cfg_.lockstep)
+    ack_sub_ = nh_.subscribe("/sim/lockstep", 1000, &SimRos::onAck, this);
 
   io_.resize(sim_.vehicleCount());
   for (std::size_t i = 0; i < io_.size(); ++i)
@@ -81,9 +92,10 @@ SimRos::SimRos(ros::NodeHandle nh, const SimRosConfig& cfg, const Mission& missi
     VehicleIO& v = io_[i];
     v.name = sim_.vehicle(i).spec.name;
     ros::NodeHandle vnh(nh_, "/" + v.name);
-    v.odom = vnh.advertise<nav_msgs::Odometry>("pose_gt", 10);
-    v.battery = vnh.advertise<std_msgs::Float64>("battery", 10);
-    v.status = vnh.advertise<dhrta_msgs::VehicleStatus>("status", 10);
+    // latched: a node that connects while the lock-step clock stands still gets the state at once
+    v.odom = vnh.advertise<nav_msgs::Odometry>("pose_gt", 10, true);
+    v.battery = vnh.advertise<std_msgs::Float64>("battery", 10, true);
+    v.status = vnh.advertise<dhrta_msgs::VehicleStatus>("status", 10, true);
     v.follow = std::make_unique<FollowServer>(vnh, "follow_path", false);
     v.follow->registerGoalCallback([this, i]() { onFollowGoal(i); });
     v.follow->registerPreemptCallback([this, i]() { onFollowPreempt(i); });
@@ -93,8 +105,9 @@ SimRos::SimRos(ros::NodeHandle nh, const SimRosConfig& cfg, const Mission& missi
     v.act->registerPreemptCallback([this, i]() { onActPreempt(i); });
     v.act->start();
   }
-  ROS_INFO("auv_sim: mission '%s', %zu vehicles, dt %.3f s, %s", mission.name.c_str(), io_.size(), cfg_.sim.dt,
-           cfg_.fast_as_possible ? "fast as possible" : ("speed factor " + std::to_string(cfg_.speed_factor)).c_str());
+  ROS_INFO("auv_sim: mission '%s', %zu vehicles, dt %.3f s, %s%s", mission.name.c_str(), io_.size(), cfg_.sim.dt,
+           cfg_.fast ? "fast" : ("speed factor " + std::to_string(cfg_.speed_factor)).c_str(),
+           cfg_.lockstep ? ", lock-step" : "");
 }
 
 SimRos::~SimRos()
@@ -134,6 +147,7 @@ void SimRos::onFollowGoal(std::size_t i)
     r.success = false;
     r.message = s.message;
     v.follow_task = 0;
+    lockstep_.sent("/" + v.name + "/follow_path/result");
     v.follow->setAborted(r, s.message);
     ROS_WARN("%s: follow_path refused: %s", v.name.c_str(), s.message.c_str());
     return;
@@ -160,6 +174,7 @@ void SimRos::onFollowPreempt(std::size_t i)
     res.duration = r->elapsed;
   }
   v.follow_task = 0;
+  lockstep_.sent("/" + v.name + "/follow_path/result");
   v.follow->setPreempted(res, "preempted");
 }
 
@@ -175,6 +190,7 @@ void SimRos::onActGoal(std::size_t i)
     r.success = false;
     r.message = s.message;
     v.act_task = 0;
+    lockstep_.sent("/" + v.name + "/perform_action/result");
     v.act->setAborted(r, s.message);
     ROS_WARN("%s: %s %s refused: %s", v.name.c_str(), req.type.c_str(), req.target.c_str(), s.message.c_str());
     return;
@@ -198,6 +214,7 @@ void SimRos::onActPreempt(std::size_t i)
   if (r)
     res.energy_delta = r->energy_delta;
   v.act_task = 0;
+  lockstep_.sent("/" + v.name + "/perform_action/result");
   v.act->setPreempted(res, "preempted");
 }
 
@@ -247,6 +264,7 @@ void SimRos::pollTasks(bool feedback)
         v.follow_task = 0;
         if (v.follow->isActive())
         {
+          lockstep_.sent("/" + v.name + "/follow_path/result");
           if (res.success)
             v.follow->setSucceeded(res, r->message);
           else
@@ -276,6 +294,7 @@ void SimRos::pollTasks(bool feedback)
         v.act_task = 0;
         if (v.act->isActive())
         {
+          lockstep_.sent("/" + v.name + "/perform_action/result");
           if (res.success)
             v.act->setSucceeded(res, r->message);
           else
@@ -469,55 +488,150 @@ void SimRos::publishMarkers()
   markers_pub_.publish(arr);
 }
 
+bool SimRos::taskEnded() const
+{
+  for (const auto& v : io_)
+  {
+    for (std::uint64_t id : {v.follow_task, v.act_task})
+      if (id != 0)
+      {
+        const TaskReport* r = sim_.report(id);
+        if (r && r->status != TaskStatus::Running)
+          return true;
+      }
+  }
+  return false;
+}
+
+bool SimRos::taskRunning() const
+{
+  for (const auto& v : io_)
+    if (v.follow_task != 0 || v.act_task != 0)
+      return true;
+  return false;
+}
+
+void SimRos::onAck(const dhrta_msgs::LockstepAck::ConstPtr& msg)
+{
+  LockstepAck a;
+  a.node = msg->node;
+  a.session = msg->session;
+  a.stamp = msg->stamp;
+  a.wake = msg->wake;
+  a.hold = msg->hold;
+  for (std::size_t k = 0; k < msg->sent_channels.size() && k < msg->sent.size(); ++k)
+    a.sent[msg->sent_channels[k]] = msg->sent[k];
+  for (std::size_t k = 0; k < msg->handled_channels.size() && k < msg->handled.size(); ++k)
+    a.handled[msg->handled_channels[k]] = msg->handled[k];
+  lockstep_.update(a);
+}
+
+void SimRos::publishClock()
+{
+  // this node's own clock first: the results' stamps are then the time they happened
+  if (use_sim_time_)
+    ros::Time::setNow(ros::Time(sim_.time()));
+  rosgraph_msgs::Clock c;
+  c.clock = ros::Time(sim_.time());
+  clock_pub_.publish(c);
+}
+
 void SimRos::run()
 {
   const double tick = 1.0 / cfg_.tick_rate;
   const double publish_period = 1.0 / cfg_.publish_rate;
+  const double state_period = 1.0 / cfg_.state_rate;
+  const double inf = std::numeric_limits<double>::infinity();
+  ros::CallbackQueue* queue = ros::getGlobalCallbackQueue();
   ros::WallTime last = ros::WallTime::now();
   ros::WallTime last_publish = last - ros::WallDuration(publish_period);
+  ros::WallTime blocked_since = last;
+  bool blocked = false;
   double target = sim_.time();
-  const long max_steps = static_cast<long>(std::ceil(10.0 * cfg_.speed_factor * tick / cfg_.sim.dt)) + 1;
+  double next_state = sim_.time();
+  const long max_steps = cfg_.fast ? cfg_.fast_steps_per_tick
+                                   : static_cast<long>(std::ceil(10.0 * cfg_.speed_factor * tick / cfg_.sim.dt)) + 1;
   publishWorldIfChanged();
+  publishState();
+  publishClock();
   while (ros::ok())
   {
     const ros::WallTime now = ros::WallTime::now();
-    if (cfg_.fast_as_possible)
-    {
-      for (int k = 0; k < cfg_.fast_steps_per_tick; ++k)
-        sim_.step();
-    }
-    else
-    {
+    if (!cfg_.fast)
       target += cfg_.speed_factor * (now - last).toSec();
-      long n = 0;
-      while (sim_.time() + 0.5 * cfg_.sim.dt <= target && n < max_steps)
+    last = now;
+    const double t0 = sim_.time();
+    std::string why;
+    bool may = !cfg_.lockstep || lockstep_.mayAdvance(t0, &why);
+    if (!may)
+    {
+      if (!blocked)
       {
-        sim_.step();
-        ++n;
+        blocked = true;
+        blocked_since = now;
       }
-      if (n >= max_steps)
+      else if ((now - blocked_since).toSec() > cfg_.lockstep_timeout && why.find("holds the clock") == std::string::npos)
       {
-        ROS_WARN_THROTTLE(10.0, "auv_sim: cannot keep up with speed_factor %.1f", cfg_.speed_factor);
-        target = sim_.time();
+        ROS_WARN("auv_sim: lock-step waited %.1f wall s at %.2f s (%s): going on", (now - blocked_since).toSec(), t0,
+                 why.c_str());
+        may = true;
+        blocked_since = now;
       }
     }
-    last = now;
-    rosgraph_msgs::Clock c;
-    c.clock = ros::Time(sim_.time());
-    clock_pub_.publish(c);
-
+    if (may)
+      blocked = false;
+    const double wake = cfg_.lockstep ? lockstep_.limit(t0) : inf;
+    // fast and nothing can happen (no task runs, nobody waits for a time): stand still
+    const bool idle = cfg_.fast && cfg_.lockstep && !taskRunning() && wake == inf;
+    if (!may || idle)
+    {
+      target = t0;  // no burst of steps once released
+      pollTasks(false);
+      publishWorldIfChanged();
+      queue->callAvailable(ros::WallDuration(std::min(tick, 0.01)));
+      continue;
+    }
+    const double horizon = cfg_.fast ? inf : target;
+    long n = 0;
+    bool event = false;
+    while (n < max_steps && sim_.time() + 0.5 * cfg_.sim.dt <= horizon && sim_.time() < wake - Lockstep::kEps)
+    {
+      sim_.step();
+      ++n;
+      if (sim_.time() >= next_state - Lockstep::kEps)
+      {
+        publishState();
+        while (next_state <= sim_.time() + Lockstep::kEps)
+          next_state += state_period;
+      }
+      if (cfg_.lockstep && taskEnded())
+      {
+        event = true;
+        break;
+      }
+    }
+    if (!cfg_.fast && n >= max_steps)
+    {
+      ROS_WARN_THROTTLE(10.0, "auv_sim: cannot keep up with speed_factor %.1f", cfg_.speed_factor);
+      target = sim_.time();
+    }
+    const bool at_wake = sim_.time() >= wake - Lockstep::kEps;
+    if (n > 0 && (event || at_wake || cfg_.fast))
+      publishState();  // where the vehicles are when the nodes react
+    if (n > 0)
+      publishClock();
     const bool publish = (now - last_publish).toSec() >= publish_period;
     pollTasks(publish);
     publishWorldIfChanged();
     if (publish)
     {
       last_publish = now;
-      publishState();
       publishMarkers();
     }
-    ros::spinOnce();
-    if (!cfg_.fast_as_possible)
-      ros::WallDuration(std::max(0.0, tick - (ros::WallTime::now() - now).toSec())).sleep();
+    if (cfg_.fast)
+      ros::spinOnce();
+    else
+      queue->callAvailable(ros::WallDuration(std::max(0.0, tick - (ros::WallTime::now() - now).toSec())));
   }
 }
 

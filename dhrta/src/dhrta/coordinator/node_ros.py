@@ -62,6 +62,7 @@ from dataclasses import dataclass
 from typing import Any, Callable, Dict, List, Optional, Tuple
 
 from dhrta.coordinator.tracker import ACHIEVED_S, MissionTracker
+from dhrta.util.lockstep import LockstepCounter
 from dhrta.coordinator.recovery import (ACTION, KINDS, PLANNER, VEHICLE, Dice, RobotSnapshot, extension_updates, failure_schedule,
                        load_status, new_goals_from_response, reallocation_request, resume_state)
 from dhrta.mission.model import Mission, MissionError, load_mission
@@ -176,6 +177,8 @@ class MissionCoordinatorNode:
         self.next_plan_id = 100000          # apart from the parsing interfaces' ids
         self.central_round = 0
         self.extra_wps: Dict[str, Tuple[float, float, float]] = {}   # positions where navigations were cut short
+        # auv_sim's lock-step handshake (dhrta.util.lockstep); run() puts the ROS one in
+        self.ls = LockstepCounter("mission_coordinator", lambda ack: None)
 
     # -- helpers -------------------------------------------------------------------
     def ns(self, robot: str) -> str:
@@ -196,6 +199,8 @@ class MissionCoordinatorNode:
         resume = None
         if previous is not None and not previous.get("finished"):
             resume = resume_state(self.mission, previous)
+        from dhrta.util import lockstep_ros
+        self.ls = lockstep_ros.make()
         self.tracker = tr = MissionTracker(self.mission, lambda: rospy.get_time() * sf, _emit, status_path)
         tr.timing["planner"] = self.cfg.planner or self.mission.planning.planner
         tr.timing["planner_timeout_s"] = self.cfg.timeout or self.mission.planning.timeout
@@ -269,7 +274,9 @@ class MissionCoordinatorNode:
             self.subs.append(rospy.Subscriber(
                 ns + "/plan_dispatcher/action_feedback", ActionFeedback,
                 lambda m, r=r: tr.on_feedback(r, m.action_id, m.plan_id, m.status,
-                                              "; ".join("%s=%s" % (kv.key, kv.value) for kv in m.information)),
+                                              "; ".join("%s=%s" % (kv.key, kv.value) for kv in m.information
+                                                        if kv.key != "time"),
+                                              at=feedback_time(m, sf)),
                 queue_size=200))
             self.subs.append(rospy.Subscriber(
                 "/%s/pose_gt" % r, Odometry,
@@ -486,6 +493,8 @@ class MissionCoordinatorNode:
                 return False
             self.active[robot] = False
             self.tracker.robot_finished(robot, ok, msg, facts)
+            resp = self.ns(robot) + "/plan_dispatcher/dispatch_plan/response"
+            self.ls.settle({resp: self.ls.snapshot().get(resp, 0)})
             return True
 
     def planner_failed(self, robot: str, attempts: int) -> bool:
@@ -583,13 +592,19 @@ class MissionCoordinatorNode:
 
         def fire():
             import rospy
+            from dhrta.util.lockstep_ros import wait_until
+            started = threading.Event()
+            while tr.t0 is None and not rospy.is_shutdown():
+                started.wait(0.05)      # execution has not started: no mission time yet
             for f in self.schedule:
-                while not rospy.is_shutdown() and not tr.done() and (tr.t0 is None or tr.now() < f.at):
-                    time.sleep(0.02)
-                if rospy.is_shutdown() or tr.done():
+                at = tr.t0 / self.cfg.speed_factor + f.at / self.cfg.speed_factor   # ROS time
+                self.ls.settle({}, wake=at)     # the simulator stops there for us
+                if not wait_until(at) or tr.done():
+                    self.ls.settle({}, wake=0.0)
                     return
                 ok, msg = self.inject(f.robot, f.kind, "scheduled %s failure at %.1f s" % (f.kind, f.at))
                 _emit("[mission] scheduled %s failure of %s: %s" % (f.kind, f.robot, msg))
+                self.ls.settle({}, stamp=rospy.get_time(), wake=0.0)
         threading.Thread(target=fire, name="failures", daemon=True).start()
 
     # -- state of a robot now ----------------------------------------------------------
@@ -809,15 +824,17 @@ class MissionCoordinatorNode:
                     th.start()
                 for th in threads:
                     th.join()
-            if self.central_dead or not tr.open_goals():
-                break
-            if parts is not None and not self.fleet_stop.is_set():
-                break                                  # every plan ended without a failure
-            if attempts >= self.replan_attempts:
-                break
-            attempts += 1
-            tr.event("fleet-replan", "", "attempt %d" % attempts)
-            parts = self.central_plan(first=False)
+            with self.ls.hold():    # the fleet waits for its plan: no mission time passes
+                self.ls.settle({k: n for k, n in self.ls.snapshot().items() if k.endswith("/dispatch_plan/response")})
+                if self.central_dead or not tr.open_goals():
+                    break
+                if parts is not None and not self.fleet_stop.is_set():
+                    break                                  # every plan ended without a failure
+                if attempts >= self.replan_attempts:
+                    break
+                attempts += 1
+                tr.event("fleet-replan", "", "attempt %d" % attempts)
+                parts = self.central_plan(first=False)
         tr.timing["execution_wall_s"] = round(time.monotonic() - t, 3)
         why = ("central planning node failed" if self.central_dead else
                "centralised replanning gave up after %d attempts" % attempts)
@@ -835,18 +852,25 @@ class MissionCoordinatorNode:
         with self.flock:
             self.dispatching[robot] = True
             self.replan_wanted.pop(robot, None)
+        # lock-step: the call is a work message to the dispatcher, its answer one to us,
+        # handled when this robot's thread calls again or ends (finish_robot); until
+        # then the simulator's clock stands (a replan takes no mission time)
+        srv = self.ns(robot) + "/plan_dispatcher/dispatch_plan"
+        self.ls.declare([srv + "/response"])
+        self.ls.settle({srv + "/response": self.ls.snapshot().get(srv + "/response", 0)}, sending=srv + "/request")
         try:
-            res = self.call(self.ns(robot) + "/plan_dispatcher/dispatch_plan", DispatchService)
+            res = self.call(srv, DispatchService)
             ok, msg = bool(res.success), res.message
         except (rospy.ROSException, rospy.ServiceException) as exc:
             ok, msg = False, str(exc)
+        self.ls.receive(srv + "/response")
         with self.flock:
             self.dispatching[robot] = False
             wanted = self.replan_wanted.pop(robot, None)
         return ok, msg, wanted
 
     def central_dispatch(self, robot: str) -> None:
-        ok, msg, _ = self.dispatch(robot)
+        ok, msg, _ = self.dispatch(robot)   # its answer is settled by run_centralised, under a hold
         self.achieved_in_kb(robot)
         if not ok:
             self.is_lost(robot, msg)
@@ -1084,6 +1108,18 @@ class MissionCoordinatorNode:
                 break
             for th in alive:
                 th.join()
+
+
+def feedback_time(msg, clock_factor: float) -> Optional[float]:
+    """The executor's ``time`` entry of an ActionFeedback (ROS-clock s) on the
+    tracker's clock, or None."""
+    for kv in msg.information:
+        if kv.key == "time":
+            try:
+                return float(kv.value) * clock_factor
+            except ValueError:
+                return None
+    return None
 
 
 def main(argv=None) -> None:

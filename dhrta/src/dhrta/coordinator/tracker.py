@@ -209,12 +209,16 @@ class MissionTracker:
             for status, info, t in self._early.pop((robot, plan_id, action_id), []):
                 self._feedback(robot, action_id, plan_id, status, info, t)
 
-    def on_feedback(self, robot: str, action_id: int, plan_id: int, status: int, info: str = "") -> None:
+    def on_feedback(self, robot: str, action_id: int, plan_id: int, status: int, info: str = "",
+                    at: Optional[float] = None) -> None:
+        """``at``: when it happened, on the tracker's clock (the executor's stamp; the
+        time it reaches this node may be later), else now."""
         with self.lock:
+            t = self.now() if at is None or self.t0 is None else max(0.0, at - self.t0)
             if (plan_id, action_id) not in self.robots[robot].actions:
-                self._early.setdefault((robot, plan_id, action_id), []).append((status, info, self.now()))
+                self._early.setdefault((robot, plan_id, action_id), []).append((status, info, t))
                 return
-            self._feedback(robot, action_id, plan_id, status, info, self.now())
+            self._feedback(robot, action_id, plan_id, status, info, t)
 
     def _feedback(self, robot: str, action_id: int, plan_id: int, status: int, info: str, t: float) -> None:
         a = self.robots[robot].actions[(plan_id, action_id)]

@@ -67,6 +67,8 @@ class ActionRule:
     :param kind: ``navigate`` or ``perform``.
     :param robot: the parameter naming the robot that executes the action.
     :param to: navigate: the parameter naming the destination waypoint.
+    :param origin: navigate: the parameter naming the waypoint it leaves ("" = none);
+        the path is planned from there when the vehicle is within reach of it.
     :param action_type: perform: one of :data:`SIM_ACTION_TYPES`.
     :param target: perform: the parameter whose value is the target ("" = none,
         e.g. recharge at the nearest dock).
@@ -80,6 +82,7 @@ class ActionRule:
     kind: str
     robot: str = "auv"
     to: str = "to"
+    origin: str = ""
     action_type: str = ""
     target: str = ""
     argument: str = ""
@@ -106,14 +109,14 @@ class ActionRule:
     def from_dict(d: Mapping[str, Any]) -> "ActionRule":
         if not isinstance(d, Mapping):
             raise MappingError("an entry must be a mapping, got %r" % (d,))
-        known = {"kind", "robot", "to", "action_type", "target", "argument", "argument_map", "duration",
+        known = {"kind", "robot", "to", "origin", "action_type", "target", "argument", "argument_map", "duration",
                  "valve_target"}
         extra = sorted(set(d) - known)
         if extra:
             raise MappingError("unknown field(s) %s (known: %s)" % (", ".join(map(str, extra)),
                                                                     ", ".join(sorted(known))))
         kw: Dict[str, Any] = {}
-        for k in ("kind", "robot", "to", "action_type", "target", "argument"):
+        for k in ("kind", "robot", "to", "origin", "action_type", "target", "argument"):
             if k in d:
                 if not isinstance(d[k], str):
                     raise MappingError("%s must be a string, got %r" % (k, d[k]))
@@ -137,7 +140,7 @@ class ActionRule:
 
 #: The actions of pddl/dhrta_auv.pddl (see pddl/README.md).
 DEFAULT_RULES: Dict[str, ActionRule] = {
-    "navigation": ActionRule("navigate", robot="auv", to="to"),
+    "navigation": ActionRule("navigate", robot="auv", to="to", origin="from"),
     "take_image": ActionRule("perform", action_type="take-image", target="poi"),
     "rock_inspection": ActionRule("perform", action_type="take-rock-sample", target="poi"),
     "soil_inspection": ActionRule("perform", action_type="take-soil-sample", target="poi"),
@@ -154,11 +157,13 @@ DEFAULT_RULES: Dict[str, ActionRule] = {
 
 @dataclass(frozen=True)
 class NavigateRequest:
-    """Drive ``robot`` to waypoint ``destination`` at ``position`` (ENU, m)."""
+    """Drive ``robot`` to waypoint ``destination`` at ``position`` (ENU, m);
+    ``origin``: the position of the waypoint the plan leaves from, if known."""
     robot: str
     destination: str
     position: Position
     planned_duration: float
+    origin: Optional[Position] = None
 
 
 @dataclass(frozen=True)
@@ -250,7 +255,8 @@ class ActionTable:
             if pos is None:
                 raise MappingError("action %s: unknown waypoint %r (not in the mission's waypoints)"
                                    % (name, dest))
-            return NavigateRequest(robot, dest, pos, max(0.0, float(planned_duration)))
+            origin = self.waypoints.get(p.get(rule.origin.lower(), "").lower()) if rule.origin else None
+            return NavigateRequest(robot, dest, pos, max(0.0, float(planned_duration)), origin)
         target = need(rule.target, "the target") if rule.target else ""
         approach = None
         if rule.valve_target and target.lower() in self.valves:

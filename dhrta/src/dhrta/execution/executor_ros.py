@@ -19,8 +19,16 @@ succeeded, ACTION_FAILED with ``information`` ``reason=...`` (simulator refusal 
 abort, unreachable waypoint, unknown action, timeout, cancel). Actions of another
 robot are ignored; a (plan_id, action_id) runs at most once. Actions run one after
 another on a worker thread (a vehicle does one thing at a time; a newer action
-preempts the running one), so the ROS callbacks never block; every wait is
-bounded by wall time.
+preempts the running one), so the ROS callbacks never block.
+
+Time: on the simulator's clock (``/use_sim_time``) a simulator task times out
+after ``timeout_factor`` x its expected duration + ``timeout_slack`` mission
+seconds, checked on /clock; waits are woken by the events they wait for, never by
+polling. The node takes part in auv_sim's lock-step handshake
+(:mod:`dhrta.util.lockstep`): a dispatch counts as handled once its simulator goal
+runs (or its feedback went out), a simulator result once its feedback went out.
+On wall time (no ``/use_sim_time``) the bounds are wall seconds scaled by
+``~speed_factor``, as before.
 """
 from __future__ import annotations
 
@@ -43,8 +51,10 @@ from nav_msgs.msg import Odometry
 
 from dhrta.execution.executor import (ActionTable, DispatchLedger, ExecutorConfig, MappingError, NavigateRequest, PerformRequest,
                        feedback_info, goal_yaw, load_mission, out_of_reach, wall_bound, yaw_of_quaternion)
+from dhrta.util import lockstep_ros
 
-POLL = 0.02  # wall s
+POLL = 0.02  # wall s (only waiting for a server at start-up)
+ORIGIN_SNAP = 5.0  # m: plan from the plan's waypoint when the vehicle is this close to it
 FRESH_WAIT = 2.0  # wall s to wait for a pose newer than the action
 STATE_NAMES = {getattr(GoalStatus, n): n.lower() for n in ("PENDING", "ACTIVE", "PREEMPTED", "SUCCEEDED", "ABORTED",
                                                            "REJECTED", "PREEMPTING", "RECALLING", "RECALLED", "LOST")}
@@ -55,13 +65,18 @@ class Job:
         self.msg = msg
         self.key = (msg.plan_id, msg.action_id)
         self.stop = threading.Event()
+        self.kick = threading.Event()      # wakes the job's wait: stop, result, deadline
         self.stop_reason = ""
         self.enabled = False
+        self.running = False               # its simulator goal runs: the executor waits on the sim
+        self.deadline = None               # ROS time (sim time) the running goal times out at
+        self.finished_at = None            # the simulator's stamp of its last goal's result
 
     def cancel(self, reason: str) -> None:
         if not self.stop.is_set():
             self.stop_reason = reason
             self.stop.set()
+            self.kick.set()
 
     def describe(self) -> str:
         return "%d/%d %s(%s)" % (self.msg.plan_id, self.msg.action_id, self.msg.name,
@@ -78,6 +93,10 @@ class ActionExecutorNode:
         self.current: Optional[Job] = None
         self.queued = {}
         self.pose: Optional[Odometry] = None
+        self.pose_event = threading.Event()
+        self.ls = None
+        self.ch = {}
+        self.sim_time = False
         self.pub = None
         self.sub = None
         self.pose_sub = None
@@ -88,6 +107,14 @@ class ActionExecutorNode:
     # -- set-up --------------------------------------------------------------------
     def start(self) -> None:
         self.pub = rospy.Publisher(self.cfg.feedback_topic, ActionFeedback, queue_size=100)
+        self.sim_time = lockstep_ros.sim_time()
+        self.ch = {"dispatch": rospy.resolve_name(self.cfg.dispatch_topic), "feedback": self.pub.resolved_name,
+                   "follow": rospy.resolve_name(self.cfg.follow_path_action) + "/result",
+                   "perform": rospy.resolve_name(self.cfg.perform_action_action) + "/result"}
+        self.ls = lockstep_ros.make()
+        self.ls.declare([self.ch["dispatch"], self.ch["follow"], self.ch["perform"]])
+        self.clock_watch = lockstep_ros.ClockWatch()
+        self.clock_watch.add(self.on_clock)
         # actionlib's ActionClient, not SimpleActionClient: the simple client drops a
         # result that arrives before send_goal returns ("a goal handle that we're not
         # tracking"), which a fast-as-possible simulator does
@@ -108,8 +135,30 @@ class ActionExecutorNode:
     # -- inputs (never block) ----------------------------------------------------------
     def on_pose(self, msg: Odometry) -> None:
         self.pose = msg
+        self.pose_event.set()
+
+    def on_clock(self, now: float) -> None:
+        job = self.current
+        if job is not None and job.deadline is not None and now >= job.deadline:
+            job.kick.set()
+
+    def settle(self) -> None:
+        """Tell the simulator this executor has reacted to all it got, when it has:
+        nothing queued and the current job (if any) waits on a running simulator goal."""
+        with self.lock:
+            job = self.current
+            if self.jobs.empty() and (job is None or (job.running and not job.stop.is_set())):
+                self.ls.settle(stamp=rospy.get_time())
 
     def on_dispatch(self, msg: ActionDispatch) -> None:
+        try:
+            self._on_dispatch(msg)
+        finally:
+            with self.lock:
+                self.ls.receive(self.ch["dispatch"])
+            self.settle()
+
+    def _on_dispatch(self, msg: ActionDispatch) -> None:
         params = [(kv.key, kv.value) for kv in msg.parameters]
         if msg.name == "cancel_action":
             self.on_cancel(msg)
@@ -133,7 +182,7 @@ class ActionExecutorNode:
                 self.current.cancel("preempted by action %d of plan %d (%s)" % (msg.action_id, msg.plan_id,
                                                                                  msg.name))
             self.queued[job.key] = job
-        self.jobs.put(job)
+            self.jobs.put(job)
 
     def on_cancel(self, msg: ActionDispatch) -> None:
         key = (msg.plan_id, msg.action_id)
@@ -144,9 +193,14 @@ class ActionExecutorNode:
                 rospy.loginfo("cancel %s", job.describe())
 
     # -- feedback ----------------------------------------------------------------------
-    def feedback(self, job: Job, status: int, info=()) -> None:
+    def feedback(self, job: Job, status: int, info=(), at: Optional[float] = None) -> None:
+        """Publish feedback; its ``time`` entry is when it happened (ROS s): ``at`` (the
+        simulator's stamp of the result) or now."""
+        t = rospy.get_time() if at is None else at
+        self.ls.sending(self.ch["feedback"])
         self.pub.publish(ActionFeedback(action_id=job.msg.action_id, plan_id=job.msg.plan_id, status=status,
-                                        information=[KeyValue(key=k, value=v) for k, v in info]))
+                                        information=[KeyValue(key=k, value=v) for k, v in info]
+                                        + [KeyValue(key="time", value="%.3f" % t)]))
 
     def enable(self, job: Job) -> None:
         if not job.enabled:
@@ -155,16 +209,18 @@ class ActionExecutorNode:
 
     def fail(self, job: Job, reason: str, request=None) -> None:
         rospy.logwarn("action %s failed: %s", job.describe(), reason)
-        self.feedback(job, ActionFeedback.ACTION_FAILED, feedback_info(reason, request))
+        self.feedback(job, ActionFeedback.ACTION_FAILED, feedback_info(reason, request), job.finished_at)
 
     def achieve(self, job: Job, message: str, request=None) -> None:
         self.enable(job)
         rospy.loginfo("action %s achieved: %s", job.describe(), message)
-        self.feedback(job, ActionFeedback.ACTION_ACHIEVED, feedback_info("", request, [("result", message)]))
+        self.feedback(job, ActionFeedback.ACTION_ACHIEVED, feedback_info("", request, [("result", message)]),
+                      job.finished_at)
 
     # -- worker ------------------------------------------------------------------------
     def work(self) -> None:
         while True:
+            self.settle()
             job = self.jobs.get()
             if job is None:
                 return
@@ -193,7 +249,7 @@ class ActionExecutorNode:
         rospy.loginfo("execute %s -> %s", job.describe(), req)
         if isinstance(req, NavigateRequest):
             ok, msg = self.go_to(job, req.destination, req.position, req.planned_duration,
-                                 self.cfg.acceptance_radius)
+                                 self.cfg.acceptance_radius, req.origin)
         else:
             ok, msg = self.act(job, req)
             if not ok and req.approach is not None and out_of_reach(msg) and not job.stop.is_set():
@@ -225,14 +281,19 @@ class ActionExecutorNode:
         start = time.monotonic()
         deadline = start + self.cfg.server_timeout
         while time.monotonic() < deadline and not job.stop.is_set() and not rospy.is_shutdown():
+            self.pose_event.clear()
             p = self.pose
             if p is not None and (p.header.stamp >= since or time.monotonic() - start > FRESH_WAIT):
                 return p
-            time.sleep(POLL)
+            self.pose_event.wait(FRESH_WAIT if p is None else max(0.0, FRESH_WAIT - (time.monotonic() - start)))
         return self.pose
 
-    def go_to(self, job: Job, name: str, position, planned: float, acceptance: float) -> Tuple[bool, str]:
-        """Plan a path from the current pose to ``position`` and follow it."""
+    def go_to(self, job: Job, name: str, position, planned: float, acceptance: float,
+              origin=None) -> Tuple[bool, str]:
+        """Plan a path from the current pose to ``position`` and follow it; from
+        ``origin`` (the plan's waypoint) instead when the vehicle is within
+        ORIGIN_SNAP of it, so the path is the one the plan's costs were computed for
+        (from a pose a metre off it may have to go round a structure)."""
         odom = self.wait_pose(job)
         if job.stop.is_set():
             return False, job.stop_reason
@@ -246,6 +307,17 @@ class ActionExecutorNode:
         goal = Pose()
         goal.position.x, goal.position.y, goal.position.z = position
         goal.orientation.z, goal.orientation.w = math.sin(yaw / 2.0), math.cos(yaw / 2.0)
+        # leave heading for the goal, as the plan's distance matrix assumes (Navigator::
+        # distanceMatrix): the hover-capable vehicle turns towards it first instead of
+        # flying a Dubins loop that the plan never counted (on short hops between a
+        # structure's waypoints that loop was several times the planned duration)
+        start = Pose(position=start.position, orientation=goal.orientation)
+        if origin is not None and math.dist(origin, (start.position.x, start.position.y, start.position.z)) \
+                <= ORIGIN_SNAP:
+            start.position.x, start.position.y, start.position.z = origin
+            yaw = goal_yaw(origin, position, yaw)
+            goal.orientation.z, goal.orientation.w = math.sin(yaw / 2.0), math.cos(yaw / 2.0)
+            start.orientation = goal.orientation
         try:
             rospy.wait_for_service(self.cfg.plan_path_service, timeout=self.cfg.server_timeout)  # wall time
             res = rospy.ServiceProxy(self.cfg.plan_path_service, PlanPath)(PlanPathRequest(
@@ -262,11 +334,20 @@ class ActionExecutorNode:
         return self.drive(job, self.follow, self.cfg.follow_path_action,
                           FollowPathGoal(path=res.path, acceptance_radius=acceptance), expected)
 
+    @staticmethod
+    def server_connected(client) -> bool:
+        """The server's goal, cancel, status and result topics are connected.
+        Not actionlib's wait_for_server: it waits for a periodic status message,
+        which the C++ server sends on a ROS-time timer -- never while the
+        lock-step clock stands still."""
+        return (client.pub_goal.get_num_connections() > 0 and client.pub_cancel.get_num_connections() > 0
+                and client.status_sub.get_num_connections() > 0 and client.result_sub.get_num_connections() > 0)
+
     def wait_server(self, client) -> bool:
+        """Start-up only: wait (wall-bounded) until the simulator's server is connected."""
         deadline = time.monotonic() + self.cfg.server_timeout
-        # a sim-time timeout may pass in ms (fast simulator): poll, bounded by wall time
         while not rospy.is_shutdown():
-            if client.wait_for_server(rospy.Duration(0.01)):
+            if self.server_connected(client):
                 return True
             if time.monotonic() >= deadline:
                 return False
@@ -281,29 +362,58 @@ class ActionExecutorNode:
         done = threading.Event()
         out = {}
 
+        result_ch = self.ch["follow"] if client is self.follow else self.ch["perform"]
+        seen_done = []
+
         def on_transition(handle):  # runs on actionlib's threads, maybe before send_goal returns
             st = handle.get_comm_state()
             if st in (CommState.ACTIVE, CommState.PREEMPTING):
                 self.enable(job)
-            elif st == CommState.DONE and not done.is_set():
+                if not done.is_set():
+                    job.running = True
+                    self.settle()
+            elif st == CommState.DONE and not seen_done:
+                seen_done.append(True)
+                with self.lock:
+                    job.running = False
+                    self.ls.receive(result_ch)   # settled once its feedback went out
                 out["state"], out["result"] = handle.get_goal_status(), handle.get_result()
+                res_msg = getattr(handle.comm_state_machine, "latest_result", None)
+                if res_msg is not None and res_msg.header.stamp.to_sec() > 0:
+                    job.finished_at = res_msg.header.stamp.to_sec()
                 done.set()
+                job.kick.set()
 
+        if self.sim_time:
+            bound = self.cfg.timeout_slack + self.cfg.timeout_factor * max(0.0, expected)
+            job.deadline = rospy.get_time() + bound
+            unit = "s of mission time"
+        else:
+            bound = wall_bound(expected, self.cfg.speed_factor, self.cfg.timeout_factor, self.cfg.timeout_slack)
+            wall_deadline = time.monotonic() + bound
+            unit = "s (wall)"
         gh = client.send_goal(goal, transition_cb=on_transition)  # held: actionlib keeps a weak reference
-        bound = wall_bound(expected, self.cfg.speed_factor, self.cfg.timeout_factor, self.cfg.timeout_slack)
-        deadline = time.monotonic() + bound
         why = ""
-        while not done.wait(POLL):
+        while not done.is_set():
+            # woken by the result, a stop, or /clock passing the deadline; the wall bound
+            # only re-checks shutdown (on wall time it is the timer)
+            job.kick.wait(1.0 if self.sim_time else POLL)
+            job.kick.clear()
+            if done.is_set():
+                break
             if job.stop.is_set():
                 why = job.stop_reason
             elif rospy.is_shutdown():
                 why = "executor shutting down"
-            elif time.monotonic() >= deadline:
-                why = "no result from %s within %.1f s (wall)" % (name, bound)
+            elif (rospy.get_time() >= job.deadline) if self.sim_time else (time.monotonic() >= wall_deadline):
+                why = "no result from %s within %.1f %s" % (name, bound, unit)
             if why:
+                job.running = False
+                job.deadline = None
                 gh.cancel()
                 done.wait(min(5.0, self.cfg.server_timeout))
                 return False, why
+        job.deadline = None
         state, result = out["state"], out.get("result")
         if state == GoalStatus.SUCCEEDED and result is not None and result.success:
             return True, result.message

@@ -14,6 +14,13 @@ base's goals hold; a plan is dispatched at most once) and ``~cancel_dispatch``
 named ``cancel_action`` asks an executor to stop that action, as ROSPlan) and
 ``~action_feedback`` (ActionFeedback in). Effects of executed actions go to the
 knowledge base through its ``update_array`` service, so it stays their one owner.
+
+Time: on the simulator's clock (``/use_sim_time``) the node waits for feedback or
+for /clock to reach the next action's time, never polls, and takes part in
+auv_sim's lock-step handshake (:mod:`dhrta.util.lockstep`): it reports the next
+action's time as its wake time and every feedback, dispatch and dispatch_plan
+call as a work message, so the simulator stops when an action is due and goes on
+only once the dispatcher has sent it.
 """
 from __future__ import annotations
 
@@ -34,6 +41,7 @@ from dhrta.rosplan.dispatcher import Dispatcher
 from dhrta.rosplan.kb import KnowledgeError, ground_effects
 from dhrta.rosplan.kb_client_ros import KnowledgeBaseClient, KnowledgeBaseUnavailable, RemoteStateView
 from dhrta.rosplan.plan_parser import Dispatch
+from dhrta.util import lockstep_ros
 
 
 def robot_selector(domain, robot_type: str):
@@ -67,6 +75,9 @@ class PlanDispatcherNode:
         self.pub = None
         self.subs = []
         self.services = []
+        self.looping = False                    # a dispatch loop runs (it settles the handshake)
+        self.ls = None
+        self.ch = {}
 
     def advertise(self) -> None:
         self.pub = rospy.Publisher("~action_dispatch", ActionDispatch, queue_size=100)
@@ -74,6 +85,18 @@ class PlanDispatcherNode:
         self.subs.append(rospy.Subscriber("~action_feedback", ActionFeedback, self.on_feedback, queue_size=100))
         self.services.append(rospy.Service("~dispatch_plan", DispatchService, self.on_dispatch))
         self.services.append(rospy.Service("~cancel_dispatch", Empty, self.on_cancel))
+        srv = rospy.resolve_name("~dispatch_plan")
+        self.ch = {"dispatch": self.pub.resolved_name, "feedback": self.subs[1].resolved_name,
+                   "request": srv + "/request", "response": srv + "/response"}
+        self.ls = lockstep_ros.make()
+        self.ls.declare([self.ch["feedback"], self.ch["request"]])
+        self.clock_watch = lockstep_ros.ClockWatch()
+        self.clock_watch.add(self.on_clock)
+
+    def on_clock(self, now: float) -> None:
+        w = self.ls.wake
+        if w > 0 and now >= w - 1e-6:
+            self.wake.set()
 
     # -- inputs ------------------------------------------------------------------------
     def on_plan(self, msg: CompletePlan) -> None:
@@ -93,6 +116,9 @@ class PlanDispatcherNode:
                               msg.plan_id)
             elif core is not self.core and not core.running():
                 del self.old[core.plan_id]
+            self.ls.receive(self.ch["feedback"])
+            if not self.looping:
+                self.ls.settle(stamp=rospy.get_time())
         self.wake.set()
 
     def apply_effects(self, a: Dispatch, when: str):
@@ -116,29 +142,42 @@ class PlanDispatcherNode:
     def send(self, a: Dispatch) -> None:
         rospy.loginfo("dispatch %d %s (planned %.2f, now %.2f)", a.action_id, a.pddl(), a.dispatch_time,
                       self.core.now() if self.core else 0.0)
+        self.ls.sending(self.ch["dispatch"])
         self.pub.publish(dispatch_to_msg(a))
 
     def send_cancel(self, a: Dispatch) -> None:
         m = dispatch_to_msg(a)
         m.name = "cancel_action"
+        self.ls.sending(self.ch["dispatch"])
         self.pub.publish(m)
 
     def wait(self, dt: Optional[float]) -> bool:
+        """Wait for feedback, a cancel, or (``dt`` plan seconds) the next action's time.
+        On sim time the clock cannot pass that time before this node has settled, so
+        the wall bound only re-checks shutdown; on wall time it is the timer."""
         if rospy.is_shutdown():
             return False
-        real = self.cfg.poll if dt is None else max(0.001, min(dt / self.cfg.speed_factor, self.cfg.poll))
-        self.wake.wait(real)
+        if lockstep_ros.sim_time():
+            self.wake.wait(1.0)
+        else:
+            real = self.cfg.poll if dt is None else max(0.001, min(dt / self.cfg.speed_factor, self.cfg.poll))
+            self.wake.wait(real)
         self.wake.clear()
         return not rospy.is_shutdown()
 
     # -- services --------------------------------------------------------------------
     def on_dispatch(self, _req):
+        self.ls.receive(self.ch["request"])
         if not self.dispatching.acquire(blocking=False):
+            self.ls.settle(sending=self.ch["response"])
             return DispatchServiceResponse(success=False, goal_achieved=False, message="already dispatching")
         try:
-            return self._dispatch()
+            res = self._dispatch()
         finally:
+            with self.lock:
+                self.looping = False
             self.dispatching.release()
+        return res
 
     def _dispatch(self):
         with self.plan_cond:
@@ -148,6 +187,7 @@ class PlanDispatcherNode:
                 why = ("no plan received on %s" % self.subs[0].resolved_name if self.plan is None
                        else "the last plan was dispatched already; parse a new one")
                 rospy.logerr("dispatch_plan: %s", why)
+                self.ls.settle(sending=self.ch["response"])
                 return DispatchServiceResponse(success=False, goal_achieved=False, message=why)
             plan, self.fresh = self.plan, False
         self.wait_for_executor()
@@ -159,19 +199,28 @@ class PlanDispatcherNode:
                 robot_of=self.robot_of, goal_check=self.goal_check, timeout_factor=self.cfg.timeout_factor,
                 timeout_slack=self.cfg.timeout_slack, log=rospy.logdebug)
             rospy.loginfo("dispatching plan %d: %d actions", core.plan_id, len(plan))
+            self.looping = True
+            snap = self.ls.snapshot()
             core.start()
         while True:
             with self.lock:
-                if core.finished:
-                    break
-                core.step()
+                if not core.finished:
+                    core.step()
                 if core.finished:
                     break
                 due = core.next_due()
+                # reacted to all in snap; the clock may run on to the next action's time
+                self.ls.settle(snap, stamp=rospy.get_time(),
+                               wake=0.0 if due is None else rospy.get_time() + due / self.cfg.speed_factor)
             if not self.wait(due):
                 with self.lock:
                     core.cancel("node shutting down")
+            with self.lock:
+                snap = self.ls.snapshot()
         res = core.result
+        with self.lock:
+            self.looping = False
+            self.ls.settle(snap, stamp=rospy.get_time(), wake=0.0, sending=self.ch["response"])
         (rospy.loginfo if res.success else rospy.logerr)("plan %d: %s", core.plan_id, res.message)
         return DispatchServiceResponse(success=res.success, goal_achieved=res.goal_achieved, message=res.message)
 

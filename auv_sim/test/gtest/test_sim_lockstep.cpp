@@ -1,0 +1,107 @@
+// The simulator's side of the lock-step handshake (lockstep.h), no ROS.
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "auv_sim/lockstep.h"
+
+using auv_sim::Lockstep;
+using auv_sim::LockstepAck;
+
+namespace
+{
+LockstepAck ack(const std::string& node, double stamp, double wake = 0.0)
+{
+  LockstepAck a;
+  a.node = node;
+  a.session = 1;
+  a.stamp = stamp;
+  a.wake = wake;
+  return a;
+}
+}  // namespace
+
+TEST(Lockstep, NoNodesMayAdvanceWithoutLimit)
+{
+  Lockstep l;
+  EXPECT_TRUE(l.mayAdvance(0.0));
+  EXPECT_EQ(l.limit(0.0), std::numeric_limits<double>::infinity());
+}
+
+TEST(Lockstep, ChainOfMessagesHoldsTheClockUntilItEnds)
+{
+  // simulator -> executor (result) -> dispatcher (feedback) -> executor (dispatch)
+  Lockstep l;
+  LockstepAck ex = ack("ex", 0.0);
+  ex.handled["/a/follow_path/result"] = 0;
+  ex.handled["/a/plan_dispatcher/action_dispatch"] = 0;
+  LockstepAck di = ack("di", 0.0);
+  di.handled["/a/plan_dispatcher/action_feedback"] = 0;
+  l.update(ex);
+  l.update(di);
+  EXPECT_TRUE(l.mayAdvance(10.0));
+  l.sent("/a/follow_path/result");
+  std::string why;
+  EXPECT_FALSE(l.mayAdvance(10.0, &why));
+  EXPECT_NE(why.find("follow_path"), std::string::npos);
+  // the dispatcher's report comes in first, before the executor's count of the feedback
+  di.stamp = 10.0;
+  di.handled["/a/plan_dispatcher/action_feedback"] = 1;
+  di.sent["/a/plan_dispatcher/action_dispatch"] = 1;
+  l.update(di);
+  EXPECT_FALSE(l.mayAdvance(10.0));
+  ex.sent["/a/plan_dispatcher/action_feedback"] = 1;
+  l.update(ex);  // counted before it sent the feedback; result not yet handled
+  EXPECT_FALSE(l.mayAdvance(10.0));
+  ex.handled["/a/follow_path/result"] = 1;
+  l.update(ex);  // the dispatch it got back is still not handled
+  EXPECT_FALSE(l.mayAdvance(10.0));
+  ex.handled["/a/plan_dispatcher/action_dispatch"] = 1;
+  l.update(ex);
+  EXPECT_TRUE(l.mayAdvance(10.0));
+}
+
+TEST(Lockstep, StopsAtWakeTimesUntilAcknowledged)
+{
+  Lockstep l;
+  l.update(ack("d1", 0.0, 120.0));
+  l.update(ack("d2", 0.0, 60.0));
+  EXPECT_DOUBLE_EQ(l.limit(0.0), 60.0);
+  EXPECT_TRUE(l.mayAdvance(30.0));
+  EXPECT_FALSE(l.mayAdvance(60.0));       // d2's time has come, it has not reacted
+  l.update(ack("d2", 60.0, 0.0));
+  EXPECT_TRUE(l.mayAdvance(60.0));
+  EXPECT_DOUBLE_EQ(l.limit(60.0), 120.0);
+}
+
+TEST(Lockstep, HoldStopsTheClock)
+{
+  Lockstep l;
+  LockstepAck c = ack("coordinator", 0.0);
+  c.hold = true;
+  l.update(c);
+  std::string why;
+  EXPECT_FALSE(l.mayAdvance(0.0, &why));
+  EXPECT_NE(why.find("holds"), std::string::npos);
+  c.hold = false;
+  l.update(c);
+  EXPECT_TRUE(l.mayAdvance(0.0));
+}
+
+TEST(Lockstep, RestartedNodeIsRebased)
+{
+  Lockstep l;
+  LockstepAck ex = ack("ex", 0.0);
+  ex.handled["/a/follow_path/result"] = 0;
+  l.update(ex);
+  l.sent("/a/follow_path/result");
+  EXPECT_FALSE(l.mayAdvance(1.0));
+  ex.session = 2;  // it died with the result in flight
+  l.update(ex);
+  EXPECT_TRUE(l.mayAdvance(1.0));
+  l.sent("/a/follow_path/result");
+  EXPECT_FALSE(l.mayAdvance(1.0));
+  ex.handled["/a/follow_path/result"] = 1;
+  l.update(ex);
+  EXPECT_TRUE(l.mayAdvance(1.0));
+}
