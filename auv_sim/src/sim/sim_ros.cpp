@@ -547,6 +547,7 @@ void SimRos::run()
   ros::WallTime last_publish = last - ros::WallDuration(publish_period);
   ros::WallTime blocked_since = last;
   bool blocked = false;
+  std::string blocked_why;
   double target = sim_.time();
   double next_state = sim_.time();
   const long max_steps = cfg_.fast ? cfg_.fast_steps_per_tick
@@ -565,12 +566,14 @@ void SimRos::run()
     bool may = !cfg_.lockstep || lockstep_.mayAdvance(t0, &why);
     if (!may)
     {
-      if (!blocked)
+      // the stall timer runs per reason; a hold is never overridden
+      if (!blocked || why != blocked_why || why.find("holds the clock") != std::string::npos)
       {
         blocked = true;
         blocked_since = now;
+        blocked_why = why;
       }
-      else if ((now - blocked_since).toSec() > cfg_.lockstep_timeout && why.find("holds the clock") == std::string::npos)
+      else if ((now - blocked_since).toSec() > cfg_.lockstep_timeout)
       {
         ROS_WARN("auv_sim: lock-step waited %.1f wall s at %.2f s (%s): going on", (now - blocked_since).toSec(), t0,
                  why.c_str());

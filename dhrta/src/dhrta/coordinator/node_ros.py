@@ -179,6 +179,7 @@ class MissionCoordinatorNode:
         self.extra_wps: Dict[str, Tuple[float, float, float]] = {}   # positions where navigations were cut short
         # auv_sim's lock-step handshake (dhrta.util.lockstep); run() puts the ROS one in
         self.ls = LockstepCounter("mission_coordinator", lambda ack: None)
+        self.start_pending: Optional[set] = None    # robots whose first dispatch_plan call is still to go out
 
     # -- helpers -------------------------------------------------------------------
     def ns(self, robot: str) -> str:
@@ -201,6 +202,10 @@ class MissionCoordinatorNode:
             resume = resume_state(self.mission, previous)
         from dhrta.util import lockstep_ros
         self.ls = lockstep_ros.make()
+        # no mission time passes before every robot's first dispatch_plan call went out
+        # (release_start_hold), so mission time 0 is every plan's time 0 at any speed
+        self.ls.hold_on()
+        self.start_pending = None
         self.tracker = tr = MissionTracker(self.mission, lambda: rospy.get_time() * sf, _emit, status_path)
         tr.timing["planner"] = self.cfg.planner or self.mission.planning.planner
         tr.timing["planner_timeout_s"] = self.cfg.timeout or self.mission.planning.timeout
@@ -241,6 +246,10 @@ class MissionCoordinatorNode:
             rospy.logerr("mission coordinator: %s", exc)
             for g in tr.open_goals():
                 tr.goal_failed(g, tr.goals[g].robot, "coordinator error: %s" % exc)
+        with self.flock:
+            if self.start_pending is not None or self.ls.ack().hold:
+                self.start_pending = set()
+        self.release_start_hold(None)
         tr.finish()
         self.confirm_with_world()
         tr.timing["total_wall_s"] = round(time.monotonic() - self.wall0, 3)
@@ -495,6 +504,7 @@ class MissionCoordinatorNode:
             self.tracker.robot_finished(robot, ok, msg, facts)
             resp = self.ns(robot) + "/plan_dispatcher/dispatch_plan/response"
             self.ls.settle({resp: self.ls.snapshot().get(resp, 0)})
+            self.release_start_hold(robot)
             return True
 
     def planner_failed(self, robot: str, attempts: int) -> bool:
@@ -816,6 +826,8 @@ class MissionCoordinatorNode:
         while parts is not None or not self.central_dead:
             if parts:
                 if not started:
+                    with self.flock:
+                        self.start_pending = set(parts)
                     tr.start()
                     started = True
                 self.fleet_stop.clear()
@@ -858,6 +870,7 @@ class MissionCoordinatorNode:
         srv = self.ns(robot) + "/plan_dispatcher/dispatch_plan"
         self.ls.declare([srv + "/response"])
         self.ls.settle({srv + "/response": self.ls.snapshot().get(srv + "/response", 0)}, sending=srv + "/request")
+        self.release_start_hold(robot)
         try:
             res = self.call(srv, DispatchService)
             ok, msg = bool(res.success), res.message
@@ -1093,7 +1106,22 @@ class MissionCoordinatorNode:
             self.tracker.event("planner-failure", robot, msg)
         return good, msg, plan, dt
 
+    def release_start_hold(self, robot: Optional[str]) -> None:
+        """``robot`` has sent its first dispatch_plan call (or will not): when every
+        robot of the first dispatch has, mission time may start."""
+        with self.flock:
+            if self.start_pending is None:
+                return
+            self.start_pending.discard(robot)
+            if not self.start_pending:
+                self.start_pending = None
+                self.ls.hold_off()
+
     def dispatch_all(self, robots: List[str]) -> None:
+        with self.flock:
+            self.start_pending = set(robots)
+        if not robots:
+            self.release_start_hold(None)
         self.tracker.start()
         threads = [threading.Thread(target=self.dispatch_robot, args=(r,), name="dispatch-" + r, daemon=True)
                    for r in robots]

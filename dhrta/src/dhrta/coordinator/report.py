@@ -168,10 +168,65 @@ def write_report(data: dict, report_dir: str) -> Dict[str, str]:
     plot_energy(data, paths["energy.png"])
     out = dict(data)
     out["plots"] = {k: os.path.abspath(v) for k, v in paths.items()}
+    out["execution_timing"] = execution_timing(data)
     rp = os.path.join(report_dir, "report.json")
     atomic_write_json(rp, out)   # last: its presence means the report is complete
     paths["report"] = rp
     return paths
+
+
+def execution_timing(data: dict) -> Dict[str, dict]:
+    """Planned vs executed, per robot and per action (mission seconds).
+
+    Per robot: ``planned`` and ``executed`` makespan and ``error_pct``. Per executed
+    action: ``start_lag`` (start minus planned start; for a replan's actions the
+    planned start is taken from that plan's first action, as its plan time starts
+    when it is dispatched) and ``duration_error`` (executed minus planned duration).
+    """
+    out: Dict[str, dict] = {}
+    for r, d in data["robots"].items():
+        offsets: Dict[int, float] = {}
+        acts = []
+        for a in d.get("executed", []):
+            if a.get("start") is None:
+                continue
+            pid = a.get("plan_id", 0)
+            if pid not in offsets:
+                # the robot's first plan starts with the mission; a later one when its first action ran
+                offsets[pid] = 0.0 if not offsets else a["start"] - a["planned_start"]
+            row = {"name": a["name"], "args": a["args"], "plan_id": pid, "status": a["status"],
+                   "planned_start": round(a["planned_start"] + offsets[pid], 3), "start": round(a["start"], 3),
+                   "start_lag": round(a["start"] - a["planned_start"] - offsets[pid], 3),
+                   "planned_duration": round(a["duration"], 3), "duration": None, "duration_error": None}
+            if a.get("end") is not None:
+                row["duration"] = round(a["end"] - a["start"], 3)
+                row["duration_error"] = round(a["end"] - a["start"] - a["duration"], 3)
+            acts.append(row)
+        planned, executed = d.get("plan_makespan") or 0.0, d.get("makespan") or 0.0
+        out[r] = {"planned": round(planned, 3), "executed": round(executed, 3),
+                  "error_pct": round(100.0 * (executed - planned) / planned, 3) if planned > 0 else None,
+                  "max_start_lag": max([a["start_lag"] for a in acts], default=0.0),
+                  "actions": acts}
+    return out
+
+
+def timing_lines(data: dict, per_action: bool = False) -> List[str]:
+    """Planned vs executed makespan per robot (and, with ``per_action``, every action)."""
+    lines = []
+    for r, t in execution_timing(data).items():
+        if not t["actions"]:
+            continue
+        lines.append("  %-8s planned %7.1f s  executed %7.1f s  (%s)  largest start lag %.1f s"
+                     % (r, t["planned"], t["executed"],
+                        "-" if t["error_pct"] is None else "%+.2f%%" % t["error_pct"], t["max_start_lag"]))
+        if per_action:
+            for a in t["actions"]:
+                lines.append("      %-18s %-28s start %8.1f (lag %+6.1f)  duration %6.1f (%s)  %s"
+                             % (a["name"], " ".join(a["args"][1:]), a["start"], a["start_lag"],
+                                a["planned_duration"],
+                                "-" if a["duration_error"] is None else "%+.1f" % a["duration_error"],
+                                a["status"]))
+    return lines
 
 
 def summary_lines(data: dict) -> List[str]:
@@ -200,6 +255,10 @@ def summary_lines(data: dict) -> List[str]:
                         "-" if d["distance"] is None else "%.0f" % d["distance"],
                         "-" if d["energy_used"] is None else "%.1f" % d["energy_used"],
                         d["dispatch_result"] or d["plan_status"]))
+    timing = timing_lines(data)
+    if timing:
+        lines.append("planned vs executed (mission time; per action in report.json, execution_timing):")
+        lines += timing
     for g, d in data["goals"].items():
         if d["status"] != "achieved":
             lines.append("  goal %s (%s at %s): %s %s" % (g, d["type"], d["waypoint"], d["status"], d["reason"]))

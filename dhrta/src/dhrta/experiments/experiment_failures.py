@@ -3,6 +3,10 @@
     rosrun dhrta experiment_failures [--sets 12] [--runs N] [--seed S] [--replan-success 0.2] [--replan-attempts 1]
                                      [--speed-factor F] [--jobs J] --out DIR [--resume]
 
+Every mission runs in auv_sim's lock-step fast mode (``--speed-factor F`` paces
+it instead; the results do not depend on it), up to ``--jobs`` (default: one
+per core) at a time, each under its own roscore on its own loopback port.
+
 Goals achieved when task execution fails at random times and a replanning
 attempt succeeds with probability ``--replan-success`` (0.2 in the paper),
 decentralised (DHRTA: only the failing AUV replans) against centralised (one
@@ -32,7 +36,9 @@ plan for the whole fleet; any failure replans everything).
 4. after every run writes ``DIR/runs.json`` (atomic), ``DIR/results.csv``
    (per set and mode: mean and sample standard deviation of goals achieved over
    the runs, total goals, centralised whole-plan failures) and at the end
-   ``DIR/figure7.png``; ``--resume`` keeps the runs ``runs.json`` has;
+   ``DIR/figure7.png`` (mean and 95% confidence interval of the mean, Student's t,
+   per set and mode); ``--resume`` keeps the runs ``runs.json`` has, so a later
+   call with a larger ``--runs`` adds runs;
 5. prints a one-line JSON summary last.
 
 A *whole-plan failure* is a centralised run that ended with goals not
@@ -40,9 +46,8 @@ achieved (the single fleet plan was not recovered: a replanning that did not
 succeed, a central-node failure, a crash or a timeout).  The same count for
 the decentralised runs is reported as ``incomplete``.
 
-The paper did 150 runs; the defaults here (1 run per set and mode, 12 sets
-of 10-21 goals, speed factor 1000, 2 jobs) are sized to finish within 10
-minutes on this 2-core machine.
+The paper did 150 runs; the time per mission measured here and what 30 and
+150 runs take are in docs/experiment3.md.
 """
 from __future__ import annotations
 
@@ -193,7 +198,7 @@ def run_key(index: int, mode: str, run: int) -> str:
     return "%s/%s/r%d" % (set_name(index), mode, run)
 
 
-#: runner(mission_path, out_dir, speed_factor, timeout_s) -> (exit_code, wall_s, message)
+#: runner(mission_path, out_dir, speed_factor (<= 0: fast), timeout_s) -> (exit_code, wall_s, message)
 Runner = Callable[[str, str, float, float], Tuple[int, float, str]]
 
 
@@ -208,8 +213,9 @@ def run_mission_subprocess(mission: str, out: str, speed_factor: float, timeout_
     ``--timeout`` is ``timeout_s``; it is stopped (SIGTERM, then SIGKILL of its
     group) when it overruns that by 30 s.  Returns (exit code, wall s, last stderr line)."""
     os.makedirs(out, exist_ok=True)
+    pace = ["--fast"] if speed_factor <= 0 else ["--speed-factor", "%g" % speed_factor]
     argv = [sys.executable, "-c", "import sys; from dhrta.system.run_mission import main; sys.exit(main())",
-            "--mission", mission, "--out", out, "--speed-factor", "%g" % speed_factor, "--timeout", "%g" % timeout_s]
+            "--mission", mission, "--out", out, "--timeout", "%g" % timeout_s] + pace
     t0 = time.monotonic()
     with open(os.path.join(out, "run_mission.log"), "wb") as log:
         p = subprocess.Popen(argv, stdout=log, stderr=subprocess.PIPE, stdin=subprocess.DEVNULL,
@@ -311,6 +317,25 @@ def _std(xs: Sequence[float]) -> Optional[float]:
     return statistics.stdev(xs) if len(xs) >= 2 else None
 
 
+#: Student's t, two-sided 95%, by degrees of freedom (1..30); beyond: the normal 1.96
+_T95 = (12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160, 2.145,
+        2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048,
+        2.045, 2.042)
+
+
+def t95(df: int) -> float:
+    if df < 1:
+        raise ValueError("t95: degrees of freedom must be >= 1")
+    if df <= len(_T95):
+        return _T95[df - 1]
+    return 1.96 + 2.4 / df   # within 0.002 of the exact value for df > 30
+
+
+def _ci95(xs: Sequence[float]) -> Optional[float]:
+    """Half-width of the 95% confidence interval of the mean; None for fewer than 2 runs."""
+    return t95(len(xs) - 1) * statistics.stdev(xs) / math.sqrt(len(xs)) if len(xs) >= 2 else None
+
+
 def aggregate(records: Sequence[dict]) -> List[dict]:
     """One row per (set, mode) present in ``records``, in set then mode order."""
     groups: Dict[Tuple[int, str], List[dict]] = {}
@@ -321,7 +346,7 @@ def aggregate(records: Sequence[dict]) -> List[dict]:
         rs = sorted(groups[(s, mode)], key=lambda r: r["run"])
         ach = [float(r["achieved"]) for r in rs]
         rows.append({"set": s, "mode": mode, "goals": max(r["goals"] for r in rs), "runs": len(rs),
-                     "mean_achieved": _mean(ach), "std_achieved": _std(ach),
+                     "mean_achieved": _mean(ach), "std_achieved": _std(ach), "ci95_achieved": _ci95(ach),
                      "min_achieved": min(ach), "max_achieved": max(ach),
                      "complete_runs": sum(1 for r in rs if r["complete"]),
                      "whole_plan_failures": sum(1 for r in rs if is_whole_plan_failure(r)),
@@ -331,7 +356,8 @@ def aggregate(records: Sequence[dict]) -> List[dict]:
     return rows
 
 
-CSV_FIELDS = ("set", "mode", "goals", "runs", "mean_achieved", "std_achieved", "min_achieved", "max_achieved",
+CSV_FIELDS = ("set", "mode", "goals", "runs", "mean_achieved", "std_achieved", "ci95_achieved", "min_achieved",
+              "max_achieved",
               "complete_runs", "whole_plan_failures", "crashed_or_timeout", "runs_failure_hit", "mean_wall_s")
 
 
@@ -366,8 +392,9 @@ def summary(records: Sequence[dict], sets: int, runs: int) -> dict:
 
 
 def plot_figure7(rows: Sequence[dict], path: str, title: str = "") -> None:
-    """Goals achieved per goal set, both modes: bars of the mean, standard deviation
-    error bars, total goals as a black tick (like Figure 7 of the paper)."""
+    """Goals achieved per goal set, both modes: bars of the mean, error bars of the
+    95% confidence interval of the mean (none for a single run), total goals as a
+    black tick (like Figure 7 of the paper)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -380,7 +407,7 @@ def plot_figure7(rows: Sequence[dict], path: str, title: str = "") -> None:
         by = {r["set"]: r for r in rows if r["mode"] == mode}
         xs = [s + (j - 0.5) * width for s in sets if s in by]
         ys = [by[s]["mean_achieved"] for s in sets if s in by]
-        es = [by[s]["std_achieved"] or 0.0 for s in sets if s in by]
+        es = [by[s].get("ci95_achieved") or 0.0 for s in sets if s in by]
         if xs:
             ax.bar(xs, ys, width, yerr=es, capsize=3, color=colours[mode], label=labels[mode])
     totals = {r["set"]: r["goals"] for r in rows}
@@ -405,8 +432,7 @@ def build_parser() -> argparse.ArgumentParser:
         "Experiment 3 of Carreno et al. (ICAPS 2020), Figure 7: goals achieved with task failures at random "
         "times, decentralised vs centralised, every run a real headless mission (run_mission). Writes "
         "DIR/missions/, DIR/runs.json, DIR/results.csv, DIR/figure7.png and prints a one-line JSON summary last. "
-        "The defaults (12 sets of 10-21 goals, 1 run per set and mode = 24 missions, speed factor 1000, "
-        "2 jobs) finish within 10 minutes on a 2-core machine; the paper did 150 runs."))
+        "Missions run in lock-step fast mode, one per core at a time; the paper did 150 runs."))
     p.add_argument("--out", required=True, help="output directory")
     p.add_argument("--sets", type=int, default=12, help="goal sets (default 12, as the paper)")
     p.add_argument("--runs", type=int, default=1, help="runs per set and mode (default 1; the paper: 150 in all)")
@@ -423,8 +449,11 @@ def build_parser() -> argparse.ArgumentParser:
                    help="failure times: uniform within this fraction of the planned makespan (default 0.2 0.8)")
     p.add_argument("--min-goals", type=int, default=10, help="goals of the first set (default 10)")
     p.add_argument("--max-goals", type=int, default=21, help="goals of the last set (default 21)")
-    p.add_argument("--speed-factor", type=float, default=1000.0, help="simulated s per wall s (default 1000)")
-    p.add_argument("--jobs", type=int, default=2, help="missions at a time, each with its own roscore (default 2)")
+    p.add_argument("--speed-factor", type=float, default=0.0,
+                   help="pace the simulator at this many simulated s per wall s (default 0: lock-step fast mode)")
+    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                   help="missions at a time, each with its own roscore (default: one per core, %d here)"
+                        % (os.cpu_count() or 1))
     p.add_argument("--run-timeout", type=float, default=150.0,
                    help="wall-clock limit of one mission, s (default 150; a mission takes 20-60 s here)")
     p.add_argument("--modes", default=",".join(MODES), help="comma list (default decentralised,centralised)")
@@ -466,7 +495,7 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_mission_subp
     if (bad or not args.modes or args.sets < 1 or args.runs < 1 or args.jobs < 1 or args.failures < 0
             or args.replan_attempts < 1
             or not 0.0 <= args.replan_success <= 1.0 or not 0.0 <= args.central_failure <= 1.0
-            or not 0.0 <= args.window[0] <= args.window[1] <= 1.0 or args.speed_factor <= 0
+            or not 0.0 <= args.window[0] <= args.window[1] <= 1.0 or args.speed_factor < 0
             or not 1 <= args.min_goals <= args.max_goals or args.run_timeout <= 0):
         stderr.write("experiment_failures: bad arguments (modes %s, probabilities in [0, 1], "
                      "0 <= window lo <= hi <= 1, counts >= 1)\n" % ",".join(MODES))
@@ -496,10 +525,11 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_mission_subp
     totals = [len(load_mission(p).goals) for p in set_paths]
     todo = pending_runs(args.sets, args.runs, args.modes, done)
     stdout.write("experiment_failures: %d sets (%s goals), %d run(s) x %d mode(s): %d mission(s) to run, "
-                 "%d kept; replan success %g x %d attempt(s), %d failure(s) per run, speed factor %g, %d job(s); "
+                 "%d kept; replan success %g x %d attempt(s), %d failure(s) per run, %s, %d job(s); "
                  "out %s\n"
                  % (args.sets, "-".join(str(x) for x in (min(totals), max(totals))), args.runs, len(args.modes),
-                    len(todo), len(done), args.replan_success, args.replan_attempts, args.failures, args.speed_factor,
+                    len(todo), len(done), args.replan_success, args.replan_attempts, args.failures,
+                    "fast (lock-step)" if args.speed_factor <= 0 else "speed factor %g" % args.speed_factor,
                     args.jobs, out))
     stdout.flush()
     lock = threading.Lock()

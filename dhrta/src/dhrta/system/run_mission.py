@@ -1,7 +1,12 @@
 """``run_mission``: run one mission headless from start to report (no rospy).
 
-    rosrun dhrta run_mission --mission FILE [--speed-factor F] [--fast] [--out DIR]
+    rosrun dhrta run_mission --mission FILE [--fast | --speed-factor F] [--out DIR]
                              [--timeout WALL_S] [--planner NAME]
+
+By default (``--fast``) the simulator runs in lock-step as fast as the nodes keep
+up; ``--speed-factor F`` paces it at F simulated seconds per wall second instead.
+Both give the same mission (auv_sim's lock-step handshake): the makespans do not
+depend on the speed.
 
 1. validates the mission file (a bad field: exit 2 before anything starts);
 2. starts its own ``roscore`` on a free loopback port (ROS_IP=127.0.0.1,
@@ -10,7 +15,9 @@
    (simulator, navigation, allocation, one stack per AUV, the mission coordinator,
    which ends the launch when the mission is over), echoing the coordinator's
    ``[mission]`` progress lines; everything else goes to ``OUT/launch.log``;
-4. reads ``OUT/report/report.json``, prints the summary and the report's path.
+4. as soon as ``OUT/report/report.json`` is written (the coordinator writes it
+   last), prints the summary, the wall time from start to report and the
+   report's path; then stops everything.
 
 Exit status: 0 only when every goal was achieved; 1 when the mission ran but
 some goal was not achieved (or no report came); 2 for a bad mission file or
@@ -132,13 +139,13 @@ def build_parser() -> argparse.ArgumentParser:
         "Run a mission headless (own roscore on a free loopback port, launch/mission.launch), "
         "print the summary and the report's path; exit 0 only when every goal was achieved."))
     p.add_argument("--mission", required=True, help="mission YAML file")
-    p.add_argument("--speed-factor", type=float, default=400.0,
-                   help="simulated seconds per wall second (default 400: the default mission, "
-                        "~6000 s simulated, runs in under 60 s of wall time)")
-    p.add_argument("--fast", action="store_true",
-                   help="simulator as fast as possible (the goals are still achieved, but simulated time "
-                        "runs on while vehicles wait for their next dispatch, so makespans are not meaningful: "
-                        "the default mission reported ~2e6 s)")
+    pace = p.add_mutually_exclusive_group()
+    pace.add_argument("--fast", action="store_true",
+                      help="(the default) lock-step: mission time advances as fast as every node keeps up "
+                           "and never faster (the default mission's ~3100 s in a few wall seconds)")
+    pace.add_argument("--speed-factor", type=float, default=None,
+                      help="pace the simulator at this many simulated seconds per wall second instead "
+                           "(still lock-step: the same makespans)")
     p.add_argument("--out", default="", help="output directory (default /tmp/dhrta_run/<mission>-<time>-<pid>)")
     p.add_argument("--timeout", type=float, default=300.0, help="wall-clock limit, s (default 300)")
     p.add_argument("--planner", default="", help="planner for every AUV (default: the mission's)")
@@ -150,7 +157,9 @@ def main(argv: Optional[Sequence[str]] = None, stdout: TextIO = sys.stdout, stde
                                       if not a.startswith("__")])
     t_start = time.monotonic()
     mission_path = os.path.abspath(args.mission)
-    if args.speed_factor <= 0 or args.timeout <= 0:
+    fast = args.speed_factor is None
+    speed = 400.0 if fast else args.speed_factor
+    if speed <= 0 or args.timeout <= 0:
         stderr.write("run_mission: --speed-factor and --timeout must be > 0\n")
         return EXIT_BAD_INPUT
     from dhrta.mission.model import MissionError, load_mission
@@ -185,9 +194,9 @@ def main(argv: Optional[Sequence[str]] = None, stdout: TextIO = sys.stdout, stde
     try:
         port = free_port()
         env = ros_env(port)
-        stdout.write("run_mission: %s (%d vehicles, %d goals), master on localhost:%d, speed factor %g%s, out %s\n"
-                     % (mission.name, len(mission.vehicles), len(mission.goals), port, args.speed_factor,
-                        ", fast" if args.fast else "", out))
+        stdout.write("run_mission: %s (%d vehicles, %d goals), master on localhost:%d, %s, out %s\n"
+                     % (mission.name, len(mission.vehicles), len(mission.goals), port,
+                        "fast (lock-step)" if fast else "speed factor %g" % speed, out))
         stdout.flush()
         deadline = time.monotonic() + args.timeout
         core_log = open(os.path.join(out, "roscore.log"), "wb")
@@ -196,27 +205,29 @@ def main(argv: Optional[Sequence[str]] = None, stdout: TextIO = sys.stdout, stde
             stderr.write("run_mission: roscore did not come up (see %s)\n" % core_log.name)
             return EXIT_INCOMPLETE
         log = open(os.path.join(out, "launch.log"), "w", encoding="utf-8")
-        launch = children.start(launch_argv(launch_file, mission_path, out, args.speed_factor, args.fast,
+        launch = children.start(launch_argv(launch_file, mission_path, out, speed, fast,
                                             args.planner), env, subprocess.PIPE)
         pump = threading.Thread(target=_pump, args=(launch.stdout, log, stdout), daemon=True)
         pump.start()
-        while launch.poll() is None and time.monotonic() < deadline:
-            time.sleep(0.2)
-        if launch.poll() is None:
+        # the report is written atomically and last: once it is there the mission is over
+        while launch.poll() is None and time.monotonic() < deadline and not os.path.isfile(report):
+            time.sleep(0.1)
+        if not os.path.isfile(report) and launch.poll() is None:
             stderr.write("run_mission: wall-clock timeout (%g s); see %s\n" % (args.timeout, log.name))
             code = EXIT_TIMEOUT
-        children.stop_all()
-        pump.join(timeout=5.0)
-        if code == EXIT_TIMEOUT:
+            children.stop_all()
             return code
         if not os.path.isfile(report):
+            children.stop_all()
+            pump.join(timeout=5.0)
             stderr.write("run_mission: no report was written (see %s)\n" % log.name)
             return EXIT_INCOMPLETE
         with open(report, encoding="utf-8") as f:
             data = json.load(f)
         from dhrta.coordinator.report import summary_lines
+        pump.join(timeout=1.0)   # the coordinator's last lines
         stdout.write("\n".join(summary_lines(data)) + "\n")
-        stdout.write("wall time of the run: %.1f s\n" % (time.monotonic() - t_start))
+        stdout.write("wall time of the run, start to report: %.1f s\n" % (time.monotonic() - t_start))
         stdout.write("report: %s\n" % report)
         stdout.flush()
         code = EXIT_OK if data.get("complete") else EXIT_INCOMPLETE

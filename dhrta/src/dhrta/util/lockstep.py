@@ -95,17 +95,23 @@ class LockstepCounter:
                 self._sent[sending] = self._sent.get(sending, 0) + 1
             self._report()
 
-    @contextmanager
-    def hold(self):
+    def hold_on(self) -> None:
         with self._lock:
             self._holds += 1
             self._report()
+
+    def hold_off(self) -> None:
+        with self._lock:
+            self._holds = max(0, self._holds - 1)
+            self._report()
+
+    @contextmanager
+    def hold(self):
+        self.hold_on()
         try:
             yield
         finally:
-            with self._lock:
-                self._holds -= 1
-                self._report()
+            self.hold_off()
 
     @property
     def wake(self) -> float:
