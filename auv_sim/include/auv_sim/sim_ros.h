@@ -15,6 +15,8 @@
 ///   /sim/fail_vehicle                service dhrta_msgs/SimFailVehicle
 ///   /sim/get_world_state             service dhrta_msgs/SimGetWorldState
 ///   /sim/world_state                 dhrta_msgs/WorldState, latched, on change
+///   /sim/reset                       std_srvs/Trigger: vehicles, batteries and world back to the
+///                                    mission's start (refused while a task runs); the clock goes on
 ///   /sim/markers                     visualization_msgs/MarkerArray (vehicles, structures,
 ///                                    valves, waypoints, docks, surface points, paths)
 ///   /sim/lockstep                    dhrta_msgs/LockstepAck in: the nodes' side of the handshake
@@ -33,7 +35,8 @@
 /// node that reported on /sim/lockstep has reacted to everything sent to it, stops
 /// at each node's wake time and at each task's end (publishing the state and the
 /// result there), and in fast mode stands still while no task runs and no node
-/// waits for a time: so mission time never runs ahead of the nodes, at any speed.
+/// waits for a time (after the first simulated second, once some node has reported):
+/// so mission time never runs ahead of the nodes, at any speed.
 /// A handshake that stays unbalanced for ~lockstep_timeout wall seconds (a lost
 /// message) is overridden with a warning; a hold is never overridden.
 
@@ -48,6 +51,7 @@
 #include <dhrta_msgs/SimGetWorldState.h>
 #include <dhrta_msgs/WorldState.h>
 #include <ros/ros.h>
+#include <std_srvs/Trigger.h>
 #include <tf2_ros/transform_broadcaster.h>
 
 #include <dhrta_msgs/LockstepAck.h>
@@ -106,6 +110,9 @@ private:
   void onActPreempt(std::size_t i);
   bool onFail(dhrta_msgs::SimFailVehicle::Request& req, dhrta_msgs::SimFailVehicle::Response& res);
   bool onGetWorld(dhrta_msgs::SimGetWorldState::Request& req, dhrta_msgs::SimGetWorldState::Response& res);
+  bool onReset(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  /// Sim time of the clock: the runs before the last reset plus this run's.
+  double now() const { return offset_ + sim_.time(); }
 
   void pollTasks(bool feedback);
   bool taskEnded() const;
@@ -124,7 +131,8 @@ private:
   bool use_sim_time_ = false;
   std::vector<VehicleIO> io_;
   ros::Publisher clock_pub_, markers_pub_, world_pub_;
-  ros::ServiceServer fail_srv_, world_srv_;
+  ros::ServiceServer fail_srv_, world_srv_, reset_srv_;
+  double offset_ = 0.0;
   ros::Subscriber ack_sub_;
   Lockstep lockstep_;
   tf2_ros::TransformBroadcaster tf_;

@@ -40,10 +40,20 @@ void Lockstep::rebase(const LockstepAck& ack)
 void Lockstep::update(const LockstepAck& ack)
 {
   auto it = acks_.find(ack.node);
-  const bool restarted = it != acks_.end() && it->second.session != ack.session;
+  if (it == acks_.end() || it->second.session == ack.session)
+  {
+    acks_[ack.node] = ack;
+    return;
+  }
+  // restarted: what the old process had in flight is lost, and its counts start
+  // again at 0: count every channel it or the new one uses from here
+  LockstepAck channels = it->second;
+  for (const auto& [c, n] : ack.sent)
+    channels.sent[c] = n;
+  for (const auto& [c, n] : ack.handled)
+    channels.handled[c] = n;
   acks_[ack.node] = ack;
-  if (restarted)
-    rebase(ack);  // what the old process had in flight is lost: count from here
+  rebase(channels);
 }
 
 void Lockstep::sent(const std::string& channel)

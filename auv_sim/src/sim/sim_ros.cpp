@@ -78,11 +78,13 @@ SimRos::SimRos(ros::NodeHandle nh, const SimRosConfig& cfg, const Mission& missi
   : nh_(nh), cfg_(cfg), sim_(mission, cfg.sim)
 {
   nh_.param("/use_sim_time", use_sim_time_, false);
-  clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+  // latched: a node that starts while the lock-step clock stands still still learns the time
+  clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10, true);
   markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("/sim/markers", 1);
   world_pub_ = nh_.advertise<dhrta_msgs::WorldState>("/sim/world_state", 1, true);
   fail_srv_ = nh_.advertiseService("/sim/fail_vehicle", &SimRos::onFail, this);
   world_srv_ = nh_.advertiseService("/sim/get_world_state", &SimRos::onGetWorld, this);
+  reset_srv_ = nh_.advertiseService("/sim/reset", &SimRos::onReset, this);
   if (cfg_.lockstep)
     ack_sub_ = nh_.subscribe("/sim/lockstep", 1000, &SimRos::onAck, this);
 
@@ -121,7 +123,7 @@ SimRos::~SimRos()
 
 ros::Time SimRos::stamp() const
 {
-  return use_sim_time_ ? ros::Time(sim_.time()) : ros::Time::now();
+  return use_sim_time_ ? ros::Time(now()) : ros::Time::now();
 }
 
 void SimRos::onFollowGoal(std::size_t i)
@@ -226,6 +228,26 @@ bool SimRos::onFail(dhrta_msgs::SimFailVehicle::Request& req, dhrta_msgs::SimFai
   if (o.ok)
     ROS_WARN("auv_sim: %s", o.message.c_str());
   pollTasks(false);  // answer the aborted goals at once
+  return true;
+}
+
+bool SimRos::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)
+{
+  if (taskRunning())
+  {
+    res.success = false;
+    res.message = "a task is running";
+    return true;
+  }
+  // the clock goes on (ROS time never runs backwards): the new run starts at the offset
+  offset_ += sim_.time();
+  sim_ = Simulator(sim_.mission(), cfg_.sim);
+  world_revision_ = ~0ul;
+  publishWorldIfChanged();
+  publishState();
+  res.success = true;
+  res.message = "mission '" + sim_.mission().name + "' restarted at " + std::to_string(now()) + " s";
+  ROS_INFO("auv_sim: %s", res.message.c_str());
   return true;
 }
 
@@ -530,14 +552,15 @@ void SimRos::publishClock()
 {
   // this node's own clock first: the results' stamps are then the time they happened
   if (use_sim_time_)
-    ros::Time::setNow(ros::Time(sim_.time()));
+    ros::Time::setNow(ros::Time(now()));
   rosgraph_msgs::Clock c;
-  c.clock = ros::Time(sim_.time());
+  c.clock = ros::Time(now());
   clock_pub_.publish(c);
 }
 
 void SimRos::run()
 {
+  constexpr double kStartup = 1.0;  // sim s
   const double tick = 1.0 / cfg_.tick_rate;
   const double publish_period = 1.0 / cfg_.publish_rate;
   const double state_period = 1.0 / cfg_.state_rate;
@@ -548,8 +571,8 @@ void SimRos::run()
   ros::WallTime blocked_since = last;
   bool blocked = false;
   std::string blocked_why;
-  double target = sim_.time();
-  double next_state = sim_.time();
+  double target = now();
+  double next_state = now();
   const long max_steps = cfg_.fast ? cfg_.fast_steps_per_tick
                                    : static_cast<long>(std::ceil(10.0 * cfg_.speed_factor * tick / cfg_.sim.dt)) + 1;
   publishWorldIfChanged();
@@ -557,11 +580,11 @@ void SimRos::run()
   publishClock();
   while (ros::ok())
   {
-    const ros::WallTime now = ros::WallTime::now();
+    const ros::WallTime wall = ros::WallTime::now();
     if (!cfg_.fast)
-      target += cfg_.speed_factor * (now - last).toSec();
-    last = now;
-    const double t0 = sim_.time();
+      target += cfg_.speed_factor * (wall - last).toSec();
+    last = wall;
+    const double t0 = now();
     std::string why;
     bool may = !cfg_.lockstep || lockstep_.mayAdvance(t0, &why);
     if (!may)
@@ -570,22 +593,25 @@ void SimRos::run()
       if (!blocked || why != blocked_why || why.find("holds the clock") != std::string::npos)
       {
         blocked = true;
-        blocked_since = now;
+        blocked_since = wall;
         blocked_why = why;
       }
-      else if ((now - blocked_since).toSec() > cfg_.lockstep_timeout)
+      else if ((wall - blocked_since).toSec() > cfg_.lockstep_timeout)
       {
-        ROS_WARN("auv_sim: lock-step waited %.1f wall s at %.2f s (%s): going on", (now - blocked_since).toSec(), t0,
+        ROS_WARN("auv_sim: lock-step waited %.1f wall s at %.2f s (%s): going on", (wall - blocked_since).toSec(), t0,
                  why.c_str());
         may = true;
-        blocked_since = now;
+        blocked_since = wall;
       }
     }
     if (may)
       blocked = false;
     const double wake = cfg_.lockstep ? lockstep_.limit(t0) : inf;
-    // fast and nothing can happen (no task runs, nobody waits for a time): stand still
-    const bool idle = cfg_.fast && cfg_.lockstep && !taskRunning() && wake == inf;
+    // fast and nothing can happen (no task runs, nobody waits for a time): stand still.
+    // Not before kStartup s (actionlib's status timers run on ROS time: every server
+    // has published its latched status once then) nor while no node takes part.
+    const bool idle = cfg_.fast && cfg_.lockstep && t0 >= kStartup && lockstep_.nodes() > 0 && !taskRunning() &&
+                      wake == inf;
     if (!may || idle)
     {
       target = t0;  // no burst of steps once released
@@ -597,14 +623,14 @@ void SimRos::run()
     const double horizon = cfg_.fast ? inf : target;
     long n = 0;
     bool event = false;
-    while (n < max_steps && sim_.time() + 0.5 * cfg_.sim.dt <= horizon && sim_.time() < wake - Lockstep::kEps)
+    while (n < max_steps && now() + 0.5 * cfg_.sim.dt <= horizon && now() < wake - Lockstep::kEps)
     {
       sim_.step();
       ++n;
-      if (sim_.time() >= next_state - Lockstep::kEps)
+      if (now() >= next_state - Lockstep::kEps)
       {
         publishState();
-        while (next_state <= sim_.time() + Lockstep::kEps)
+        while (next_state <= now() + Lockstep::kEps)
           next_state += state_period;
       }
       if (cfg_.lockstep && taskEnded())
@@ -616,25 +642,25 @@ void SimRos::run()
     if (!cfg_.fast && n >= max_steps)
     {
       ROS_WARN_THROTTLE(10.0, "auv_sim: cannot keep up with speed_factor %.1f", cfg_.speed_factor);
-      target = sim_.time();
+      target = now();
     }
-    const bool at_wake = sim_.time() >= wake - Lockstep::kEps;
+    const bool at_wake = now() >= wake - Lockstep::kEps;
     if (n > 0 && (event || at_wake || cfg_.fast))
       publishState();  // where the vehicles are when the nodes react
     if (n > 0)
       publishClock();
-    const bool publish = (now - last_publish).toSec() >= publish_period;
+    const bool publish = (wall - last_publish).toSec() >= publish_period;
     pollTasks(publish);
     publishWorldIfChanged();
     if (publish)
     {
-      last_publish = now;
+      last_publish = wall;
       publishMarkers();
     }
     if (cfg_.fast)
       ros::spinOnce();
     else
-      queue->callAvailable(ros::WallDuration(std::max(0.0, tick - (ros::WallTime::now() - now).toSec())));
+      queue->callAvailable(ros::WallDuration(std::max(0.0, tick - (ros::WallTime::now() - wall).toSec())));
   }
 }
 

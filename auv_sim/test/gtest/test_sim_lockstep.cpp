@@ -105,3 +105,29 @@ TEST(Lockstep, RestartedNodeIsRebased)
   l.update(ex);
   EXPECT_TRUE(l.mayAdvance(1.0));
 }
+
+TEST(Lockstep, RestartedNodeKeepsTheChannelsItUsedBefore)
+{
+  // a coordinator answered by a dispatcher exits; the next one declares the channel later
+  Lockstep l;
+  LockstepAck co = ack("co", 0.0);
+  co.handled["/a/dispatch_plan/response"] = 2;
+  LockstepAck di = ack("di", 0.0);
+  di.sent["/a/dispatch_plan/response"] = 3;  // the last answer's count never got through
+  l.update(co);
+  l.update(di);
+  EXPECT_FALSE(l.mayAdvance(1.0));
+  LockstepAck co2 = ack("co", 0.0);
+  co2.session = 2;
+  l.update(co2);  // no channels yet
+  EXPECT_TRUE(l.mayAdvance(1.0));
+  co2.handled["/a/dispatch_plan/response"] = 0;
+  l.update(co2);
+  EXPECT_TRUE(l.mayAdvance(1.0));
+  di.sent["/a/dispatch_plan/response"] = 4;
+  l.update(di);
+  EXPECT_FALSE(l.mayAdvance(1.0));
+  co2.handled["/a/dispatch_plan/response"] = 1;
+  l.update(co2);
+  EXPECT_TRUE(l.mayAdvance(1.0));
+}

@@ -244,3 +244,17 @@ def test_interrupted_run_keeps_what_it_had_and_resume_finishes(tmp_path):
     code, out2, _, rest = run_main(["--out", d, "--sets", "2", "--jobs", "1", "--resume"])
     assert code == 0 and rest.calls == ["set02-decentralised-r0.yaml", "set02-centralised-r0.yaml"]
     assert json.loads(out2.strip().splitlines()[-1])["complete_experiment"] is True
+
+
+def test_confidence_interval_of_the_mean():
+    assert ef.t95(1) == pytest.approx(12.706) and ef.t95(29) == pytest.approx(2.045)
+    assert ef.t95(60) == pytest.approx(2.000, abs=0.002) and ef.t95(1000) == pytest.approx(1.962, abs=0.002)
+    with pytest.raises(ValueError):
+        ef.t95(0)
+    # 10 and 12 achieved: mean 11, s = sqrt(2), half-width t(1) * s / sqrt(2) = 12.706
+    recs = [{"set": 1, "mode": "decentralised", "run": k, "goals": 12, "achieved": a, "complete": False,
+             "status": "incomplete", "wall_s": 1.0} for k, a in enumerate((10, 12))]
+    row = ef.aggregate(recs)[0]
+    assert row["ci95_achieved"] == pytest.approx(12.706)
+    assert ef.aggregate(recs[:1])[0]["ci95_achieved"] is None
+    assert "ci95_achieved" in ef.to_csv([row]).splitlines()[0]

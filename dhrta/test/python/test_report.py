@@ -104,3 +104,27 @@ def test_summary_lines():
     assert lines[0].startswith("mission synthetic: 6/7 goals achieved (1 failed")
     assert any("allocation 0.01 s" in l and "planning 0.30 s" in l for l in lines)
     assert any(l.strip().startswith("goal g6") and "failed" in l for l in lines)
+
+
+def test_execution_timing_planned_vs_executed():
+    from dhrta.coordinator.report import execution_timing, timing_lines
+    data = synthetic(n_robots=1, n_goals=2)
+    r = data["robots"]["auv1"]
+    # the second action starts 3 s late and runs 2 s long; the robot ends 5 s late
+    r["executed"][1]["start"] += 3.0
+    r["executed"][1]["end"] += 5.0
+    r["makespan"] = r["plan_makespan"] + 5.0
+    t = execution_timing(data)["auv1"]
+    assert t["planned"] == r["plan_makespan"] and t["executed"] == r["plan_makespan"] + 5.0
+    assert t["error_pct"] == round(100.0 * 5.0 / r["plan_makespan"], 3)
+    a = t["actions"][1]
+    assert (a["start_lag"], a["duration_error"], a["planned_duration"]) == (3.0, 2.0, 10)
+    assert t["actions"][0]["start_lag"] == 0.0 and t["max_start_lag"] == 3.0
+    # a replan: its plan time starts with its first action
+    r["executed"].append({"name": "navigation", "args": ["auv1", "a", "b"], "start": 100.0, "end": 121.0,
+                          "planned_start": 0.0, "duration": 20, "status": "achieved", "info": "",
+                          "plan_id": 2, "action_id": 0})
+    t = execution_timing(data)["auv1"]
+    assert t["actions"][-1]["start_lag"] == 0.0 and t["actions"][-1]["duration_error"] == 1.0
+    lines = timing_lines(data, per_action=True)
+    assert "planned" in lines[0] and "auv1" in lines[0] and len(lines) == 1 + len(t["actions"])

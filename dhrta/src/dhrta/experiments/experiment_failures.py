@@ -203,7 +203,7 @@ Runner = Callable[[str, str, float, float], Tuple[int, float, str]]
 
 
 class _Active:
-    """Child processes of :func:`run_mission_subprocess` running now (to stop them on a signal)."""
+    """Child processes of the runners running now (to stop them on a signal)."""
     lock = threading.Lock()
     procs: set = set()
 
