@@ -8,15 +8,17 @@
 /// latest clock time it has reacted to, when it next needs the clock, and whether
 /// it holds the clock. The simulator may advance the clock past `now` only when
 /// - no node holds it;
-/// - on every channel that has a registered receiver, the messages handled equal
-///   the messages sent (a sender counts a message before sending it, a receiver
+/// - on every channel that has a registered receiver, no message sent is still
+///   unhandled (a sender counts a message before sending it, a receiver
 ///   after it has reacted, including what it sent in reaction: so a chain of
 ///   messages simulator -> executor -> dispatcher -> executor -> simulator keeps
 ///   some channel unequal until it has ended);
 /// - every node whose wake time has come has acknowledged the current time;
 /// and then only up to the earliest wake time still ahead (limit()).
 /// A node that restarts (new session) has its channels re-based, so a lost
-/// message of the old process does not block the clock for ever.
+/// message of the old process does not block the clock for ever. More handled
+/// than sent (a sender that takes no part, e.g. a test publishing by hand) does
+/// not stop the clock.
 
 #include <cstdint>
 #include <limits>

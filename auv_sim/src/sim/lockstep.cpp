@@ -85,10 +85,12 @@ bool Lockstep::mayAdvance(double now, std::string* why) const
   {
     auto off = offset_.find(c);
     const std::int64_t b = balance(c) - (off == offset_.end() ? 0 : off->second);
-    if (b != 0)
+    // b > 0: more handled than counted senders sent -- a sender that takes no part
+    // (a test or a tool publishing by hand); it must not stop the clock
+    if (b < 0)
     {
       if (why)
-        *why = "channel " + c + (b < 0 ? ": messages not yet handled" : ": a sender's count not yet in");
+        *why = "channel " + c + ": messages not yet handled";
       return false;
     }
   }

@@ -44,14 +44,13 @@ TEST(Lockstep, ChainOfMessagesHoldsTheClockUntilItEnds)
   std::string why;
   EXPECT_FALSE(l.mayAdvance(10.0, &why));
   EXPECT_NE(why.find("follow_path"), std::string::npos);
-  // the dispatcher's report comes in first, before the executor's count of the feedback
+  ex.sent["/a/plan_dispatcher/action_feedback"] = 1;
+  l.update(ex);  // counted before it sent the feedback; result not yet handled
+  EXPECT_FALSE(l.mayAdvance(10.0));
   di.stamp = 10.0;
   di.handled["/a/plan_dispatcher/action_feedback"] = 1;
   di.sent["/a/plan_dispatcher/action_dispatch"] = 1;
   l.update(di);
-  EXPECT_FALSE(l.mayAdvance(10.0));
-  ex.sent["/a/plan_dispatcher/action_feedback"] = 1;
-  l.update(ex);  // counted before it sent the feedback; result not yet handled
   EXPECT_FALSE(l.mayAdvance(10.0));
   ex.handled["/a/follow_path/result"] = 1;
   l.update(ex);  // the dispatch it got back is still not handled
@@ -129,5 +128,14 @@ TEST(Lockstep, RestartedNodeKeepsTheChannelsItUsedBefore)
   EXPECT_FALSE(l.mayAdvance(1.0));
   co2.handled["/a/dispatch_plan/response"] = 1;
   l.update(co2);
+  EXPECT_TRUE(l.mayAdvance(1.0));
+}
+
+TEST(Lockstep, SenderTakingNoPartDoesNotStopTheClock)
+{
+  Lockstep l;
+  LockstepAck ex = ack("ex", 0.0);
+  ex.handled["/a/plan_dispatcher/action_dispatch"] = 3;  // dispatches published by a test node
+  l.update(ex);
   EXPECT_TRUE(l.mayAdvance(1.0));
 }
