@@ -13,7 +13,8 @@ add_library(auv_sim_core
   src/sim/controller.cpp
   src/sim/energy.cpp
   src/sim/world.cpp
-  src/sim/simulator.cpp)
+  src/sim/simulator.cpp
+  src/sim/lockstep.cpp)
 target_link_libraries(auv_sim_core auv_mission)
 
 add_executable(auv_sim_node src/sim/sim_node.cpp src/sim/sim_ros.cpp)
@@ -21,7 +22,8 @@ add_dependencies(auv_sim_node ${catkin_EXPORTED_TARGETS})
 target_link_libraries(auv_sim_node auv_sim_core ${catkin_LIBRARIES})
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t test_mission_loader test_sim_kinematics test_sim_energy test_sim_controller test_sim_world)
+  foreach(t test_mission_loader test_sim_kinematics test_sim_energy test_sim_controller test_sim_world
+           test_sim_lockstep)
     if(EXISTS ${PROJECT_SOURCE_DIR}/test/gtest/${t}.cpp)
       catkin_add_gtest(${t} test/gtest/${t}.cpp)
       if(TARGET ${t})

@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#include <ros/callback_queue.h>
 
 #include <Eigen/Geometry>
 
@@ -47,7 +50,11 @@ std::string SimRosConfig::load(const ros::NodeHandle& pnh, SimRosConfig& c)
   if (!pnh.getParam("mission", c.mission_path) || c.mission_path.empty())
     return "~mission (path of the mission YAML) is required";
   pnh.param("speed_factor", c.speed_factor, c.speed_factor);
-  pnh.param("fast_as_possible", c.fast_as_possible, c.fast_as_possible);
+  pnh.param("fast_as_possible", c.fast, c.fast);
+  pnh.param("fast", c.fast, c.fast);
+  pnh.param("lockstep", c.lockstep, c.lockstep);
+  pnh.param("lockstep_timeout", c.lockstep_timeout, c.lockstep_timeout);
+  pnh.param("state_rate", c.state_rate, c.state_rate);
   pnh.param("publish_rate", c.publish_rate, c.publish_rate);
   pnh.param("tick_rate", c.tick_rate, c.tick_rate);
   pnh.param("fast_steps_per_tick", c.fast_steps_per_tick, c.fast_steps_per_tick);
@@ -57,8 +64,10 @@ std::string SimRosConfig::load(const ros::NodeHandle& pnh, SimRosConfig& c)
   pnh.param("lookahead", c.sim.follower.lookahead, c.sim.follower.lookahead);
   if (!(c.speed_factor > 0.0) || !std::isfinite(c.speed_factor))
     return "~speed_factor must be > 0";
-  if (!(c.publish_rate > 0.0) || !(c.tick_rate > 0.0))
-    return "~publish_rate and ~tick_rate must be > 0";
+  if (!(c.publish_rate > 0.0) || !(c.tick_rate > 0.0) || !(c.state_rate > 0.0))
+    return "~publish_rate, ~state_rate and ~tick_rate must be > 0";
+  if (!(c.lockstep_timeout > 0.0))
+    return "~lockstep_timeout must be > 0";
   if (c.fast_steps_per_tick < 1)
     return "~fast_steps_per_tick must be >= 1";
   const std::string bad = c.sim.validate();
@@ -69,11 +78,15 @@ SimRos::SimRos(ros::NodeHandle nh, const SimRosConfig& cfg, const Mission& missi
   : nh_(nh), cfg_(cfg), sim_(mission, cfg.sim)
 {
   nh_.param("/use_sim_time", use_sim_time_, false);
-  clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+  // latched: a node that starts while the lock-step clock stands still still learns the time
+  clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10, true);
   markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("/sim/markers", 1);
   world_pub_ = nh_.advertise<dhrta_msgs::WorldState>("/sim/world_state", 1, true);
   fail_srv_ = nh_.advertiseService("/sim/fail_vehicle", &SimRos::onFail, this);
   world_srv_ = nh_.advertiseService("/sim/get_world_state", &SimRos::onGetWorld, this);
+  reset_srv_ = nh_.advertiseService("/sim/reset", &SimRos::onReset, this);
+  if (cfg_.lockstep)
+    ack_sub_ = nh_.subscribe("/sim/lockstep", 1000, &SimRos::onAck, this);
 
   io_.resize(sim_.vehicleCount());
   for (std::size_t i = 0; i < io_.size(); ++i)
@@ -81,9 +94,10 @@ SimRos::SimRos(ros::NodeHandle nh, const SimRosConfig& cfg, const Mission& missi
     VehicleIO& v = io_[i];
     v.name = sim_.vehicle(i).spec.name;
     ros::NodeHandle vnh(nh_, "/" + v.name);
-    v.odom = vnh.advertise<nav_msgs::Odometry>("pose_gt", 10);
-    v.battery = vnh.advertise<sensor_msgs::BatteryState>("battery", 10);
-    v.status = vnh.advertise<dhrta_msgs::VehicleStatus>("status", 10);
+    // latched: a node that connects while the lock-step clock stands still gets the state at once
+    v.odom = vnh.advertise<nav_msgs::Odometry>("pose_gt", 10, true);
+    v.battery = vnh.advertise<sensor_msgs::BatteryState>("battery", 10, true);
+    v.status = vnh.advertise<dhrta_msgs::VehicleStatus>("status", 10, true);
     v.follow = std::make_unique<FollowServer>(vnh, "follow_path", false);
     v.follow->registerGoalCallback([this, i]() { onFollowGoal(i); });
     v.follow->registerPreemptCallback([this, i]() { onFollowPreempt(i); });
@@ -93,8 +107,9 @@ SimRos::SimRos(ros::NodeHandle nh, const SimRosConfig& cfg, const Mission& missi
     v.act->registerPreemptCallback([this, i]() { onActPreempt(i); });
     v.act->start();
   }
-  ROS_INFO("auv_sim: mission '%s', %zu vehicles, dt %.3f s, %s", mission.name.c_str(), io_.size(), cfg_.sim.dt,
-           cfg_.fast_as_possible ? "fast as possible" : ("speed factor " + std::to_string(cfg_.speed_factor)).c_str());
+  ROS_INFO("auv_sim: mission '%s', %zu vehicles, dt %.3f s, %s%s", mission.name.c_str(), io_.size(), cfg_.sim.dt,
+           cfg_.fast ? "fast" : ("speed factor " + std::to_string(cfg_.speed_factor)).c_str(),
+           cfg_.lockstep ? ", lock-step" : "");
 }
 
 SimRos::~SimRos()
@@ -108,7 +123,7 @@ SimRos::~SimRos()
 
 ros::Time SimRos::stamp() const
 {
-  return use_sim_time_ ? ros::Time(sim_.time()) : ros::Time::now();
+  return use_sim_time_ ? ros::Time(now()) : ros::Time::now();
 }
 
 void SimRos::onFollowGoal(std::size_t i)
@@ -134,6 +149,7 @@ void SimRos::onFollowGoal(std::size_t i)
     r.success = false;
     r.message = s.message;
     v.follow_task = 0;
+    lockstep_.sent("/" + v.name + "/follow_path/result");
     v.follow->setAborted(r, s.message);
     ROS_WARN("%s: follow_path refused: %s", v.name.c_str(), s.message.c_str());
     return;
@@ -160,6 +176,7 @@ void SimRos::onFollowPreempt(std::size_t i)
     res.duration = r->elapsed;
   }
   v.follow_task = 0;
+  lockstep_.sent("/" + v.name + "/follow_path/result");
   v.follow->setPreempted(res, "preempted");
 }
 
@@ -175,6 +192,7 @@ void SimRos::onActGoal(std::size_t i)
     r.success = false;
     r.message = s.message;
     v.act_task = 0;
+    lockstep_.sent("/" + v.name + "/perform_action/result");
     v.act->setAborted(r, s.message);
     ROS_WARN("%s: %s %s refused: %s", v.name.c_str(), req.type.c_str(), req.target.c_str(), s.message.c_str());
     return;
@@ -198,6 +216,7 @@ void SimRos::onActPreempt(std::size_t i)
   if (r)
     res.energy_delta = r->energy_delta;
   v.act_task = 0;
+  lockstep_.sent("/" + v.name + "/perform_action/result");
   v.act->setPreempted(res, "preempted");
 }
 
@@ -209,6 +228,26 @@ bool SimRos::onFail(dhrta_msgs::SimFailVehicle::Request& req, dhrta_msgs::SimFai
   if (o.ok)
     ROS_WARN("auv_sim: %s", o.message.c_str());
   pollTasks(false);  // answer the aborted goals at once
+  return true;
+}
+
+bool SimRos::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)
+{
+  if (taskRunning())
+  {
+    res.success = false;
+    res.message = "a task is running";
+    return true;
+  }
+  // the clock goes on (ROS time never runs backwards): the new run starts at the offset
+  offset_ += sim_.time();
+  sim_ = Simulator(sim_.mission(), cfg_.sim);
+  world_revision_ = ~0ul;
+  publishWorldIfChanged();
+  publishState();
+  res.success = true;
+  res.message = "mission '" + sim_.mission().name + "' restarted at " + std::to_string(now()) + " s";
+  ROS_INFO("auv_sim: %s", res.message.c_str());
   return true;
 }
 
@@ -247,6 +286,7 @@ void SimRos::pollTasks(bool feedback)
         v.follow_task = 0;
         if (v.follow->isActive())
         {
+          lockstep_.sent("/" + v.name + "/follow_path/result");
           if (res.success)
             v.follow->setSucceeded(res, r->message);
           else
@@ -276,6 +316,7 @@ void SimRos::pollTasks(bool feedback)
         v.act_task = 0;
         if (v.act->isActive())
         {
+          lockstep_.sent("/" + v.name + "/perform_action/result");
           if (res.success)
             v.act->setSucceeded(res, r->message);
           else
@@ -480,55 +521,157 @@ void SimRos::publishMarkers()
   markers_pub_.publish(arr);
 }
 
+bool SimRos::taskEnded() const
+{
+  for (const auto& v : io_)
+  {
+    for (std::uint64_t id : {v.follow_task, v.act_task})
+      if (id != 0)
+      {
+        const TaskReport* r = sim_.report(id);
+        if (r && r->status != TaskStatus::Running)
+          return true;
+      }
+  }
+  return false;
+}
+
+bool SimRos::taskRunning() const
+{
+  for (const auto& v : io_)
+    if (v.follow_task != 0 || v.act_task != 0)
+      return true;
+  return false;
+}
+
+void SimRos::onAck(const dhrta_msgs::LockstepAck::ConstPtr& msg)
+{
+  LockstepAck a;
+  a.node = msg->node;
+  a.session = msg->session;
+  a.stamp = msg->stamp;
+  a.wake = msg->wake;
+  a.hold = msg->hold;
+  for (std::size_t k = 0; k < msg->sent_channels.size() && k < msg->sent.size(); ++k)
+    a.sent[msg->sent_channels[k]] = msg->sent[k];
+  for (std::size_t k = 0; k < msg->handled_channels.size() && k < msg->handled.size(); ++k)
+    a.handled[msg->handled_channels[k]] = msg->handled[k];
+  lockstep_.update(a);
+}
+
+void SimRos::publishClock()
+{
+  // this node's own clock first: the results' stamps are then the time they happened
+  if (use_sim_time_)
+    ros::Time::setNow(ros::Time(now()));
+  rosgraph_msgs::Clock c;
+  c.clock = ros::Time(now());
+  clock_pub_.publish(c);
+}
+
 void SimRos::run()
 {
+  constexpr double kStartup = 1.0;  // sim s
   const double tick = 1.0 / cfg_.tick_rate;
   const double publish_period = 1.0 / cfg_.publish_rate;
+  const double state_period = 1.0 / cfg_.state_rate;
+  const double inf = std::numeric_limits<double>::infinity();
+  ros::CallbackQueue* queue = ros::getGlobalCallbackQueue();
   ros::WallTime last = ros::WallTime::now();
   ros::WallTime last_publish = last - ros::WallDuration(publish_period);
-  double target = sim_.time();
-  const long max_steps = static_cast<long>(std::ceil(10.0 * cfg_.speed_factor * tick / cfg_.sim.dt)) + 1;
+  ros::WallTime blocked_since = last;
+  bool blocked = false;
+  std::string blocked_why;
+  double target = now();
+  double next_state = now();
+  const long max_steps = cfg_.fast ? cfg_.fast_steps_per_tick
+                                   : static_cast<long>(std::ceil(10.0 * cfg_.speed_factor * tick / cfg_.sim.dt)) + 1;
   publishWorldIfChanged();
+  publishState();
+  publishClock();
   while (ros::ok())
   {
-    const ros::WallTime now = ros::WallTime::now();
-    if (cfg_.fast_as_possible)
+    const ros::WallTime wall = ros::WallTime::now();
+    if (!cfg_.fast)
+      target += cfg_.speed_factor * (wall - last).toSec();
+    last = wall;
+    const double t0 = now();
+    std::string why;
+    bool may = !cfg_.lockstep || lockstep_.mayAdvance(t0, &why);
+    if (!may)
     {
-      for (int k = 0; k < cfg_.fast_steps_per_tick; ++k)
-        sim_.step();
+      // the stall timer runs per reason; a hold is never overridden
+      if (!blocked || why != blocked_why || why.find("holds the clock") != std::string::npos)
+      {
+        blocked = true;
+        blocked_since = wall;
+        blocked_why = why;
+      }
+      else if ((wall - blocked_since).toSec() > cfg_.lockstep_timeout)
+      {
+        ROS_WARN("auv_sim: lock-step waited %.1f wall s at %.2f s (%s): going on", (wall - blocked_since).toSec(), t0,
+                 why.c_str());
+        may = true;
+        blocked_since = wall;
+      }
     }
-    else
+    if (may)
+      blocked = false;
+    const double wake = cfg_.lockstep ? lockstep_.limit(t0) : inf;
+    // fast and nothing can happen (no task runs, nobody waits for a time): stand still.
+    // Not before kStartup s (actionlib's status timers run on ROS time: every server
+    // has published its latched status once then) nor while no node takes part.
+    const bool idle = cfg_.fast && cfg_.lockstep && t0 >= kStartup && lockstep_.nodes() > 0 && !taskRunning() &&
+                      wake == inf;
+    if (!may || idle)
     {
-      target += cfg_.speed_factor * (now - last).toSec();
-      long n = 0;
-      while (sim_.time() + 0.5 * cfg_.sim.dt <= target && n < max_steps)
+      target = t0;  // no burst of steps once released
+      pollTasks(false);
+      publishWorldIfChanged();
+      queue->callAvailable(ros::WallDuration(std::min(tick, 0.01)));
+      continue;
+    }
+    const double horizon = cfg_.fast ? inf : target;
+    long n = 0;
+    bool event = false;
+    while (n < max_steps && now() + 0.5 * cfg_.sim.dt <= horizon && now() < wake - Lockstep::kEps)
+    {
+      sim_.step();
+      ++n;
+      if (now() >= next_state - Lockstep::kEps)
       {
-        sim_.step();
-        ++n;
+        publishState();
+        while (next_state <= now() + Lockstep::kEps)
+          next_state += state_period;
       }
-      if (n >= max_steps)
+      if (cfg_.lockstep && taskEnded())
       {
-        ROS_WARN_THROTTLE(10.0, "auv_sim: cannot keep up with speed_factor %.1f", cfg_.speed_factor);
-        target = sim_.time();
+        event = true;
+        break;
       }
     }
-    last = now;
-    rosgraph_msgs::Clock c;
-    c.clock = ros::Time(sim_.time());
-    clock_pub_.publish(c);
-
-    const bool publish = (now - last_publish).toSec() >= publish_period;
+    if (!cfg_.fast && n >= max_steps)
+    {
+      ROS_WARN_THROTTLE(10.0, "auv_sim: cannot keep up with speed_factor %.1f", cfg_.speed_factor);
+      target = now();
+    }
+    const bool at_wake = now() >= wake - Lockstep::kEps;
+    if (n > 0 && (event || at_wake || cfg_.fast))
+      publishState();  // where the vehicles are when the nodes react
+    if (n > 0)
+      publishClock();
+    const bool publish = (wall - last_publish).toSec() >= publish_period;
     pollTasks(publish);
     publishWorldIfChanged();
     if (publish)
     {
-      last_publish = now;
-      publishState();
+      last_publish = wall;
       publishMarkers();
     }
-    ros::spinOnce();
-    if (!cfg_.fast_as_possible)
-      ros::WallDuration(std::max(0.0, tick - (ros::WallTime::now() - now).toSec())).sleep();
+    if (cfg_.fast)
+      ros::spinOnce();
+    else
+      queue->callAvailable(ros::WallDuration(std::max(0.0, tick - (ros::WallTime::now() - wall).toSec())));
   }
 }
 

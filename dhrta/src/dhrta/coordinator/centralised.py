@@ -53,6 +53,8 @@ class CentralisedCoordinator(Coordinator):
         while parts is not None or not self.central_dead:
             if parts:
                 if not started:
+                    with self.flock:
+                        self.start_pending = set(parts)
                     tr.start()
                     started = True
                 self.fleet_stop.clear()
@@ -61,15 +63,18 @@ class CentralisedCoordinator(Coordinator):
                     th.start()
                 for th in threads:
                     th.join()
-            if self.central_dead or not tr.open_goals():
-                break
-            if parts is not None and not self.fleet_stop.is_set():
-                break                                  # every plan ended without a failure
-            if attempts >= self.replan_attempts:
-                break
-            attempts += 1
-            tr.event("fleet-replan", "", "attempt %d" % attempts)
-            parts = self.central_plan(first=False)
+            with self.ls.hold():    # the fleet waits for its plan: no mission time passes
+                for v in self.mission.vehicles:
+                    self.settle_dispatch_answer(v.name)
+                if self.central_dead or not tr.open_goals():
+                    break
+                if parts is not None and not self.fleet_stop.is_set():
+                    break                                  # every plan ended without a failure
+                if attempts >= self.replan_attempts:
+                    break
+                attempts += 1
+                tr.event("fleet-replan", "", "attempt %d" % attempts)
+                parts = self.central_plan(first=False)
         tr.timing["execution_wall_s"] = round(time.monotonic() - t, 3)
         why = ("central planning node failed" if self.central_dead else
                "centralised replanning gave up after %d attempts" % attempts)
@@ -97,7 +102,7 @@ class CentralisedCoordinator(Coordinator):
         self.stop_fleet(robot, "vehicle %s lost" % robot)
 
     def central_dispatch(self, robot: str) -> None:
-        ok, msg, _ = self.dispatch(robot)
+        ok, msg, _ = self.dispatch(robot)   # its answer is settled by execute, under a hold
         self.achieved_in_kb(robot)
         if not ok:
             self.is_lost(robot)

@@ -11,6 +11,7 @@ plain data (below).  A vehicle the simulator has stopped for good is a
 from __future__ import annotations
 
 import abc
+import time
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
@@ -19,6 +20,7 @@ from dhrta.mission.model import Mission
 from dhrta.mission.pddl import TravelMatrix
 from dhrta.rosplan.kb import Knowledge, Update
 from dhrta.rosplan.plan_parser import Dispatch
+from dhrta.util.lockstep import LockstepCounter
 
 __all__ = ["StackClient", "StackUnavailable", "KnowledgeBaseAPI", "PlanOutcome", "AllocationOutcome",
            "VehicleLost"]
@@ -93,6 +95,29 @@ class StackClient(abc.ABC):
     def shutting_down(self) -> bool:
         """True once the process is asked to stop (long waits end early)."""
         return False
+
+    @property
+    def lockstep(self) -> LockstepCounter:
+        """This node's side of the simulator's lock-step handshake (:mod:`dhrta.util.lockstep`);
+        without a lock-step simulator, a counter whose reports go nowhere."""
+        if getattr(self, "_lockstep", None) is None:
+            self._lockstep = LockstepCounter("mission_coordinator", lambda ack: None)
+        return self._lockstep
+
+    def wait_until(self, t: float) -> bool:
+        """Block until :meth:`now` reaches ``t`` (True), or the process stops (False)."""
+        while not self.shutting_down():
+            if self.now() >= t:
+                return True
+            time.sleep(0.02)
+        return False
+
+    def clock_reacted(self) -> None:
+        """What was due at the time :meth:`wait_until` waited for has been done."""
+
+    def dispatch_channel(self, robot: str) -> str:
+        """The name of ``robot``'s dispatch call (its lock-step channel)."""
+        return "/%s/plan_dispatcher/dispatch_plan" % robot
 
     # -- a robot's stack -----------------------------------------------------------
     @abc.abstractmethod

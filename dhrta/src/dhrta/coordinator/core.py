@@ -60,6 +60,8 @@ class Coordinator:
         self._planners = planners
         self._validator = validator
         self.matrices: Dict[str, TravelMatrix] = {}
+        #: robots whose first dispatch call is still to go out (mission time stands still until then)
+        self.start_pending: Optional[set] = None
         self.wall0 = time.monotonic()
         f = mission.failures
         self.dice = Dice(f.seed, f.replan_success, f.central_failure_probability)
@@ -131,10 +133,19 @@ class Coordinator:
     def planner_timeout(self) -> float:
         return self.cfg.timeout or self.mission.planning.timeout
 
+    @property
+    def ls(self):
+        """The lock-step counter (:mod:`dhrta.util.lockstep`) the client reports through."""
+        return self.client.lockstep
+
     # -- the mission ---------------------------------------------------------------
     def run(self) -> int:
         """The whole mission; the node's exit status (every goal achieved or not)."""
         tr = self.tracker
+        # no mission time passes before every robot's first dispatch call went out
+        # (release_start_hold), so mission time 0 is every plan's time 0 at any speed
+        self.ls.hold_on()
+        self.start_pending = None
         if self.resume_from is not None:
             # stop what the previous coordinator left running before anything else: every
             # robot then waits, in the state its knowledge base records, for its new plan
@@ -151,6 +162,10 @@ class Coordinator:
             self.emit("[mission] ERROR: %s: %s" % (type(exc).__name__, exc))
             for g in tr.open_goals():
                 tr.goal_failed(g, tr.goals[g].robot, "coordinator error: %s" % exc)
+        with self.flock:
+            if self.start_pending is not None or self.ls.ack().hold:
+                self.start_pending = set()
+        self.release_start_hold(None)
         interrupted = self.client.shutting_down()
         tr.finish(interrupted)
         self.confirm_with_world()
@@ -189,16 +204,40 @@ class Coordinator:
         self.tracker.confirm_with_world(world)
 
     # -- dispatch --------------------------------------------------------------------
+    def release_start_hold(self, robot: Optional[str]) -> None:
+        """``robot`` has sent its first dispatch call (or will not): when every robot
+        of the first dispatch has, mission time may start."""
+        with self.flock:
+            if self.start_pending is None:
+                return
+            self.start_pending.discard(robot)
+            if not self.start_pending:
+                self.start_pending = None
+                self.ls.hold_off()
+
+    def settle_dispatch_answer(self, robot: str) -> None:
+        """The answer of ``robot``'s last dispatch call has been reacted to (lock-step)."""
+        resp = self.client.dispatch_channel(robot) + "/response"
+        self.ls.settle({resp: self.ls.snapshot().get(resp, 0)})
+
     def dispatch(self, robot: str) -> Tuple[bool, str, Optional[str]]:
         """Run the robot's plan through its dispatcher (blocks until it ends):
         (ok, message, the replanning reason a reallocation asked for meanwhile or None)."""
         with self.flock:
             self.dispatching[robot] = True
             self.replan_wanted.pop(robot, None)
+        # lock-step: the call is a work message to the dispatcher, its answer one to us,
+        # handled when this robot's thread calls again or ends (finish_robot); until
+        # then the simulator's clock stands (a replan takes no mission time)
+        srv = self.client.dispatch_channel(robot)
+        self.ls.declare([srv + "/response"])
+        self.ls.settle({srv + "/response": self.ls.snapshot().get(srv + "/response", 0)}, sending=srv + "/request")
+        self.release_start_hold(robot)
         try:
             ok, msg = self.client.dispatch(robot)
         except UNAVAILABLE as exc:
             ok, msg = False, str(exc)
+        self.ls.receive(srv + "/response")
         with self.flock:
             self.dispatching[robot] = False
             wanted = self.replan_wanted.pop(robot, None)
@@ -284,13 +323,15 @@ class Coordinator:
                                                                for f in self.schedule))
 
         def fire():
+            started = threading.Event()
+            while tr.t0 is None and not self.client.shutting_down():
+                started.wait(0.05)      # execution has not started: no mission time yet
             for f in self.schedule:
-                while not self.client.shutting_down() and not tr.done() and (tr.t0 is None or tr.now() < f.at):
-                    time.sleep(0.02)
-                if self.client.shutting_down() or tr.done():
+                if not self.client.wait_until(tr.t0 + f.at) or tr.done():
                     return
                 ok, msg = self.inject(f.robot, f.kind, "scheduled %s failure at %.1f s" % (f.kind, f.at))
                 self.emit("[mission] scheduled %s failure of %s: %s" % (f.kind, f.robot, msg))
+                self.client.clock_reacted()
         threading.Thread(target=fire, name="failures", daemon=True).start()
 
     # -- a robot's state in its knowledge base ---------------------------------------------

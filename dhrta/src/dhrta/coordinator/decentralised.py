@@ -171,6 +171,10 @@ class DecentralisedCoordinator(Coordinator):
 
     # -- execution ----------------------------------------------------------------------
     def dispatch_all(self, robots: List[str]) -> None:
+        with self.flock:
+            self.start_pending = set(robots)
+        if not robots:
+            self.release_start_hold(None)
         self.tracker.start()
         threads = [threading.Thread(target=self.dispatch_robot, args=(r,), name="dispatch-" + r, daemon=True)
                    for r in robots]
@@ -258,6 +262,8 @@ class DecentralisedCoordinator(Coordinator):
                 return False
             self.active[robot] = False
             self.tracker.robot_finished(robot, ok, msg, facts)
+            self.settle_dispatch_answer(robot)
+            self.release_start_hold(robot)
             return True
 
     # -- a lost vehicle ---------------------------------------------------------------

@@ -66,6 +66,29 @@ class RosStackClient(StackClient):
         self.plan_pubs: Dict[str, Any] = {}
         self._domain = None
 
+    @property
+    def lockstep(self):
+        if getattr(self, "_lockstep", None) is None:
+            from dhrta.util import lockstep_ros
+            self._lockstep = lockstep_ros.make()
+        return self._lockstep
+
+    def wait_until(self, t: float) -> bool:
+        """Until mission time ``t`` (the simulator stops there for us), woken by /clock."""
+        from dhrta.util.lockstep_ros import wait_until
+        at = t / self.cfg.speed_factor      # ROS time
+        self.lockstep.settle({}, wake=at)
+        if not wait_until(at):
+            self.lockstep.settle({}, wake=0.0)
+            return False
+        return True
+
+    def clock_reacted(self) -> None:
+        self.lockstep.settle({}, stamp=rospy.get_time(), wake=0.0)
+
+    def dispatch_channel(self, robot: str) -> str:
+        return self.cfg.ns(robot) + "/plan_dispatcher/dispatch_plan"
+
     def domain(self):
         """The mission's domain (read once), for the allocation's data model."""
         if self._domain is None:
@@ -143,7 +166,7 @@ class RosStackClient(StackClient):
 
     def dispatch(self, robot: str) -> Tuple[bool, str]:
         from dhrta_msgs.srv import DispatchService
-        res = self._call(self.cfg.ns(robot) + "/plan_dispatcher/dispatch_plan", DispatchService)
+        res = self._call(self.dispatch_channel(robot), DispatchService)
         return bool(res.success), res.message
 
     def cancel_dispatch(self, robot: str) -> None:
@@ -243,7 +266,9 @@ class MissionCoordinatorNode:
             self.subs.append(rospy.Subscriber(
                 ns + "/plan_dispatcher/action_feedback", ActionFeedback,
                 lambda m, r=r: tr.on_feedback(r, m.action_id, m.plan_id, m.status,
-                                              "; ".join("%s=%s" % (kv.key, kv.value) for kv in m.information)),
+                                              "; ".join("%s=%s" % (kv.key, kv.value) for kv in m.information
+                                                        if kv.key != "time"),
+                                              at=feedback_time(m, sf)),
                 queue_size=200))
             self.subs.append(rospy.Subscriber(
                 "/%s/pose_gt" % r, Odometry,
@@ -260,6 +285,18 @@ class MissionCoordinatorNode:
             ok, msg = self.core.inject(req.robot.strip(), req.kind.strip(), req.reason.strip() or "injected")
             return InjectFailureResponse(success=ok, message=msg)
         self.services.append(rospy.Service("~inject_failure", InjectFailure, handle))
+
+
+def feedback_time(msg, clock_factor: float) -> Optional[float]:
+    """The executor's ``time`` entry of an ActionFeedback (ROS-clock s) on the
+    tracker's clock, or None."""
+    for kv in msg.information:
+        if kv.key == "time":
+            try:
+                return float(kv.value) * clock_factor
+            except ValueError:
+                return None
+    return None
 
 
 def launcher_pid() -> Optional[int]:
