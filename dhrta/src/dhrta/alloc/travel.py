@@ -22,7 +22,8 @@ import math
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence, Tuple
 
-from dhrta.pddl.model import Action, Domain, Problem, atoms_in, effect_literals, is_var, numeric_effects
+from dhrta.pddl.model import (ARITHMETIC, COMPARATORS, TIME_SPECS, Action, Domain, Problem, atoms_in, conjuncts,
+                              effect_literals, is_number, is_var, numeric_effects, strip_time)
 
 Matrix = List[List[Optional[float]]]
 
@@ -159,6 +160,286 @@ def _is_position(c, mover: Mover) -> bool:
     return isinstance(c, tuple) and c and c[0] == mover.predicate and mover.robot_var in c
 
 
+def _heads(tree, var: str, out: set) -> set:
+    """Heads of the atoms and fluent terms of ``tree`` that have ``var`` as an argument."""
+    if isinstance(tree, tuple) and tree:
+        if isinstance(tree[0], str) and var in tree[1:]:
+            out.add(tree[0])
+        for x in tree[1:]:
+            _heads(x, var, out)
+    return out
+
+
+def _signature(analyzer, mv: Mover, robot: str, sols, cond, duration) -> Optional[Tuple]:
+    """What the mover's edges of ``robot`` depend on, with the robot renamed: its
+    bindings of the static atoms and every fact and fluent of a predicate or
+    function the condition or the duration applies to the robot; None when the
+    robot's name itself matters (an equality, a binding to it)."""
+    heads = _heads(cond, mv.robot_var, set()) | _heads(duration, mv.robot_var, set())
+    if "=" in heads:
+        return None
+    w = analyzer.world
+
+    def ren(t):
+        return tuple("?self" if x == robot else x for x in t)
+
+    out = []
+    for s in sols:
+        if any(v == robot for k, v in s.items() if k != mv.robot_var):
+            return None
+        out.append(tuple(sorted((k, v) for k, v in s.items() if k != mv.robot_var)))
+    facts = []
+    for h in sorted(heads):
+        for f in w.by_pred.get(h, ()):
+            if robot in f[1:]:
+                facts.append(ren(f))
+    fl = []
+    for k, v in w.fluents.items():
+        if k[0] in heads and robot in k[1:]:
+            fl.append((ren(k), v))
+    return (tuple(out), tuple(sorted(facts)), tuple(sorted(fl)))
+
+
+_FALSE, _UNKNOWN, _TRUE = 0, 1, 2   # Kleene values, ordered: and = min, or = max
+
+
+class _Unsupported(Exception):
+    pass
+
+
+class _Grid:
+    """:meth:`Analyzer.possible` (depth 0) and :meth:`Analyzer.duration` of a mover
+    evaluated at once over every (from, to) pair of locations, with numpy arrays:
+    the same Kleene values and numbers as the per-pair calls."""
+
+    def __init__(self, analyzer, mv: Mover, locs: Sequence[str], idx: Dict[str, int]):
+        self.an, self.mv, self.locs, self.idx = analyzer, mv, list(locs), idx
+        self._terms: Dict[Tuple, object] = {}
+
+    def edges(self, cond, a: Action, s: Dict[str, str], robot: str,
+              found: Dict[Tuple[str, str], float]) -> bool:
+        """Add to ``found`` the edges the solution ``s`` allows (the first duration
+        per edge counts, as in the per-pair loop); False when some possible edge
+        has no evaluable duration."""
+        import numpy as np
+        mv = self.mv
+        if (mv.from_var in s and s[mv.from_var] not in self.idx) or \
+                (mv.to_var in s and s[mv.to_var] not in self.idx):
+            return True
+        if mv.from_var in s and mv.to_var in s:  # one edge: cheaper without arrays
+            return self._per_pair(cond, a, s, robot, found)
+        rows = [self.idx[s[mv.from_var]]] if mv.from_var in s else list(range(len(self.locs)))
+        cols = [self.idx[s[mv.to_var]]] if mv.to_var in s else list(range(len(self.locs)))
+        b = {k: v for k, v in s.items() if k not in (mv.from_var, mv.to_var)}
+        self.rows, self.cols = np.array(rows), np.array(cols)
+        self.b, self.robot = b, robot
+        self._terms = {}
+        shape = (len(rows), len(cols))
+        try:
+            ok = np.broadcast_to(self.truth(cond), shape)
+            dur = np.broadcast_to(self.duration(a), shape)
+        except _Unsupported:
+            return self._per_pair(cond, a, s, robot, found)
+        possible = (ok != _FALSE) & (self.rows[:, None] != self.cols[None, :])
+        good = possible & np.isfinite(dur) & (dur >= 0)
+        locs = self.locs
+        complete = all((locs[rows[i]], locs[cols[j]]) in found for i, j in zip(*np.nonzero(possible & ~good)))
+        for i, j in zip(*np.nonzero(good)):
+            k = (locs[rows[i]], locs[cols[j]])
+            if k not in found:
+                found[k] = float(dur[i, j])
+        return complete
+
+    def _per_pair(self, cond, a, s, robot, found) -> bool:
+        mv, an, complete = self.mv, self.an, True
+        froms = [s[mv.from_var]] if mv.from_var in s else self.locs
+        tos = [s[mv.to_var]] if mv.to_var in s else self.locs
+        for x in froms:
+            for y in tos:
+                if x == y or (x, y) in found or x not in self.idx or y not in self.idx:
+                    continue
+                b = dict(s)
+                b[mv.from_var], b[mv.to_var] = x, y
+                if an.possible(cond, b, robot, 0) is False:
+                    continue
+                d = an.duration(a, b)
+                if d is None or not math.isfinite(d) or d < 0:
+                    complete = False
+                    continue
+                found[(x, y)] = d
+        return complete
+
+    def _grid_vars(self, tree) -> bool:
+        return _mentions(tree, self.mv.from_var) or _mentions(tree, self.mv.to_var)
+
+    def _objects(self, t):
+        """An object term as an array of location indices or a name (or a free variable)."""
+        if t == self.mv.from_var:
+            return self.rows[:, None]
+        if t == self.mv.to_var:
+            return self.cols[None, :]
+        return self.b.get(t, t)
+
+    # -- Kleene values, as arrays of _FALSE/_UNKNOWN/_TRUE -------------------
+    def truth(self, f):
+        import numpy as np
+        if not self._grid_vars(f):
+            v = self.an.possible(f, self.b, self.robot, 0)
+            return _TRUE if v is True else _FALSE if v is False else _UNKNOWN
+        h = f[0]
+        if h in ("at", "over") and len(f) == 3 and f[1] in TIME_SPECS:
+            return self.truth(f[2])
+        if h == "and":
+            out = _TRUE
+            for x in f[1:]:
+                out = np.minimum(out, self.truth(x))
+            return out
+        if h == "or":
+            out = _FALSE
+            for x in f[1:]:
+                out = np.maximum(out, self.truth(x))
+            return out
+        if h == "not":
+            return _TRUE - np.asarray(self.truth(f[1]))
+        if h == "imply":
+            return np.maximum(_TRUE - np.asarray(self.truth(f[1])), self.truth(f[2]))
+        if h in ("exists", "forall"):
+            return _UNKNOWN
+        an = self.an
+        if h in COMPARATORS and not (h == "=" and not isinstance(f[1], tuple)
+                                     and not is_number(f[1]) and f[1] not in an.domain.functions):
+            x = np.asarray(self.number(f[1], True), dtype=float)
+            y = np.asarray(self.number(f[2], True), dtype=float)
+            with np.errstate(invalid="ignore"):
+                val = {"<": x < y, "<=": x <= y, "=": np.abs(x - y) < 1e-9, ">=": x >= y, ">": x > y}[h]
+            return np.where(np.isnan(x) | np.isnan(y), _UNKNOWN, np.where(val, _TRUE, _FALSE))
+        if h == "=":
+            x, y = self._objects(f[1]), self._objects(f[2])
+            if (isinstance(x, str) and is_var(x)) or (isinstance(y, str) and is_var(y)):
+                return _UNKNOWN
+            x = x if not isinstance(x, str) else self.idx.get(x, -1)
+            y = y if not isinstance(y, str) else self.idx.get(y, -1)
+            return np.where(np.asarray(x) == np.asarray(y), _TRUE, _FALSE)
+        if not isinstance(h, str) or any(isinstance(t, tuple) for t in f[1:]):
+            raise _Unsupported(h)
+        return self._atom(f)
+
+    def _atom(self, f):
+        """An atom over the grid: true where a fact; else false for a static
+        predicate (unknown where a timed literal adds it), unknown otherwise."""
+        import numpy as np
+        w = self.an.world
+        g = tuple(self.b.get(t, t) for t in f)
+        mv = self.mv
+        if any(is_var(t) and t not in (mv.from_var, mv.to_var) for t in g[1:]):
+            return _UNKNOWN
+        h = g[0]
+        static = h in w.static_preds
+        base = _FALSE if static else _UNKNOWN
+        out = np.full((len(self.rows), len(self.cols)), base, dtype=np.int8)
+        rpos = {r: i for i, r in enumerate(self.rows.tolist())}
+        cpos = {c: j for j, c in enumerate(self.cols.tolist())}
+
+        def mark(pool, value):
+            for fact in pool:
+                if len(fact) != len(g):
+                    continue
+                vals: Dict[str, str] = {}
+                ok = True
+                for p, o in zip(g[1:], fact[1:]):
+                    if p in (mv.from_var, mv.to_var):
+                        if vals.setdefault(p, o) != o:
+                            ok = False
+                            break
+                    elif p != o:
+                        ok = False
+                        break
+                if not ok:
+                    continue
+                i = rpos.get(self.idx.get(vals[mv.from_var], -1)) if mv.from_var in vals else None
+                j = cpos.get(self.idx.get(vals[mv.to_var], -1)) if mv.to_var in vals else None
+                if (mv.from_var in vals and i is None) or (mv.to_var in vals and j is None):
+                    continue
+                out[slice(None) if i is None else i, slice(None) if j is None else j] = value
+        if static and h in w.til_preds:
+            mark([x for x in w.til_added if x[0] == h], _UNKNOWN)
+        mark([x for x in w.by_pred.get(h, ()) if x in w.facts], _TRUE)
+        return out
+
+    # -- numbers, as float arrays with NaN for unknown ------------------------
+    def number(self, e, static_only: bool = False):
+        import numpy as np
+        an = self.an
+        if not self._grid_vars(e):
+            v = an.number(e, self.b, static_only)
+            return math.nan if v is None else v
+        if not isinstance(e, tuple):
+            raise _Unsupported(e)
+        h = e[0]
+        if h in ARITHMETIC:
+            vals = [np.asarray(self.number(x, static_only), dtype=float) for x in e[1:]]
+            with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+                if h == "+":
+                    return sum(vals[1:], vals[0])
+                if h == "-":
+                    return -vals[0] if len(vals) == 1 else vals[0] - sum(vals[2:], vals[1])
+                if h == "*":
+                    out = vals[0]
+                    for v in vals[1:]:
+                        out = out * v
+                    return out
+                out = vals[0]
+                for v in vals[1:]:  # a division by zero is unknown, as in Analyzer.number
+                    out = np.where(v == 0, math.nan, out / np.where(v == 0, 1.0, v))
+                return out
+        if static_only and h not in an.world.static_funcs:
+            return math.nan
+        if any(isinstance(t, tuple) for t in e[1:]):
+            raise _Unsupported(h)
+        key = tuple(self.b.get(t, t) for t in e)
+        mv = self.mv
+        if any(is_var(t) and t not in (mv.from_var, mv.to_var) for t in key[1:]):
+            return math.nan
+        fl = an.world.fluents
+        rows = self.rows.tolist() if mv.from_var in key else [None]
+        cols = self.cols.tolist() if mv.to_var in key else [None]
+        locs = self.locs
+        out = np.full((len(rows), len(cols)), math.nan)
+        for i, r in enumerate(rows):
+            for j, c in enumerate(cols):
+                k = tuple(locs[r] if t == mv.from_var else locs[c] if t == mv.to_var else t for t in key)
+                v = fl.get(k)
+                if v is not None:
+                    out[i, j] = v
+        return out
+
+    def duration(self, a: Action):
+        """:meth:`Analyzer.duration` over the grid (NaN: none)."""
+        import numpy as np
+        if not a.durative:
+            return 0.0
+        exact = lower = upper = None
+        for c in conjuncts(a.duration):
+            c = strip_time(c)
+            if not isinstance(c, tuple) or len(c) != 3:
+                continue
+            v = np.asarray(self.number(c[2]), dtype=float)
+            if c[0] == "=":
+                exact = v
+            elif c[0] in (">=", ">"):
+                lower = v if lower is None else np.fmax(lower, v)
+            elif c[0] in ("<=", "<"):
+                upper = v
+        out = np.asarray(math.nan)
+        if upper is not None:
+            out = np.where(np.isnan(upper), out, 0.0)
+        if lower is not None:
+            out = np.where(np.isnan(lower), out, lower)
+        if exact is not None:
+            out = np.where(np.isnan(exact), out, exact)
+        return out
+
+
 def infer_travel(domain: Domain, problem: Problem, analyzer, robots: Sequence[str],
                  location_type: str, position_predicate: Optional[str] = None,
                  max_locations: int = 400) -> Optional[TravelModel]:
@@ -182,34 +463,29 @@ def infer_travel(domain: Domain, problem: Problem, analyzer, robots: Sequence[st
         a = domain.action(mv.action)
         cond = _without_position(a.condition, mv)
         robot_free = not _mentions(cond, mv.robot_var) and not _mentions(a.duration, mv.robot_var)
-        shared: Optional[Dict[Tuple[str, str], float]] = None
+        grid = _Grid(analyzer, mv, locs, idx)
+        shared: Dict[Tuple, Dict[Tuple[str, str], float]] = {}
         for r in robots:
-            if robot_free and shared is not None:
-                found = shared
+            # robots whose static facts give the same bindings and whose fluents
+            # read by the condition and the duration are equal share the edges
+            sols = list(analyzer.solutions(a, {mv.robot_var: r}, limit=n * n + 1))
+            key = None if robot_free else _signature(analyzer, mv, r, sols, cond, a.duration)
+            if robot_free or key is not None:
+                key = ("free",) if robot_free else key
+                found = shared.get(key)
             else:
+                found = None
+            if found is None:
                 found = {}
-                for s in analyzer.solutions(a, {mv.robot_var: r}, limit=n * n + 1):
-                    froms = [s[mv.from_var]] if mv.from_var in s else locs
-                    tos = [s[mv.to_var]] if mv.to_var in s else locs
-                    for x in froms:
-                        for y in tos:
-                            if x == y or (x, y) in found or x not in idx or y not in idx:
-                                continue
-                            b = dict(s)
-                            b[mv.from_var], b[mv.to_var] = x, y
-                            if analyzer.possible(cond, b, r, 0) is False:
-                                continue
-                            d = analyzer.duration(a, b)
-                            if d is None or not math.isfinite(d) or d < 0:
-                                unknown_duration.add(mv.action)
-                                continue
-                            found[(x, y)] = d
-                if robot_free:
-                    shared = found
+                for s in sols:
+                    if grid.edges(cond, a, s, r, found) is False:
+                        unknown_duration.add(mv.action)
+                if key is not None:
+                    shared[key] = found
             er = edges[r]
-            for key, d in found.items():
-                if key not in er or d < er[key][0]:
-                    er[key] = (d, mv.action)
+            for k, d in found.items():
+                if k not in er or d < er[k][0]:
+                    er[k] = (d, mv.action)
     for name in sorted(unknown_duration):
         notes.append(f"mover {name!r}: some edges have no evaluable duration (left out)")
     time: Dict[str, Matrix] = {}
