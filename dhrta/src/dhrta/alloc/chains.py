@@ -366,13 +366,13 @@ def goal_chains(analyzer, caps, travel=None,
         finder.shared = shared
     chains: Dict[str, Dict[str, Chain]] = {}
     coop: List[Cooperation] = []
+    starts = caps.robot_start(analyzer.problem)  # one pass over :init, not one per goal
     for g in caps.goals:
         per: Dict[str, Chain] = {}
         needs_all: Set[str] = set()
         ri, li = caps.at_positions
         position_goal = (g.predicate == caps.at_predicate and len(g.literal) > max(ri, li) + 1
                          and g.literal[1 + ri] in caps.robots)
-        starts = caps.robot_start(analyzer.problem)
         for r in caps.robots:
             if position_goal:
                 if g.literal[1 + ri] == r:
