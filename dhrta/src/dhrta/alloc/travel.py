@@ -233,7 +233,7 @@ class _Grid:
         b = {k: v for k, v in s.items() if k not in (mv.from_var, mv.to_var)}
         self.rows, self.cols = np.array(rows), np.array(cols)
         self.b, self.robot = b, robot
-        self._terms = {}
+        self._rows_t, self._cols_t = tuple(rows), tuple(cols)
         shape = (len(rows), len(cols))
         try:
             ok = np.broadcast_to(self.truth(cond), shape)
@@ -400,6 +400,10 @@ class _Grid:
         mv = self.mv
         if any(is_var(t) and t not in (mv.from_var, mv.to_var) for t in key[1:]):
             return math.nan
+        ck = (key, self._rows_t if mv.from_var in key else None, self._cols_t if mv.to_var in key else None)
+        got = self._terms.get(ck)
+        if got is not None:  # the fluents of the initial state: the same for every robot
+            return got
         fl = an.world.fluents
         rows = self.rows.tolist() if mv.from_var in key else [None]
         cols = self.cols.tolist() if mv.to_var in key else [None]
@@ -411,6 +415,7 @@ class _Grid:
                 v = fl.get(k)
                 if v is not None:
                     out[i, j] = v
+        self._terms[ck] = out
         return out
 
     def duration(self, a: Action):
@@ -489,17 +494,17 @@ def infer_travel(domain: Domain, problem: Problem, analyzer, robots: Sequence[st
     for name in sorted(unknown_duration):
         notes.append(f"mover {name!r}: some edges have no evaluable duration (left out)")
     time: Dict[str, Matrix] = {}
-    cache: Dict[Tuple, Matrix] = {}
+    cache: Dict[bytes, Matrix] = {}
     for r in robots:
-        key = tuple(sorted((k, v[0]) for k, v in edges[r].items()))
-        if key in cache:
-            time[r] = cache[key]
-            continue
         D = np.full((n, n), np.inf)
         np.fill_diagonal(D, 0.0)
         for (x, y), (d, _) in edges[r].items():
             i, j = idx[x], idx[y]
             D[i, j] = min(D[i, j], d)
+        key = D.tobytes()
+        if key in cache:
+            time[r] = cache[key]
+            continue
         for k in range(n):  # Floyd-Warshall, one row/column at a time
             D = np.minimum(D, D[:, k:k + 1] + D[k:k + 1, :])
         m = [[None if not math.isfinite(v) else float(v) for v in row] for row in D.tolist()]
