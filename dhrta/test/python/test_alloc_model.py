@@ -149,3 +149,71 @@ def test_rovers_lander_channel_is_a_shared_lock():
                          "actions": ["communicate_image_data", "communicate_rock_data", "communicate_soil_data"]}]
     d, p, caps = load("zenotravel", "instance-2.pddl")
     assert infer_model(d, p, caps).shared == []
+
+
+GRID_DOMAIN = """(define (domain grid)
+ (:requirements :typing :durative-actions :numeric-fluents :negative-preconditions)
+ (:types bot place)
+ (:predicates (at ?b - bot ?p - place) (blocked ?x ?y - place) (occupied ?p - place) (done ?p - place))
+ (:functions (dist ?x ?y - place) (speed ?b - bot) (range ?b - bot) (energy ?b - bot))
+ (:durative-action go
+  :parameters (?b - bot ?from ?to - place)
+  :duration (= ?duration (/ (dist ?from ?to) (speed ?b)))
+  :condition (and (at start (at ?b ?from)) (at start (not (= ?from ?to)))
+                  (at start (not (blocked ?from ?to))) (at start (not (occupied ?to)))
+                  (at start (<= (dist ?from ?to) (range ?b)))
+                  (at start (>= (energy ?b) (dist ?from ?to))))
+  :effect (and (at start (not (at ?b ?from))) (at end (at ?b ?to))
+               (at start (decrease (energy ?b) (dist ?from ?to)))))
+ (:durative-action work
+  :parameters (?b - bot ?p - place)
+  :duration (= ?duration 1)
+  :condition (and (at start (at ?b ?p)))
+  :effect (and (at end (done ?p)))))
+"""
+
+GRID_PROBLEM = """(define (problem g1) (:domain grid)
+ (:objects a b c - bot p1 p2 p3 p4 - place)
+ (:init (at a p1) (at b p1) (at c p1) (blocked p1 p3) (occupied p4)
+  (= (speed a) 2) (= (speed b) 2) (= (speed c) 1)
+  (= (range a) 10) (= (range b) 10) (= (range c) 3)
+  (= (energy a) 1) (= (energy b) 100) (= (energy c) 100)
+  (= (dist p1 p2) 4) (= (dist p2 p1) 4) (= (dist p1 p3) 2) (= (dist p3 p1) 2)
+  (= (dist p2 p3) 3) (= (dist p3 p2) 3) (= (dist p1 p4) 1) (= (dist p4 p1) 1)
+  (= (dist p2 p4) 1))
+ (:goal (and (done p2) (done p3))))
+"""
+
+
+def test_travel_edges_are_the_per_pair_relaxed_condition_and_duration():
+    from dhrta.alloc.capabilities import Analyzer
+    from dhrta.alloc.travel import _without_position, find_movers, infer_travel
+    d = parse_domain(GRID_DOMAIN)
+    p = parse_problem(GRID_PROBLEM, d)
+    caps = infer_capabilities(d, p)
+    an = Analyzer(d, p, caps.robot_type)
+    t = infer_travel(d, p, an, caps.robots, "place", "at")
+    mv = find_movers(d, "bot")[0]
+    act = d.action("go")
+    cond = _without_position(act.condition, mv)
+    places = ["p1", "p2", "p3", "p4"]
+    for r in caps.robots:  # the reference: one possible()/duration() per ordered pair
+        ref = {}
+        for x in places:
+            for y in places:
+                b = {mv.robot_var: r, mv.from_var: x, mv.to_var: y}
+                if x != y and an.possible(cond, b, r, 0) is not False:
+                    dur = an.duration(act, b)
+                    if dur is not None:
+                        ref[(x, y)] = dur
+        assert {k: v[0] for k, v in t.edges[r].items()} == ref
+    # blocked p1->p3 and occupied p4 (as a destination) cut edges; energy (a fluent
+    # the movers change) does not
+    assert set(t.edges["a"]) == {("p1", "p2"), ("p2", "p1"), ("p3", "p1"), ("p2", "p3"), ("p3", "p2"),
+                                 ("p4", "p1")}
+    assert t.cost("a", "p1", "p2") == 2.0
+    assert t.cost("a", "p1", "p3") == 3.5          # via p2: (4 + 3) / 2
+    assert t.cost("b", "p1", "p3") == 3.5          # same facts and fluents as a
+    assert t.cost("c", "p1", "p2") is None         # range 3: p1->p2 (4) is too far and p1->p3 blocked
+    assert t.cost("c", "p3", "p2") == 3.0
+    assert t.cost("a", "p1", "p4") is None

@@ -13,6 +13,12 @@ counts.  All-pairs shortest paths over those edges give each robot its own
 travel-time matrix; a pair without a path is unreachable for that robot: a
 capability constraint, not an error.
 
+The condition and the duration are evaluated for all (from, to) pairs at once,
+over numpy arrays (:class:`_Grid`: the same Kleene values and numbers as the
+per-pair calls), once per binding of the static atoms, and robots with the same
+static bindings and the same facts and fluents read by the condition and the
+duration share their edges.
+
 Where Robot Distribution needs points, :meth:`TravelModel.embedding` embeds the
 cost matrix by classical MDS (:func:`dhrta.alloc.positions.classical_mds`).
 """
