@@ -6,7 +6,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS actionlib dhrta_msgs geometry_msgs nav_msgs rosgraph_msgs roscpp
-  sensor_msgs std_msgs tf2_ros visualization_msgs dhrta_yaml)
+  sensor_msgs std_msgs std_srvs tf2_ros visualization_msgs dhrta_yaml)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(ompl REQUIRED)
@@ -14,7 +14,7 @@ find_package(ompl REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES auv_sim_core auv_nav_core
-  CATKIN_DEPENDS actionlib dhrta_msgs geometry_msgs nav_msgs rosgraph_msgs roscpp sensor_msgs std_msgs
+  CATKIN_DEPENDS actionlib dhrta_msgs geometry_msgs nav_msgs rosgraph_msgs roscpp sensor_msgs std_msgs std_srvs
     tf2_ros visualization_msgs
   DEPENDS EIGEN3
 )

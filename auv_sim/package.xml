@@ -16,6 +16,7 @@
   <depend>actionlib</depend>
   <depend>tf2_ros</depend>
   <depend>dhrta_msgs</depend>
+  <depend>std_srvs</depend>
   <!-- Eigen is header-only: needed to build auv_sim and anything including its headers -->
   <build_depend>eigen</build_depend>
   <build_export_depend>eigen</build_export_depend>
