@@ -226,7 +226,12 @@ bool SimRos::onFail(dhrta_msgs::SimFailVehicle::Request& req, dhrta_msgs::SimFai
   res.success = o.ok;
   res.message = o.message;
   if (o.ok)
+  {
     ROS_WARN("auv_sim: %s", o.message.c_str());
+    // the latched status says "failed" before anyone hears of the aborted task (the
+    // lock-step clock may stand still until the failure is handled)
+    publishState();
+  }
   pollTasks(false);  // answer the aborted goals at once
   return true;
 }

@@ -102,11 +102,15 @@ class CentralisedCoordinator(Coordinator):
         self.stop_fleet(robot, "vehicle %s lost" % robot)
 
     def central_dispatch(self, robot: str) -> None:
-        ok, msg, _ = self.dispatch(robot)   # its answer is settled by execute, under a hold
+        ok, msg, _ = self.dispatch(robot)
         self.achieved_in_kb(robot)
         if not ok:
             self.is_lost(robot)
             self.stop_fleet(robot, "%s: %s" % (robot, msg))
+        if not self.fleet_stop.is_set():
+            # its part is done and the others go on: mission time may run for them. A
+            # stopped fleet's answers are settled by execute, under the replanning hold
+            self.settle_dispatch_answer(robot)
 
     # -- one (re)planning round ------------------------------------------------------------
     def central_plan(self, first: bool) -> Optional[List[str]]:

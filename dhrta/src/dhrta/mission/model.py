@@ -15,7 +15,7 @@ mission coordinator needs:
   vehicle stores before it must broadcast, default 20).
 * per valve (optional): ``waypoint``, the waypoint beside the valve where a
   vehicle inspects and turns it (needed when a goal refers to the valve).
-* ``planning`` (optional): ``{planner: portfolio, timeout: 30, gamma: 0.45}``.
+* ``planning`` (optional): ``{planner: portfolio, timeout: 30, gamma: G}`` (gamma: the allocator's default).
 * ``coordination`` (optional): ``decentralised`` (default, DHRTA: each AUV
   plans its own goals) or ``centralised`` (one plan for the whole fleet).
 * ``failures`` (optional, see pddl/missions/README.md "Failures"): seeded
@@ -177,7 +177,8 @@ class Goal:
 class Planning:
     planner: str = "portfolio"
     timeout: float = 30.0
-    gamma: float = 0.45
+    #: Eq. 5 weight; None: the allocator's own default (one place: AllocationConfig)
+    gamma: Optional[float] = None
 
 
 COORDINATION_MODES = ("decentralised", "centralised")
@@ -601,8 +602,8 @@ def _build(root: _Node, source: str) -> Mission:
         r.mapping(pn)
         planning = Planning(r.string(pn, "planner", planning.planner),
                             r.number(pn, "timeout", planning.timeout, positive=True),
-                            r.number(pn, "gamma", planning.gamma))
-        if not 0.0 <= planning.gamma <= 1.0:
+                            r.number(pn, "gamma") if r.get(pn, "gamma", required=False) is not None else None)
+        if planning.gamma is not None and not 0.0 <= planning.gamma <= 1.0:
             r.fail(r.get(pn, "gamma"), "must be in [0, 1], got %g" % planning.gamma)
 
     # goals -------------------------------------------------------------------

@@ -495,7 +495,8 @@ class Run:
             "unallocated": [{"goal": u["literal"], "reason": u["reason"]} for u in unallocated],
         }
         atomic_write(os.path.join(self.out, "allocation.yaml"), _yaml_dump(alloc_yaml))
-        self.gamma = alloc_yaml["gamma"] if alloc_yaml["gamma"] is not None else 0.45
+        # the weight the allocator used (its answer names it; the default lives in its config)
+        self.gamma = float((alloc.raw.get("settings") or {})["gamma"])
         # per-robot problems
         self.pruning = None if args.no_prune else location_pruning(dom, caps)
         self.robot_goals = robot_goals
