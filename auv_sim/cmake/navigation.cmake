@@ -1,4 +1,4 @@
-# OMPL navigation (issue 4, "Navigation service").  Included by auv_sim/CMakeLists.txt
+# OMPL navigation ("Navigation service").  Included by auv_sim/CMakeLists.txt
 # after simulator.cmake (which defines auv_mission, the mission loader).
 #
 #   auv_nav_core       direct Dubins+depth manoeuvres, helices, RRT-Connect over

@@ -1,4 +1,4 @@
-# Kinematic multi-AUV simulator (issue 4, "Simulator").  Included by
+# Kinematic multi-AUV simulator ("Simulator").  Included by
 # auv_sim/CMakeLists.txt, which has already found catkin, Eigen3 and yaml-cpp.
 #
 #   auv_mission    mission YAML loader (mission.h), no ROS; also linked by navigation

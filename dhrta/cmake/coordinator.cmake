@@ -1,4 +1,4 @@
-# Mission coordinator, report and demo runner (issue 5): scripts/mission_coordinator
+# Mission coordinator, report and demo runner: scripts/mission_coordinator
 # and scripts/run_mission over src/dhrta/{mission,mission_pddl,coordinator,
 # coordinator_ros,report,run_mission}.py (installed with the other scripts by
 # dhrta/CMakeLists.txt); their pytest lives in test/python (test_mission*,

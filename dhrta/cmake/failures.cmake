@@ -1,4 +1,4 @@
-# Failures (issue 6): per-robot replanning after an action failure, reallocation
+# Failures: per-robot replanning after an action failure, reallocation
 # of a lost AUV's goals, coordinator restart.  Code: src/dhrta/coordinator/recovery.py (plain)
 # + coordinator{,_ros}.py; pytest: test/python/test_reallocation.py,
 # test_goal_status.py; rostests here (small mission, high speed factor).

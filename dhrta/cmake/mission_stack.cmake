@@ -1,4 +1,4 @@
-# The running mission (issue 5): action executors (scripts/action_executor over
+# The running mission: action executors (scripts/action_executor over
 # src/dhrta/executor*.py), the fleet launcher and the top-level launch/ files.
 # Their pytest lives in test/python; here: the rostests that need a running graph.
 if(CATKIN_ENABLE_TESTING)

@@ -1,4 +1,4 @@
-# The per-AUV ROSPlan-style stack (issue 5): knowledge_base, problem_interface,
+# The per-AUV ROSPlan-style stack: knowledge_base, problem_interface,
 # planner_interface, parsing_interface and plan_dispatcher are Python scripts in
 # scripts/ (installed by dhrta/CMakeLists.txt) over dhrta.rosplan; their pytest
 # lives in test/python. Here: the rostest of two AUV stacks with fake executors.

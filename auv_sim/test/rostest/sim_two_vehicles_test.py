@@ -76,7 +76,9 @@ class TwoVehicles(unittest.TestCase):
     def wait_result(self, client):
         deadline = _wall() + WAIT
         while _wall() < deadline and not rospy.is_shutdown():
-            if client.get_state() not in (actionlib.GoalStatus.PENDING, actionlib.GoalStatus.ACTIVE):
+            # the goal's status and its result come on two topics: wait for both
+            if client.get_state() not in (actionlib.GoalStatus.PENDING, actionlib.GoalStatus.ACTIVE) \
+                    and client.get_result() is not None:
                 return client.get_result()
             _wall_sleep(0.05)
         self.fail("no action result within %.0f wall seconds" % WAIT)
