@@ -94,10 +94,13 @@ class RosplanProtocolTest(unittest.TestCase):
         self.assertEqual(list(q.results), [True, False, True])
         self.assertFalse(q.all_true)
         self.assertEqual([k.values[1].value for k in q.false_knowledge], ["wp0"])
-        # the simulator agrees: auv1 is at wp2
-        self.assertTrue(self.pose.wait_for(lambda m: len(m) > 0))
-        p = self.pose.msgs[-1].pose.pose.position
-        self.assertLess(((p.x - WP2[0]) ** 2 + (p.y - WP2[1]) ** 2 + (p.z - WP2[2]) ** 2) ** 0.5, 5.0)
+        # the simulator agrees: auv1 is at wp2 (its pose is published at a fixed rate of
+        # simulated time, so the latest one may predate the arrival: wait for one after it)
+        def off(m):
+            p = m.pose.pose.position
+            return ((p.x - WP2[0]) ** 2 + (p.y - WP2[1]) ** 2 + (p.z - WP2[2]) ** 2) ** 0.5
+        self.assertTrue(self.pose.wait_for(lambda m: len(m) > 0 and off(m[-1]) < 5.0),
+                        "auv1 is %.1f m from wp2" % (off(self.pose.msgs[-1]) if self.pose.msgs else -1.0))
         # every effect the dispatcher applied was announced on status/update
         self.assertTrue(self.status.wait_for(lambda m: len(m) >= n_status + 4))
 
