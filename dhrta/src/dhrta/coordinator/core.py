@@ -22,7 +22,7 @@ from typing import Callable, Dict, List, Optional, Tuple
 
 from dhrta.coordinator.client import StackClient, StackUnavailable
 from dhrta.coordinator.config import EXIT_INCOMPLETE, EXIT_OK, CoordinatorConfig
-from dhrta.coordinator.recovery import (ACTION, KINDS, PLANNER, Dice, ResumeRefused, failure_schedule,
+from dhrta.coordinator.recovery import (ACTION, KINDS, PLANNER, Dice, failure_schedule,
                                         load_status, resume_check, resume_state)
 from dhrta.coordinator.report import summary_lines, write_report
 from dhrta.coordinator.tracker import MissionTracker
