@@ -1,13 +1,24 @@
 #!/usr/bin/env python3
 """Sum up every JUnit XML result file under a directory (gtest, rostest, pytest).
 
-Prints one line per failing test case, then, as the very last line,
+Prints each failing test case with the last lines of its failure message (so that
+the tail of a CI log says why), then, as the very last line,
 ``N passed, N failed[, N skipped]``.  Exits 1 when anything failed or when no
 test ran at all (an empty run is a broken run, not a green one).
 """
 import pathlib
 import sys
 import xml.etree.ElementTree as ET
+
+
+WHY_LINES = 6
+
+
+def why(element):
+    """The last lines of a failure's message and text, indented."""
+    text = "\n".join(t for t in (element.get("message", ""), element.text or "") if t.strip())
+    lines = [ln for ln in text.splitlines() if ln.strip()][-WHY_LINES:]
+    return "".join("\n    " + ln[:300] for ln in lines)
 
 
 def summarize(root):
@@ -21,9 +32,12 @@ def summarize(root):
             continue
         for case in tree.iter("testcase"):
             name = f"{case.get('classname', '')}.{case.get('name', '')}"
-            if case.find("failure") is not None or case.find("error") is not None:
+            bad = case.find("failure")
+            if bad is None:
+                bad = case.find("error")
+            if bad is not None:
                 failed += 1
-                failures.append(f"{path.name}: {name}")
+                failures.append(f"{path.name}: {name}" + why(bad))
             elif case.find("skipped") is not None:
                 skipped += 1
             else:
