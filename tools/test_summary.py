@@ -16,8 +16,11 @@ WHY_LINES = 6
 
 def why(element):
     """The last lines of a failure's message and text, indented."""
-    text = "\n".join(t for t in (element.get("message", ""), element.text or "") if t.strip())
-    lines = [ln for ln in text.splitlines() if ln.strip()][-WHY_LINES:]
+    return why_text("\n".join(t for t in (element.get("message", ""), element.text or "") if t.strip()))
+
+
+def why_text(text):
+    lines = [ln for ln in text.splitlines() if ln.strip() and ln.strip() not in ("<![CDATA[", "]]>")][-WHY_LINES:]
     return "".join("\n    " + ln[:300] for ln in lines)
 
 
@@ -30,19 +33,38 @@ def summarize(root):
             failed += 1
             failures.append(f"{path}: unreadable result file ({exc})")
             continue
-        for case in tree.iter("testcase"):
-            name = f"{case.get('classname', '')}.{case.get('name', '')}"
-            bad = case.find("failure")
-            if bad is None:
-                bad = case.find("error")
-            if bad is not None:
-                failed += 1
-                failures.append(f"{path.name}: {name}" + why(bad))
-            elif case.find("skipped") is not None:
-                skipped += 1
-            else:
-                passed += 1
+        root_el = tree.getroot()
+        suites = [root_el] if root_el.tag == "testsuite" else list(root_el.iter("testsuite"))
+        for suite in suites:
+            bad_cases = 0
+            for case in suite.findall("testcase"):
+                name = f"{case.get('classname', '')}.{case.get('name', '')}"
+                bad = case.find("failure")
+                if bad is None:
+                    bad = case.find("error")
+                if bad is not None:
+                    failed += 1
+                    bad_cases += 1
+                    failures.append(f"{path.name}: {name}" + why(bad))
+                elif case.find("skipped") is not None:
+                    skipped += 1
+                else:
+                    passed += 1
+            # errors the suite counts outside its test cases: the test never ran (a
+            # rostest whose check node or a node it needs died), which must not pass
+            outside = _count(suite, "errors") + _count(suite, "failures") - bad_cases
+            if outside > 0:
+                failed += outside
+                failures.append(f"{path.name}: suite {suite.get('name', '?')}: {outside} error(s) outside any "
+                                f"test case (the test did not run)" + why_text(suite.findtext("system-err") or ""))
     return passed, failed, skipped, failures
+
+
+def _count(element, attr):
+    try:
+        return int(element.get(attr, "0") or 0)
+    except ValueError:
+        return 0
 
 
 def main(argv):

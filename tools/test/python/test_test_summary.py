@@ -27,3 +27,14 @@ def test_empty_run_is_a_failure(tmp_path):
     p = subprocess.run([sys.executable, str(TOOL), str(tmp_path)], capture_output=True, text=True)
     assert p.returncode == 1
     assert p.stdout.splitlines()[-1] == "0 passed, 1 failed"
+
+
+def test_suite_errors_outside_any_test_case_fail(tmp_path):
+    # what rostest writes when the check node never ran: no test case, one error
+    p = run(tmp_path, '<testsuite errors="1" failures="0" name="unittest.suite.TestSuite" tests="0">'
+                      '<system-err><![CDATA[\naction_executor: m.yaml:4: mission: missing\n]]></system-err>'
+                      '</testsuite>')
+    assert p.returncode == 1
+    assert "1 error(s) outside any test case" in p.stdout
+    assert "    action_executor: m.yaml:4: mission: missing" in p.stdout
+    assert p.stdout.splitlines()[-1] == "0 passed, 1 failed"
