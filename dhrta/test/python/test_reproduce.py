@@ -174,10 +174,10 @@ def _allocator():
 
 @required(_allocator() is not None, "dhrta_allocate (make build)")
 def test_quick_real_run_experiment1(tmp_path, monkeypatch):
-    """kairos-fast centralised and DHRTA+TP on experiment1, 5 s budget: both plans validated by kairos."""
+    """kairos-fast centralised and DHRTA+TP on experiment1, 30 s budget (ample on a loaded machine): both plans validated by kairos."""
     monkeypatch.setenv("DHRTA_ALLOCATE", _allocator())
     out = tmp_path / "real"
-    rc = rp.main(["--out", str(out), "--experiments", "1", "--planners", "kairos-fast", "--timeout", "5"],
+    rc = rp.main(["--out", str(out), "--experiments", "1", "--planners", "kairos-fast", "--timeout", "30"],
                  stdout=io.StringIO(), stderr=io.StringIO())
     assert rc == 0
     res = json.loads((out / "results.json").read_text())

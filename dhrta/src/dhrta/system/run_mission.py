@@ -205,7 +205,9 @@ def main(argv: Optional[Sequence[str]] = None, stdout: TextIO = sys.stdout, stde
         deadline = time.monotonic() + args.timeout
         core_log = open(os.path.join(out, "roscore.log"), "wb")
         core = children.start(["roscore", "-p", str(port)], env, core_log)
-        if not wait_for_master(env["ROS_MASTER_URI"], min(deadline, time.monotonic() + 30.0), core):
+        # bounded by the run's own deadline only: on a loaded machine roscore's imports
+        # alone can take tens of seconds, and a roscore that died is seen at once
+        if not wait_for_master(env["ROS_MASTER_URI"], deadline, core):
             stderr.write("run_mission: roscore did not come up (see %s)\n" % core_log.name)
             return EXIT_INCOMPLETE
         log = open(os.path.join(out, "launch.log"), "w", encoding="utf-8")
