@@ -16,7 +16,9 @@
 /// - every node whose wake time has come has acknowledged the current time;
 /// and then only up to the earliest wake time still ahead (limit()).
 /// A node that restarts (new session) has its channels re-based, so a lost
-/// message of the old process does not block the clock for ever. More handled
+/// message of the old process does not block the clock for ever. Nodes repeat
+/// their latest report about once a wall second: a node heard from recently is
+/// alive (busy, not lost), and what it still has to handle is waited for. More handled
 /// than sent (a sender that takes no part, e.g. a test publishing by hand) does
 /// not stop the clock.
 
@@ -43,14 +45,19 @@ struct LockstepAck
 class Lockstep
 {
 public:
-  /// A node's latest report (replaces its earlier one).
-  void update(const LockstepAck& ack);
+  /// A node's latest report (replaces its earlier one), heard at wall time `wall` (s).
+  void update(const LockstepAck& ack, double wall = 0.0);
 
   /// The simulator itself sent one work message on `channel` (an action result).
   void sent(const std::string& channel);
 
-  /// Whether the clock may advance past `now`; when not, `why` says what it waits for.
-  bool mayAdvance(double now, std::string* why = nullptr) const;
+  /// Whether the clock may advance past `now`; when not, `why` says what it waits for
+  /// and `nodes` names the nodes it waits for (the holder, the node whose wake time
+  /// has come, or the receivers of the channel with messages not yet handled).
+  bool mayAdvance(double now, std::string* why = nullptr, std::vector<std::string>* nodes = nullptr) const;
+
+  /// Whether any of `nodes` was heard from at most `silence` wall s before `wall`.
+  bool anyAlive(const std::vector<std::string>& nodes, double wall, double silence) const;
 
   /// The earliest wake time after `now` (infinity: none).
   double limit(double now) const;
@@ -68,6 +75,7 @@ private:
   std::int64_t balance(const std::string& channel) const;  ///< handled - sent, summed
 
   std::map<std::string, LockstepAck> acks_;
+  std::map<std::string, double> heard_;  ///< wall s of each node's latest report
   std::map<std::string, std::uint64_t> own_sent_;
   std::map<std::string, std::int64_t> offset_;  ///< balance at the last re-base
 };

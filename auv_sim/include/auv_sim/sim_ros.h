@@ -23,7 +23,7 @@
 /// Private parameters (read once, checked; ROS_FATAL and exit on a bad value):
 ///   ~mission (string, required)  ~speed_factor (1.0, sim s per wall s)
 ///   ~fast (false; ~fast_as_possible is the old name): no wall-clock pacing
-///   ~lockstep (true)  ~lockstep_timeout (5 wall s)  ~dt (0.05 sim s)
+///   ~lockstep (true)  ~lockstep_timeout (5 wall s)  ~lockstep_busy_timeout (120 wall s)  ~dt (0.05 sim s)
 ///   ~state_rate (2 Hz of sim time: pose_gt, TF, battery, status)  ~publish_rate (10 wall Hz: markers,
 ///   action feedback)  ~tick_rate (100 wall Hz)  ~fast_steps_per_tick (2000: the most steps between
 ///   two /clock messages in fast mode)  ~action_radius (5 m)  ~acceptance_radius (2 m)  ~lookahead (6 m)
@@ -37,8 +37,10 @@
 /// result there), and in fast mode stands still while no task runs and no node
 /// waits for a time (after the first simulated second, once some node has reported):
 /// so mission time never runs ahead of the nodes, at any speed.
-/// A handshake that stays unbalanced for ~lockstep_timeout wall seconds (a lost
-/// message) is overridden with a warning; a hold is never overridden.
+/// A handshake that stays unbalanced for ~lockstep_timeout wall seconds is overridden
+/// with a warning when the nodes it waits for have gone silent (a lost message, a
+/// dead node); nodes still heard from (they repeat their report every wall second)
+/// are waited for up to ~lockstep_busy_timeout. A hold is kept while its node is heard from.
 
 #include <memory>
 #include <string>
@@ -69,7 +71,8 @@ struct SimRosConfig
   double speed_factor = 1.0;
   bool fast = false;
   bool lockstep = true;
-  double lockstep_timeout = 5.0;  ///< wall s
+  double lockstep_timeout = 5.0;         ///< wall s
+  double lockstep_busy_timeout = 120.0;  ///< wall s
   double state_rate = 2.0;     ///< sim Hz: pose_gt, battery, status, TF
   double publish_rate = 10.0;  ///< wall Hz: markers, action feedback
   double tick_rate = 100.0;    ///< wall Hz of the loop

@@ -37,8 +37,9 @@ void Lockstep::rebase(const LockstepAck& ack)
     offset_[c] = balance(c);
 }
 
-void Lockstep::update(const LockstepAck& ack)
+void Lockstep::update(const LockstepAck& ack, double wall)
 {
+  heard_[ack.node] = wall;
   auto it = acks_.find(ack.node);
   if (it == acks_.end() || it->second.session == ack.session)
   {
@@ -61,8 +62,10 @@ void Lockstep::sent(const std::string& channel)
   ++own_sent_[channel];
 }
 
-bool Lockstep::mayAdvance(double now, std::string* why) const
+bool Lockstep::mayAdvance(double now, std::string* why, std::vector<std::string>* nodes) const
 {
+  if (nodes)
+    nodes->clear();
   std::set<std::string> received;  // channels with a registered receiver
   for (const auto& [name, a] : acks_)
   {
@@ -70,12 +73,16 @@ bool Lockstep::mayAdvance(double now, std::string* why) const
     {
       if (why)
         *why = name + " holds the clock";
+      if (nodes)
+        nodes->push_back(name);
       return false;
     }
     if (a.wake > 0.0 && a.wake <= now + kEps && a.stamp < now - kEps)
     {
       if (why)
         *why = name + " has not reacted to its wake time " + std::to_string(a.wake);
+      if (nodes)
+        nodes->push_back(name);
       return false;
     }
     for (const auto& [c, n] : a.handled)
@@ -91,10 +98,25 @@ bool Lockstep::mayAdvance(double now, std::string* why) const
     {
       if (why)
         *why = "channel " + c + ": messages not yet handled";
+      if (nodes)
+        for (const auto& [name, a] : acks_)
+          if (a.handled.count(c))
+            nodes->push_back(name);
       return false;
     }
   }
   return true;
+}
+
+bool Lockstep::anyAlive(const std::vector<std::string>& nodes, double wall, double silence) const
+{
+  for (const auto& n : nodes)
+  {
+    auto h = heard_.find(n);
+    if (h != heard_.end() && wall - h->second <= silence)
+      return true;
+  }
+  return false;
 }
 
 double Lockstep::limit(double now) const

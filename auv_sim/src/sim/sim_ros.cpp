@@ -54,6 +54,7 @@ std::string SimRosConfig::load(const ros::NodeHandle& pnh, SimRosConfig& c)
   pnh.param("fast", c.fast, c.fast);
   pnh.param("lockstep", c.lockstep, c.lockstep);
   pnh.param("lockstep_timeout", c.lockstep_timeout, c.lockstep_timeout);
+  pnh.param("lockstep_busy_timeout", c.lockstep_busy_timeout, c.lockstep_busy_timeout);
   pnh.param("state_rate", c.state_rate, c.state_rate);
   pnh.param("publish_rate", c.publish_rate, c.publish_rate);
   pnh.param("tick_rate", c.tick_rate, c.tick_rate);
@@ -68,6 +69,8 @@ std::string SimRosConfig::load(const ros::NodeHandle& pnh, SimRosConfig& c)
     return "~publish_rate, ~state_rate and ~tick_rate must be > 0";
   if (!(c.lockstep_timeout > 0.0))
     return "~lockstep_timeout must be > 0";
+  if (!(c.lockstep_busy_timeout >= c.lockstep_timeout))
+    return "~lockstep_busy_timeout must be >= ~lockstep_timeout";
   if (c.fast_steps_per_tick < 1)
     return "~fast_steps_per_tick must be >= 1";
   const std::string bad = c.sim.validate();
@@ -561,7 +564,7 @@ void SimRos::onAck(const dhrta_msgs::LockstepAck::ConstPtr& msg)
     a.sent[msg->sent_channels[k]] = msg->sent[k];
   for (std::size_t k = 0; k < msg->handled_channels.size() && k < msg->handled.size(); ++k)
     a.handled[msg->handled_channels[k]] = msg->handled[k];
-  lockstep_.update(a);
+  lockstep_.update(a, ros::WallTime::now().toSec());
 }
 
 void SimRos::publishClock()
@@ -602,23 +605,32 @@ void SimRos::run()
     last = wall;
     const double t0 = now();
     std::string why;
-    bool may = !cfg_.lockstep || lockstep_.mayAdvance(t0, &why);
+    std::vector<std::string> waiting_on;
+    bool may = !cfg_.lockstep || lockstep_.mayAdvance(t0, &why, &waiting_on);
     if (!may)
     {
-      // the stall timer runs per reason; a hold is never overridden
-      if (!blocked || why != blocked_why || why.find("holds the clock") != std::string::npos)
+      // the stall timer runs per reason. A node still heard from is busy (a loaded
+      // machine), not lost: its hold is kept, and what it has to handle is waited for
+      // up to ~lockstep_busy_timeout. A silent node (dead, or a lost message) is
+      // given up on after ~lockstep_timeout.
+      const double waited = (wall - blocked_since).toSec();
+      const bool hold = why.find("holds the clock") != std::string::npos;
+      const bool alive = lockstep_.anyAlive(waiting_on, wall.toSec(), cfg_.lockstep_timeout);
+      if (!blocked || why != blocked_why || (hold && alive))
       {
         blocked = true;
         blocked_since = wall;
         blocked_why = why;
       }
-      else if ((wall - blocked_since).toSec() > cfg_.lockstep_timeout)
+      else if (waited > cfg_.lockstep_timeout && (!alive || waited > cfg_.lockstep_busy_timeout))
       {
-        ROS_WARN("auv_sim: lock-step waited %.1f wall s at %.2f s (%s): going on", (wall - blocked_since).toSec(), t0,
-                 why.c_str());
+        ROS_WARN("auv_sim: lock-step waited %.1f wall s at %.2f s (%s): going on", waited, t0, why.c_str());
         may = true;
         blocked_since = wall;
       }
+      else if (waited > cfg_.lockstep_timeout)
+        ROS_WARN_THROTTLE(cfg_.lockstep_timeout, "auv_sim: lock-step waits at %.2f s (%s; the node is alive)", t0,
+                          why.c_str());
     }
     if (may)
       blocked = false;

@@ -139,3 +139,28 @@ TEST(Lockstep, SenderTakingNoPartDoesNotStopTheClock)
   l.update(ex);
   EXPECT_TRUE(l.mayAdvance(1.0));
 }
+
+TEST(Lockstep, NamesTheNodesItWaitsForAndWhetherTheyAreAlive)
+{
+  Lockstep l;
+  LockstepAck co = ack("coordinator", 0.0);
+  co.handled["/a/plan_dispatcher/dispatch_plan/response"] = 0;
+  LockstepAck di = ack("dispatcher", 0.0);
+  di.sent["/a/plan_dispatcher/dispatch_plan/response"] = 1;  // an answer the coordinator has not handled
+  l.update(co, 100.0);
+  l.update(di, 100.0);
+  std::vector<std::string> nodes;
+  EXPECT_FALSE(l.mayAdvance(1.0, nullptr, &nodes));
+  ASSERT_EQ(nodes, std::vector<std::string>{"coordinator"});  // the receiver, not the sender
+  EXPECT_TRUE(l.anyAlive(nodes, 104.0, 5.0));   // heard 4 wall s ago: busy
+  EXPECT_FALSE(l.anyAlive(nodes, 106.0, 5.0));  // silent for 6 s: lost
+  l.update(co, 106.0);                          // its repeated report: alive again
+  EXPECT_TRUE(l.anyAlive(nodes, 107.0, 5.0));
+  EXPECT_FALSE(l.anyAlive({"nobody"}, 107.0, 5.0));
+
+  LockstepAck h = ack("planner", 0.0);
+  h.hold = true;
+  l.update(h, 107.0);
+  EXPECT_FALSE(l.mayAdvance(1.0, nullptr, &nodes));
+  EXPECT_EQ(nodes, std::vector<std::string>{"planner"});
+}

@@ -69,3 +69,13 @@ def test_thread_safe_counts():
         t.join()
     c.settle()
     assert acks[-1].handled == {"/x": 2000} and acks[-1].sent == {"/y": 2000}
+
+
+def test_beat_repeats_the_latest_report_unchanged():
+    c, acks = make()
+    c.declare(["/a/result"])
+    c.receive("/a/result")
+    c.settle(stamp=3.0, wake=8.0, sending="/a/dispatch")
+    n = len(acks)
+    c.beat()
+    assert len(acks) == n + 1 and acks[-1] == acks[-2]   # a sign of life, not a change

@@ -12,7 +12,8 @@ per channel (a topic or service name):
   reacted to (``stamp``) and the clock time it next needs (``wake``, 0 = none).
 
 ``hold()`` keeps the clock still while the node works on something that takes no
-mission time. Every change is reported through the injected ``publish(ack)``
+mission time. ``beat()`` repeats the latest report (the ROS side does it every wall
+second): the simulator waits for a node it hears from, and gives up on a silent one. Every change is reported through the injected ``publish(ack)``
 (``ack`` a :class:`Ack`). Thread-safe.
 """
 from __future__ import annotations
@@ -121,6 +122,11 @@ class LockstepCounter:
         with self._lock:
             return Ack(self.node, self.session, self._stamp, self._wake, self._holds > 0, dict(self._sent),
                        dict(self._handled))
+
+    def beat(self) -> None:
+        """Report again, unchanged: tells the simulator this node is alive."""
+        with self._lock:
+            self._report()
 
     def _report(self) -> None:
         self._publish(self.ack())

@@ -6,6 +6,7 @@ returns a counter whose reports go nowhere, and :class:`ClockWatch` is inert.
 from __future__ import annotations
 
 import threading
+import time
 from typing import Callable, List, Optional
 
 import rospy
@@ -15,6 +16,7 @@ from rosgraph_msgs.msg import Clock
 from dhrta.util.lockstep import Ack, LockstepCounter
 
 TOPIC = "/sim/lockstep"
+BEAT = 1.0   # wall s between two repeats of a node's report (the simulator's sign of life)
 
 
 def sim_time() -> bool:
@@ -22,7 +24,8 @@ def sim_time() -> bool:
 
 
 def make() -> LockstepCounter:
-    """The counter of this node (its name is the node's)."""
+    """The counter of this node (its name is the node's); it repeats its report every
+    ``BEAT`` wall seconds while the node runs."""
     if not sim_time():
         return LockstepCounter(rospy.get_name(), lambda ack: None)
     # latched: the simulator gets the latest report when it connects
@@ -35,7 +38,18 @@ def make() -> LockstepCounter:
                           handled_channels=list(a.handled), handled=list(a.handled.values()))
         with lock:
             pub.publish(msg)
-    return LockstepCounter(rospy.get_name(), publish)
+    counter = LockstepCounter(rospy.get_name(), publish)
+
+    def beat() -> None:
+        # wall time: the clock may stand still waiting for this very node
+        while not rospy.is_shutdown():
+            time.sleep(BEAT)
+            try:
+                counter.beat()
+            except rospy.ROSException:
+                return
+    threading.Thread(target=beat, name="lockstep-beat", daemon=True).start()
+    return counter
 
 
 class ClockWatch:
