@@ -37,6 +37,9 @@ class CoordinatorConfig:
     resume: bool = True
     #: start again although the data folder holds a run (the old status and report are kept aside)
     fresh: bool = False
+    #: a new mission on a graph that ran one before: stop what the stacks still dispatch and
+    #: put the simulated world back to its start (/sim/reset) before anything else
+    reset_world: bool = False
 
     def ns(self, robot: str) -> str:
         """The namespace of ``robot``'s stack (``/auv1``)."""
@@ -76,7 +79,8 @@ class CoordinatorConfig:
         ra = get("replan_attempts", 3)
         if isinstance(ra, bool) or not isinstance(ra, int) or ra < 0:
             raise CoordinatorConfigError("parameter ~replan_attempts must be an integer >= 0, got %r" % (ra,))
-        return CoordinatorConfig(resume=flag("resume", True), fresh=flag("fresh", False), mission=os.path.abspath(os.path.expanduser(mission)),
+        return CoordinatorConfig(resume=flag("resume", True), fresh=flag("fresh", False),
+                                 reset_world=flag("reset_world", False), mission=os.path.abspath(os.path.expanduser(mission)),
                                  data_dir=data, report_dir=report, planner=s("planner"), timeout=num("timeout", 0.0),
                                  domain_path=s("domain_path") or s("domain") or default_domain_path(),
                                  robot_namespace=ns,

@@ -30,7 +30,9 @@ for every service, default 60), ``~distance_time_budget`` (s of sampling per
 pair that needs it, default 0.25; 0 = the navigation node's default),
 ``~speed_factor`` (mission seconds per ROS-clock second: 1 on the simulator's
 /clock, the simulator's speed factor on wall time; mission.launch passes its
-clock_factor), ``~replan_attempts`` (3), ``~resume`` (true), ``~exit_when_done``
+clock_factor), ``~replan_attempts`` (3), ``~resume`` (true), ``~reset_world`` (false:
+true starts the mission on a graph that ran another before: every AUV's dispatch is
+cancelled and the simulator reset to the world's start first), ``~exit_when_done``
 (true: the node exits after the report, status 0 when every goal was achieved,
 3 otherwise; mission.launch marks it required, so the launch ends with the mission).
 """
@@ -39,12 +41,12 @@ from __future__ import annotations
 import os
 import sys
 import time
-from typing import Any, Dict, List, Optional, Tuple
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import rospy
 
 from dhrta.coordinator.client import AllocationOutcome, PlanOutcome, StackClient, StackUnavailable, VehicleLost
-from dhrta.coordinator.config import EXIT_BAD_MISSION, CoordinatorConfig, CoordinatorConfigError
+from dhrta.coordinator.config import EXIT_BAD_MISSION, EXIT_INCOMPLETE, CoordinatorConfig, CoordinatorConfigError
 from dhrta.coordinator.core import Coordinator, coordinator_for, emit_stdout
 from dhrta.coordinator.recovery import ResumeRefused
 from dhrta.mission.model import Mission, MissionError, load_mission
@@ -208,6 +210,26 @@ class RosStackClient(StackClient):
         if not res.success:
             raise StackUnavailable(res.message)
 
+    def reset_world(self, robots: Sequence[str]) -> None:
+        """Cancel what each stack still dispatches, then reset the simulator (it
+        refuses while a task runs: asked again until the cancels have taken effect,
+        within ``~wait_timeout``)."""
+        from std_srvs.srv import Trigger
+        for r in robots:
+            try:
+                self.cancel_dispatch(r)
+            except StackUnavailable as exc:
+                rospy.logwarn("reset: %s", exc)
+        end = time.monotonic() + self.cfg.wait_timeout
+        why = ""
+        while time.monotonic() < end and not rospy.is_shutdown():
+            res = self._call("/sim/reset", Trigger)
+            if res.success:
+                return
+            why = res.message
+            time.sleep(0.1)
+        raise StackUnavailable("/sim/reset refused for %g s: %s" % (self.cfg.wait_timeout, why))
+
     def vehicle_lost(self, robot: str) -> Optional[VehicleLost]:
         from dhrta_msgs.msg import VehicleStatus
         try:   # a status published after the question: the vehicle's state now
@@ -242,6 +264,12 @@ class MissionCoordinatorNode:
     def run(self) -> int:
         from dhrta.coordinator.status_ros import StatusPublisher
         self.status_publisher = StatusPublisher(self.core.tracker)   # /mission_status (latched) and /diagnostics
+        if self.cfg.reset_world:
+            try:
+                self.core.client.reset_world([v.name for v in self.core.mission.vehicles])
+            except StackUnavailable as exc:
+                emit_stdout("[mission] ERROR: cannot reset the world: %s" % exc)
+                return EXIT_INCOMPLETE
         self.subscribe()
         self.advertise()
         return self.core.run()

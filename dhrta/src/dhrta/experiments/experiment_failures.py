@@ -270,6 +270,63 @@ class SubprocessRunner:
                 pass
 
 
+class GraphRunner:
+    """The :data:`Runner` that keeps one ROS graph per job up between missions
+    (:class:`dhrta.system.mission_graph.MissionGraph`: a coordinator per mission,
+    the world reset in between), so a mission costs its planning and execution,
+    not the start of some 35 processes. A graph that died, or whose mission ran
+    out of time, is replaced by a new one for the next mission."""
+
+    def __init__(self, world: str, out: str, start_timeout: float = 180.0):
+        self.world = world
+        self.out = out
+        self.start_timeout = start_timeout
+        self.lock = threading.Lock()
+        self.local = threading.local()
+        self.graphs: list = []
+        self.count = 0
+
+    def _graph(self, speed_factor: float):
+        from dhrta.system.mission_graph import MissionGraph
+        g = getattr(self.local, "graph", None)
+        if g is not None and g.alive():
+            return g
+        if g is not None:
+            g.stop()
+        with self.lock:
+            self.count += 1
+            n = self.count
+        g = MissionGraph(self.world, os.path.join(self.out, "graph%d" % n), speed_factor)
+        with self.lock:
+            self.graphs.append(g)
+        g.start(self.start_timeout)
+        self.local.graph = g
+        return g
+
+    def __call__(self, mission: str, out: str, speed_factor: float, timeout_s: float) -> Tuple[int, float, str]:
+        from dhrta.system.mission_graph import GraphError
+        t0 = time.monotonic()
+        try:
+            g = self._graph(speed_factor)
+            code, wall, msg = g.run(mission, out, timeout_s)
+        except (GraphError, OSError) as exc:
+            self.local.graph = None
+            return -1, time.monotonic() - t0, "graph: %s" % exc
+        if code == 124:
+            g.stop()     # a mission that hangs may have left the graph stuck: a fresh one next
+            self.local.graph = None
+        return code, wall, msg
+
+    def stop_active(self, sig: int = signal.SIGTERM) -> None:
+        """Stop every graph (and the mission running on it)."""
+        with self.lock:
+            graphs = list(self.graphs)
+        for g in graphs:
+            g.stop()
+
+    close = stop_active
+
+
 def read_report(out: str) -> Optional[dict]:
     path = os.path.join(out, "report", "report.json")
     try:
@@ -444,7 +501,8 @@ def build_parser() -> argparse.ArgumentParser:
         "Experiment 3 of Carreno et al. (ICAPS 2020), Figure 7: goals achieved with task failures at random "
         "times, decentralised vs centralised, every run a real headless mission (run_mission). Writes "
         "DIR/missions/, DIR/runs.json, DIR/results.csv, DIR/figure7.png and prints a one-line JSON summary last. "
-        "Missions run in lock-step fast mode, one per core at a time; the paper did 150 runs."))
+        "Missions run in lock-step fast mode, one per core at a time, each job on a ROS graph it keeps up; "
+        "the paper did 150 runs."))
     add_version(p)
     p.add_argument("--out", required=True, help="output directory")
     p.add_argument("--sets", type=int, default=12, help="goal sets (default 12, as the paper)")
@@ -472,6 +530,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--modes", default=",".join(MODES), help="comma list (default decentralised,centralised)")
     p.add_argument("--base-mission", default=DEFAULT_BASE, help="world and fleet (default pddl/missions/default.yaml)")
     p.add_argument("--resume", action="store_true", help="keep the runs DIR/runs.json has; run the rest")
+    p.add_argument("--graph-per-run", action="store_true",
+                   help="start a whole ROS graph (run_mission) for every mission; by default each job keeps "
+                        "one graph up and runs its missions on it, a coordinator each, the world reset between")
     return p
 
 
@@ -501,7 +562,6 @@ def pending_runs(sets: int, runs: int, modes: Sequence[str], done: Dict[str, dic
 
 def main(argv: Optional[Sequence[str]] = None, runner: Optional[Runner] = None,
          stdout: TextIO = sys.stdout, stderr: TextIO = sys.stderr) -> int:
-    runner = SubprocessRunner() if runner is None else runner
     args = build_parser().parse_args([a for a in (sys.argv[1:] if argv is None else argv)
                                       if not a.startswith("__")])
     args.modes = [m.strip() for m in args.modes.split(",") if m.strip()]
@@ -519,6 +579,8 @@ def main(argv: Optional[Sequence[str]] = None, runner: Optional[Runner] = None,
         return 2
     out = os.path.abspath(args.out)
     os.makedirs(out, exist_ok=True)
+    if runner is None:
+        runner = SubprocessRunner() if args.graph_per_run else GraphRunner(args.base_mission, os.path.join(out, "graphs"))
     runs_path = os.path.join(out, "runs.json")
     config = _config(args)
     done: Dict[str, dict] = {}
@@ -609,6 +671,9 @@ def main(argv: Optional[Sequence[str]] = None, runner: Optional[Runner] = None,
             stop()
     finally:
         pool.shutdown(wait=True)
+        close = getattr(runner, "close", None)
+        if close is not None:
+            close()
         for s, h in handlers.items():
             signal.signal(s, h)
     with lock:

@@ -1,0 +1,127 @@
+"""One ROS graph kept up for many missions in the same world (no rospy).
+
+``run_mission`` starts a roscore and the whole graph (simulator, navigation,
+allocation, one stack per AUV, the coordinator) for one mission: on this machine
+that start is most of a short mission's wall time. :class:`MissionGraph` starts
+the graph once, without a coordinator, and runs each mission with a coordinator
+of its own (``~reset_world``: every stack's dispatch cancelled, the simulator
+back to the world's start), so a mission costs its allocation, planning and
+execution only. Every mission it runs must have the world and fleet the graph
+was started with (its goals, coordination and failures may differ).
+
+The graph's processes run in their own process groups and are stopped on
+:meth:`MissionGraph.stop` (and when the graph is found dead).
+"""
+from __future__ import annotations
+
+import os
+import subprocess
+import time
+import xmlrpc.client
+from typing import Optional, Tuple
+
+from dhrta.coordinator.config import EXIT_BAD_MISSION, EXIT_INCOMPLETE, EXIT_OK
+from dhrta.system.run_mission import (EXIT_BAD_INPUT, EXIT_TIMEOUT, Children, free_port, launch_argv, ros_env,
+                                      wait_for_master)
+from dhrta.util import paths
+from dhrta.util.process import STOP_STEPS, stop_groups
+
+__all__ = ["MissionGraph", "GraphError"]
+
+#: the coordinator's exit status -> run_mission's (0 all goals, 1 some not, 2 bad input)
+_EXIT = {EXIT_OK: 0, EXIT_INCOMPLETE: 1, EXIT_BAD_MISSION: EXIT_BAD_INPUT}
+
+
+class GraphError(RuntimeError):
+    """The graph did not come up, or is gone."""
+
+
+class MissionGraph:
+    """The graph of ``world`` (a mission file), started by :meth:`start`."""
+
+    def __init__(self, world: str, out: str, speed_factor: float = 0.0, planner: str = ""):
+        self.world = os.path.abspath(world)
+        self.out = os.path.abspath(out)
+        self.fast = speed_factor <= 0
+        self.speed = 400.0 if self.fast else speed_factor
+        self.planner = planner
+        self.children = Children()
+        self.env: Optional[dict] = None
+        self.missions = 0
+        self.coordinator: Optional[subprocess.Popen] = None
+
+    # -- the graph -----------------------------------------------------------------------
+    def start(self, timeout: float) -> None:
+        """roscore on a free loopback port, then mission.launch without a coordinator."""
+        os.makedirs(self.out, exist_ok=True)
+        deadline = time.monotonic() + timeout
+        self.env = ros_env(free_port())
+        core_log = open(os.path.join(self.out, "roscore.log"), "wb")
+        core = self.children.start(["roscore", "-p", self.env["ROS_MASTER_URI"].rsplit(":", 1)[1]], self.env,
+                                   core_log)
+        if not wait_for_master(self.env["ROS_MASTER_URI"], deadline, core):
+            self.stop()
+            raise GraphError("roscore did not come up (see %s)" % core_log.name)
+        argv = launch_argv(paths.launch_file("mission.launch"), self.world, self.out, self.speed, self.fast,
+                           self.planner) + ["coordinator:=false"]
+        launch = self.children.start(argv, self.env, open(os.path.join(self.out, "launch.log"), "wb"))
+        # a coordinator must not start before the launch has set /use_sim_time (it would keep
+        # wall time) nor before the simulator serves /sim/reset; the stacks are waited for
+        # by each coordinator (its ~wait_timeout)
+        master = xmlrpc.client.ServerProxy(self.env["ROS_MASTER_URI"])
+        while True:
+            try:
+                if master.lookupService("/mission_graph", "/sim/reset")[0] == 1:
+                    break
+            except (OSError, xmlrpc.client.Error):
+                pass
+            if launch.poll() is not None or time.monotonic() > deadline:
+                self.stop()
+                raise GraphError("the simulator did not come up (see %s)" % os.path.join(self.out, "launch.log"))
+            time.sleep(0.2)
+
+    def alive(self) -> bool:
+        return bool(self.children.procs) and all(p.poll() is None for p in self.children.procs)
+
+    def stop(self) -> None:
+        """Stop the running coordinator, then the graph (newest first)."""
+        p = self.coordinator
+        if p is not None and p.poll() is None:
+            stop_groups([p], STOP_STEPS)
+        self.children.stop_all()
+        self.env = None
+
+    # -- one mission ---------------------------------------------------------------------
+    def run(self, mission: str, out: str, timeout: float) -> Tuple[int, float, str]:
+        """Run ``mission`` with a new coordinator writing to ``out`` (``out/data``,
+        ``out/report``); (exit status as run_mission's, wall s, last line of its
+        stderr). 124: the wall-clock ``timeout`` passed (the coordinator is killed;
+        the graph is kept, the next coordinator resets it)."""
+        if not self.alive():
+            raise GraphError("the graph is not running")
+        os.makedirs(out, exist_ok=True)
+        data = os.path.join(out, "data")
+        argv = ["rosrun", "dhrta", "mission_coordinator", "__name:=mission_coordinator",
+                "_mission:=%s" % os.path.abspath(mission), "_data_dir:=%s" % data,
+                "_report_dir:=%s" % os.path.join(out, "report"), "_fresh:=true", "_reset_world:=true",
+                "_speed_factor:=1.0"]
+        if self.planner:
+            argv.append("_planner:=%s" % self.planner)
+        t0 = time.monotonic()
+        err_path = os.path.join(out, "coordinator.stderr")
+        with open(os.path.join(out, "coordinator.log"), "wb") as log, open(err_path, "wb") as err:
+            p = subprocess.Popen(argv, env=self.env, stdout=log, stderr=err, stdin=subprocess.DEVNULL,
+                                 start_new_session=True)
+            self.coordinator = p
+            try:
+                code = p.wait(timeout=timeout)
+            except subprocess.TimeoutExpired:
+                stop_groups([p], STOP_STEPS)
+                return EXIT_TIMEOUT, time.monotonic() - t0, "wall-clock timeout (%g s)" % timeout
+            finally:
+                self.coordinator = None
+        self.missions += 1
+        with open(err_path, encoding="utf-8", errors="replace") as fh:
+            lines = [ln for ln in fh.read().splitlines() if ln.strip()]
+        # killed by a signal (negative): passed on as is, so the caller sees an interruption
+        return code if code < 0 else _EXIT.get(code, 1), time.monotonic() - t0, lines[-1] if lines else ""

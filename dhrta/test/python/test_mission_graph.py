@@ -1,0 +1,48 @@
+"""dhrta.system.mission_graph: one ROS graph, two missions in a row. The second
+runs on the world reset to its start (same makespan, every goal confirmed by the
+simulator), and stopping the graph leaves no process behind."""
+import json
+import os
+import shutil
+
+from ci_deps import required
+from support import pid_alive
+
+from dhrta.system.mission_graph import MissionGraph
+
+ROOT = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
+SMALL = os.path.join(ROOT, "pddl", "missions", "small.yaml")
+
+
+def _report(out):
+    with open(os.path.join(out, "report", "report.json")) as f:
+        return json.load(f)
+
+
+@required(shutil.which("roslaunch") is not None and os.path.isdir(os.path.join(ROOT, "devel")),
+          "roslaunch and the devel space (make build; source devel/setup.bash)")
+def test_two_missions_on_one_graph(tmp_path):
+    g = MissionGraph(SMALL, str(tmp_path / "graph"))
+    g.start(180.0)
+    pids = [p.pid for p in g.children.procs]
+    try:
+        reps = []
+        for k in (1, 2):
+            out = str(tmp_path / ("m%d" % k))
+            code, _wall, msg = g.run(SMALL, out, 240.0)
+            assert code == 0, (k, msg, open(os.path.join(out, "coordinator.log")).read()[-3000:])
+            reps.append(_report(out))
+        assert g.alive() and g.missions == 2
+    finally:
+        g.stop()
+    first, second = reps
+    for rep in reps:
+        t = rep["totals"]
+        assert rep["complete"] and t["achieved"] == t["goals"] == 8
+        assert t["confirmed_by_sim"] == 8      # by the world state of this mission, not the one before
+    # the vehicles, batteries and world were back at the start: the same mission again
+    a, b = first["totals"]["makespan"], second["totals"]["makespan"]
+    assert abs(a - b) / a < 0.02, (a, b)
+    assert abs(first["totals"]["plan_makespan"] - second["totals"]["plan_makespan"]) < 1e-3
+    assert not g.alive()
+    assert not [p for p in pids if pid_alive(p)]
