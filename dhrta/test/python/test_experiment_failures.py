@@ -258,3 +258,50 @@ def test_confidence_interval_of_the_mean():
     assert row["ci95_achieved"] == pytest.approx(12.706)
     assert ef.aggregate(recs[:1])[0]["ci95_achieved"] is None
     assert "ci95_achieved" in ef.to_csv([row]).splitlines()[0]
+
+
+class _FakeGraph:
+    """MissionGraph's interface: fails to start ``fail_starts`` times (class-wide)."""
+    fail_starts = 0
+    made = []
+
+    def __init__(self, world, out, speed_factor=0.0, planner=""):
+        self.up, self.missions, self.codes = False, 0, []
+        _FakeGraph.made.append(self)
+
+    def start(self, timeout):
+        from dhrta.system.mission_graph import GraphError
+        if _FakeGraph.fail_starts > 0:
+            _FakeGraph.fail_starts -= 1
+            raise GraphError("the simulator did not come up")
+        self.up = True
+
+    def alive(self):
+        return self.up
+
+    def stop(self):
+        self.up = False
+
+    def run(self, mission, out, timeout, wait_timeout=300.0):
+        self.missions += 1
+        return (124 if "hang" in mission else 0), 1.0, ""
+
+
+def test_graph_runner_retries_a_slow_start_keeps_the_graph_and_replaces_a_stuck_one(monkeypatch, tmp_path):
+    import dhrta.system.mission_graph as mg
+    monkeypatch.setattr(mg, "MissionGraph", _FakeGraph)
+    _FakeGraph.made, _FakeGraph.fail_starts = [], 2
+    r = ef.GraphRunner("world.yaml", str(tmp_path))
+    assert r("m1.yaml", str(tmp_path / "a"), 0.0, 10.0)[0] == 0      # third start came up
+    assert r("m2.yaml", str(tmp_path / "b"), 0.0, 10.0)[0] == 0      # on the same graph
+    assert len(_FakeGraph.made) == 3 and _FakeGraph.made[-1].missions == 2
+    assert r("hang.yaml", str(tmp_path / "c"), 0.0, 10.0)[0] == 124
+    assert not _FakeGraph.made[-1].up                                 # stopped: it may be stuck
+    assert r("m3.yaml", str(tmp_path / "d"), 0.0, 10.0)[0] == 0 and len(_FakeGraph.made) == 4
+    _FakeGraph.fail_starts = 5
+    r.local.graph = None
+    code, _, msg = r("m4.yaml", str(tmp_path / "e"), 0.0, 10.0)
+    assert code == -1 and "3 starts" in msg                          # a crash, said as such
+    r.close()
+    assert r("m5.yaml", str(tmp_path / "f"), 0.0, 10.0)[0] == 130    # stopped: not a result
+    assert not any(g.up for g in _FakeGraph.made)

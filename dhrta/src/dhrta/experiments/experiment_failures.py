@@ -277,7 +277,10 @@ class GraphRunner:
     not the start of some 35 processes. A graph that died, or whose mission ran
     out of time, is replaced by a new one for the next mission."""
 
-    def __init__(self, world: str, out: str, start_timeout: float = 180.0):
+    #: graph starts tried per mission before it is recorded as a crash
+    STARTS = 3
+
+    def __init__(self, world: str, out: str, start_timeout: float = 300.0):
         self.world = world
         self.out = out
         self.start_timeout = start_timeout
@@ -285,6 +288,7 @@ class GraphRunner:
         self.local = threading.local()
         self.graphs: list = []
         self.count = 0
+        self.stopped = False
 
     def _graph(self, speed_factor: float):
         from dhrta.system.mission_graph import MissionGraph
@@ -306,12 +310,26 @@ class GraphRunner:
     def __call__(self, mission: str, out: str, speed_factor: float, timeout_s: float) -> Tuple[int, float, str]:
         from dhrta.system.mission_graph import GraphError
         t0 = time.monotonic()
+        why = ""
+        for _ in range(self.STARTS):
+            if self.stopped:
+                return 130, time.monotonic() - t0, "stopped"
+            try:
+                g = self._graph(speed_factor)
+                break
+            except (GraphError, OSError) as exc:   # a slow machine: the graph again, not a result
+                self.local.graph = None
+                why = str(exc)
+        else:
+            return -1, time.monotonic() - t0, "graph: %s (%d starts)" % (why, self.STARTS)
         try:
-            g = self._graph(speed_factor)
-            code, wall, msg = g.run(mission, out, timeout_s)
+            # a graph's first mission waits for its stacks to come up whole
+            code, wall, msg = g.run(mission, out, timeout_s + (0.0 if g.missions else self.start_timeout))
         except (GraphError, OSError) as exc:
             self.local.graph = None
-            return -1, time.monotonic() - t0, "graph: %s" % exc
+            return (130 if self.stopped else -1), time.monotonic() - t0, "graph: %s" % exc
+        if self.stopped and code != 0:
+            return 130, wall, "stopped"
         if code == 124:
             g.stop()     # a mission that hangs may have left the graph stuck: a fresh one next
             self.local.graph = None
@@ -319,6 +337,7 @@ class GraphRunner:
 
     def stop_active(self, sig: int = signal.SIGTERM) -> None:
         """Stop every graph (and the mission running on it)."""
+        self.stopped = True
         with self.lock:
             graphs = list(self.graphs)
         for g in graphs:

@@ -49,6 +49,7 @@ class MissionGraph:
         self.env: Optional[dict] = None
         self.missions = 0
         self.coordinator: Optional[subprocess.Popen] = None
+        self.stopped = False    # stop() was called: a start in progress gives up
 
     # -- the graph -----------------------------------------------------------------------
     def start(self, timeout: float) -> None:
@@ -64,6 +65,9 @@ class MissionGraph:
             raise GraphError("roscore did not come up (see %s)" % core_log.name)
         argv = launch_argv(paths.launch_file("mission.launch"), self.world, self.out, self.speed, self.fast,
                            self.planner) + ["coordinator:=false"]
+        if self.stopped:
+            self.children.stop_all()
+            raise GraphError("stopped while starting")
         launch = self.children.start(argv, self.env, open(os.path.join(self.out, "launch.log"), "wb"))
         # a coordinator must not start before the launch has set /use_sim_time (it would keep
         # wall time) nor before the simulator serves /sim/reset; the stacks are waited for
@@ -75,7 +79,7 @@ class MissionGraph:
                     break
             except (OSError, xmlrpc.client.Error):
                 pass
-            if launch.poll() is not None or time.monotonic() > deadline:
+            if self.stopped or launch.poll() is not None or time.monotonic() > deadline:
                 self.stop()
                 raise GraphError("the simulator did not come up (see %s)" % os.path.join(self.out, "launch.log"))
             time.sleep(0.2)
@@ -85,6 +89,7 @@ class MissionGraph:
 
     def stop(self) -> None:
         """Stop the running coordinator, then the graph (newest first)."""
+        self.stopped = True
         p = self.coordinator
         if p is not None and p.poll() is None:
             stop_groups([p], STOP_STEPS)
@@ -92,11 +97,13 @@ class MissionGraph:
         self.env = None
 
     # -- one mission ---------------------------------------------------------------------
-    def run(self, mission: str, out: str, timeout: float) -> Tuple[int, float, str]:
+    def run(self, mission: str, out: str, timeout: float, wait_timeout: float = 300.0) -> Tuple[int, float, str]:
         """Run ``mission`` with a new coordinator writing to ``out`` (``out/data``,
         ``out/report``); (exit status as run_mission's, wall s, last line of its
         stderr). 124: the wall-clock ``timeout`` passed (the coordinator is killed;
-        the graph is kept, the next coordinator resets it)."""
+        the graph is kept, the next coordinator resets it). ``wait_timeout``: the
+        coordinator's wait for the stacks (wall s; a fresh graph on a loaded machine
+        takes minutes to come up whole)."""
         if not self.alive():
             raise GraphError("the graph is not running")
         os.makedirs(out, exist_ok=True)
@@ -104,7 +111,7 @@ class MissionGraph:
         argv = ["rosrun", "dhrta", "mission_coordinator", "__name:=mission_coordinator",
                 "_mission:=%s" % os.path.abspath(mission), "_data_dir:=%s" % data,
                 "_report_dir:=%s" % os.path.join(out, "report"), "_fresh:=true", "_reset_world:=true",
-                "_speed_factor:=1.0"]
+                "_speed_factor:=1.0", "_wait_timeout:=%g" % wait_timeout]
         if self.planner:
             argv.append("_planner:=%s" % self.planner)
         t0 = time.monotonic()
