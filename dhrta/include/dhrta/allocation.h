@@ -10,6 +10,7 @@
 /// this header includes them all and declares RD, GA and the whole pipeline.
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "dhrta/allocation_types.h"
@@ -44,7 +45,13 @@ struct Allocation
   ImprovementStats improvement;              ///< filled when improvement_ran
 };
 
-/// Check a mission and config; the message names the offending robot, goal or field.
+/// A letter, then letters, digits, '-' or '_': a name the PDDL problems accept
+/// (the rule of the mission loader and of auv_sim's isPddlIdentifier).
+bool isPddlIdentifier(const std::string& s);
+
+/// Check a mission and config; the message names the offending robot, goal or field:
+/// names are PDDL identifiers, robots, goals, capabilities of a robot, recharge and
+/// surface points are unique, and no robot is named as a waypoint (one PDDL object each).
 Status validate(const Mission& mission, const AllocationConfig& config);
 
 /// Capability analysis: can robot r achieve goal g (goal_a_r)?

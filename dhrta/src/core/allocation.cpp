@@ -14,6 +14,18 @@
 
 namespace dhrta
 {
+
+bool isPddlIdentifier(const std::string& s)
+{
+  auto alpha = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); };
+  if (s.empty() || !alpha(s[0]))
+    return false;
+  for (char c : s)
+    if (!alpha(c) && !(c >= '0' && c <= '9') && c != '-' && c != '_')
+      return false;
+  return true;
+}
+
 namespace
 {
 const double kInf = std::numeric_limits<double>::infinity();
@@ -53,6 +65,37 @@ std::string robotId(const Mission& m, std::size_t i)
 std::string goalId(const Mission& m, std::size_t i)
 {
   return "goal '" + m.goals[i].name + "' (goals[" + std::to_string(i) + "])";
+}
+
+/// "" when `value` is a PDDL identifier (or empty and `optional`), else why not, naming `field`.
+std::string badName(const std::string& value, const std::string& field, bool optional)
+{
+  if (value.empty())
+    return optional ? "" : field + " is empty";
+  if (isPddlIdentifier(value))
+    return "";
+  return field + " '" + value + "' is not a valid PDDL identifier (a letter, then letters, digits, '-' or '_')";
+}
+
+/// Names of the recharge or surface points: identifiers, each at most once.
+template <typename Point_>
+Status checkPointNames(const std::vector<Point_>& points, const char* list, const char* what)
+{
+  std::unordered_map<std::string, std::size_t> seen;
+  for (std::size_t i = 0; i < points.size(); ++i)
+  {
+    const std::string field = std::string(list) + "[" + std::to_string(i) + "].name";
+    const std::string bad = badName(points[i].name, field, true);
+    if (!bad.empty())
+      return Status::error(bad);
+    if (points[i].name.empty())
+      continue;
+    const auto ins = seen.emplace(points[i].name, i);
+    if (!ins.second)
+      return Status::error(field + ": duplicate " + what + " name '" + points[i].name + "' (also " + list + "[" +
+                           std::to_string(ins.first->second) + "])");
+  }
+  return Status::success();
 }
 
 void applyGoal(RobotAllocation* ra, std::size_t goal, double travel_time, double duration)
@@ -342,15 +385,29 @@ Status validate(const Mission& mission, const AllocationConfig& config)
     const Robot& r = mission.robots[i];
     if (r.name.empty())
       return Status::error("robots[" + std::to_string(i) + "]: name is empty");
+    std::string bad_name = badName(r.name, "robots[" + std::to_string(i) + "].name", false);
+    if (!bad_name.empty())
+      return Status::error(bad_name);
     auto ins = seen.emplace(r.name, i);
     if (!ins.second)
       return Status::error(robotId(mission, i) + ": duplicate robot name (also robots[" +
                            std::to_string(ins.first->second) + "])");
+    bad_name = badName(r.start_waypoint, "start_waypoint", true);
+    if (!bad_name.empty())
+      return Status::error(robotId(mission, i) + ": " + bad_name);
     if (r.capabilities.empty())
       return Status::error(robotId(mission, i) + ": has no capabilities");
     for (std::size_t c = 0; c < r.capabilities.size(); ++c)
-      if (r.capabilities[c].empty())
-        return Status::error(robotId(mission, i) + ": capabilities[" + std::to_string(c) + "] is empty");
+    {
+      const std::string field = "capabilities[" + std::to_string(c) + "]";
+      bad_name = badName(r.capabilities[c], field, false);
+      if (!bad_name.empty())
+        return Status::error(robotId(mission, i) + ": " + bad_name);
+      for (std::size_t d = 0; d < c; ++d)
+        if (r.capabilities[d] == r.capabilities[c])
+          return Status::error(robotId(mission, i) + ": " + field + ": duplicate capability '" + r.capabilities[c] +
+                               "' (also capabilities[" + std::to_string(d) + "])");
+    }
     const std::string bad = badPoint(r.start, "start");
     if (!bad.empty())
       return Status::error(robotId(mission, i) + ": " + bad);
@@ -379,21 +436,50 @@ Status validate(const Mission& mission, const AllocationConfig& config)
     if (!(c.rate > 0.0) || std::isinf(c.rate))
       return Status::error(id + ": rate must be > 0 and finite (got " + num(c.rate) + ")");
   }
+  Status names_ok = checkPointNames(mission.recharge_points, "recharge_points", "recharge point");
+  if (names_ok.ok)
+    names_ok = checkPointNames(mission.surface_points, "surface_points", "surface point");
+  if (!names_ok.ok)
+    return names_ok;
   seen.clear();
   for (std::size_t i = 0; i < mission.goals.size(); ++i)
   {
     const Goal& g = mission.goals[i];
     if (g.name.empty())
       return Status::error("goals[" + std::to_string(i) + "]: name is empty");
+    std::string bad_name = badName(g.name, "goals[" + std::to_string(i) + "].name", false);
+    if (!bad_name.empty())
+      return Status::error(bad_name);
     auto ins = seen.emplace(g.name, i);
     if (!ins.second)
       return Status::error(goalId(mission, i) + ": duplicate goal name (also goals[" +
                            std::to_string(ins.first->second) + "])");
+    bad_name = badName(g.waypoint, "waypoint", true);
+    if (bad_name.empty())
+      bad_name = badName(g.capability, "capability", true);
+    if (!bad_name.empty())
+      return Status::error(goalId(mission, i) + ": " + bad_name);
     const std::string bad = badPoint(g.position, "position");
     if (!bad.empty())
       return Status::error(goalId(mission, i) + ": " + bad);
     if (!(g.duration >= 0.0) || std::isinf(g.duration))
       return Status::error(goalId(mission, i) + ": duration must be >= 0 and finite (got " + num(g.duration) + ")");
+  }
+  // Robots and waypoints are objects of one PDDL problem: a robot named as a waypoint is a duplicate object.
+  // waypoint -> the first goal (index) or robot start (-1 - index) that names it
+  std::unordered_map<std::string, long> waypoint_of;
+  for (std::size_t g = 0; g < mission.goals.size(); ++g)
+    waypoint_of.emplace(mission.goals[g].waypoint, static_cast<long>(g));
+  for (std::size_t o = 0; o < mission.robots.size(); ++o)
+    waypoint_of.emplace(mission.robots[o].start_waypoint, -1 - static_cast<long>(o));
+  for (std::size_t i = 0; i < mission.robots.size(); ++i)
+  {
+    const auto w = waypoint_of.find(mission.robots[i].name);
+    if (w != waypoint_of.end())
+      return Status::error(robotId(mission, i) + ": duplicate object: the name is also " +
+                           (w->second >= 0 ? "the waypoint of " + goalId(mission, static_cast<std::size_t>(w->second))
+                                           : "the start_waypoint of " +
+                                                 robotId(mission, static_cast<std::size_t>(-1 - w->second))));
   }
   return Status::success();
 }

@@ -164,6 +164,11 @@ Status toCoreState(const std::vector<dhrta_msgs::RobotAllocationState>& entries,
       return Status::error("initial state: robot '" + e.robot + "' appears more than once");
     }
     has_entry[r] = true;
+    if (!e.waypoint.empty() && !isPddlIdentifier(e.waypoint))
+    {
+      return Status::error("initial state: robot '" + e.robot + "': waypoint '" + e.waypoint +
+                           "' is not a valid PDDL identifier (a letter, then letters, digits, '-' or '_')");
+    }
     if (!std::isfinite(e.position.x) || !std::isfinite(e.position.y) || !std::isfinite(e.position.z))
     {
       return Status::error("initial state: robot '" + e.robot + "' has a NaN or infinite position");

@@ -800,6 +800,57 @@ TEST(BadInput, EachCaseNamesTheItem)
   EXPECT_NE(errorOf(goodMission(), cfg).find("config: gamma = "), std::string::npos);
 }
 
+TEST(BadInput, NamesArePddlIdentifiers)
+{
+  EXPECT_TRUE(isPddlIdentifier("auv-1_b"));
+  EXPECT_FALSE(isPddlIdentifier(""));
+  EXPECT_FALSE(isPddlIdentifier("1auv"));
+  EXPECT_FALSE(isPddlIdentifier("_auv"));
+  EXPECT_FALSE(isPddlIdentifier("bad name;rm"));
+  const std::string rule = " is not a valid PDDL identifier (a letter, then letters, digits, '-' or '_')";
+  Mission m = goodMission();
+  m.robots[1].name = "bad name;rm";
+  EXPECT_EQ(errorOf(m), "robots[1].name 'bad name;rm'" + rule);
+  m = goodMission();
+  m.goals[2].name = "g(3)";
+  EXPECT_EQ(errorOf(m), "goals[2].name 'g(3)'" + rule);
+  m = goodMission();
+  m.goals[0].waypoint = "wp 1";
+  EXPECT_EQ(errorOf(m), "goal 'g1' (goals[0]): waypoint 'wp 1'" + rule);
+  m = goodMission();
+  m.goals[1].capability = ":foo-bar";
+  EXPECT_EQ(errorOf(m), "goal 'g2' (goals[1]): capability ':foo-bar'" + rule);
+  m = goodMission();
+  m.robots[0].capabilities = {"a", "x y"};
+  EXPECT_EQ(errorOf(m), "robot 'r1' (robots[0]): capabilities[1] 'x y'" + rule);
+  m = goodMission();
+  m.robots[0].start_waypoint = "dock;";
+  EXPECT_EQ(errorOf(m), "robot 'r1' (robots[0]): start_waypoint 'dock;'" + rule);
+  m = goodMission();
+  m.surface_points = {{"", {0, 0, 0}, 1.0}, {"-up", {0, 0, 0}, 1.0}};  // unnamed is allowed
+  EXPECT_EQ(errorOf(m), "surface_points[1].name '-up'" + rule);
+}
+
+TEST(BadInput, DuplicateObjectsAreRefused)
+{
+  Mission m = goodMission();
+  m.robots[1].capabilities = {"a", "b", "a"};
+  EXPECT_EQ(errorOf(m), "robot 'r2' (robots[1]): capabilities[2]: duplicate capability 'a' (also capabilities[0])");
+  m = goodMission();
+  m.goals[1].waypoint = "r1";
+  EXPECT_EQ(errorOf(m), "robot 'r1' (robots[0]): duplicate object: the name is also the waypoint of goal 'g2' (goals[1])");
+  m = goodMission();
+  m.robots[0].start_waypoint = "r2";
+  EXPECT_EQ(errorOf(m),
+            "robot 'r2' (robots[1]): duplicate object: the name is also the start_waypoint of robot 'r1' (robots[0])");
+  m = goodMission();
+  m.recharge_points = {{"dock", {0, 0, 0}, 1.0}, {"dock", {5, 0, 0}, 1.0}};
+  EXPECT_EQ(errorOf(m), "recharge_points[1].name: duplicate recharge point name 'dock' (also recharge_points[0])");
+  m = goodMission();
+  m.goals[1].waypoint = m.goals[0].waypoint;  // two goals at one waypoint: one object, fine
+  EXPECT_TRUE(validate(m, AllocationConfig()).ok);
+}
+
 TEST(BadInput, GoalAllocationRejectsABadState)
 {
   Mission m = goodMission();

@@ -302,6 +302,9 @@ TEST(InitialState, BadEntriesNameTheItem)
   e.goals = {"g7"};
   EXPECT_TRUE(contains(error({e}), "goal 'g7'"));
   e.goals = {"g1"};
+  e.waypoint = "wp 1";
+  EXPECT_TRUE(contains(error({e}), "robot 'r1': waypoint 'wp 1' is not a valid PDDL identifier"));
+  e.waypoint = "";
   dhrta_msgs::RobotAllocationState f = e;
   f.robot = "r2";
   EXPECT_TRUE(contains(error({e, f}), "goal 'g1' is assigned to both"));
@@ -332,6 +335,14 @@ TEST(Handlers, BadInputIsAnsweredWithAMessageNamingTheItem)
   dhrta::serveGoalAllocation(config, req, &res);
   EXPECT_FALSE(res.success);
   EXPECT_TRUE(contains(res.message, "distance matrix")) << res.message;
+
+  req.distances = dhrta_msgs::WaypointDistances();
+  req.robots[1].name = "bad name;rm";
+  res = dhrta_msgs::GoalAllocation::Response();
+  dhrta::serveGoalAllocation(config, req, &res);
+  EXPECT_FALSE(res.success);
+  EXPECT_TRUE(contains(res.message, "robots[1].name 'bad name;rm' is not a valid PDDL identifier")) << res.message;
+  req.robots[1].name = "auv2";
 
   dhrta_msgs::RobotsDistribution::Request rd;
   rd.robots = req.robots;

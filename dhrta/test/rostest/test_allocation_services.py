@@ -15,7 +15,7 @@ import rospy
 import rostest
 import roslib.packages
 from geometry_msgs.msg import Point
-from dhrta_msgs.msg import Goal, Robot, RobotAllocationState, RobotTravel, WaypointDistances
+from dhrta_msgs.msg import Goal, RechargePoint, Robot, RobotAllocationState, RobotTravel, WaypointDistances
 from dhrta_msgs.srv import GoalAllocation, GoalAllocationRequest, RobotsDistribution, RobotsDistributionRequest
 
 PKG = "dhrta"
@@ -257,6 +257,30 @@ class AllocationServicesTest(unittest.TestCase):
         robots, goals = mission()
         robots[2].capabilities = []
         self.assert_rejected(robots, goals, "auv3")
+
+    def test_names_that_are_not_pddl_identifiers(self):
+        robots, goals = mission()
+        robots[1].name = "bad name;rm"
+        self.assert_rejected(robots, goals, "'bad name;rm' is not a valid PDDL identifier")
+        robots, goals = mission()
+        goals[0].name = "1st"
+        self.assert_rejected(robots, goals, "goals[0].name '1st'")
+        robots, goals = mission()
+        robots[0].capabilities = ["take image"]
+        self.assert_rejected(robots, goals, "capabilities[0] 'take image'")
+
+    def test_duplicate_objects(self):
+        robots, goals = mission()
+        robots[0].capabilities = ["survey", "survey"]
+        self.assert_rejected(robots, goals, "duplicate capability 'survey'")
+        robots, goals = mission()
+        goals[1].waypoint = robots[2].name
+        self.assert_rejected(robots, goals, "robot 'auv3' (robots[2]): duplicate object")
+        robots, goals = mission()
+        docks = [RechargePoint(name="dock", position=Point(0, 0, 0), rate=1.0)] * 2
+        res = self.ga(GoalAllocationRequest(robots=robots, goals=goals, recharge_points=docks))
+        self.assertFalse(res.success)
+        self.assertIn("recharge_points[1].name: duplicate recharge point name 'dock'", res.message)
 
     def test_empty_goal_set(self):
         robots, _ = mission()
