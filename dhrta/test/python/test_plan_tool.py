@@ -120,7 +120,7 @@ def test_end_to_end_both_modes_validate(tmp_path, strategy):
         code, summary, err = run(*args)
         assert code == 0, err
         assert summary["mode"] == mode and summary["solved"] and summary["valid"]
-        assert summary["goals"] == 6 and summary["unallocated"] == []
+        assert summary["goals"] == 6 and summary["unallocated"] == [] and summary["goals_planned"] == 6
         assert {"allocation", "planning", "total"} <= set(summary["time_s"])
         merged = out / "plan.txt"
         assert validate_plan(DOMAIN, problem, str(merged)).valid
@@ -218,7 +218,9 @@ def test_another_style_domain_end_to_end_with_an_impossible_goal(tmp_path):
                              "--planner", "kairos-fast", "--timeout", "30", "--json")
     assert code == 3                      # partial: (drilled base) has no capable robot
     assert [u["literal"] for u in summary["unallocated"]] == ["(drilled base)"]
-    assert summary["solved"] is True and summary["valid"] is False
+    # not solved: one goal is in no plan; the others are, each plan valid
+    assert summary["solved"] is False and summary["valid"] is False
+    assert summary["goals_planned"] == summary["goals"] - 1
     assert summary["positions"] == "mds"  # a bare problem: positions from (dist a b)
     robots = summary["robots"]
     assert sorted(robots["r2"]["goals"]) == ["(drilled p1)", "(drilled p2)", "(drilled p3)"]

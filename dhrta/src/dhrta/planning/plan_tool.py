@@ -92,7 +92,8 @@ outputs (DIR):
   plan.txt                the merged plan, IPC format "t: (action args) [d]" (or the
                           central fallback's plan when that was needed)
   centralised/            the central fallback's work (dhrta mode, when used)
-  summary.json            mode, planner, solved, valid, makespan, goals, unallocated,
+  summary.json            mode, planner, solved (every goal is in a plan that was found and
+                          passed its checks), valid, makespan, goals, goals_planned, unallocated,
                           not_decomposable {goals, reasons, details}, reallocated,
                           fallback {used, reason, status, valid, makespan},
                           robots {goals, makespan, plan_time, status, valid},
@@ -317,6 +318,7 @@ class Run:
             valid, vmsg, verdicts = v.valid, v.message, v.to_json()
         else:
             self.log(f"centralised planning {res.status}: {res.message}")
+        n_goals = _goal_count(self.problem) if caps is None else len(caps.goals) + len(caps.other_goals)
         robots = {}
         for r in (caps.robots if caps else []):
             acts = [x for x in res.actions if r in x.args]
@@ -327,7 +329,7 @@ class Run:
         self.summary = {
             "mode": "centralised", "planner": self.args.planner, "solved": res.solved, "valid": valid,
             "makespan": round(res.makespan, 6) if res.solved else None,
-            "goals": _goal_count(self.problem) if caps is None else len(caps.goals) + len(caps.other_goals),
+            "goals": n_goals, "goals_planned": n_goals if res.solved and valid else 0,
             "unallocated": [],
             "robots": robots, "status": res.status, "message": res.message or vmsg,
             "validation": verdicts, "validation_message": vmsg,
@@ -561,20 +563,24 @@ class Run:
                     self.log(f"{r}: planning {res.status}: {res.message}")
                     all_ok = False
             robots[r] = entry
-        solved = all(robots[r]["status"] in ("solved", "idle") for r in robots)
+        # planned: the goals of a robot whose plan was found and passed its checks;
+        # solved only when that is every goal of the problem (nothing unallocated)
+        n_goals = len(caps.goals) + len(caps.other_goals)
+        planned = sum(len(e["goals"]) for e in robots.values() if e["status"] == "solved" and e["valid"])
+        solved = planned == n_goals and not unallocated
         makespan = round(plan_makespan(merged), 6) if merged else None
         valid = v.valid
         if fallback is not None:
             fallback.pop("_check", None)
         if fallback is not None and fallback["valid"]:
-            solved, valid, all_ok, makespan = True, True, True, fallback["makespan"]
+            solved, valid, all_ok, makespan, planned = True, True, True, fallback["makespan"], n_goals
         for r in caps.robots:
             self.profile[r] = _round_profile(self.profile[r])
         self.summary = {
             "mode": "dhrta", "planner": args.planner, "strategy": args.strategy,
             "solved": solved, "valid": valid,
             "makespan": makespan,
-            "goals": len(caps.goals) + len(caps.other_goals), "unallocated": unallocated,
+            "goals": n_goals, "goals_planned": planned, "unallocated": unallocated,
             "not_decomposable": _not_decomposable(unallocated, model.cooperation),
             "reallocated": reallocated, "fallback": fallback,
             "robots": robots, "validation": v.to_json(), "validation_message": v.message,
