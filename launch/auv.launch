@@ -66,6 +66,8 @@
       <param name="mission" value="$(arg mission)"/>
       <param name="robot" value="$(arg auv)"/>
       <param name="speed_factor" value="$(arg speed_factor)"/>
+      <!-- respawned after a crash, it reports the action it was running failed -->
+      <param name="running_file" value="$(arg data_dir)/$(arg auv)/executor_running.json"/>
     </node>
   </group>
 </launch>

@@ -6,6 +6,7 @@ import pytest
 import yaml
 
 from dhrta.execution.executor import (DEFAULT_RULES, SIM_ACTION_TYPES, ActionRule, ActionTable, DispatchLedger, ExecutorConfig,
+                            RunningRecord,
                             MappingError, NavigateRequest, PerformRequest, feedback_info, goal_yaw,
                             load_mission, mission_places,
                             wall_bound, yaw_of_quaternion)
@@ -266,3 +267,33 @@ def test_out_of_reach_messages():
     assert out_of_reach("not at wp3: 7.2 m away (action radius 5.0 m)")
     assert not out_of_reach("perform_action: auv1 lacks the capability take-rock-sample")
     assert not out_of_reach("perform_action: battery empty")
+
+
+def test_running_record_survives_a_crash_and_is_cleared_after_feedback(tmp_path):
+    path = str(tmp_path / "auv1" / "executor_running.json")
+    rec = RunningRecord(path)
+    assert rec.interrupted() is None                  # nothing left: a first start
+    rec.start(3, 7, "navigation", [("v", "auv1"), ("from", "wp1"), ("to", "wp2")])
+    # the process dies here: the next one reads what was running
+    left = RunningRecord(path).interrupted()
+    assert left == {"plan_id": 3, "action_id": 7, "name": "navigation",
+                    "parameters": [["v", "auv1"], ["from", "wp1"], ["to", "wp2"]]}
+    rec.clear()                                       # its feedback went out
+    assert RunningRecord(path).interrupted() is None
+    rec.clear()                                       # twice is harmless
+    with open(path, "w") as fh:
+        fh.write("{torn")
+    assert RunningRecord(path).interrupted() is None  # not a record: ignored and removed
+    assert not os.path.exists(path)
+    off = RunningRecord("")                           # not kept
+    off.start(1, 1, "x", [])
+    assert off.interrupted() is None
+
+
+def test_running_file_parameter(tmp_path):
+    mission = tmp_path / "m.yaml"
+    mission.write_text("vehicles: []\n")
+    params = {"mission": str(mission), "robot": "auv1"}
+    assert ExecutorConfig.from_params(params.get, "/auv1/").running_file == ""
+    params["running_file"] = str(tmp_path / "r.json")
+    assert ExecutorConfig.from_params(params.get, "/auv1/").running_file == str(tmp_path / "r.json")

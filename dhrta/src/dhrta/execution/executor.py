@@ -37,7 +37,7 @@ import re
 from dataclasses import dataclass, field
 from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
-__all__ = ["MappingError", "ActionRule", "ActionTable", "NavigateRequest", "PerformRequest",
+__all__ = ["MappingError", "ActionRule", "ActionTable", "NavigateRequest", "PerformRequest", "RunningRecord",
            "DEFAULT_RULES", "SIM_ACTION_TYPES", "VALVE_STATES", "mission_places", "goal_yaw",
            "yaw_of_quaternion", "DispatchLedger", "wall_bound", "out_of_reach", "feedback_info", "ExecutorConfig",
            "load_mission"]
@@ -337,6 +337,50 @@ class DispatchLedger:
         return len(self._seen)
 
 
+class RunningRecord:
+    """The action an executor is running, kept in a file (``path``; "" = none kept),
+    so that an executor restarted after a crash reports it failed instead of
+    leaving its dispatcher waiting for feedback that never comes.
+
+    :meth:`start` before the action runs, :meth:`clear` after its feedback went
+    out; :meth:`interrupted` on start-up gives what the previous process left
+    (``None`` when it ended cleanly, the file is absent, or unreadable)."""
+
+    def __init__(self, path: str):
+        self.path = path
+
+    def start(self, plan_id: int, action_id: int, name: str, parameters: Sequence[Tuple[str, str]]) -> None:
+        if self.path:
+            from dhrta.util.fsutil import atomic_write_json
+            atomic_write_json(self.path, {"plan_id": int(plan_id), "action_id": int(action_id), "name": name,
+                                          "parameters": [list(kv) for kv in parameters]})
+
+    def clear(self) -> None:
+        if self.path:
+            try:
+                os.unlink(self.path)
+            except FileNotFoundError:
+                pass
+
+    def interrupted(self) -> Optional[Dict[str, Any]]:
+        """The record left by a process that died while running an action, or None;
+        a file that is not such a record is ignored (and removed)."""
+        if not self.path or not os.path.isfile(self.path):
+            return None
+        import json
+        try:
+            with open(self.path, encoding="utf-8") as fh:
+                rec = json.load(fh)
+            ok = (isinstance(rec, dict) and isinstance(rec.get("plan_id"), int)
+                  and isinstance(rec.get("action_id"), int) and isinstance(rec.get("name"), str))
+        except (OSError, ValueError):
+            ok = False
+        if not ok:
+            self.clear()
+            return None
+        return rec
+
+
 def feedback_info(reason: str, request: Optional[Request] = None, extra: Sequence[Tuple[str, str]] = ()) -> List[Tuple[str, str]]:
     """``information`` key/values of an ActionFeedback."""
     info = [("reason", reason)] if reason else []
@@ -392,6 +436,7 @@ class ExecutorConfig:
     acceptance_radius: float = 0.0   # follow_path acceptance radius (<= 0: the simulator's)
     close_acceptance: float = 0.5    # acceptance radius when closing in on a valve's waypoint
     action_map: Optional[Mapping[str, Any]] = None
+    running_file: str = ""           # where the running action is kept (RunningRecord); "" = nowhere
 
     @staticmethod
     def from_params(get: Callable[[str, Any], Any], namespace: str,
@@ -444,4 +489,6 @@ class ExecutorConfig:
             plan_time_budget=number("plan_time_budget", 0.0, allow_zero=True),
             acceptance_radius=number("acceptance_radius", 0.0, allow_zero=True),
             close_acceptance=number("close_acceptance", 0.5),
-            action_map=amap)
+            action_map=amap,
+            running_file=os.path.abspath(os.path.expanduser(string("running_file", "")))
+            if string("running_file", "") else "")

@@ -12,7 +12,9 @@ to the namespace), ``~plan_path_service`` (``/navigation/plan_path``),
 ``~speed_factor`` (sim s per wall s, to bound waits), ``~timeout_factor``,
 ``~timeout_slack``, ``~server_timeout`` (wall s), ``~plan_time_budget``,
 ``~acceptance_radius``, ``~close_acceptance`` (acceptance radius of the second,
-closer approach when a valve is just out of reach at its waypoint; default 0.5 m).
+closer approach when a valve is just out of reach at its waypoint; default 0.5 m),
+``~running_file`` (where the running action is kept: an executor respawned after
+a crash reports that action ACTION_FAILED, so its robot replans; "" = not kept).
 
 Feedback: ACTION_ENABLED once the simulator runs the task, ACTION_SUCCEEDED_TO_GOAL_STATE when it
 succeeded, ACTION_FAILED with ``information`` ``reason=...`` (simulator refusal or
@@ -50,7 +52,8 @@ from geometry_msgs.msg import Pose
 from nav_msgs.msg import Odometry
 
 from dhrta.execution.executor import (ActionTable, DispatchLedger, ExecutorConfig, MappingError, NavigateRequest, PerformRequest,
-                       feedback_info, goal_yaw, load_mission, out_of_reach, wall_bound, yaw_of_quaternion)
+                       RunningRecord, feedback_info, goal_yaw, load_mission, out_of_reach, wall_bound,
+                       yaw_of_quaternion)
 from dhrta.util import lockstep_ros
 
 POLL = 0.02  # wall s (only waiting for a server at start-up)
@@ -88,6 +91,7 @@ class ActionExecutorNode:
         self.cfg = cfg
         self.table = table
         self.ledger = DispatchLedger()
+        self.record = RunningRecord(cfg.running_file)
         self.lock = threading.Lock()
         self.jobs: "queue.Queue[Optional[Job]]" = queue.Queue()
         self.current: Optional[Job] = None
@@ -125,6 +129,23 @@ class ActionExecutorNode:
         self.worker.start()
         self.sub = rospy.Subscriber(self.cfg.dispatch_topic, ActionDispatch, self.on_dispatch, queue_size=100)
         rospy.on_shutdown(self.shutdown)
+        left = self.record.interrupted()
+        if left is not None:
+            threading.Thread(target=self.report_interrupted, args=(left,), name="interrupted", daemon=True).start()
+
+    def report_interrupted(self, rec: dict) -> None:
+        """The previous process died running ``rec``'s action: report it failed (once
+        the dispatcher listens, wall-bounded), so its robot replans instead of waiting."""
+        msg = ActionDispatch(plan_id=rec["plan_id"], action_id=rec["action_id"], name=rec["name"],
+                             parameters=[KeyValue(key=str(kv[0]), value=str(kv[1]))
+                                         for kv in rec.get("parameters") or [] if len(kv) == 2])
+        job = Job(msg)
+        deadline = time.monotonic() + self.cfg.server_timeout
+        while self.pub.get_num_connections() == 0 and time.monotonic() < deadline and not rospy.is_shutdown():
+            time.sleep(POLL)
+        self.fail(job, "the action executor restarted while running it (its previous process died)")
+        self.record.clear()
+        self.settle()
 
     def shutdown(self) -> None:
         with self.lock:
@@ -228,11 +249,17 @@ class ActionExecutorNode:
                 self.queued.pop(job.key, None)
                 self.current = job
             try:
+                self.record.start(job.msg.plan_id, job.msg.action_id, job.msg.name,
+                                  [(kv.key, kv.value) for kv in job.msg.parameters])
+            except OSError as exc:
+                rospy.logwarn("cannot record the running action in %s: %s", self.record.path, exc)
+            try:
                 self.run(job)
             except Exception as exc:  # a bug must not kill the worker: report the action failed
                 rospy.logerr("action %s: executor error: %r", job.describe(), exc)
                 self.fail(job, "executor error: %r" % (exc,))
             finally:
+                self.record.clear()      # its feedback went out
                 with self.lock:
                     self.current = None
 
