@@ -62,3 +62,28 @@ def test_children_stopped_with_their_process_group(tmp_path):
     assert not pid_alive(grandchild)
     kids.stop_all()
     assert kids.procs == []
+
+
+def test_watch_notices_a_dead_master_the_report_and_the_deadline(tmp_path):
+    sleeper = [sys.executable, "-c", "import time; time.sleep(60)"]
+    kids = rm.Children()
+    try:
+        launch = kids.start(sleeper, dict(os.environ), subprocess.DEVNULL)
+        core = kids.start([sys.executable, "-c", "import sys; sys.exit(3)"], dict(os.environ), subprocess.DEVNULL)
+        never = lambda: False
+        assert rm.watch(launch, core, time.monotonic() + 60.0, never, poll=0.01) == rm.MASTER_DIED
+        assert core.returncode == 3
+        core2 = kids.start(sleeper, dict(os.environ), subprocess.DEVNULL)
+        assert rm.watch(launch, core2, time.monotonic() + 0.2, never, poll=0.01) == rm.TIMEOUT
+        assert rm.watch(launch, core2, time.monotonic() + 60.0, lambda: True, poll=0.01) == rm.REPORT
+        # the master's port closed while its roscore still runs: two misses in a row
+        answers = iter([True, False, False])
+        assert rm.watch(launch, core2, time.monotonic() + 60.0, never, lambda: next(answers), poll=0.01,
+                        master_every=0.02) == rm.MASTER_DIED
+        port = rm.free_port()
+        assert not rm.port_open(port)
+        ended = kids.start([sys.executable, "-c", "pass"], dict(os.environ), subprocess.DEVNULL)
+        ended.wait()
+        assert rm.watch(ended, core2, time.monotonic() + 60.0, never, poll=0.01) == rm.LAUNCH_ENDED
+    finally:
+        kids.stop_all()

@@ -20,7 +20,8 @@ depend on the speed.
    report's path; then stops everything.
 
 Exit status: 0 only when every goal was achieved; 1 when the mission ran but
-some goal was not achieved (or no report came); 2 for a bad mission file or
+some goal was not achieved (or no report came, or the ROS master died: said on
+stderr within a fraction of a second); 2 for a bad mission file or
 arguments; 124 on the wall-clock timeout.  Every child (roscore, roslaunch) runs
 in its own process group and is stopped (SIGINT, then SIGTERM, then SIGKILL) on
 every exit path, including SIGINT/SIGTERM of the runner.
@@ -107,6 +108,43 @@ def wait_for_master(uri: str, deadline: float, proc: subprocess.Popen) -> bool:
             pass
         time.sleep(0.2)
     return False
+
+
+REPORT, TIMEOUT, LAUNCH_ENDED, MASTER_DIED = "report", "timeout", "launch-ended", "master-died"
+
+
+def port_open(port: int, host: str = "127.0.0.1", timeout: float = 1.0) -> bool:
+    """Something accepts TCP connections on ``host:port`` (the master's XML-RPC server)."""
+    try:
+        with socket.create_connection((host, port), timeout=timeout):
+            return True
+    except OSError:
+        return False
+
+
+def watch(launch: subprocess.Popen, core: subprocess.Popen, deadline: float, report_is_new,
+          master_alive=lambda: True, poll: float = 0.1, master_every: float = 1.0) -> str:
+    """Wait until the run is over: this run's report is written (REPORT), the launch
+    ended without one (LAUNCH_ENDED), the master died (MASTER_DIED: its roscore
+    ended, or ``master_alive()`` said no twice in a row, ``master_every`` s apart;
+    no node can go on without it) or the wall-clock ``deadline`` passed (TIMEOUT)."""
+    next_check, misses = time.monotonic() + master_every, 0
+    while True:
+        if report_is_new():
+            return REPORT
+        if launch.poll() is not None:
+            return REPORT if report_is_new() else LAUNCH_ENDED
+        if core.poll() is not None:
+            return MASTER_DIED
+        now = time.monotonic()
+        if now >= next_check:
+            next_check = now + master_every
+            misses = 0 if master_alive() else misses + 1
+            if misses >= 2:
+                return MASTER_DIED
+        if now >= deadline:
+            return TIMEOUT
+        time.sleep(poll)
 
 
 def _pump(stream, log: TextIO, echo: TextIO) -> None:
@@ -217,13 +255,25 @@ def main(argv: Optional[Sequence[str]] = None, stdout: TextIO = sys.stdout, stde
             return os.path.isfile(report) and (old_report is None or os.stat(report).st_mtime_ns != old_report)
 
         # the report is written atomically and last: once this run's is there the mission is over
-        while launch.poll() is None and time.monotonic() < deadline and not report_is_new():
-            time.sleep(0.1)
-        if not report_is_new() and launch.poll() is None:
+        outcome = watch(launch, core, deadline, report_is_new, lambda: port_open(port))
+        if outcome == TIMEOUT:
             stderr.write("run_mission: wall-clock timeout (%g s); see %s\n" % (args.timeout, log.name))
             code = EXIT_TIMEOUT
             children.stop_all()
             return code
+        if outcome == MASTER_DIED:
+            # the nodes cannot go on without it: stop them (the coordinator records
+            # what it has on the way out) and say so
+            stderr.write("run_mission: the ROS master (roscore -p %d, pid %d) %s after %.1f s; "
+                         "stopping the mission (see %s and %s); the goals' state is kept in %s: "
+                         "run again with the same --out to continue\n"
+                         % (port, core.pid, "exited with status %s" % core.returncode
+                            if core.poll() is not None else "no longer answers",
+                            time.monotonic() - t_start, core_log.name, log.name,
+                            os.path.join(out, "data", "goal_status.json")))
+            children.stop_all()
+            pump.join(timeout=5.0)
+            return EXIT_INCOMPLETE
         if not report_is_new():
             children.stop_all()
             pump.join(timeout=5.0)
