@@ -161,3 +161,44 @@ def test_the_report_accumulates_across_restarts(tmp_path):
     # mission time goes on from where the first run stopped
     assert [e for e in rep["events"] if e["kind"] == "coordinator-restart"][0]["time"] >= 50.0
     shutil.rmtree(str(data))
+
+
+def test_a_fresh_stack_is_given_the_state_before_the_open_goals(tmp_path):
+    path, m = _mission_copy(tmp_path)
+    d = read_domain(DOMAIN)
+    data = tmp_path / "data"
+    fleet = StoppedFleet(m, d)
+    assert coordinator_for(_cfg(path, data), m, d, fleet, emit=lambda line: None).run() == EXIT_INCOMPLETE
+    # everything restarted: the new stacks' knowledge bases are empty
+    fleet2 = FakeFleet(m, d)
+    core = coordinator_for(_cfg(path, data), m, d, fleet2, emit=lambda line: None)
+    assert core.run() == EXIT_OK, {g: (s.status, s.reason) for g, s in core.tracker.goals.items()}
+    assert [det for w, r, det in fleet2.calls if w == "plan"] == [["bop1_s", "rock1", "soil1"]]
+    kb = fleet2.kbs["auv2"]
+    assert "auv2" in [n for n, _ in kb.instances()]
+    rep = json.load(open(os.path.join(str(data), "report", "report.json")))
+    assert [e["robot"] for e in rep["events"] if e["kind"] == "knowledge-base-restored"] == ["auv2"]
+    assert _status(data)["finished"] is True
+
+
+class GoingDownFleet(FakeFleet):
+    """The graph goes down while the knowledge bases are loaded: every call fails."""
+
+    def shutting_down(self):
+        return self.count("knowledge_base") > 0
+
+    def knowledge_base(self, robot):
+        self._log("knowledge_base", robot)
+        from dhrta.coordinator.client import StackUnavailable
+        raise StackUnavailable("/%s/knowledge_base/clear: rospy shutdown" % robot)
+
+
+def test_a_stop_while_loading_leaves_the_goals_open_not_unachievable(tmp_path):
+    path, m = _mission_copy(tmp_path)
+    d = read_domain(DOMAIN)
+    data = tmp_path / "data"
+    core = coordinator_for(_cfg(path, data), m, d, GoingDownFleet(m, d), emit=lambda line: None)
+    assert core.run() == EXIT_INCOMPLETE
+    st = _status(data)
+    assert st["finished"] is False
+    assert {s["status"] for s in st["goals"].values()} == {"allocated"}, st["goals"]

@@ -25,12 +25,13 @@ import threading
 import time
 from typing import Dict, List, Tuple
 
-from dhrta.coordinator.core import UNAVAILABLE, Coordinator
+from dhrta.coordinator.core import AT_WAYPOINT_M, UNAVAILABLE, Coordinator
 from dhrta.coordinator.recovery import (RobotSnapshot, extension_updates, new_goals_from_response,
                                         reallocation_request)
 from dhrta.mission.pddl import problem_text, robot_problem
 from dhrta.pddl.writer import atomic_write
-from dhrta.rosplan.kb import ADD_GOAL, ADD_KNOWLEDGE, REMOVE_GOAL, Knowledge, Update, updates_from_problem
+from dhrta.rosplan.kb import (ADD_GOAL, ADD_KNOWLEDGE, REMOVE_GOAL, REMOVE_KNOWLEDGE, Knowledge, Update,
+                              updates_from_problem)
 
 __all__ = ["DecentralisedCoordinator"]
 
@@ -310,6 +311,10 @@ class DecentralisedCoordinator(Coordinator):
         """Give ``robot``'s open goals to the capable robots still running (Goal
         Allocation from their current state); the robots that gain goals replan."""
         tr = self.tracker
+        if self.client.shutting_down():
+            # the stack going down is no robot's failure: its goals stay open (a restart retries them)
+            tr.event("reallocation", robot, "not done: shutting down (its goals stay open)")
+            return
         with tr.lock:
             snaps = {v.name: self.snapshot(v.name) for v in self.mission.vehicles}
             with self.flock:
@@ -367,6 +372,29 @@ class DecentralisedCoordinator(Coordinator):
             return False
 
     # -- restart -----------------------------------------------------------------------
+    def restore_knowledge_base(self, robot: str, goals: List[str]) -> None:
+        """Load an empty knowledge base with the robot's problem for ``goals`` (objects,
+        mission facts, energy, valves: what a fresh simulator holds too), moved to
+        where the robot is when its pose says it is elsewhere; RuntimeError when refused."""
+        prob = robot_problem(self.mission, robot, goals, self.matrices)
+        kb = self.client.knowledge_base(robot)
+        kb.clear()
+        ok, msg = kb.update_array(updates_from_problem(self.domain, prob))
+        if not ok:
+            raise RuntimeError("refused the mission state: %s" % msg)
+        self.tracker.event("knowledge-base-restored", robot, "empty after the restart: loaded with its %d open "
+                           "goal(s) and the mission state" % len(goals))
+        start = self.mission.vehicle(robot).position
+        if self.tracker.robots[robot].poses and math.dist(self.last_pose(robot), start) > AT_WAYPOINT_M:
+            props = [(k.attribute_name,) + tuple(k.args()) for k in kb.propositions()]
+            ups = [Update(REMOVE_KNOWLEDGE, Knowledge.fact("at", list(p[1:]))) for p in props
+                   if p[0] == "at" and len(p) == 3 and p[1] == robot]
+            wps = [n for n, _ in kb.instances("waypoint") if n in self.positions()]
+            rest = [p for p in props if not (p[0] == "at" and len(p) == 3 and p[1] == robot)]
+            ok, msg = kb.update_array(ups + self.position_updates(robot, wps, rest))
+            if not ok:
+                raise RuntimeError("refused the robot's position: %s" % msg)
+
     def resume(self) -> List[str]:
         """Continue an unfinished run from its goal status file; returns the robots with a new plan."""
         rs = self.resume_from
@@ -387,13 +415,17 @@ class DecentralisedCoordinator(Coordinator):
                 continue
             try:
                 kb = self.client.knowledge_base(r)
+                if r not in [n for n, _ in kb.instances()]:
+                    # a fresh stack (its knowledge base came up empty): give it the
+                    # state first, then only its open goals
+                    self.restore_knowledge_base(r, goals)
                 ups = [Update(REMOVE_GOAL, k) for k in kb.goals()]
                 atoms = [self.mission.goal(g).atom for g in goals]
                 ups += [Update(ADD_GOAL, Knowledge.fact(a[0], list(a[1:]))) for a in atoms]
                 ok, msg = kb.update_array(ups)
                 if not ok:
                     raise RuntimeError(msg)
-            except RuntimeError as exc:
+            except UNAVAILABLE + (RuntimeError, ValueError, KeyError) as exc:
                 for g in goals:
                     tr.goal_failed(g, r, "resume: knowledge base: %s" % exc)
                 continue
