@@ -271,15 +271,19 @@ def test_out_of_reach_messages():
 
 def test_running_record_survives_a_crash_and_is_cleared_after_feedback(tmp_path):
     path = str(tmp_path / "auv1" / "executor_running.json")
-    rec = RunningRecord(path)
+    rec = RunningRecord(path, "run-a")
     assert rec.interrupted() is None                  # nothing left: a first start
     rec.start(3, 7, "navigation", [("v", "auv1"), ("from", "wp1"), ("to", "wp2")])
-    # the process dies here: the next one reads what was running
-    left = RunningRecord(path).interrupted()
+    # the process dies here: the next one (respawned under the same master) reads what was running
+    left = RunningRecord(path, "run-a").interrupted()
     assert left == {"plan_id": 3, "action_id": 7, "name": "navigation",
-                    "parameters": [["v", "auv1"], ["from", "wp1"], ["to", "wp2"]]}
+                    "parameters": [["v", "auv1"], ["from", "wp1"], ["to", "wp2"]], "run": "run-a"}
     rec.clear()                                       # its feedback went out
-    assert RunningRecord(path).interrupted() is None
+    assert RunningRecord(path, "run-a").interrupted() is None
+    # left by a stack under another master: its dispatcher is gone, nothing to report
+    rec.start(0, 0, "take_image", [])
+    assert RunningRecord(path, "run-b").interrupted() is None
+    assert not os.path.exists(path)
     rec.clear()                                       # twice is harmless
     with open(path, "w") as fh:
         fh.write("{torn")

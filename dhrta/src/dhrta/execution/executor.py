@@ -344,16 +344,21 @@ class RunningRecord:
 
     :meth:`start` before the action runs, :meth:`clear` after its feedback went
     out; :meth:`interrupted` on start-up gives what the previous process left
-    (``None`` when it ended cleanly, the file is absent, or unreadable)."""
+    (``None`` when it ended cleanly, the file is absent, or unreadable).
 
-    def __init__(self, path: str):
+    ``run``: the identity of the graph (the master's ``/run_id``): a record left
+    under another master is from a stack that is gone (its dispatcher, and its
+    plan ids, with it), never reported to the new one."""
+
+    def __init__(self, path: str, run: str = ""):
         self.path = path
+        self.run = run
 
     def start(self, plan_id: int, action_id: int, name: str, parameters: Sequence[Tuple[str, str]]) -> None:
         if self.path:
             from dhrta.util.fsutil import atomic_write_json
             atomic_write_json(self.path, {"plan_id": int(plan_id), "action_id": int(action_id), "name": name,
-                                          "parameters": [list(kv) for kv in parameters]})
+                                          "parameters": [list(kv) for kv in parameters], "run": self.run})
 
     def clear(self) -> None:
         if self.path:
@@ -363,8 +368,8 @@ class RunningRecord:
                 pass
 
     def interrupted(self) -> Optional[Dict[str, Any]]:
-        """The record left by a process that died while running an action, or None;
-        a file that is not such a record is ignored (and removed)."""
+        """The record left by a process of this graph that died while running an
+        action, or None; any other file is ignored (and removed)."""
         if not self.path or not os.path.isfile(self.path):
             return None
         import json
@@ -372,7 +377,8 @@ class RunningRecord:
             with open(self.path, encoding="utf-8") as fh:
                 rec = json.load(fh)
             ok = (isinstance(rec, dict) and isinstance(rec.get("plan_id"), int)
-                  and isinstance(rec.get("action_id"), int) and isinstance(rec.get("name"), str))
+                  and isinstance(rec.get("action_id"), int) and isinstance(rec.get("name"), str)
+                  and rec.get("run", "") == self.run)
         except (OSError, ValueError):
             ok = False
         if not ok:

@@ -91,7 +91,7 @@ class ActionExecutorNode:
         self.cfg = cfg
         self.table = table
         self.ledger = DispatchLedger()
-        self.record = RunningRecord(cfg.running_file)
+        self.record = RunningRecord(cfg.running_file, str(rospy.get_param("/run_id", "")))
         self.lock = threading.Lock()
         self.jobs: "queue.Queue[Optional[Job]]" = queue.Queue()
         self.current: Optional[Job] = None
