@@ -5,7 +5,9 @@ that signals, kills and reaps them.
 deadline: started from an argv list (never a shell) in a new session, so it
 leads its own process group; when the deadline passes the whole group gets
 SIGTERM, then SIGKILL after a grace period, and is reaped. Output goes to
-files (no pipe can fill up and stall the child).
+files (no pipe can fill up and stall the child). Should our process be killed
+before it can do that (SIGKILL), the child gets SIGKILL too (Linux
+PR_SET_PDEATHSIG): no planner outlives the process that started it.
 
 :func:`stop_groups` stops long-running children started with
 ``start_new_session=True`` (a roscore, a roslaunch, a mission run): a sequence
@@ -25,6 +27,32 @@ __all__ = ["ChildResult", "run_child", "tail", "stop_groups", "STOP_STEPS"]
 
 #: seconds between SIGTERM and SIGKILL of a timed-out process group
 KILL_GRACE_S = 1.0
+
+
+def _find_prctl():
+    try:
+        import ctypes
+        return ctypes.CDLL(None, use_errno=True).prctl      # looked up once, before any fork
+    except (OSError, AttributeError):
+        return None
+
+
+_PRCTL = _find_prctl()
+
+
+def _die_with_parent(parent: int):
+    """A ``preexec_fn`` (Linux) that makes the child get SIGKILL when the thread that
+    started it ends -- in :func:`run_child` that thread waits for the child, so this
+    happens only when our process (``parent``) is killed (SIGKILL, or a signal whose
+    default action ends it) before it could kill the child's group itself."""
+    if _PRCTL is None:
+        return None
+
+    def preexec():
+        _PRCTL(1, int(signal.SIGKILL), 0, 0, 0)     # PR_SET_PDEATHSIG
+        if os.getppid() != parent:      # the parent died before the call: nobody would kill us
+            os._exit(1)
+    return preexec
 
 
 @dataclass
@@ -119,7 +147,8 @@ def run_child(argv: Sequence[str], timeout_s: float, out_dir: str, label: str = 
         try:
             proc = subprocess.Popen(argv, stdin=subprocess.DEVNULL, stdout=out_f, stderr=err_f,
                                     cwd=cwd or out_dir, start_new_session=True, close_fds=True,
-                                    env=dict(env) if env is not None else None)
+                                    env=dict(env) if env is not None else None,
+                                    preexec_fn=_die_with_parent(os.getpid()))
         except OSError as exc:
             what = "not found" if isinstance(exc, FileNotFoundError) else "cannot be run"
             return ChildResult(None, False, "", "", time.monotonic() - t0,
