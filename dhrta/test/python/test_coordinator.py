@@ -299,3 +299,15 @@ def test_default_mission_robot_problems_solve(tmp_path):
         assert "plan valid" in v.stdout + v.stderr, robot + v.stdout + v.stderr
         spans[robot] = float([l for l in r.stdout.splitlines() if l.startswith("; makespan")][0].split("=")[1])
     assert max(spans.values()) > 3600.0     # the default mission runs over an hour (simulated)
+
+
+def test_watch_master_calls_on_lost_after_misses_in_a_row():
+    import threading
+    from dhrta.coordinator.client import watch_master
+    answers = iter([True, False, False, True, False, False, False, True])
+    lost, stop = [], threading.Event()
+    assert watch_master(lambda: next(answers), lambda: lost.append(1), stop, every=0.001, misses=3)
+    assert lost == [1]        # after the 3 noes in a row, not the 2 before
+    stop.set()
+    assert not watch_master(lambda: False, lambda: lost.append(2), stop, every=0.001)
+    assert lost == [1]

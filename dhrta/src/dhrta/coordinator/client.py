@@ -23,7 +23,7 @@ from dhrta.rosplan.plan_parser import Dispatch
 from dhrta.util.lockstep import LockstepCounter
 
 __all__ = ["StackClient", "StackUnavailable", "KnowledgeBaseAPI", "PlanOutcome", "AllocationOutcome",
-           "VehicleLost"]
+           "VehicleLost", "watch_master"]
 
 
 class StackUnavailable(RuntimeError):
@@ -165,3 +165,17 @@ class StackClient(abc.ABC):
     def world_state(self) -> Dict[str, Any]:
         """The simulator's record of what was done: ``imaged``, ``rock_sampled``, ``soil_sampled``,
         ``identified``, ``inspected``, ``manipulated`` (target lists) and ``valves`` (name -> state)."""
+
+
+def watch_master(alive, on_lost, stop, every: float = 1.0, misses: int = 3) -> bool:
+    """Ask ``alive()`` (does the ROS master answer?) every ``every`` wall s until
+    ``stop`` (a threading.Event) is set; after ``misses`` noes in a row call
+    ``on_lost()`` and return True (False when stopped first).  Without its master
+    no node can find another: the mission must end, with what it has recorded."""
+    missed = 0
+    while not stop.wait(every):
+        missed = 0 if alive() else missed + 1
+        if missed >= misses:
+            on_lost()
+            return True
+    return False

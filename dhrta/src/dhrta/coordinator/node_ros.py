@@ -33,17 +33,24 @@ pair that needs it, default 0.25; 0 = the navigation node's default),
 clock_factor), ``~replan_attempts`` (3), ``~resume`` (true), ``~exit_when_done``
 (true: the node exits after the report, status 0 when every goal was achieved,
 3 otherwise; mission.launch marks it required, so the launch ends with the mission).
+A master that stops answering (3 checks, 1 s apart) ends the mission as a stop
+does: said on stdout, the report written, the open goals kept for a restart.
 """
 from __future__ import annotations
 
 import os
+import socket
 import sys
+import threading
 import time
 from typing import Any, Dict, List, Optional, Tuple
+from urllib.parse import urlparse
 
+import rosgraph
 import rospy
 
-from dhrta.coordinator.client import AllocationOutcome, PlanOutcome, StackClient, StackUnavailable, VehicleLost
+from dhrta.coordinator.client import (AllocationOutcome, PlanOutcome, StackClient, StackUnavailable, VehicleLost,
+                                      watch_master)
 from dhrta.coordinator.config import EXIT_BAD_MISSION, CoordinatorConfig, CoordinatorConfigError
 from dhrta.coordinator.core import Coordinator, coordinator_for, emit_stdout
 from dhrta.coordinator.recovery import ResumeRefused
@@ -229,6 +236,16 @@ class RosStackClient(StackClient):
                 "valves": {v.name: v.state for v in st.valves}}
 
 
+def master_answers(timeout: float = 2.0) -> bool:
+    """The master's XML-RPC port accepts a connection (a dead master's is refused at once)."""
+    u = urlparse(rosgraph.get_master_uri())
+    try:
+        with socket.create_connection((u.hostname or "localhost", u.port or 11311), timeout=timeout):
+            return True
+    except OSError:
+        return False
+
+
 class MissionCoordinatorNode:
     """The coordinator core over ROS: subscriptions into its tracker, its
     ``~inject_failure`` service, and :class:`RosStackClient` as its client."""
@@ -244,7 +261,21 @@ class MissionCoordinatorNode:
         self.status_publisher = StatusPublisher(self.core.tracker)   # /mission_status (latched) and /diagnostics
         self.subscribe()
         self.advertise()
-        return self.core.run()
+        stop = threading.Event()
+        threading.Thread(target=watch_master, args=(master_answers, self.master_lost, stop),
+                         name="master-watch", daemon=True).start()
+        try:
+            return self.core.run()
+        finally:
+            stop.set()
+
+    def master_lost(self) -> None:
+        """The master no longer answers: end the mission (the core records what it
+        has, open goals stay open for a restart)."""
+        why = "lost the ROS master (%s): it does not answer" % rosgraph.get_master_uri()
+        self.core.emit("[mission] ERROR: %s; stopping, the goals' state is kept in %s"
+                       % (why, self.core.tracker.status_path))
+        rospy.signal_shutdown(why)
 
     def subscribe(self) -> None:
         from dhrta_msgs.msg import ActionDispatch, ActionFeedback, VehicleStatus
