@@ -107,6 +107,19 @@ def test_undefined_object_and_arity_and_type_errors():
     assert "undefined variable ?x" in msg
 
 
+def test_unknown_requirement_and_duplicate_object_are_named():
+    msg = _err("(define (problem t) (:domain d) (:requirements :typing :foo-bar)\n  (:objects o1 - thing)"
+               " (:goal (p o1)))")
+    assert msg.startswith("t.pddl:1:56:") and "unknown requirement ':foo-bar'" in msg
+    with pytest.raises(PddlError) as exc:
+        parse_domain(DOMAIN_TEXT.replace("(:types thing)", "(:requirements :strips :typo)\n  (:types thing)"), "d.pddl")
+    assert str(exc.value).startswith("d.pddl:2:") and "unknown requirement ':typo'" in str(exc.value)
+    assert parse_domain(DOMAIN_TEXT.replace("(:types thing)", "(:requirements :STRIPS :Typing)\n  (:types thing)"),
+                        "d.pddl").requirements == (":strips", ":typing")
+    msg = _err("(define (problem t) (:domain d)\n  (:objects o1 o2 - thing\n    o1 - thing)\n  (:goal (p o1)))")
+    assert msg.startswith("t.pddl:3:5:") and "duplicate object 'o1': declared twice" in msg
+
+
 def test_domain_errors_have_positions():
     with pytest.raises(PddlError) as exc:
         parse_domain(DOMAIN_TEXT.replace(":effect (q ?x ?x)", ":effect (z ?x)"), "d.pddl")

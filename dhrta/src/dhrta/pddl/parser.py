@@ -22,6 +22,30 @@ UNSUPPORTED_SECTIONS = {":constraints": "PDDL 3", ":derived": "PDDL 2.2", ":proc
                         ":event": "PDDL+"}
 
 
+#: requirement flags of PDDL 1.2 - 3.1 (and the common extensions a domain file may carry):
+#: anything else is a typo the planners would reject, refused here by name
+KNOWN_REQUIREMENTS = frozenset(
+    ":strips :typing :negative-preconditions :disjunctive-preconditions :equality "
+    ":existential-preconditions :universal-preconditions :quantified-preconditions :conditional-effects "
+    ":fluents :numeric-fluents :object-fluents :adl :durative-actions :duration-inequalities "
+    ":continuous-effects :derived-predicates :timed-initial-literals :preferences :constraints "
+    ":action-costs :time :domain-axioms :subgoals-through-axioms :safety-constraints :expression-evaluation "
+    ":open-world :true-negation :ucpop :action-expansions :foreach-expansions :dag-expansions "
+    ":non-deterministic :probabilistic-effects :rewards :multi-agent :unfactored-privacy :factored-privacy "
+    ":hierarchy :method-preconditions".split())
+
+
+def _requirements(sec, source: str) -> tuple:
+    out = []
+    for x in sec[1:]:
+        r = str(_expect_sym(x, source, "a requirement"))
+        if r not in KNOWN_REQUIREMENTS:
+            raise _err(f"unknown requirement {r!r} (PDDL's are :strips, :typing, :durative-actions, "
+                       f":fluents, ...)", x, source)
+        out.append(r)
+    return tuple(out)
+
+
 def _err(msg: str, e, source: str) -> PddlError:
     return PddlError(msg, source, getattr(e, "line", 0), getattr(e, "col", 0))
 
@@ -312,7 +336,7 @@ def parse_domain(text: str, source: str = "<domain>") -> Domain:
         if key in UNSUPPORTED_SECTIONS:
             raise _unsupported(str(key), UNSUPPORTED_SECTIONS[key], sec, source)
         if key == ":requirements":
-            dom.requirements = tuple(str(_expect_sym(x, source, "a requirement")) for x in sec[1:])
+            dom.requirements = _requirements(sec, source)
         elif key == ":types":
             for t, parent in parse_typed_list(sec[1:], source, vars_=False):
                 if t == "object":  # the root is implicit
@@ -526,13 +550,14 @@ def parse_problem(text: str, source: str = "<problem>", domain: Optional[Domain]
                 raise _err(f"problem is for domain {prob.domain_name!r}, not {domain.name!r}",
                            sec[1], source)
         elif key == ":requirements":
-            prob.requirements = tuple(str(x) for x in sec[1:])
+            prob.requirements = _requirements(sec, source)
         elif key == ":objects":
             for o, t in parse_typed_list(sec[1:], source, vars_=False):
                 if domain is not None:
                     check_types_declared(domain, t, source)
-                if str(o) in prob.objects and prob.objects[str(o)] != str(t):
-                    raise _err(f"object {o!r} declared twice with different types", o, source)
+                if str(o) in prob.objects:
+                    same = "" if prob.objects[str(o)] == str(t) else " with different types"
+                    raise _err(f"duplicate object {o!r}: declared twice{same}", o, source)
                 prob.objects[str(o)] = str(t)
         elif key == ":init":
             init_raw = sec
