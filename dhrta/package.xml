@@ -28,6 +28,7 @@
   <exec_depend>actionlib</exec_depend>
   <exec_depend>actionlib_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>rosgraph</exec_depend>
   <!-- roslaunch and roscore: fleet_launcher and run_mission run them -->
   <exec_depend>roslaunch</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
@@ -43,7 +44,6 @@
   <test_depend>gtest</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>roslib</test_depend>
-  <test_depend>rosgraph</test_depend>
   <test_depend>rosnode</test_depend>
   <test_depend>rosbash</test_depend>
   <!-- the rostests run whole missions: the simulator, the domain and dhrta_bringup's

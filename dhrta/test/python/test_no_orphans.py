@@ -26,8 +26,9 @@ def wait_for(pred, seconds):
 
 
 def started_planner(pidfile):
-    assert wait_for(pidfile.exists, 30.0), "the hanging planner never started"
-    return int(pidfile.read_text())
+    assert wait_for(lambda: pidfile.exists() and pidfile.read_text().endswith("\n"), 30.0), \
+        "the hanging planner never started"
+    return int(pidfile.read_text().split()[0])
 
 
 def kill_parent_and_check(parent, pidfile):

@@ -1,9 +1,10 @@
-"""Fake planner that hangs: writes its own pid to argv[1], then sleeps."""
+"""Fake planner that hangs: appends its own pid to the file argv[1] (one line per
+planner, so several can share it), then sleeps."""
 import os
 import sys
 import time
 
-with open(sys.argv[1] + ".tmp", "w") as f:
-    f.write("%d\n" % os.getpid())
-os.replace(sys.argv[1] + ".tmp", sys.argv[1])
+fd = os.open(sys.argv[1], os.O_WRONLY | os.O_CREAT | os.O_APPEND, 0o644)
+os.write(fd, b"%d\n" % os.getpid())
+os.close(fd)
 time.sleep(600)
