@@ -15,6 +15,8 @@ target_link_libraries(navigation_node auv_nav_core auv_mission ${catkin_LIBRARIE
 
 add_executable(navigation_bench src/nav/navigation_bench.cpp)
 target_link_libraries(navigation_bench auv_nav_core)
+# --version prints the package.xml version (catkin_package() read it)
+target_compile_definitions(navigation_bench PRIVATE AUV_SIM_VERSION="${auv_sim_VERSION}")
 
 install(TARGETS auv_nav_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -24,6 +24,10 @@ target_link_libraries(dhrta_allocate dhrta_mission_io dhrta_core)
 add_executable(allocation_bench src/tools/allocation_bench.cpp)
 target_link_libraries(allocation_bench dhrta_core)
 
+# --version prints the package.xml version (catkin_package() read it)
+target_compile_definitions(dhrta_allocate PRIVATE DHRTA_VERSION="${dhrta_VERSION}")
+target_compile_definitions(allocation_bench PRIVATE DHRTA_VERSION="${dhrta_VERSION}")
+
 set_target_properties(dhrta_allocate allocation_bench PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 

@@ -32,30 +32,72 @@ struct Args
   double area = 1000.0, seabed = -60.0, budget = 0.5;
   double speed = 1.5, radius = 8.0, pitch = 0.35;
   double check_resolution = 0.25;
+  bool json = false;
 };
 
-void usage()
-{
-  std::fprintf(stderr,
-               "usage: navigation_bench [--waypoints N] [--structures M] [--seed S] [--area M]\n"
-               "                        [--seabed Z] [--budget S] [--speed V] [--radius R] [--pitch RAD]\n"
-               "                        [--check-resolution M]\n");
-}
+const char* kSynopsis =
+    "usage: navigation_bench [--waypoints N] [--structures M] [--seed S] [--area M]\n"
+    "                        [--seabed Z] [--budget S] [--speed V] [--radius R] [--pitch RAD]\n"
+    "                        [--check-resolution M] [--json] [--version] [-h]\n";
 
-bool parse(int argc, char** argv, Args* a)
+const char* kHelp =
+    "\n"
+    "Times the navigation core's full N x N distance matrix (then again from its cache) on\n"
+    "a seeded random world; the baseline, measured in the same run, is the straight line.\n"
+    "\n"
+    "  --waypoints N           waypoints (default 50; half at a structure's stand-off)\n"
+    "  --structures M          cylindrical structures (default 10)\n"
+    "  --seed S                world and sampler seed (default 1)\n"
+    "  --area M                side of the square area, m (default 1000)\n"
+    "  --seabed Z              seabed depth, m, below -2 (default -60)\n"
+    "  --budget S              sampling-planner budget per waypoint pair, s (default 0.5)\n"
+    "  --speed V               vehicle speed, m/s (default 1.5)\n"
+    "  --radius R              turning radius, m (default 8)\n"
+    "  --pitch RAD             climb limit, rad (default 0.35)\n"
+    "  --check-resolution M    collision-check step, m (default 0.25)\n"
+    "  --json                  stdout is only the JSON summary (the readable lines go to\n"
+    "                          stderr); without it the readable lines, then the JSON summary\n"
+    "                          as the last line\n"
+    "  --version               print the version and exit\n"
+    "\n"
+    "exit status:\n"
+    "  0   timed\n"
+    "  2   bad usage (the message names the argument)\n";
+
+/// 0: parsed; 1: --help or --version answered; 2: bad usage (said on stderr).
+int parse(int argc, char** argv, Args* a)
 {
   for (int i = 1; i < argc; ++i)
   {
     const std::string k = argv[i];
     if (k == "-h" || k == "--help")
-      return false;
+    {
+      std::printf("%s%s", kSynopsis, kHelp);
+      return 1;
+    }
+    if (k == "--version")
+    {
+      std::printf("navigation_bench %s\n", AUV_SIM_VERSION);
+      return 1;
+    }
+    if (k == "--json")
+    {
+      a->json = true;
+      continue;
+    }
     if (i + 1 >= argc)
-      return false;
+    {
+      std::fprintf(stderr, "navigation_bench: %s needs a value (or is unknown)\n%s", k.c_str(), kSynopsis);
+      return 2;
+    }
     const char* v = argv[++i];
     char* end = nullptr;
     const double d = std::strtod(v, &end);
     if (end == v || *end != '\0')
-      return false;
+    {
+      std::fprintf(stderr, "navigation_bench: %s: not a number: '%s'\n%s", k.c_str(), v, kSynopsis);
+      return 2;
+    }
     if (k == "--waypoints") a->waypoints = static_cast<int>(d);
     else if (k == "--structures") a->structures = static_cast<int>(d);
     else if (k == "--seed") a->seed = static_cast<unsigned>(d);
@@ -66,9 +108,18 @@ bool parse(int argc, char** argv, Args* a)
     else if (k == "--radius") a->radius = d;
     else if (k == "--pitch") a->pitch = d;
     else if (k == "--check-resolution") a->check_resolution = d;
-    else return false;
+    else
+    {
+      std::fprintf(stderr, "navigation_bench: unknown argument '%s'\n%s", k.c_str(), kSynopsis);
+      return 2;
+    }
   }
-  return a->waypoints >= 0 && a->structures >= 0 && a->area > 0 && a->seabed < -2 && a->budget > 0 && a->check_resolution > 0;
+  if (a->waypoints >= 0 && a->structures >= 0 && a->area > 0 && a->seabed < -2 && a->budget > 0 &&
+      a->check_resolution > 0)
+    return 0;
+  std::fprintf(stderr, "navigation_bench: counts must be >= 0, --area, --budget and --check-resolution > 0, "
+                       "--seabed < -2\n%s", kSynopsis);
+  return 2;
 }
 
 /// Whether the straight segment a-b passes through cylinder c inflated by margin m.
@@ -101,11 +152,9 @@ bool segmentHits(const NavPoint& a, const NavPoint& b, const Cylinder& c, double
 int main(int argc, char** argv)
 {
   Args a;
-  if (!parse(argc, argv, &a))
-  {
-    usage();
-    return 2;
-  }
+  const int parsed = parse(argc, argv, &a);
+  if (parsed != 0)
+    return parsed == 1 ? 0 : 2;
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   std::mt19937 rng(a.seed);
   auto U = [&rng](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
@@ -214,14 +263,15 @@ int main(int argc, char** argv)
     }
   const long pairs = static_cast<long>(n) * (static_cast<long>(n) - 1);
   const double mean_ratio = reachable ? ratio_sum / reachable : 0.0;
-  std::printf("navigation_bench: %zu waypoints, %zu structures, %ld ordered pairs, seed %u: matrix %.3f s "
-              "(%d direct, %d helix, %d sampled, %d unreachable); again from cache %.3f s (%d hits)\n",
-              n, world.cylinders.size(), pairs, a.seed, matrix_s, m.direct, m.helix, m.sampled, m.unreachable,
-              cached_s, m2.cache_hits);
-  std::printf("baseline straight line: %d of %ld pairs cross a structure, %d are steeper than the climb limit; "
-              "planned / straight length: mean %.4f, max %.3f, total %.4f\n",
-              blocked, pairs, steep, mean_ratio, ratio_max, straight_sum > 0 ? len_sum / straight_sum : 0.0);
-  std::printf("largest ratio: %s\n", max_ratio_pair.c_str());
+  FILE* human = a.json ? stderr : stdout;  // --json: only the JSON line on stdout
+  std::fprintf(human, "navigation_bench: %zu waypoints, %zu structures, %ld ordered pairs, seed %u: matrix %.3f s "
+               "(%d direct, %d helix, %d sampled, %d unreachable); again from cache %.3f s (%d hits)\n",
+               n, world.cylinders.size(), pairs, a.seed, matrix_s, m.direct, m.helix, m.sampled, m.unreachable,
+               cached_s, m2.cache_hits);
+  std::fprintf(human, "baseline straight line: %d of %ld pairs cross a structure, %d are steeper than the climb limit; "
+               "planned / straight length: mean %.4f, max %.3f, total %.4f\n",
+               blocked, pairs, steep, mean_ratio, ratio_max, straight_sum > 0 ? len_sum / straight_sum : 0.0);
+  std::fprintf(human, "largest ratio: %s\n", max_ratio_pair.c_str());
   std::printf("{\"waypoints\": %zu, \"structures\": %zu, \"pairs\": %ld, \"matrix_s\": %.4f, \"unreachable\": %d, "
               "\"direct\": %d, \"helix\": %d, \"sampled\": %d, \"sampler_runs\": %ld, \"matrix_cached_s\": %.4f, "
               "\"cache_hits\": %d, \"cached_identical\": %s, \"straight_blocked\": %d, \"straight_too_steep\": %d, "

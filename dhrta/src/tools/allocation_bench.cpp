@@ -20,12 +20,29 @@ using Clock = std::chrono::steady_clock;
 
 const char* kUsage =
     "usage: allocation_bench --goals G --robots R [--seed S] [--clusters C]\n"
-    "                        [--improve-budget SECONDS] [--improve-iterations N]\n"
+    "                        [--improve-budget SECONDS] [--improve-iterations N] [--json]\n"
+    "                        [--version] [-h]\n"
+    "\n"
     "Times RD+GA (improvement off) on a seeded random mission (Table 1 fleet,\n"
     "clustered goals; median and min of >= 3 runs), the naive\n"
     "O(G^2 R) GA for G <= 2000 (must give the same allocation), then the\n"
-    "improvement phase separately.  Last line: one JSON object.\n"
-    "Exit status 1 if the naive and incremental GA disagree, 2 on bad usage.\n";
+    "improvement phase separately.\n"
+    "\n"
+    "  --goals G               goals of the random mission\n"
+    "  --robots R              robots of the random mission\n"
+    "  --seed S                mission seed (default 1)\n"
+    "  --clusters C            goal clusters, 0 = one per robot (default 0)\n"
+    "  --improve-budget S      wall-clock budget of the improvement phase, s (default 1)\n"
+    "  --improve-iterations N  cap on accepted improvement moves (default: the core's)\n"
+    "  --json                  stdout is only the JSON summary (the readable lines go to\n"
+    "                          stderr); without it the readable lines, then the JSON\n"
+    "                          summary as the last line\n"
+    "  --version               print the version and exit\n"
+    "\n"
+    "exit status:\n"
+    "  0   timed; the naive and incremental GA agree\n"
+    "  1   the naive and incremental GA disagree\n"
+    "  2   bad usage\n";
 
 /// Median wall time of fn() over adaptive repetitions (>= 3 runs, up to
 /// `max_runs`, stopping once `total_s` has been spent): one slow sample on a
@@ -77,6 +94,7 @@ int main(int argc, char** argv)
 {
   long goals = -1, robots = -1, seed = 1, clusters = 0, iterations = -1;
   double budget = 1.0;
+  bool json = false;
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
@@ -84,6 +102,16 @@ int main(int argc, char** argv)
     {
       std::cout << kUsage;
       return 0;
+    }
+    if (a == "--version")
+    {
+      std::cout << "allocation_bench " << DHRTA_VERSION << "\n";
+      return 0;
+    }
+    if (a == "--json")
+    {
+      json = true;
+      continue;
     }
     if (i + 1 >= argc)
     {
@@ -174,13 +202,14 @@ int main(int argc, char** argv)
   dhrta::ImprovementStats im;
   dhrta::improveAllocation(mission, cfg, travel, &improved, &im);
 
-  std::cout << "mission: " << goals << " goals, " << robots << " robots, seed " << seed << "\n"
+  std::ostream& human = json ? std::cerr : std::cout;  // --json: only the JSON line on stdout
+  human << "mission: " << goals << " goals, " << robots << " robots, seed " << seed << "\n"
             << "RD+GA (allocate, improvement off): " << allocation_s * 1e3 << " ms median, "
             << allocation_min_s * 1e3 << " ms min  (RD " << rd_s * 1e3
             << " ms, incremental GA " << ga_s * 1e3 << " ms)\n";
   if (run_naive)
-    std::cout << "naive O(G^2 R) GA: " << naive_s * 1e3 << " ms, same allocation: " << (same ? "yes" : "NO") << "\n";
-  std::cout << "estimated makespan " << maxMakespan(alloc.robots) << " s; after improvement " << im.makespan_after
+    human << "naive O(G^2 R) GA: " << naive_s * 1e3 << " ms, same allocation: " << (same ? "yes" : "NO") << "\n";
+  human << "estimated makespan " << maxMakespan(alloc.robots) << " s; after improvement " << im.makespan_after
             << " s (" << im.iterations << " moves, " << im.seconds * 1e3 << " ms, "
             << (im.local_optimum ? "local optimum" : im.budget_exhausted ? "time budget reached" : "iteration cap")
             << ")\n";

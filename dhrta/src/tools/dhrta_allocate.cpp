@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -17,7 +18,7 @@ namespace
 const char* kUsage =
     "usage: dhrta_allocate --mission FILE [--gamma G] [--k K] [--seed S] [--no-improve]\n"
     "                      [--improve-budget SECONDS] [--improve-iterations N] [--improve-kicks N]\n"
-    "                      [--table] [--json] [--out OUT.json]\n"
+    "                      [--table] [--json] [--out DIR] [--version] [-h]\n"
     "\n"
     "Allocates the goals of a mission (YAML or JSON) to its robots with DHRTA\n"
     "(Carreno et al., ICAPS 2020): k-means Robot Distribution, Goal Allocation\n"
@@ -34,14 +35,18 @@ const char* kUsage =
     "  --improve-kicks N       iterated local search: stop after N kicks in a row without\n"
     "                          improvement (default 60; 0 = descent only)\n"
     "  --table                 print a readable table (default when neither --json nor --out)\n"
-    "  --json                  print the result as one JSON line, the last line of stdout\n"
-    "  --out FILE              write the JSON result to FILE\n"
+    "  --json                  print the result as one JSON object, the last line of stdout\n"
+    "  --out DIR               output folder (created): DIR/allocation.json, the JSON result\n"
+    "  --version               print the version and exit\n"
     "\n"
     "With a travel matrix in the file, a robot that has a start position but no\n"
     "start_waypoint travels Euclidean (distance / speed) to its first goal.\n"
-    "Flags override the file's settings.  Exit status: 0 on success, also when\n"
-    "some goals are unallocated (they are listed with a reason); 2 on bad usage or\n"
-    "bad input (the message names the file, line and field); 1 if --out cannot be written.\n";
+    "Flags override the file's settings.\n"
+    "\n"
+    "exit status:\n"
+    "  0   allocated, also when some goals are unallocated (they are listed with a reason)\n"
+    "  1   --out cannot be written\n"
+    "  2   bad usage or bad input (the message names the file, line and field)\n";
 
 int usageError(const std::string& msg)
 {
@@ -91,10 +96,15 @@ int main(int argc, char** argv)
       if (!value(&mission_path))
         return usageError("--mission needs a file");
     }
+    else if (a == "--version")
+    {
+      std::cout << "dhrta_allocate " << DHRTA_VERSION << "\n";
+      return 0;
+    }
     else if (a == "--out")
     {
       if (!value(&out_path))
-        return usageError("--out needs a file");
+        return usageError("--out needs a folder");
     }
     else if (a == "--gamma")
     {
@@ -182,6 +192,21 @@ int main(int argc, char** argv)
   const std::string out_json = dhrta::allocationToJson(file.mission, alloc, seconds, &cfg);
   if (!out_path.empty())
   {
+    std::error_code ec;
+    if (out_path.size() > 5 && out_path.compare(out_path.size() - 5, 5, ".json") == 0 &&
+        !std::filesystem::is_directory(out_path, ec))
+      // the old --out FILE.json, kept for the scripts of earlier measurements
+      std::cerr << "dhrta_allocate: --out FILE.json is deprecated, --out is a folder (DIR/allocation.json)\n";
+    else
+    {
+      std::filesystem::create_directories(out_path, ec);
+      if (ec)
+      {
+        std::cerr << "dhrta_allocate: cannot create " << out_path << ": " << ec.message() << "\n";
+        return 1;
+      }
+      out_path += "/allocation.json";
+    }
     const std::string tmp = out_path + ".tmp";
     {
       std::ofstream out(tmp);

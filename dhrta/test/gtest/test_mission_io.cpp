@@ -287,11 +287,11 @@ TEST(Cli, JsonIsTheLastLineAndBadInputExitsTwo)
 {
   const std::string dir = testing::TempDir();
   const std::string good = dir + "/dhrta_cli_good.yaml", bad = dir + "/dhrta_cli_bad.yaml",
-                    out_json = dir + "/dhrta_cli_out.json";
+                    out_dir = dir + "/dhrta_cli_out", old_json = dir + "/dhrta_cli_old.json";
   std::ofstream(good) << kGood;
   std::ofstream(bad) << edit("duration: 25", "duration: -3");
   std::string out, err;
-  EXPECT_EQ(runCli({"--mission", good, "--table", "--json", "--out", out_json, "--gamma", "0.5", "--no-improve"},
+  EXPECT_EQ(runCli({"--mission", good, "--table", "--json", "--out", out_dir, "--gamma", "0.5", "--no-improve"},
                    &out, &err),
             0)
       << err;
@@ -304,10 +304,20 @@ TEST(Cli, JsonIsTheLastLineAndBadInputExitsTwo)
             std::string::npos)
       << last;
   EXPECT_NE(out.find("est. makespan"), std::string::npos);  // the table came first
-  std::ifstream written(out_json);
+  std::ifstream written(out_dir + "/allocation.json");  // --out is a folder
   std::string file_json;
   std::getline(written, file_json);
   EXPECT_EQ(file_json + "\n", last);
+
+  // the old --out FILE.json still writes that file, and says it is deprecated
+  out.clear();
+  err.clear();
+  EXPECT_EQ(runCli({"--mission", good, "--out", old_json, "--gamma", "0.5", "--no-improve"}, &out, &err), 0);
+  EXPECT_NE(err.find("--out FILE.json is deprecated"), std::string::npos) << err;
+  std::ifstream old_written(old_json);
+  std::string old_file;
+  std::getline(old_written, old_file);
+  EXPECT_EQ(old_file.rfind("{\"robots\": [", 0), 0u) << old_file;
 
   out.clear();
   err.clear();
@@ -322,7 +332,9 @@ TEST(Cli, JsonIsTheLastLineAndBadInputExitsTwo)
   EXPECT_NE(err.find("cannot read the mission file"), std::string::npos);
   std::remove(good.c_str());
   std::remove(bad.c_str());
-  std::remove(out_json.c_str());
+  std::remove(old_json.c_str());
+  std::remove((out_dir + "/allocation.json").c_str());
+  std::remove(out_dir.c_str());
 }
 
 int main(int argc, char** argv)

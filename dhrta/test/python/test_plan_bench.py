@@ -68,9 +68,9 @@ def run_main(suite, tmp_path, extra=()):
     calls = []
     out = io.StringIO()
     err = io.StringIO()
-    results = tmp_path / "results.json"
-    rc = plan_bench.main([str(suite), "--planner", "kairos-fast", "--timeout", "7", "--out", str(results),
-                          "--work", str(tmp_path / "work")] + list(extra),
+    results = tmp_path / "out" / "results.json"
+    rc = plan_bench.main([str(suite), "--planner", "kairos-fast", "--timeout", "7", "--out", str(tmp_path / "out")]
+                         + list(extra),
                          runner=fake_runner(calls), validator=fake_validator, stdout=out, stderr=err)
     return rc, out.getvalue(), err.getvalue(), calls, results
 
@@ -114,12 +114,32 @@ def test_table_and_last_line_json(suite, tmp_path):
     assert json.loads(results.read_text()) == summary
 
 
+def test_out_is_a_folder_json_prints_only_the_summary(suite, tmp_path):
+    rc, out, err, calls, results = run_main(suite, tmp_path, ["--json", "--problems", "p01"])
+    assert rc == 0
+    lines = out.splitlines()
+    assert len(lines) == 1 and json.loads(lines[0]) == json.loads(results.read_text())
+    assert "problem" in err and "results: %s" % results in err   # the table went to stderr
+    # every run's tool output under OUT/runs/<problem>/<mode>
+    assert sorted(c[5] for c in calls) == sorted(str(tmp_path / "out" / "runs" / "p01" / m)
+                                                 for m in ("dhrta", "centralised"))
+
+
+def test_old_out_file_still_works_with_a_deprecation(suite, tmp_path):
+    calls, err = [], io.StringIO()
+    rc = plan_bench.main([str(suite), "--out", str(tmp_path / "old.json"), "--problems", "p01"],
+                         runner=fake_runner(calls), validator=fake_validator, stdout=io.StringIO(), stderr=err)
+    assert rc == 0
+    assert "--out FILE.json is deprecated" in err.getvalue()
+    assert json.loads((tmp_path / "old.json").read_text())["problems"] == 1
+
+
 def test_missing_plan_file_counts_as_unsolved(suite, tmp_path):
     def runner(domain, problem, waypoints, mode, planner, timeout_s, out_dir):
         return {"solved": True, "valid": True, "makespan": 12.0, "time_s": {"total": 1.0}}  # wrote no plan
 
     out = io.StringIO()
-    rc = plan_bench.main([str(suite), "--work", str(tmp_path / "w"), "--problems", "p01"], runner=runner,
+    rc = plan_bench.main([str(suite), "--out", str(tmp_path / "w"), "--problems", "p01"], runner=runner,
                          validator=fake_validator, stdout=out, stderr=io.StringIO())
     summary = json.loads(out.getvalue().splitlines()[-1])
     assert rc == 0
@@ -160,7 +180,7 @@ def test_ipc_layout_and_not_decomposable(tmp_path):
         return s
 
     out = io.StringIO()
-    assert plan_bench.main([str(d), "--work", str(tmp_path / "w")], runner=runner, validator=fake_validator,
+    assert plan_bench.main([str(d), "--out", str(tmp_path / "w")], runner=runner, validator=fake_validator,
                            stdout=out, stderr=io.StringIO()) == 0
     summary = json.loads(out.getvalue().splitlines()[-1])
     assert seen == [(m, None) for _ in range(3) for m in ("dhrta", "centralised")]

@@ -107,6 +107,19 @@ def test_crashing_planner_is_reported_and_the_rest_is_written(tmp_path):
 
 
 @needs_allocator
+def test_human_summary_without_json(tmp_path):
+    out, err = io.StringIO(), io.StringIO()
+    code = plan_tool.main(["--domain", DOMAIN, "--problem", os.path.join(EX, "small.pddl"), "--out",
+                           str(tmp_path / "o"), "--planner", "kairos-fast", "--timeout", "30"], stdout=out, stderr=err)
+    assert code == 0, err.getvalue()
+    lines = out.getvalue().splitlines()
+    assert lines[0].startswith("dhrta_plan: dhrta, planner kairos-fast: solved, valid; makespan "), lines
+    assert "6 goals" in lines[0]
+    assert [l.split()[0] for l in lines[1:-1]] == ["auv1", "auv2"]
+    assert lines[-1] == "plan: %s" % (tmp_path / "o" / "plan.txt")
+
+
+@needs_allocator
 @pytest.mark.parametrize("strategy", ["sequenced", "whole"])
 def test_end_to_end_both_modes_validate(tmp_path, strategy):
     problem = os.path.join(EX, "small.pddl")

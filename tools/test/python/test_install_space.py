@@ -75,9 +75,12 @@ def test_dhrta_plan_from_the_install_space(install_space, tmp_path):
 
 
 def test_a_mission_from_the_install_space(install_space, tmp_path):
-    res = in_install(tmp_path, "rosrun dhrta run_mission --fast --timeout 200 --out run"
+    res = in_install(tmp_path, "rosrun dhrta run_mission --fast --run-timeout 200 --out run --json"
                      " --mission $(rospack find dhrta_pddl)/missions/small.yaml", timeout=260)
     assert res.returncode == 0, res.stdout[-4000:]
+    last = json.loads(res.stdout.strip().splitlines()[-1])   # --json: the run's summary, last
+    assert last["complete"] is True and last["exit_status"] == 0 and last["totals"]["achieved"] == 8
+    assert last["report"] == str(tmp_path / "run" / "report" / "report.json")
     with open(str(tmp_path / "run" / "report" / "report.json")) as f:
         report = json.load(f)
     assert report["complete"] is True

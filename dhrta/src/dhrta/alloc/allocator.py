@@ -225,10 +225,10 @@ def run_allocator(mission: dict, binary: Optional[str] = None, timeout_s: float 
         return Allocation(robots={r["name"]: RobotAllocation(r["name"], []) for r in mission["robots"]})
     with tempfile.TemporaryDirectory(prefix="dhrta_alloc_", dir=workdir) as tmp:
         inp = os.path.join(tmp, "mission.json")
-        out = os.path.join(tmp, "allocation.json")
+        out = os.path.join(tmp, "allocation.json")   # --out DIR writes DIR/allocation.json
         with open(inp, "w", encoding="utf-8") as fh:
             json.dump(mission, fh)
-        argv = [binary, "--mission", inp, "--json", "--out", out]
+        argv = [binary, "--mission", inp, "--json", "--out", tmp]
         try:
             proc = subprocess.run(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                   timeout=timeout_s, text=True)

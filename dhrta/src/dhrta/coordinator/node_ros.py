@@ -52,6 +52,7 @@ from dhrta.mission.pddl import TravelMatrix
 from dhrta.pddl.parser import read_domain
 from dhrta.pddl.sexpr import PddlError
 from dhrta.rosplan.kb_client_ros import KnowledgeBaseClient
+from dhrta.util import cli
 
 #: how long (wall s) to wait for a vehicle's status when asking whether it is lost
 STATUS_WAIT_S = 3.0
@@ -314,6 +315,7 @@ def launcher_pid() -> Optional[int]:
 def main(argv=None) -> None:
     import signal
 
+    cli.node_cli("mission_coordinator", "Allocates the goals, starts the AUVs' planning, tracks them, reports.")
     rospy.init_node("mission_coordinator")
     try:
         cfg = CoordinatorConfig.from_params(lambda n, d: rospy.get_param("~" + n, d))

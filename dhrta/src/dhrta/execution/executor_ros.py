@@ -52,6 +52,7 @@ from nav_msgs.msg import Odometry
 from dhrta.execution.executor import (ActionTable, DispatchLedger, ExecutorConfig, MappingError, NavigateRequest, PerformRequest,
                        feedback_info, goal_yaw, load_mission, out_of_reach, wall_bound, yaw_of_quaternion)
 from dhrta.util import lockstep_ros
+from dhrta.util import cli
 
 POLL = 0.02  # wall s (only waiting for a server at start-up)
 ORIGIN_SNAP = 5.0  # m: plan from the plan's waypoint when the vehicle is this close to it
@@ -423,6 +424,7 @@ class ActionExecutorNode:
 
 
 def main() -> None:
+    cli.node_cli("action_executor", "One AUV's action executor: runs the dispatched actions on the simulator.")
     rospy.init_node("action_executor")
     try:
         cfg = ExecutorConfig.from_params(lambda n, d: rospy.get_param("~" + n, d), rospy.get_namespace(),

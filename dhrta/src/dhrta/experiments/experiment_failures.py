@@ -71,7 +71,7 @@ import yaml
 
 from dhrta.util.fsutil import atomic_write
 from dhrta.util import paths
-from dhrta.util.cli import add_version
+from dhrta.util import cli
 from dhrta.util.process import stop_groups
 
 MODES = ("decentralised", "centralised")
@@ -231,13 +231,13 @@ class SubprocessRunner:
         self.procs: set = set()
 
     def __call__(self, mission: str, out: str, speed_factor: float, timeout_s: float) -> Tuple[int, float, str]:
-        """Run the mission with ``run_mission --timeout timeout_s``; it is stopped (SIGTERM,
+        """Run the mission with ``run_mission --run-timeout timeout_s``; it is stopped (SIGTERM,
         then SIGKILL of its group) when it overruns that by 30 s.  Returns (exit code,
         wall s, last stderr line)."""
         os.makedirs(out, exist_ok=True)
         pace = ["--fast"] if speed_factor <= 0 else ["--speed-factor", "%g" % speed_factor]
         argv = [sys.executable, "-c", "import sys; from dhrta.system.run_mission import main; sys.exit(main())",
-                "--mission", mission, "--out", out, "--timeout", "%g" % timeout_s,
+                "--mission", mission, "--out", out, "--run-timeout", "%g" % timeout_s,
                 "--fresh"] + pace     # a run cut short is run again whole
         t0 = time.monotonic()
         err_path = os.path.join(out, "run_mission.stderr")
@@ -440,13 +440,17 @@ def plot_figure7(rows: Sequence[dict], path: str, title: str = "") -> None:
 # -- the experiment ------------------------------------------------------------------------
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="experiment_failures", description=(
+    p = cli.make_parser("experiment_failures", (
         "Experiment 3 of Carreno et al. (ICAPS 2020), Figure 7: goals achieved with task failures at random "
         "times, decentralised vs centralised, every run a real headless mission (run_mission). Writes "
         "DIR/missions/, DIR/runs.json, DIR/results.csv, DIR/figure7.png and prints a one-line JSON summary last. "
-        "Missions run in lock-step fast mode, one per core at a time; the paper did 150 runs."))
-    add_version(p)
-    p.add_argument("--out", required=True, help="output directory")
+        "Missions run in lock-step fast mode, one per core at a time; the paper did 150 runs."),
+        ((0, "every planned run was run and recorded (whatever its missions achieved)"),
+         (2, "bad usage or bad input (arguments, base mission, an --out made with other settings)"),
+         (130, "interrupted: the runs recorded so far are kept (--resume does the rest)")),
+        json_help="stdout is only the JSON summary (the progress lines go to stderr); without it the "
+                  "progress, then the JSON summary as the last line")
+    cli.add_out(p, contents="missions/, runs/, runs.json, results.csv, figure7.png")
     p.add_argument("--sets", type=int, default=12, help="goal sets (default 12, as the paper)")
     p.add_argument("--runs", type=int, default=1, help="runs per set and mode (default 1; the paper: 150 in all)")
     p.add_argument("--seed", type=int, default=1, help="seed of the goal sets and the failures (default 1)")
@@ -467,8 +471,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
                    help="missions at a time, each with its own roscore (default: one per core, %d here)"
                         % (os.cpu_count() or 1))
-    p.add_argument("--run-timeout", type=float, default=150.0,
-                   help="wall-clock limit of one mission, s (default 150; a mission takes 20-60 s here)")
+    cli.add_run_timeout(p, 150.0, "a mission takes 20-60 s here")
     p.add_argument("--modes", default=",".join(MODES), help="comma list (default decentralised,centralised)")
     p.add_argument("--base-mission", default=DEFAULT_BASE, help="world and fleet (default pddl/missions/default.yaml)")
     p.add_argument("--resume", action="store_true", help="keep the runs DIR/runs.json has; run the rest")
@@ -502,8 +505,8 @@ def pending_runs(sets: int, runs: int, modes: Sequence[str], done: Dict[str, dic
 def main(argv: Optional[Sequence[str]] = None, runner: Optional[Runner] = None,
          stdout: TextIO = sys.stdout, stderr: TextIO = sys.stderr) -> int:
     runner = SubprocessRunner() if runner is None else runner
-    args = build_parser().parse_args([a for a in (sys.argv[1:] if argv is None else argv)
-                                      if not a.startswith("__")])
+    args = cli.parse(build_parser(), argv)
+    report, stdout = stdout, (stderr if args.json else stdout)   # --json: only the JSON line on stdout
     args.modes = [m.strip() for m in args.modes.split(",") if m.strip()]
     bad = [m for m in args.modes if m not in MODES]
     if (bad or not args.modes or args.sets < 1 or args.runs < 1 or args.jobs < 1 or args.failures < 0
@@ -626,6 +629,7 @@ def main(argv: Optional[Sequence[str]] = None, runner: Optional[Runner] = None,
     summ["wall_s"] = round(wall_before + time.monotonic() - t0, 1)
     summ["complete_experiment"] = not interrupted and len(records) == args.sets * args.runs * len(args.modes)
     stdout.write("results: %s\n" % os.path.join(out, "results.csv"))
-    stdout.write(json.dumps(summ, sort_keys=True) + "\n")
     stdout.flush()
+    report.write(json.dumps(summ, sort_keys=True) + "\n")
+    report.flush()
     return 130 if interrupted else 0

@@ -1,6 +1,6 @@
 """plan_bench: DHRTA+TP against centralised temporal planning on a problem suite.
 
-``rosrun dhrta plan_bench DIR [--planner P] [--central-planner C] [--timeout S] [--out RESULTS.json]``
+``rosrun dhrta plan_bench DIR [--planner P] [--central-planner C] [--timeout S] [--out OUT] [--json]``
 
 DIR holds ``domain.pddl`` and either ``pNN.pddl`` with ``pNN_waypoints.csv`` (as
 written by ``make_problems``; also any ``NAME.pddl`` with its ``NAME_waypoints.csv``)
@@ -61,7 +61,7 @@ from dhrta.util.paths import package_parent
 from dhrta.planning.plan import PlanParseError, parse_plan, plan_makespan
 from dhrta.util.process import run_child, tail
 from dhrta.planning.validate import validate_plan
-from dhrta.util.cli import add_version
+from dhrta.util import cli
 
 MODES = ("dhrta", "centralised")
 _PROBLEM = re.compile(r"^p(\d+)\.pddl$")
@@ -351,20 +351,27 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool,
          validator: Validator = _default_validator, stdout=None, stderr=None) -> int:
     stdout = stdout or sys.stdout
     stderr = stderr or sys.stderr
-    ap = argparse.ArgumentParser(prog="plan_bench", description=__doc__.split("\n\n")[0])
-    add_version(ap)
+    ap = cli.make_parser(
+        "plan_bench", __doc__.split("\n\n")[0],
+        ((0, "every problem was run in both modes (whatever each run achieved: see the table)"),
+         (2, "bad usage or bad input (no domain.pddl or problems in DIR, --timeout <= 0, unwritable --out)")),
+        "outputs (OUT):\n"
+        "  results.json            the summary (per problem and mode, the ratios), as the JSON line\n"
+        "  runs/<problem>/<mode>/  the dhrta_plan output of every run (+ .log/ its stdout, stderr)",
+        json_help="stdout is only the JSON summary (the table goes to stderr); without it the table, the "
+                  "totals, then the JSON summary as the last line")
     ap.add_argument("dir", help="suite directory: domain.pddl with pNN.pddl (+ pNN_waypoints.csv), or the "
                                 "IPC layout domain.pddl + instances/instance-N.pddl")
     ap.add_argument("--planner", default="portfolio", help="dhrta's planner (name or template)")
     ap.add_argument("--central-planner", default="kairos-first",
                     help="the centralised baseline's planner, also dhrta's central fallback (default "
                          "kairos-first: `kairos solve --no-anytime`)")
-    ap.add_argument("--timeout", type=float, default=60.0, help="planner budget in seconds (default 60)")
-    ap.add_argument("--out", help="write the final JSON object to this file too")
-    ap.add_argument("--work", help="directory for the tool outputs (default: a new temporary directory)")
+    cli.add_timeout(ap, 60.0, "each run, both modes")
+    cli.add_out(ap, required=False, contents="results.json and runs/ (see below)",
+                default_text="a new temporary folder")
     ap.add_argument("--problems", nargs="*", help="only these problems (e.g. p01 p02)")
-    # roslaunch may append __name:= style remappings
-    args = ap.parse_args([a for a in (sys.argv[1:] if argv is None else argv) if not a.startswith("__")])
+    args = cli.parse(ap, argv)
+    human = stderr if args.json else stdout   # --json: only the JSON line on stdout
     if not os.path.isfile(os.path.join(args.dir, "domain.pddl")):
         stderr.write("plan_bench: %s has no domain.pddl\n" % args.dir)
         return 2
@@ -376,11 +383,27 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool,
         return 2
     if validator is _default_validator:
         _warn_if_val_missing(stderr, "plan_bench")
-    if args.out:
-        out_parent = os.path.dirname(os.path.abspath(args.out))
-        if not os.path.isdir(out_parent) or not os.access(out_parent, os.W_OK):
+    results_path, work_dir = None, None
+    if args.out and args.out.endswith(".json") and not os.path.isdir(args.out):
+        # the old --out FILE.json (docs of earlier measurements): that file, the runs in a temporary folder
+        cli.warn_deprecated("plan_bench", "--out FILE.json", "--out is a folder (OUT/results.json, OUT/runs/)",
+                            stderr)
+        results_path = os.path.abspath(args.out)
+        if not os.path.isdir(os.path.dirname(results_path)) or not os.access(os.path.dirname(results_path),
+                                                                              os.W_OK):
             stderr.write("plan_bench: cannot write %s\n" % args.out)
             return 2
+    else:
+        out = os.path.abspath(args.out) if args.out else tempfile.mkdtemp(prefix="plan_bench-")
+        try:
+            os.makedirs(os.path.join(out, "runs"), exist_ok=True)
+        except OSError as exc:
+            stderr.write("plan_bench: cannot write %s: %s\n" % (out, exc.strerror or exc))
+            return 2
+        if not os.access(out, os.W_OK):
+            stderr.write("plan_bench: cannot write %s\n" % out)
+            return 2
+        results_path, work_dir = os.path.join(out, "results.json"), os.path.join(out, "runs")
 
     def log(line):
         stderr.write(line + "\n")
@@ -391,24 +414,25 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool,
         # session) is killed by run_child instead of being orphaned.
         signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))
 
-    result = run_bench(args.dir, args.planner, args.timeout, work_dir=args.work, runner=runner,
+    result = run_bench(args.dir, args.planner, args.timeout, work_dir=work_dir, runner=runner,
                        validator=validator, problems=args.problems, log=log, central_planner=args.central_planner)
-    stdout.write(format_table(result["per_problem"]) + "\n")
+    human.write(format_table(result["per_problem"]) + "\n")
     m = result["modes"]
-    stdout.write("dhrta: %d/%d solved, %d valid; centralised: %d/%d solved, %d valid; "
-                 "geomean makespan ratio %s, time ratio %s (over %d problems both solved validly)\n" % (
+    human.write("dhrta: %d/%d solved, %d valid; centralised: %d/%d solved, %d valid; "
+                "geomean makespan ratio %s, time ratio %s (over %d problems both solved validly)\n" % (
                      m["dhrta"]["solved"], result["problems"], m["dhrta"]["valid"], m["centralised"]["solved"],
                      result["problems"], m["centralised"]["valid"], _fmt(result["geomean_makespan_ratio"], "%.3f"),
                      _fmt(result["geomean_time_ratio"], "%.3f"), result["both_valid"]))
     nd = result["not_decomposable"]
-    stdout.write("total wall time: dhrta %.1f s, centralised %.1f s, ratio %s; not decomposable: %d goals in %d "
-                 "problems; central fallback used on %d\n" % (
+    human.write("total wall time: dhrta %.1f s, centralised %.1f s, ratio %s; not decomposable: %d goals in %d "
+                "problems; central fallback used on %d\n" % (
                      result["total_wall_s"]["dhrta"], result["total_wall_s"]["centralised"],
                      _fmt(result["total_wall_ratio"], "%.3f"), nd["goals"], nd["problems"],
                      nd["central_fallback_used"]))
     text = json.dumps(result, sort_keys=True)
-    if args.out:
-        atomic_write(args.out, json.dumps(result, indent=2, sort_keys=True) + "\n")
+    atomic_write(results_path, json.dumps(result, indent=2, sort_keys=True) + "\n")
+    human.write("results: %s\n" % results_path)
+    human.flush()
     stdout.write(text + "\n")
     stdout.flush()
     return 0

@@ -50,7 +50,7 @@ from typing import Callable, Dict, List, Optional, Sequence
 from dhrta.util.fsutil import atomic_write
 from dhrta.experiments.plan_bench import _default_validator, _warn_if_val_missing, evaluate_run, find_problems, run_plan_tool
 from dhrta.planning.plan import PlanParseError, parse_plan
-from dhrta.util.cli import add_version
+from dhrta.util import cli
 
 DHRTA_LABEL = "DHRTA+TP"
 DEFAULT_PLANNERS = "kairos,kairos-fast,lpg"
@@ -73,7 +73,7 @@ approaches:
 
 %s.
 The paper gave every planner 30 CPU-minutes and 8 GB; here the budget is the
---timeout wall-clock seconds per run (per robot for DHRTA+TP) and no memory limit.
+--timeout wall-clock seconds per run (for the whole problem, both modes) and no memory limit.
 
 outputs (DIR):
   report.md                   the tables, the pictures, machine, date, command line
@@ -890,17 +890,27 @@ def run_experiment2(results: dict, out: str, approaches: List[dict], timeout_s: 
                 save()
 
 
+def _json_line(args, stdout, out: str, results: dict) -> None:
+    """--json: the run's summary as the last line of stdout."""
+    if args.json:
+        stdout.write(json.dumps({"out": out, "report": os.path.join(out, "report.md"),
+                                 "status": results.get("status"),
+                                 "solved": solved_counts(results) if results.get("experiment2") else None},
+                                sort_keys=True) + "\n")
+        stdout.flush()
+
+
 def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(
-        prog="reproduce", formatter_class=argparse.RawDescriptionHelpFormatter,
-        description="Regenerate Experiments 1 and 2 of Carreno et al. (ICAPS 2020): centralised temporal "
-                    "planners against DHRTA+TP; PNGs (Figures 5, 6), CSVs and DIR/report.md.",
-        epilog=EPILOG)
-    add_version(ap)
-    ap.add_argument("--out", required=True, help="output directory (created)")
+    ap = cli.make_parser(
+        "reproduce", "Regenerate Experiments 1 and 2 of Carreno et al. (ICAPS 2020): centralised temporal "
+                     "planners against DHRTA+TP; PNGs (Figures 5, 6), CSVs and DIR/report.md.",
+        ((0, "the experiments asked for were run (whatever each run achieved: see the report)"),
+         (2, "bad usage or bad input (--timeout <= 0, --experiments, an unwritable --out, an unreadable\n"
+             "results.json for --report-only)")),
+        EPILOG, json_help="print {out, report, status, solved} as one JSON object, the last line of stdout")
+    cli.add_out(ap, contents="report.md, results.json, the figures and CSVs (see below)")
     ap.add_argument("--quick", action="store_true", help=QUICK_TEXT)
-    ap.add_argument("--timeout", type=float, default=None,
-                    help="planning budget per run in seconds (default %g, --quick %g)" % (FULL_TIMEOUT_S, QUICK_TIMEOUT_S))
+    cli.add_timeout(ap, None, "each run (default %g, --quick %g)" % (FULL_TIMEOUT_S, QUICK_TIMEOUT_S))
     ap.add_argument("--planners", default=DEFAULT_PLANNERS,
                     help="comma-separated centralised planners (default %s)" % DEFAULT_PLANNERS)
     ap.add_argument("--planner-cmd", action="append", default=[], metavar="TEMPLATE",
@@ -925,8 +935,8 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool, v
          stdout=None, stderr=None) -> int:
     stdout = stdout or sys.stdout
     stderr = stderr or sys.stderr
-    raw = list(sys.argv[1:] if argv is None else argv)
-    args = build_parser().parse_args([a for a in raw if not a.startswith("__")])
+    raw = cli.ros_free(argv)
+    args = cli.parse(build_parser(), raw)
     timeout_s = args.timeout if args.timeout is not None else (QUICK_TIMEOUT_S if args.quick else FULL_TIMEOUT_S)
     if not timeout_s > 0:
         stderr.write("reproduce: --timeout must be > 0\n")
@@ -956,6 +966,7 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool, v
         if args.publish:
             publish(results, out, os.path.abspath(args.publish))
         stdout.write("report: %s\n" % os.path.join(out, "report.md"))
+        _json_line(args, stdout, out, results)
         return 0
     problems = ([p.strip() for p in args.problems.split(",") if p.strip()] if args.problems else
                 (list(QUICK_PROBLEMS) if args.quick else None))
@@ -1043,6 +1054,7 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool, v
     if args.publish:
         publish(results, out, os.path.abspath(args.publish))
     stdout.write("report: %s\n" % os.path.join(out, "report.md"))
+    _json_line(args, stdout, out, results)
     return 0
 
 

@@ -16,7 +16,6 @@ the problem index, and every number is written with a fixed format, so the same
 seed gives byte-identical files.
 """
 
-import argparse
 import csv
 import io
 import json
@@ -30,7 +29,7 @@ from dataclasses import dataclass, field
 from dhrta.pddl.numbers import pddl_number
 from dhrta.util.paths import domain_file
 from dhrta.util.fsutil import atomic_write
-from dhrta.util.cli import add_version
+from dhrta.util.cli import EXIT_USAGE, add_out, make_parser, parse
 
 # ---------------------------------------------------------------------------
 # Table 1 of the paper: task types, durations, robot capability sets.
@@ -550,27 +549,29 @@ def make_examples(out_dir):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(
-        prog="make_problems",
-        description="Write a seeded suite of 12 dhrta_auv problems (Experiment 2 style): "
-                    "DIR/domain.pddl, DIR/pNN.pddl, DIR/pNN_waypoints.csv, DIR/suite.json.")
-    add_version(ap)
-    ap.add_argument("--out", required=True, help="output directory")
+    ap = make_parser(
+        "make_problems",
+        "Write a seeded suite of 12 dhrta_auv problems (Experiment 2 style): "
+        "DIR/domain.pddl, DIR/pNN.pddl, DIR/pNN_waypoints.csv, DIR/suite.json.",
+        ((0, "the problems were written"),
+         (2, "bad usage (--robots without --goals, counts < 1) or --out cannot be written")),
+        json_help="print {out, problems: [PDDL files]} as one JSON object, the last line of stdout")
+    add_out(ap, contents="domain.pddl, the problems and their waypoint CSVs (suite.json for the suite)")
     ap.add_argument("--seed", type=int, default=1, help="suite seed (default 1)")
     ap.add_argument("--examples", action="store_true",
                     help="write the pddl/examples problems to --out instead of the suite")
     ap.add_argument("--robots", type=int, help="with --goals: write one problem of this many AUVs "
                     "(DIR/rR_gG_sS.pddl + waypoints CSV + domain.pddl) instead of the suite")
     ap.add_argument("--goals", type=int, help="with --robots: the number of goals of that problem")
-    # rosrun/roslaunch may append __name:= style remappings
-    args = ap.parse_args([a for a in (sys.argv[1:] if argv is None else argv)
-                          if not a.startswith("__")])
+    args = parse(ap, argv)
+    out = os.path.abspath(args.out)
     try:
         if args.examples:
-            for p in make_examples(args.out):
+            files = make_examples(args.out)
+            for p in files:
                 print(p)
-            return 0
-        if args.robots is not None or args.goals is not None:
+            written = [p for p in files if p.endswith(".pddl")]
+        elif args.robots is not None or args.goals is not None:
             if args.robots is None or args.goals is None:
                 ap.error("--robots and --goals go together")
             if args.robots < 1 or args.goals < 1:
@@ -579,17 +580,21 @@ def main(argv=None):
             os.makedirs(args.out, exist_ok=True)
             shutil.copyfile(domain_path(), os.path.join(args.out, "domain.pddl"))
             path, _ = save_problem(pb, args.out)
+            written = [path]
             print("%s: %d goals, %d robots, %d docks, %d surface points" % (
                 path, len(pb.goals), len(pb.robots), len(pb.docks), len(pb.surface)))
-            return 0
-        suite = generate_suite(args.out, args.seed)
+        else:
+            suite = generate_suite(args.out, args.seed)
+            written = [os.path.join(out, e["name"] + ".pddl") for e in suite["problems"]]
+            for e in suite["problems"]:
+                print("%s: %3d goals, %2d regions, %d robots%s%s"
+                      % (e["name"], e["goals"], e["regions"], e["robots"],
+                         ", low energy" if e["low_energy"] else "",
+                         ", small data capacity" if e["small_data_capacity"] else ""))
+            print("wrote %d problems to %s" % (len(suite["problems"]), args.out))
     except OSError as e:
         print("make_problems: error: %s" % e, file=sys.stderr)
-        sys.exit(2)
-    for e in suite["problems"]:
-        print("%s: %3d goals, %2d regions, %d robots%s%s"
-              % (e["name"], e["goals"], e["regions"], e["robots"],
-                 ", low energy" if e["low_energy"] else "",
-                 ", small data capacity" if e["small_data_capacity"] else ""))
-    print("wrote %d problems to %s" % (len(suite["problems"]), args.out))
+        sys.exit(EXIT_USAGE)
+    if args.json:
+        print(json.dumps({"out": out, "problems": [os.path.abspath(p) for p in written]}))
     return 0

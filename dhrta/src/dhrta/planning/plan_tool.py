@@ -73,7 +73,7 @@ import threading
 import time
 from typing import TYPE_CHECKING, Dict, List, Optional, Sequence, TextIO, Tuple
 
-from dhrta.util.cli import add_version
+from dhrta.util.cli import EXIT_FAILED, EXIT_OK, EXIT_PARTIAL, EXIT_USAGE, add_out, add_timeout, make_parser, parse
 from dhrta.util.fsutil import atomic_write
 
 if TYPE_CHECKING:
@@ -82,7 +82,21 @@ if TYPE_CHECKING:
 # The reader, the allocation and the planners are imported where they are first
 # needed, so that --help and bad arguments answer at once.
 
-EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT, EXIT_PARTIAL = 0, 1, 2, 3
+# this module's names for the shared statuses
+EXIT_FAILURE, EXIT_BAD_INPUT = EXIT_FAILED, EXIT_USAGE
+
+EXIT_CODES = (
+    (EXIT_OK, "every robot with goals has a plan, each valid, and the merged plan is valid\n"
+              "for the input problem; or the central fallback's plan is valid"),
+    (EXIT_FAILURE, "a tool failed (dhrta_allocate not built, crashed or rejected its input)"),
+    (EXIT_BAD_INPUT, "bad usage or bad input: PDDL syntax error (FILE:LINE:COL), undefined\n"
+                     "predicate/object/type in :init or :goal, arity mismatch, bad waypoints CSV or\n"
+                     "capabilities YAML, unwritable output folder (checked before any planning)"),
+    (EXIT_PARTIAL, "partial: some goals unallocated, or a robot unsolved (timeout, unsolvable,\n"
+                   "planner crash: its stderr tail is in the summary) or its plan invalid, or the\n"
+                   "merged plan invalid, or (centralised) no valid plan; everything that was\n"
+                   "planned is still written"),
+)
 
 EPILOG = """\
 outputs (DIR):
@@ -98,18 +112,6 @@ outputs (DIR):
                           robots {goals, makespan, plan_time, status, valid},
                           profile {robot: ...}, time_s
   With --json the summary is also printed as the last line of stdout.
-
-exit status:
-  0  every robot with goals has a plan, each valid, and the merged plan is valid
-     for the input problem; or the central fallback's plan is valid
-  1  a tool failed (dhrta_allocate not built, crashed or rejected its input)
-  2  bad input: PDDL syntax error (FILE:LINE:COL), undefined predicate/object/type
-     in :init or :goal, arity mismatch, bad waypoints CSV or capabilities YAML,
-     unwritable output directory (checked before any planning)
-  3  partial: some goals unallocated, or a robot unsolved (timeout, unsolvable,
-     planner crash: its stderr tail is in the summary) or its plan invalid, or the
-     merged plan invalid, or (centralised) no valid plan; everything that was
-     planned is still written
 """
 
 
@@ -148,26 +150,23 @@ def _goal_count(problem: Problem) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
-        prog="dhrta_plan", formatter_class=argparse.RawDescriptionHelpFormatter,
-        description="Plan a multi-robot PDDL 2.1 problem: DHRTA allocation, per-robot "
-                    "problems planned in parallel, merged and validated plan "
-                    "(Carreno et al., ICAPS 2020, DHRTA+TP); or the centralised baseline.",
-        epilog=EPILOG)
-    add_version(p)
+    p = make_parser(
+        "dhrta_plan", "Plan a multi-robot PDDL 2.1 problem: DHRTA allocation, per-robot "
+                      "problems planned in parallel, merged and validated plan "
+                      "(Carreno et al., ICAPS 2020, DHRTA+TP); or the centralised baseline.",
+        EXIT_CODES, EPILOG, json_help="print the summary as one JSON object, the last line of stdout "
+                                      "(without it: a short human summary)")
     p.add_argument("--domain", required=True, help="PDDL domain file")
     p.add_argument("--problem", required=True, help="PDDL problem file (all robots, all goals)")
-    p.add_argument("--out", required=True, help="output directory (created)")
+    add_out(p, contents="the plans, the allocation and summary.json (see below)")
     p.add_argument("--waypoints", help="CSV name,x,y,z of the waypoints (default: recovered "
                                        "from the problem's distance function by MDS)")
     p.add_argument("--mode", choices=("dhrta", "centralised", "centralized"), default="dhrta")
     p.add_argument("--planner", default="portfolio",
                    help="portfolio (default), portfolio-full, kairos, kairos-fast, kairos-first, lpg, lpg-quality, "
                         "or a command template with {domain} {problem} [{plan}]")
-    p.add_argument("--timeout", type=float, default=60.0,
-                   help="planning budget in seconds for the whole problem, both modes (dhrta: the "
-                        "per-robot plans get up to 30%% of it, reallocation the next 10%%, the "
-                        "central fallback what is left)")
+    add_timeout(p, 60.0, "both modes (dhrta: the per-robot plans get up to 30%% of it, reallocation "
+                         "the next 10%%, the central fallback what is left)")
     p.add_argument("--gamma", type=float, default=None,
                    help="DHRTA weight of makespan vs distance (default: the allocation core's)")
     p.add_argument("--seed", type=int, default=None, help="allocation (k-means) seed (default: the core's)")
@@ -200,7 +199,6 @@ def build_parser() -> argparse.ArgumentParser:
                    help="print the time breakdown per robot on stderr (PDDL writing, sequencing, "
                         "queueing, waiting for a planner worker, planner calls by kind, validation); "
                         "it is in the summary's 'profile' either way")
-    p.add_argument("--json", action="store_true", help="print the summary as the last stdout line")
     return p
 
 
@@ -1156,12 +1154,37 @@ def _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning
     return best
 
 
+def summary_lines(summary: dict, out: str) -> List[str]:
+    """The short human summary of a run (stdout, before the JSON line of --json)."""
+    def num(x, fmt="%.1f"):
+        return fmt % x if isinstance(x, (int, float)) and not isinstance(x, bool) else "-"
+
+    goals = summary.get("goals")
+    unalloc = summary.get("unallocated") or []
+    lines = ["dhrta_plan: %s, planner %s: %s, %s; makespan %s; %s goals%s; %s s" % (
+        summary.get("mode", "?"), summary.get("planner", "?"),
+        "solved" if summary.get("solved") else "not solved", "valid" if summary.get("valid") else "not valid",
+        num(summary.get("makespan")), goals if goals is not None else "?",
+        (", %d unallocated" % len(unalloc)) if unalloc else "",
+        num((summary.get("time_s") or {}).get("total"), "%.2f"))]
+    for name, r in sorted((summary.get("robots") or {}).items()):
+        g = r.get("goals")
+        lines.append("  %-10s %3s goals  makespan %8s  %s%s" % (
+            name, len(g) if isinstance(g, list) else (g if g is not None else "?"), num(r.get("makespan")),
+            r.get("status") or "-", "" if r.get("valid", True) else " (invalid)"))
+    fb = summary.get("fallback") or {}
+    if fb.get("used"):
+        lines.append("  central fallback: %s (%s)" % (fb.get("status") or "-", fb.get("reason") or "-"))
+    lines.append("plan: %s" % os.path.join(out, "plan.txt"))
+    return lines
+
+
 def main(argv: Optional[Sequence[str]] = None, stdout: Optional[TextIO] = None,
          stderr: Optional[TextIO] = None, env=None) -> int:
     """Entry point; returns the exit status (see ``--help``)."""
     stdout = stdout or sys.stdout
     stderr = stderr or sys.stderr
-    args = build_parser().parse_args(None if argv is None else list(argv))
+    args = parse(build_parser(), argv)
     if threading.current_thread() is threading.main_thread():
         import signal
         # SIGTERM (a benchmark's deadline) exits through atexit: the planner workers go too
@@ -1176,6 +1199,9 @@ def main(argv: Optional[Sequence[str]] = None, stdout: Optional[TextIO] = None,
     except ToolError as exc:
         print(f"dhrta_plan: error: {exc}", file=stderr)
         code = EXIT_FAILURE
+    if run.summary and code in (EXIT_OK, EXIT_PARTIAL):
+        stdout.write("\n".join(summary_lines(run.summary, os.path.abspath(args.out))) + "\n")
+        stdout.flush()
     if args.json:
         if not run.summary:
             run.summary = {"mode": args.mode, "planner": args.planner, "solved": False,

@@ -28,6 +28,7 @@ from dhrta.pddl.sexpr import PddlError
 from dhrta.rosplan.config import ConfigError, ParsingInterfaceConfig, _inside
 from dhrta.rosplan.convert_ros import dispatch_to_msg
 from dhrta.rosplan.plan_parser import PlanError, parse_dispatches
+from dhrta.util import cli
 
 
 class ParsingInterfaceNode:
@@ -94,6 +95,7 @@ class ParsingInterfaceNode:
 
 
 def main() -> None:
+    cli.node_cli("parsing_interface", "One AUV's ROSPlan-style parsing interface: the plan as a CompletePlan.")
     rospy.init_node("parsing_interface")
     try:
         cfg = ParsingInterfaceConfig.from_params(lambda n, d: rospy.get_param("~" + n, d), rospy.get_namespace())

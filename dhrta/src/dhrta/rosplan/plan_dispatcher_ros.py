@@ -42,6 +42,7 @@ from dhrta.rosplan.kb import KnowledgeError, ground_effects
 from dhrta.rosplan.kb_client_ros import KnowledgeBaseClient, KnowledgeBaseUnavailable, RemoteStateView
 from dhrta.rosplan.plan_parser import Dispatch
 from dhrta.util import lockstep_ros
+from dhrta.util import cli
 
 
 def robot_selector(domain, robot_type: str):
@@ -248,6 +249,7 @@ class PlanDispatcherNode:
 
 
 def main() -> None:
+    cli.node_cli("plan_dispatcher", "One AUV's ROSPlan-style plan dispatcher: the actions in time order.")
     rospy.init_node("plan_dispatcher")
     try:
         cfg = DispatcherConfig.from_params(lambda n, d: rospy.get_param("~" + n, d), rospy.get_namespace())

@@ -25,6 +25,7 @@ from std_srvs.srv import Empty, EmptyResponse
 
 from dhrta.planning import format_plan, make_planner
 from dhrta.rosplan.config import ConfigError, PlannerInterfaceConfig, _inside
+from dhrta.util import cli
 
 
 def planner_from_command(command: str, seed):
@@ -94,6 +95,7 @@ class PlannerInterfaceNode:
 
 
 def main() -> None:
+    cli.node_cli("planner_interface", "One AUV's ROSPlan-style planner interface: plans within a time budget.")
     rospy.init_node("planner_interface")
     try:
         cfg = PlannerInterfaceConfig.from_params(lambda n, d: rospy.get_param("~" + n, d), rospy.get_namespace())

@@ -22,6 +22,7 @@ from std_srvs.srv import Empty, EmptyResponse
 from dhrta.rosplan.config import ConfigError, ProblemInterfaceConfig, _inside
 from dhrta.rosplan.kb_client_ros import KnowledgeBaseClient, KnowledgeBaseUnavailable
 from dhrta.rosplan.problem_interface import ProblemError, build_problem, state_from_items, write_problem_file
+from dhrta.util import cli
 
 
 class ProblemInterfaceNode:
@@ -76,6 +77,7 @@ class ProblemInterfaceNode:
 
 
 def main() -> None:
+    cli.node_cli("problem_interface", "One AUV's ROSPlan-style problem interface: the KB as a PDDL problem.")
     rospy.init_node("problem_interface")
     try:
         cfg = ProblemInterfaceConfig.from_params(lambda n, d: rospy.get_param("~" + n, d), rospy.get_namespace())

@@ -245,6 +245,9 @@ class FleetConfig:
 def fleet_launcher_main() -> None:
     """The ``fleet_launcher`` node (thin ROS wrapper)."""
     import rospy
+    from dhrta.util import cli
+    cli.node_cli("fleet_launcher", "Starts and watches one stack per AUV of the mission (auv.launch), restarts a\n"
+                                   "crashed one, and stops them all at the end.")
     rospy.init_node("fleet_launcher")
     try:
         cfg = FleetConfig.from_params(lambda n, d: rospy.get_param(n if n.startswith("/") else "~" + n, d))

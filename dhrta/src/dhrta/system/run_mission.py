@@ -1,7 +1,7 @@
 """``run_mission``: run one mission headless from start to report (no rospy).
 
     rosrun dhrta run_mission --mission FILE [--fast | --speed-factor F] [--out DIR]
-                             [--timeout WALL_S] [--planner NAME]
+                             [--run-timeout WALL_S] [--planner NAME] [--json]
 
 By default (``--fast``) the simulator runs in lock-step as fast as the nodes keep
 up; ``--speed-factor F`` paces it at F simulated seconds per wall second instead.
@@ -40,10 +40,15 @@ import xmlrpc.client
 from typing import List, Optional, Sequence, TextIO
 
 from dhrta.util import paths
-from dhrta.util.cli import add_version
+from dhrta.util import cli
 from dhrta.util.process import STOP_STEPS, stop_groups
 
 EXIT_OK, EXIT_INCOMPLETE, EXIT_BAD_INPUT, EXIT_TIMEOUT = 0, 1, 2, 124
+EXIT_CODES = ((EXIT_OK, "every goal was achieved"),
+              (EXIT_INCOMPLETE, "the mission ran but some goal was not achieved, or no report came"),
+              (EXIT_BAD_INPUT, "bad usage, a bad mission file (FILE:LINE: field), or an unusable --out"),
+              (EXIT_TIMEOUT, "the --run-timeout wall-clock limit passed before the report"),
+              (130, "interrupted (SIGINT/SIGTERM); every child was stopped"))
 
 
 def free_port(host: str = "127.0.0.1") -> int:
@@ -119,11 +124,23 @@ def _pump(stream, log: TextIO, echo: TextIO) -> None:
             echo.flush()
 
 
+def _json_line(stdout: TextIO, mission: str, complete: bool, code: int, out: str, report: Optional[str],
+               wall_s: float, totals: Optional[dict]) -> None:
+    """--json: the run's summary as the last line of stdout."""
+    stdout.write(json.dumps({"mission": mission, "complete": complete, "exit_status": code, "out": out,
+                             "report": report, "wall_s": round(wall_s, 2), "totals": totals},
+                            sort_keys=True) + "\n")
+    stdout.flush()
+
+
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="run_mission", description=(
+    p = cli.make_parser("run_mission", (
         "Run a mission headless (own roscore on a free loopback port, dhrta_bringup mission.launch), "
-        "print the summary and the report's path; exit 0 only when every goal was achieved."))
-    add_version(p)
+        "print the summary and the report's path; exit 0 only when every goal was achieved."), EXIT_CODES,
+        "outputs (DIR): report/report.json (+ report.md and the figures), data/goal_status.json,\n"
+        "launch.log, roscore.log",
+        json_help="print {mission, complete, exit_status, out, report, wall_s, totals} as one JSON object, "
+                  "the last line of stdout")
     p.add_argument("--mission", required=True, help="mission YAML file")
     pace = p.add_mutually_exclusive_group()
     pace.add_argument("--fast", action="store_true",
@@ -132,8 +149,11 @@ def build_parser() -> argparse.ArgumentParser:
     pace.add_argument("--speed-factor", type=float, default=None,
                       help="pace the simulator at this many simulated seconds per wall second instead "
                            "(still lock-step: the same makespans)")
-    p.add_argument("--out", default="", help="output directory (default /tmp/dhrta_run/<mission>-<time>-<pid>)")
-    p.add_argument("--timeout", type=float, default=300.0, help="wall-clock limit, s (default 300)")
+    cli.add_out(p, required=False, contents="the report, the goal status and the logs",
+                default_text="/tmp/dhrta_run/<mission>-<time>-<pid>")
+    cli.add_run_timeout(p, 300.0)
+    cli.deprecated(p, "--timeout", "--run-timeout (--timeout is the planning budget in every dhrta tool)",
+                   dest="run_timeout", type=float)
     p.add_argument("--planner", default="", help="planner for every AUV (default: the mission's)")
     p.add_argument("--fresh", action="store_true",
                    help="--out holds a run: start again (its status and report are moved to OUT/data/previous/); "
@@ -142,14 +162,13 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Optional[Sequence[str]] = None, stdout: TextIO = sys.stdout, stderr: TextIO = sys.stderr) -> int:
-    args = build_parser().parse_args([a for a in (sys.argv[1:] if argv is None else argv)
-                                      if not a.startswith("__")])
+    args = cli.parse(build_parser(), argv)
     t_start = time.monotonic()
     mission_path = os.path.abspath(args.mission)
     fast = args.speed_factor is None
     speed = 400.0 if fast else args.speed_factor
-    if speed <= 0 or args.timeout <= 0:
-        stderr.write("run_mission: --speed-factor and --timeout must be > 0\n")
+    if speed <= 0 or args.run_timeout <= 0:
+        stderr.write("run_mission: --speed-factor and --run-timeout must be > 0\n")
         return EXIT_BAD_INPUT
     from dhrta.mission.model import MissionError, load_mission
     try:
@@ -202,7 +221,7 @@ def main(argv: Optional[Sequence[str]] = None, stdout: TextIO = sys.stdout, stde
                      % (mission.name, len(mission.vehicles), len(mission.goals), port,
                         "fast (lock-step)" if fast else "speed factor %g" % speed, out))
         stdout.flush()
-        deadline = time.monotonic() + args.timeout
+        deadline = time.monotonic() + args.run_timeout
         core_log = open(os.path.join(out, "roscore.log"), "wb")
         core = children.start(["roscore", "-p", str(port)], env, core_log)
         if not wait_for_master(env["ROS_MASTER_URI"], min(deadline, time.monotonic() + 30.0), core):
@@ -220,14 +239,18 @@ def main(argv: Optional[Sequence[str]] = None, stdout: TextIO = sys.stdout, stde
         while launch.poll() is None and time.monotonic() < deadline and not report_is_new():
             time.sleep(0.1)
         if not report_is_new() and launch.poll() is None:
-            stderr.write("run_mission: wall-clock timeout (%g s); see %s\n" % (args.timeout, log.name))
+            stderr.write("run_mission: wall-clock timeout (%g s); see %s\n" % (args.run_timeout, log.name))
             code = EXIT_TIMEOUT
+            if args.json:
+                _json_line(stdout, mission.name, False, code, out, None, time.monotonic() - t_start, None)
             children.stop_all()
             return code
         if not report_is_new():
             children.stop_all()
             pump.join(timeout=5.0)
             stderr.write("run_mission: no report was written (see %s)\n" % log.name)
+            if args.json:
+                _json_line(stdout, mission.name, False, EXIT_INCOMPLETE, out, None, time.monotonic() - t_start, None)
             return EXIT_INCOMPLETE
         with open(report, encoding="utf-8") as f:
             data = json.load(f)
@@ -238,6 +261,9 @@ def main(argv: Optional[Sequence[str]] = None, stdout: TextIO = sys.stdout, stde
         stdout.write("report: %s\n" % report)
         stdout.flush()
         code = EXIT_OK if data.get("complete") else EXIT_INCOMPLETE
+        if args.json:
+            _json_line(stdout, mission.name, bool(data.get("complete")), code, out, report,
+                       time.monotonic() - t_start, data.get("totals"))
         return code
     except KeyboardInterrupt as exc:
         stderr.write("run_mission: interrupted (%s), stopping\n" % (exc or "SIGINT"))

@@ -1,9 +1,31 @@
-"""What every dhrta command line shares: ``--version`` (the dhrta package's version)."""
+"""The one command-line vocabulary of every dhrta tool, in one place.
+
+* ``--version``: ``PROG VERSION`` (dhrta's package.xml), exit 0.
+* ``--out DIR``: always a folder; the tool creates it and says what it writes there.
+* ``--timeout S``: always the *planning budget*: wall-clock seconds for planning one
+  whole problem (every robot of it), see :data:`TIMEOUT_MEANING`.  A wall-clock
+  limit of a whole mission run is ``--run-timeout``.
+* ``--json``: the tool's summary as one JSON object, the last line of stdout.
+* The exit statuses are listed at the end of every ``--help`` (:func:`exit_status`).
+* roslaunch/rosrun remappings (``__name:=x``, ``__log:=...``) are ignored (:func:`parse`).
+"""
 import argparse
 import os
+import sys
 import xml.etree.ElementTree as ET
+from typing import Optional, Sequence, Tuple
 
 from dhrta.util import paths
+
+#: The statuses the tools share (a tool lists the ones it uses in its --help).
+EXIT_OK, EXIT_FAILED, EXIT_USAGE, EXIT_PARTIAL = 0, 1, 2, 3
+#: argparse's own status for bad usage is 2, the same as bad input.
+USAGE_TEXT = "bad usage or bad input (the message names the file, line and field)"
+
+TIMEOUT_MEANING = ("planning budget: wall-clock seconds for planning one whole problem, every robot of it "
+                   "(the same meaning in every dhrta tool)")
+RUN_TIMEOUT_MEANING = "wall-clock limit of one whole mission run, s (start to report)"
+JSON_MEANING = "print the summary as one JSON object, the last line of stdout"
 
 
 def version() -> str:
@@ -18,3 +40,98 @@ def add_version(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
     """``--version``: print ``PROG VERSION`` and exit 0."""
     parser.add_argument("--version", action="version", version="%(prog)s " + version())
     return parser
+
+
+def exit_status(codes: Sequence[Tuple[int, str]]) -> str:
+    """The ``exit status:`` section of a --help epilog, one ``N  meaning`` line per code."""
+    lines = ["exit status:"]
+    for code, text in codes:
+        first, *rest = text.split("\n")
+        lines.append("  %-3d %s" % (code, first))
+        lines.extend("      " + r for r in rest)
+    return "\n".join(lines) + "\n"
+
+
+def make_parser(prog: str, description: str, codes: Sequence[Tuple[int, str]], epilog: str = "",
+                json_help: Optional[str] = None) -> argparse.ArgumentParser:
+    """A parser with the shared parts: ``--version``, ``--json`` (when ``json_help`` is
+    given), and an epilog ending in the exit statuses (text kept as written)."""
+    parts = [epilog.rstrip("\n") + "\n"] if epilog.strip() else []
+    parts.append(exit_status(codes))
+    p = argparse.ArgumentParser(prog=prog, description=description, epilog="\n".join(parts),
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_version(p)
+    if json_help is not None:
+        p.add_argument("--json", action="store_true", help=json_help or JSON_MEANING)
+    return p
+
+
+def add_timeout(parser, default: Optional[float], detail: str = "") -> None:
+    """``--timeout S`` with the one meaning (:data:`TIMEOUT_MEANING`)."""
+    text = TIMEOUT_MEANING + (("; " + detail) if detail else "")
+    if default is not None:
+        text += " (default %g)" % default
+    parser.add_argument("--timeout", type=float, default=default, metavar="S", help=text)
+
+
+def add_run_timeout(parser, default: float, detail: str = "") -> None:
+    """``--run-timeout S``: the wall-clock limit of a whole mission run."""
+    parser.add_argument("--run-timeout", type=float, default=default, metavar="S",
+                        help=RUN_TIMEOUT_MEANING + (("; " + detail) if detail else "") + " (default %g)" % default)
+
+
+def add_out(parser, required: bool = True, contents: str = "", default_text: str = "") -> None:
+    """``--out DIR``: the tool's output folder (created)."""
+    text = "output folder (created)" + ((": " + contents) if contents else "")
+    if default_text:
+        text += " (default %s)" % default_text
+    parser.add_argument("--out", required=required, default=None if required else "", metavar="DIR", help=text)
+
+
+def deprecated(parser, old: str, new: str, dest: str, **kwargs) -> None:
+    """An old spelling ``old`` kept working: stores into ``dest`` like ``new`` and says
+    on stderr that it is deprecated.  Not shown in --help."""
+    prog = parser.prog
+
+    class Deprecated(argparse.Action):
+        def __call__(self, p, namespace, values, option_string=None):
+            sys.stderr.write("%s: %s is deprecated, use %s\n" % (prog, option_string, new))
+            setattr(namespace, self.dest, values)
+
+    parser.add_argument(old, dest=dest, action=Deprecated, help=argparse.SUPPRESS, **kwargs)
+
+
+def warn_deprecated(prog: str, what: str, instead: str, stream=None) -> None:
+    """The deprecation message of an old usage a tool still accepts."""
+    (stream or sys.stderr).write("%s: %s is deprecated, %s\n" % (prog, what, instead))
+
+
+def ros_free(argv: Optional[Sequence[str]]) -> list:
+    """``argv`` (default ``sys.argv[1:]``) without roslaunch's ``__name:=``-style remappings."""
+    return [a for a in (sys.argv[1:] if argv is None else argv) if not a.startswith("__")]
+
+
+def parse(parser: argparse.ArgumentParser, argv: Optional[Sequence[str]] = None) -> argparse.Namespace:
+    """Parse ``argv`` (default ``sys.argv[1:]``), ignoring roslaunch's remappings."""
+    return parser.parse_args(ros_free(argv))
+
+
+NODE_EXIT_CODES = ((EXIT_OK, "shut down (the launch ended, SIGINT)"),
+                   (EXIT_FAILED, "bad parameters or input files (the message names the parameter or file)"))
+
+
+def node_cli(prog: str, description: str, argv: Optional[Sequence[str]] = None,
+             codes: Sequence[Tuple[int, str]] = NODE_EXIT_CODES, stdout=None) -> None:
+    """The command line of a ROS node: ``-h``/``--help`` and ``--version`` answer (and exit)
+    before the node looks for a master; everything else (``__name:=``, ``_param:=value``,
+    remappings) is left to rospy."""
+    args = sys.argv[1:] if argv is None else list(argv)
+    out = stdout or sys.stdout
+    if "-h" in args or "--help" in args:
+        out.write("usage: rosrun dhrta %s [-h] [--version] [__name:=NAME] [_PARAM:=VALUE ...] [FROM:=TO ...]\n\n"
+                  "%s\n\nIts parameters (~name) are read once at start; see the launch files in\n"
+                  "$(rospack find dhrta_bringup).\n\n%s" % (prog, description, exit_status(codes)))
+        raise SystemExit(EXIT_OK)
+    if "--version" in args:
+        out.write("%s %s\n" % (prog, version()))
+        raise SystemExit(EXIT_OK)
