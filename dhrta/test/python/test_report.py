@@ -128,3 +128,60 @@ def test_execution_timing_planned_vs_executed():
     assert t["actions"][-1]["start_lag"] == 0.0 and t["actions"][-1]["duration_error"] == 1.0
     lines = timing_lines(data, per_action=True)
     assert "planned" in lines[0] and "auv1" in lines[0] and len(lines) == 1 + len(t["actions"])
+
+
+def _legend(fig):
+    return [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+
+
+def test_gantt_planned_vs_executed_with_failure_and_replan_marks():
+    from matplotlib.patches import Rectangle
+    from dhrta.coordinator.report import gantt_figure
+    data = synthetic(n_robots=2, n_goals=4)
+    data["events"] = [{"time": 55.0, "kind": "action-failure", "robot": "auv1", "info": "injected"},
+                      {"time": 56.0, "kind": "replan", "robot": "auv1", "info": "attempt 1"},
+                      {"time": 57.0, "kind": "position", "robot": "auv2", "info": "not drawn"}]
+    fig = gantt_figure(data)
+    ax = fig.axes[0]
+    assert [t.get_text() for t in ax.get_yticklabels()] == ["auv1 planned", "auv1 executed",
+                                                            "auv2 planned", "auv2 executed"]
+    bars = [p for p in ax.patches if isinstance(p, Rectangle)]
+    executed = sum(len(d["executed"]) for d in data["robots"].values())
+    assert len(bars) == 2 * executed   # every executed action once per row (each was planned)
+    colour = {}
+    for b in bars:
+        colour.setdefault(round(b.get_y() + b.get_height() / 2), set()).add(b.get_facecolor()[:3])
+    assert len(colour[1]) == 2   # navigation and take_image: two distinct colours on auv1's executed row
+    assert _legend(fig) == ["navigation", "take_image", "planned (upper row)", "failure", "replan dispatched"]
+    crosses = [l for l in ax.lines if l.get_marker() == "X"]
+    # the injected failure on auv1 and the failed take_image of g3 (auv2's second goal)
+    assert sorted((round(l.get_xdata()[0]), round(l.get_ydata()[0])) for l in crosses) == [(55, 1), (60, 3)]
+    assert [(l.get_xdata()[0], l.get_ydata()[0]) for l in ax.lines if l.get_marker() == "v"] == [(56.0, -0.45)]
+
+
+def test_energy_from_zero_with_capacity_and_refuel():
+    from dhrta.coordinator.report import energy_figure
+    data = synthetic(n_robots=2, n_goals=2)
+    r = data["robots"]["auv1"]
+    r["executed"].append({"name": "refuel", "args": ["auv1", "dock_wp"], "start": 40.0, "end": 50.0,
+                          "planned_start": 40.0, "duration": 10.0, "status": "achieved", "info": "",
+                          "plan_id": 1, "action_id": 9})
+    data["traces"]["auv1"]["energy"] = [[0.0, 100.0], [40.0, 60.0], [50.0, 100.0]]
+    fig = energy_figure(data)
+    ax = fig.axes[0]
+    assert ax.get_ylim()[0] == 0.0
+    assert [list(l.get_ydata()) for l in ax.lines if l.get_linestyle() == "--"] == [[100.0, 100.0]]
+    refuels = [l for l in ax.lines if l.get_marker() == "^"]
+    assert [(l.get_xdata()[0], l.get_ydata()[0]) for l in refuels] == [(50.0, 100.0)]
+    assert _legend(fig) == ["auv1", "auv2", "capacity", "refuel"]
+    data["robots"]["auv2"]["energy_capacity"] = 80.0   # different capacities: one line each
+    assert len([l for l in energy_figure(data).axes[0].lines if l.get_linestyle() == "--"]) == 2
+
+
+def test_map_legend_has_starts_task_types_and_failures():
+    from dhrta.coordinator.report import allocation_map_figure
+    data = synthetic()
+    data["goals"]["g0"]["type"] = "inspect-valve"
+    labels = _legend(allocation_map_figure(data))
+    assert labels == ["auv1 (3 goals)", "auv2 (2 goals)", "auv3 (2 goals)", "start (robot's colour)",
+                      "inspect-valve", "take-image", "failed goal", "dock", "surface point"]

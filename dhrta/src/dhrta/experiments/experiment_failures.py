@@ -424,9 +424,12 @@ def plot_figure7(rows: Sequence[dict], path: str, title: str = "") -> None:
             ax.bar(xs, ys, width, yerr=es, capsize=3, color=colours[mode], label=labels[mode])
     totals = {r["set"]: r["goals"] for r in rows}
     ax.scatter(sets, [totals[s] for s in sets], marker="_", s=400, color="black", label="goals in the set", zorder=3)
+    from matplotlib.ticker import MaxNLocator
     ax.set_xticks(sets)
+    ax.yaxis.set_major_locator(MaxNLocator(integer=True))   # goals are counted
+    ax.set_ylim(bottom=0)
     ax.set_xlabel("goal set")
-    ax.set_ylabel("goals achieved")
+    ax.set_ylabel("goals achieved (mean, 95% CI)")
     ax.set_title(title or "Goals achieved with task failures at random times")
     ax.legend(fontsize=8, loc="upper left")
     ax.grid(axis="y", alpha=0.3)
