@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Run every test of the workspace (gtest and rostest through catkin, pytest
-# directly) and end with one plain "N passed, N failed" line over all of them.
+# Run every test of the workspace and end with one plain "N passed, N failed"
+# line over all of them: gtest, rostest and pytest through `catkin_make run_tests`
+# (dhrta/cmake/pytest.cmake), then the install-space test, which runs `make install`
+# on the finished build tree (so it is not one of catkin's).
 set -uo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -19,16 +21,14 @@ set -u
 export PATH="$root/.venv/bin:$PATH"
 
 status=0
-echo "== gtest + rostest (catkin run_tests)"
+echo "== gtest + rostest + pytest (catkin run_tests)"
 catkin_make --source "$root" --build "$build_dir" run_tests -j2 >"$build_dir/run_tests.log" 2>&1 || status=1
-grep -E '^\[( +OK|  FAILED|  PASSED) |^\[ROSTEST\]|FAILURE|^SUMMARY|Ran [0-9]+ test' "$build_dir/run_tests.log" | tail -n 200
+grep -E '^\[( +OK|  FAILED|  PASSED) |^\[ROSTEST\]|FAILURE|^SUMMARY|Ran [0-9]+ test|^[0-9]+ (passed|failed)|^(FAILED|ERROR) ' \
+  "$build_dir/run_tests.log" | tail -n 200
 
-echo "== pytest"
-mapfile -t pydirs < <(find "$root" -path "$root/build" -prune -o -path "$root/.venv" -prune -o \
-  -type d -name python -path '*/test/python' -print | sort)
-if [ ${#pydirs[@]} -gt 0 ]; then
-  "$root/.venv/bin/python" -m pytest -q -p no:cacheprovider --junitxml="$results/pytest/pytest.xml" "${pydirs[@]}" || status=1
-fi
+echo "== pytest: the install space"
+"$root/.venv/bin/python" -m pytest -q -p no:cacheprovider --junitxml="$results/pytest/install_space.xml" \
+  "$root/tools/test/python/test_install_space.py" || status=1
 
 echo "== summary"
 python3 "$root/tools/test_summary.py" "$results" || status=1
