@@ -17,7 +17,7 @@ struct ImprovementStats
   double makespan_after = 0.0;   ///< ... and after (never larger)
   int iterations = 0;            ///< accepted moves
   int relocations = 0;           ///< 1-3 consecutive goals moved to another robot, or one goal within a robot
-  int swaps = 0;                 ///< goals exchanged between two robots
+  int swaps = 0;                 ///< goals, or the tails of two routes, exchanged between two robots
   int reversals = 0;             ///< 2-opt segment reversals within a robot
   int kicks = 0;                 ///< iterated-local-search perturbations tried
   int kicks_improved = 0;        ///< ... that led to a better allocation
@@ -28,8 +28,9 @@ struct ImprovementStats
 
 /// Improvement phase (ours, beyond the paper): deterministic local search over
 /// relocate (a goal to another capable robot or another position), swap (two
-/// goals between two robots) and 2-opt (reverse a segment of one robot's
-/// order).  A move is accepted only if it lowers the estimated mission
+/// goals between two robots), tail exchange (2-opt*: two robots trade the
+/// rest of their routes from some position on) and 2-opt (reverse a segment
+/// of one robot's order).  A move is accepted only if it lowers the estimated mission
 /// makespan (max over robots of travel + execution), or keeps it and lowers
 /// the sum over robots; with energy models the estimate is estimateRoute()'s
 /// and a move that makes fewer robots infeasible always wins.  Stops at a local optimum, after

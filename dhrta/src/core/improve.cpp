@@ -64,7 +64,7 @@ public:
   /// starting with the largest makespan and continuing after the robot of the
   /// last accepted move (re-scanning a failed prefix after every move would
   /// cost a full pass); on each robot the neighbourhoods are tried in order:
-  /// relocate a segment, swap, or-opt, 2-opt.  Stops when a whole cycle finds
+  /// relocate a segment, swap, tail exchange, or-opt, 2-opt.  Stops when a whole cycle finds
   /// nothing (local optimum), at the iteration cap or at the time budget.
   void descend(ImprovementStats* stats)
   {
@@ -79,6 +79,8 @@ public:
       if (relocateBetween(a))
         kind = 1;
       else if (!out_of_time_ && swapBetween(a))
+        kind = 2;
+      else if (!out_of_time_ && exchangeTails(a))
         kind = 2;
       else if (!out_of_time_ && moveWithin(a))
         kind = 1;
@@ -483,6 +485,74 @@ private:
               return true;
           }
       }
+    return false;
+  }
+
+  /// Plain makespan of robot r doing route[k, end) from goal `from`
+  /// (kStartNode = its start), for every k: out[k], out[route.size()] = 0.
+  void tailTimes(std::size_t r, const std::vector<std::size_t>& route, std::vector<double>* out) const
+  {
+    const std::size_t n = route.size();
+    out->assign(n + 1, 0.0);
+    for (std::size_t k = n; k-- > 0;)
+      (*out)[k] = dur(route[k]) + (k + 1 < n ? T(r, route[k], route[k + 1]) + (*out)[k + 1] : 0.0);
+  }
+
+  /// 2-opt* (tail exchange): robot a keeps route[0, i) and takes b's
+  /// route[j, end), b keeps its route[0, j) and takes a's tail (either tail
+  /// may be empty).  Moves a whole run of goals (e.g. a cluster of nearby
+  /// goals a route ends with) between robots in one step, which the segment
+  /// moves of relocateBetween() can only do through worse intermediate states.
+  bool exchangeTails(std::size_t a)
+  {
+    const std::vector<std::size_t>& ra = routes_[a];
+    const std::size_t na = ra.size();
+    std::vector<double> pre_a(na + 1, 0.0);  // plain makespan of a's first i goals
+    for (std::size_t i = 0; i < na; ++i)
+      pre_a[i + 1] = pre_a[i] + T(a, i == 0 ? kStartNode : static_cast<long>(ra[i - 1]), ra[i]) + dur(ra[i]);
+    std::vector<double> a_in_b, b_in_a;  // tail times of a's route under b, of b's under a
+    for (std::size_t b = 0; b < routes_.size(); ++b)
+    {
+      if (b == a)
+        continue;
+      const std::vector<std::size_t>& rb = routes_[b];
+      const std::size_t nb = rb.size();
+      // tail i of a is doable by b (and tail j of b by a) when every goal of it is
+      std::vector<char> a_ok(na + 1, 1), b_ok(nb + 1, 1);
+      for (std::size_t k = na; k-- > 0;)
+        a_ok[k] = a_ok[k + 1] && cap_.can(ra[k], b);
+      for (std::size_t k = nb; k-- > 0;)
+        b_ok[k] = b_ok[k + 1] && cap_.can(rb[k], a);
+      tailTimes(b, ra, &a_in_b);
+      tailTimes(a, rb, &b_in_a);
+      std::vector<double> pre_b(nb + 1, 0.0);
+      for (std::size_t j = 0; j < nb; ++j)
+        pre_b[j + 1] = pre_b[j] + T(b, j == 0 ? kStartNode : static_cast<long>(rb[j - 1]), rb[j]) + dur(rb[j]);
+      for (std::size_t i = 0; i <= na; ++i)
+      {
+        if (!a_ok[i])
+          continue;
+        const long pa = i == 0 ? kStartNode : static_cast<long>(ra[i - 1]);
+        for (std::size_t j = 0; j <= nb; ++j)
+        {
+          if (!b_ok[j] || (i == na && j == nb))  // (0, 0): the robots trade their routes
+            continue;
+          if (!tick())
+            return false;
+          const long pb = j == 0 ? kStartNode : static_cast<long>(rb[j - 1]);
+          const double new_a = pre_a[i] + (j < nb ? T(a, pa, rb[j]) + b_in_a[j] : 0.0);
+          const double new_b = pre_b[j] + (i < na ? T(b, pb, ra[i]) + a_in_b[i] : 0.0);
+          if (!promising(a, new_a - pl_[a], b, new_b - pl_[b]))
+            continue;
+          std::vector<std::size_t> xa(ra.begin(), ra.begin() + static_cast<std::ptrdiff_t>(i));
+          std::vector<std::size_t> xb(rb.begin(), rb.begin() + static_cast<std::ptrdiff_t>(j));
+          xa.insert(xa.end(), rb.begin() + static_cast<std::ptrdiff_t>(j), rb.end());
+          xb.insert(xb.end(), ra.begin() + static_cast<std::ptrdiff_t>(i), ra.end());
+          if (commit(a, std::move(xa), b, std::move(xb)))
+            return true;
+        }
+      }
+    }
     return false;
   }
 

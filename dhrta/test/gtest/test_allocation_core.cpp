@@ -5,6 +5,7 @@
 /// the improvement phase, bad input, unallocated goals.
 
 #include "dhrta/allocation.h"
+#include "dhrta/distance_matrix.h"
 #include "dhrta/random_mission.h"
 
 #include <gtest/gtest.h>
@@ -549,6 +550,56 @@ TEST(Improvement, ZeroIterationsChangesNothing)
   for (std::size_t r = 0; r < m.robots.size(); ++r)
     EXPECT_EQ(ga.robots[r].goals, imp.robots[r].goals);
   EXPECT_EQ(imp.makespan, ga.makespan);
+}
+
+// Per-robot travel times in seconds (what a running mission sends: each vehicle's
+// own path lengths over its own speed).  Robot a reaches cluster X in 3000 s and
+// cluster Y in 1000 s, robot b the other way round; inside a cluster a leg is 1 s.
+// From a on X and b on Y (3043 s each) no move of up to three goals and no swap
+// helps (each leaves a robot crossing between the clusters); handing over the
+// whole runs does: 1043 s each.
+TEST(Improvement, RobotsTradeWholeRunsOfGoalsUnderPerRobotTravelTimes)
+{
+  Mission m;
+  m.robots = {robot("a", {}), robot("b", {})};
+  m.robots[0].start_waypoint = "sa";
+  m.robots[1].start_waypoint = "sb";
+  DistanceMatrix matrix;
+  matrix.names = {"sa", "sb"};
+  std::vector<char> cluster = {'s', 's'};
+  for (char c : {'x', 'y'})
+    for (int i = 1; i <= 4; ++i)
+    {
+      const std::string name = std::string(1, c) + std::to_string(i);
+      m.goals.push_back(goal(name, 0.0, 0.0, "", 10.0));
+      matrix.names.push_back(m.goals.back().waypoint);
+      cluster.push_back(c);
+    }
+  const std::size_t n = matrix.names.size();
+  for (const std::string& r : {"a", "b"})
+  {
+    std::vector<double> t(n * n, 0.0);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j)
+        if (i != j)
+          t[i * n + j] = cluster[i] == cluster[j] ? 1.0 : ((cluster[j] == 'x') == (r == "a") ? 3000.0 : 1000.0);
+    matrix.seconds[r] = t;
+  }
+  ASSERT_TRUE(checkDistanceMatrix(m, matrix).ok);
+  const TravelTimeFn travel = matrixTravelTime(m, matrix);
+  std::vector<RobotAllocation> state(2);
+  state[0].goals = {0, 1, 2, 3};
+  state[1].goals = {4, 5, 6, 7};
+  AllocationConfig cfg;
+  cfg.improve_kicks = 0;  // the descent alone
+  ImprovementStats stats;
+  ASSERT_TRUE(improveAllocation(m, cfg, travel, &state, &stats).ok);
+  EXPECT_DOUBLE_EQ(stats.makespan_before, 3043.0);
+  EXPECT_EQ(state[0].goals, (std::vector<std::size_t>{4, 5, 6, 7}));
+  EXPECT_EQ(state[1].goals, (std::vector<std::size_t>{0, 1, 2, 3}));
+  EXPECT_DOUBLE_EQ(state[0].makespan, 1043.0);
+  EXPECT_DOUBLE_EQ(state[1].makespan, 1043.0);
+  EXPECT_DOUBLE_EQ(stats.makespan_after, 1043.0);
 }
 
 // ---------------------------------------------------------------- energy (stretch)
