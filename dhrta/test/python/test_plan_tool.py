@@ -337,6 +337,39 @@ def test_unsolved_robot_goals_are_reallocated_or_planned_centrally(tmp_path, mon
     assert validate_plan(DOMAIN, problem, str(out / "plan.txt")).valid
 
 
+class _RefusesEveryRobot:
+    """kairos-fast for the whole problem only: every robot's own problem is refused
+    records the budget of each whole-problem call."""
+
+    def __init__(self):
+        from dhrta.planning import make_planner
+        self.real = make_planner("kairos-fast")
+        self.name = "refuses-robots"
+        self.central_budgets = []
+
+    def solve(self, domain, problem, out_dir, timeout_s):
+        from dhrta.planning.planners import PlanResult
+        if os.path.basename(out_dir) == "centralised":
+            self.central_budgets.append(timeout_s)
+            return self.real.solve(domain, problem, out_dir, timeout_s)
+        return PlanResult("unsolvable", planner=self.name, message="refused")
+
+
+@needs_allocator
+def test_central_fallback_gets_the_budget_the_centralised_mode_gets(tmp_path, monkeypatch):
+    # the robots' failed attempts must not eat into the central plan's budget: with it, a
+    # problem the centralised mode solves within --timeout is solved by the fallback too
+    import dhrta.planning as planning
+    refuser = _RefusesEveryRobot()
+    monkeypatch.setattr(planning, "make_planner", lambda spec: refuser)
+    problem = os.path.join(EX, "small.pddl")
+    code, summary, err = run("--domain", DOMAIN, "--problem", problem, "--out", str(tmp_path / "o"),
+                             "--timeout", "30", "--json")
+    assert code == 0, err
+    assert summary["valid"] and summary["fallback"]["used"] and summary["fallback"]["valid"]
+    assert refuser.central_budgets and min(refuser.central_budgets) >= 30.0
+
+
 def test_not_decomposable_problem_is_planned_centrally(tmp_path):
     dom, prob = tmp_path / "d.pddl", tmp_path / "p.pddl"
     dom.write_text("(define (domain flag) (:requirements :strips :durative-actions) (:predicates (done))\n"

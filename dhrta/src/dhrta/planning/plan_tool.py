@@ -34,8 +34,10 @@ the first robot's problem, the same as the centralised planner gets):
    fails keeps the robot's earlier plan;
 4. what is still unsolved (goals no robot can be given alone: "not
    decomposable", and the rest) makes the whole problem be planned centrally
-   (``--fallback-planner``, default ``--planner``) with the rest of the budget,
-   and that plan is kept when it is valid.  A problem whose goals cannot be
+   (``--fallback-planner``, default ``--planner``) with a whole budget of its
+   own, the one ``--mode centralised`` gets, and that plan is kept when it is
+   valid: no problem the centralised mode solves is lost, at the price of up to
+   40% more time on the problems that needed it.  A problem whose goals cannot be
    allocated at all (no robot type, no travel model) is planned centrally from
    the start with the whole budget.
 
@@ -166,8 +168,8 @@ def build_parser() -> argparse.ArgumentParser:
                         "or a command template with {domain} {problem} [{plan}]")
     p.add_argument("--timeout", type=float, default=60.0,
                    help="planning budget in seconds for the whole problem, both modes (dhrta: the "
-                        "per-robot plans get up to 30%% of it, reallocation the next 10%%, the "
-                        "central fallback what is left)")
+                        "per-robot plans get up to 30%% of it, reallocation the next 10%%; a central "
+                        "fallback gets a whole budget of its own)")
     p.add_argument("--gamma", type=float, default=None,
                    help="DHRTA weight of makespan vs distance (default: the allocation core's)")
     p.add_argument("--seed", type=int, default=None, help="allocation (k-means) seed (default: the core's)")
@@ -846,14 +848,13 @@ class Run:
         return out
 
     def central_fallback(self, reason: str) -> Optional[Dict]:
-        """Plan the whole problem centrally with what is left of the budget."""
+        """Plan the whole problem centrally with the whole budget, the one ``--mode
+        centralised`` gets (however much of it the robots used): so a problem the
+        centralised mode solves is not lost because dhrta tried its robots first."""
         from dhrta.planning import format_plan, validate_plan
-        left = self.deadline - time.monotonic()
-        if left <= 0.1:
-            return {"used": False, "reason": reason, "status": "no time left", "valid": False,
-                    "makespan": None, "time_s": 0.0}
+        left = max(self.deadline - time.monotonic(), self.args.timeout)
         t = time.monotonic()
-        self.log(f"{reason}: planning the whole problem centrally ({left:.1f} s left)")
+        self.log(f"{reason}: planning the whole problem centrally ({left:.1f} s)")
         work = os.path.join(self.out, "centralised")
         res = self.fallback_planner.solve(self.domain_path, self.problem_path, work, left)
         out = {"used": True, "reason": reason, "status": res.status, "planner": res.planner,
@@ -884,7 +885,7 @@ class Run:
 
 
 #: shares of the budget: the per-robot phase ends at PHASE_ROBOTS, reallocation at
-#: PHASE_REALLOC; the central fallback gets the rest (at least 60% of it)
+#: PHASE_REALLOC; the central fallback then gets a whole budget of its own
 PHASE_ROBOTS, PHASE_REALLOC = 0.3, 0.4
 
 
