@@ -384,6 +384,26 @@ def test_not_decomposable_problem_is_planned_centrally(tmp_path):
     assert "robot type" in summary["not_decomposable"]["reasons"][0]
 
 
+@needs_allocator
+def test_problem_whose_every_goal_needs_two_agents_is_planned_centrally(tmp_path):
+    # DriverLog (IPC 2002) instance-1 without its goals that hold already: a truck moves
+    # only with a driver in it, so no goal goes to one agent; nothing is allocated and
+    # the whole problem is planned centrally
+    data = os.path.join(HERE, "data", "ipc2002", "driverlog")
+    with open(os.path.join(data, "instance-1.pddl")) as fh:
+        text = fh.read()
+    problem = str(tmp_path / "instance-1-moves.pddl")
+    with open(problem, "w") as fh:
+        fh.write(text.replace("(at package1 s0)\n\t(at package2 s0)\n\t))", "))"))
+    out = tmp_path / "o"
+    code, summary, err = run("--domain", os.path.join(data, "domain.pddl"), "--problem", problem,
+                             "--out", str(out), "--planner", "kairos-fast", "--timeout", "60", "--json")
+    assert code == 0, err
+    assert summary["valid"] and summary["fallback"]["used"] and summary["fallback"]["valid"]
+    assert summary["not_decomposable"]["goals"] == summary["goals"]
+    assert validate_plan(os.path.join(data, "domain.pddl"), problem, str(out / "plan.txt")).valid
+
+
 def test_profile_accounts_the_planner_calls(tmp_path):
     problem = os.path.join(EX, "small.pddl")
     code, summary, err = run("--domain", DOMAIN, "--problem", problem, "--out", str(tmp_path / "o"),

@@ -497,8 +497,9 @@ class Run:
             "unallocated": [{"goal": u["literal"], "reason": u["reason"]} for u in unallocated],
         }
         atomic_write(os.path.join(self.out, "allocation.yaml"), _yaml_dump(alloc_yaml))
-        # the weight the allocator used (its answer names it; the default lives in its config)
-        self.gamma = float((alloc.raw.get("settings") or {})["gamma"])
+        # the weight the allocator used (its answer names it; the default lives in its config);
+        # none when there was nothing to allocate (then nothing is reallocated either)
+        self.gamma = (alloc.raw.get("settings") or {}).get("gamma", args.gamma)
         # per-robot problems
         self.pruning = None if args.no_prune else location_pruning(dom, caps)
         self.robot_goals = robot_goals
