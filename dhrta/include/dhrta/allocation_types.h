@@ -85,6 +85,9 @@ struct Goal
   std::string capability;  ///< required capability; empty = every robot can do it
   double duration = 0.0;   ///< execution time of the task, s (>= 0)
   double data = 0.0;       ///< data units it records (robots with a DataModel), >= 0
+  /// A final state of the robot (where it must end, e.g. parked or pointing): the
+  /// estimates count it after the robot's other goals, and results list it last.
+  bool final = false;
 };
 
 /// The allocation input.

@@ -308,9 +308,31 @@ TravelTimeFn euclideanTravelTime(const Mission& mission)
   };
 }
 
-double routeMakespan(const Mission& mission, const TravelTimeFn& travel, std::size_t robot,
-                     const std::vector<std::size_t>& goals, double* travel_out)
+const std::vector<std::size_t>& finalsLast(const Mission& mission, const std::vector<std::size_t>& goals,
+                                           std::vector<std::size_t>* scratch)
 {
+  bool seen_final = false, misplaced = false;
+  for (std::size_t g : goals)
+  {
+    const bool fin = mission.goals[g].final;
+    misplaced = misplaced || (seen_final && !fin);
+    seen_final = seen_final || fin;
+  }
+  if (!misplaced)
+    return goals;
+  scratch->clear();
+  for (int pass = 0; pass < 2; ++pass)
+    for (std::size_t g : goals)
+      if (mission.goals[g].final == (pass == 1))
+        scratch->push_back(g);
+  return *scratch;
+}
+
+double routeMakespan(const Mission& mission, const TravelTimeFn& travel, std::size_t robot,
+                     const std::vector<std::size_t>& route, double* travel_out)
+{
+  std::vector<std::size_t> scratch;
+  const std::vector<std::size_t>& goals = finalsLast(mission, route, &scratch);
   double makespan = 0.0, tr = 0.0;
   Location at{Location::Kind::kStart, robot};
   for (std::size_t g : goals)
@@ -477,9 +499,18 @@ Status allocate(const Mission& mission, const AllocationConfig& config, const Tr
   if (!st.ok)
     return st;
   // With energy or data models the estimate counts recharge and broadcast
-  // detours (GA is unchanged).
+  // detours (GA is unchanged); a robot's final goals go after its others.
   for (std::size_t r = 0; r < a.robots.size(); ++r)
-    if (mission.robots[r].energy.enabled() || (mission.robots[r].data.enabled() && !mission.surface_points.empty()))
+  {
+    std::vector<std::size_t> scratch;
+    const bool reordered = &finalsLast(mission, a.robots[r].goals, &scratch) == &scratch;
+    if (reordered)
+    {
+      a.robots[r].goals = scratch;
+      a.robots[r].position = Location{Location::Kind::kGoal, scratch.back()};
+    }
+    if (reordered || mission.robots[r].energy.enabled() ||
+        (mission.robots[r].data.enabled() && !mission.surface_points.empty()))
     {
       const RouteEstimate est = estimateRoute(mission, travel, r, a.robots[r].goals);
       a.robots[r].makespan = est.makespan;
@@ -490,6 +521,7 @@ Status allocate(const Mission& mission, const AllocationConfig& config, const Tr
       a.robots[r].broadcasts = est.broadcasts;
       a.robots[r].broadcast_time = est.broadcast_time;
     }
+  }
   a.makespan_before_improvement = 0.0;
   for (const RobotAllocation& r : a.robots)
     a.makespan_before_improvement = std::max(a.makespan_before_improvement, r.makespan);

@@ -12,6 +12,12 @@ namespace dhrta
 /// Travel time as used by the core: NaN or negative means unreachable (+inf).
 double sanitizeTravel(double t);
 
+/// `goals` in the order the estimates count them: the final goals (Goal::final)
+/// after the others, each part in its own order.  Returns `goals` itself when
+/// that is already so, else `*scratch` filled with the reordered list.
+const std::vector<std::size_t>& finalsLast(const Mission& mission, const std::vector<std::size_t>& goals,
+                                           std::vector<std::size_t>* scratch);
+
 /// capable(robot, goal) for every pair, precomputed (goal-major).
 class CapabilityMatrix
 {

@@ -22,8 +22,10 @@ double dist(const Point& a, const Point& b)
 }  // namespace
 
 RouteEstimate estimateRoute(const Mission& mission, const TravelTimeFn& travel, std::size_t robot,
-                            const std::vector<std::size_t>& goals)
+                            const std::vector<std::size_t>& route)
 {
+  std::vector<std::size_t> scratch;
+  const std::vector<std::size_t>& goals = finalsLast(mission, route, &scratch);
   RouteEstimate est;
   const Robot& rb = mission.robots[robot];
   const EnergyModel& em = rb.energy;

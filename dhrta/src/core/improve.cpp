@@ -49,10 +49,12 @@ public:
     for (std::size_t r = 0; r < mission_.robots.size(); ++r)
       energy_ = energy_ || detours(r);
     pl_.resize(routes_.size());
+    fin_.assign(routes_.size(), 0);
     for (std::size_t r = 0; r < routes_.size(); ++r)
     {
       mk_[r] = eval(r, routes_[r]);
       pl_[r] = plain(r, routes_[r]);
+      refreshFinal(r);
     }
   }
 
@@ -161,6 +163,8 @@ public:
         routes_ = best_routes;
         mk_ = best_mk;
         pl_ = best_pl;
+        for (std::size_t r = 0; r < routes_.size(); ++r)
+          refreshFinal(r);
         ++idle;
       }
     }
@@ -204,6 +208,7 @@ private:
     {
       mk_[r] = eval(r, routes_[r]);
       pl_[r] = plain(r, routes_[r]);
+      refreshFinal(r);
     }
     return true;
   }
@@ -343,7 +348,9 @@ private:
   /// the exact check; with an infeasible robot every candidate goes to it.
   bool promising(std::size_t a, double da, std::size_t b, double db) const
   {
-    if (exact_only_)
+    // the deltas assume the route order; a robot with a final goal is counted in
+    // another order (finals last): the exact check decides
+    if (exact_only_ || fin_[a] || fin_[b])
       return true;
     if (!energy_)
     {
@@ -377,13 +384,23 @@ private:
     routes_[a] = std::move(ra);
     mk_[a] = ma;
     pl_[a] = plain(a, routes_[a]);
+    refreshFinal(a);
     if (a != b)
     {
       routes_[b] = std::move(rb);
       mk_[b] = mb;
       pl_[b] = plain(b, routes_[b]);
+      refreshFinal(b);
     }
     return true;
+  }
+
+  /// Whether robot r's route holds a final goal (fin_[r]).
+  void refreshFinal(std::size_t r)
+  {
+    fin_[r] = 0;
+    for (std::size_t g : routes_[r])
+      fin_[r] = fin_[r] || mission_.goals[g].final;
   }
 
   /// Travel inside route[i, i+len) for robot r (consecutive goals).
@@ -635,6 +652,7 @@ private:
   std::vector<std::vector<std::size_t>> routes_;
   std::vector<double> mk_;
   std::vector<double> pl_;  ///< plain (energy-blind) makespans, lower bounds of mk_
+  std::vector<char> fin_;   ///< per robot: its route holds a final goal
   std::vector<std::size_t> order_;
   double cur_max_ = 0.0, cur_sum_ = 0.0, eps_ = 0.0;
   int cur_inf_ = 0;
@@ -672,7 +690,8 @@ Status improveAllocation(const Mission& mission, const AllocationConfig& config,
   for (std::size_t r = 0; r < state->size(); ++r)
   {
     RobotAllocation& ra = (*state)[r];
-    ra.goals = imp.routes()[r];
+    std::vector<std::size_t> scratch;
+    ra.goals = finalsLast(mission, imp.routes()[r], &scratch);
     const RouteEstimate est = estimateRoute(mission, travel, r, ra.goals);
     ra.makespan = est.makespan;
     ra.travel = est.travel;

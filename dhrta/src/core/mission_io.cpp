@@ -197,6 +197,8 @@ public:
         if (g.data < 0.0)
           fail(gn["data"], field + ".data", "must be >= 0");
       }
+      if (gn["final"] && !gn["final"].IsNull())
+        g.final = boolean(gn["final"], field + ".final");
       f.mission.goals.push_back(std::move(g));
     }
 

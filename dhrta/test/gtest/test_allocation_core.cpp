@@ -602,6 +602,29 @@ TEST(Improvement, RobotsTradeWholeRunsOfGoalsUnderPerRobotTravelTimes)
   EXPECT_DOUBLE_EQ(stats.makespan_after, 1043.0);
 }
 
+// A final goal (where the robot must end) is counted, and listed, after the
+// robot's other goals: GA takes the one at the start first, but the robot must go
+// out to the other goal and come back.
+TEST(Improvement, FinalGoalIsCountedAndListedLast)
+{
+  Mission m;
+  m.robots = {robot("r", {"c"})};
+  m.goals = {goal("home", 0.0, 0.0, "c", 1.0), goal("far", 100.0, 0.0, "c", 1.0)};
+  m.goals[0].final = true;
+  for (bool improve : {false, true})
+  {
+    AllocationConfig cfg;
+    cfg.improve = improve;
+    Allocation a;
+    const Status st = allocate(m, cfg, euclideanTravelTime(m), &a);
+    ASSERT_TRUE(st.ok) << st.message;
+    EXPECT_EQ(a.robots[0].goals, (std::vector<std::size_t>{1, 0})) << "improve " << improve;
+    EXPECT_DOUBLE_EQ(a.robots[0].makespan, 202.0) << "improve " << improve;
+    EXPECT_DOUBLE_EQ(a.makespan, 202.0) << "improve " << improve;
+  }
+  EXPECT_DOUBLE_EQ(routeMakespan(m, euclideanTravelTime(m), 0, {0, 1}), 202.0);
+}
+
 // ---------------------------------------------------------------- energy (stretch)
 
 TEST(Energy, RouteEstimateCountsRechargeDetours)

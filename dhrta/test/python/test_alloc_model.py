@@ -217,3 +217,42 @@ def test_travel_edges_are_the_per_pair_relaxed_condition_and_duration():
     assert t.cost("c", "p1", "p2") is None         # range 3: p1->p2 (4) is too far and p1->p3 blocked
     assert t.cost("c", "p3", "p2") == 3.0
     assert t.cost("a", "p1", "p4") is None
+
+
+def test_transport_goals_are_trips_and_one_trip_serves_every_goal_that_shares_it():
+    # ZenoTravel instance-2 with person3 sent to city1 too: person1 and person3 both
+    # board at city2 and leave the plane at city1, so one flight carries both
+    from dhrta.alloc.allocator import build_mission
+    from dhrta.alloc.capabilities import robot_speeds
+    from dhrta.alloc.positions import distance_matrix, positions_from_distances
+    d = read_domain(os.path.join(DATA, "zenotravel", "domain.pddl"))
+    with open(os.path.join(DATA, "zenotravel", "instance-2.pddl")) as fh:
+        text = fh.read()
+    p = parse_problem(text.replace("(at person3 city2)\n\t))", "(at person3 city1)\n\t))"), d)
+    caps = infer_capabilities(d, p)
+    names = p.objects_of_type(d, caps.location_type)
+    dist = distance_matrix(p, names, "distance")
+    dists = {(a, b): dist[i][j] for i, a in enumerate(names) for j, b in enumerate(names)}
+    m = infer_model(d, p, caps, dists)
+    speeds = robot_speeds(d, p, caps, dists)
+    mission, groups, skipped = build_mission(caps, positions_from_distances(p, names, "distance"),
+                                             caps.robot_start(p), speeds, names, dist, chains=m.chains,
+                                             data_model=False)
+    assert not skipped
+    trips = [g for g in mission["goals"] if g["waypoint"] not in names]
+    assert len(trips) == 1
+    trip = trips[0]
+    assert groups[trip["name"]] == ["g01_at_person1_city1", "g02_at_person3_city1"]
+    assert trip["waypoint"].endswith("@city2>city1")
+    # two boardings and two debarkings, one flight city2 -> city1
+    work = sum(m.chains[g]["plane1"].work for g in groups[trip["name"]])
+    assert work == pytest.approx(2 * (0.3 + 0.6))
+    ix = {n: i for i, n in enumerate(names)}
+    assert trip["duration"] == pytest.approx(work + dist[ix["city2"]][ix["city1"]] / speeds["plane1"])
+    # entering the trip is travelling to city2, leaving it starts from city1
+    t = mission["travel"]
+    k = t["waypoints"].index(trip["waypoint"])
+    for n in names:
+        assert t["distance"][ix[n]][k] == pytest.approx(dist[ix[n]][ix["city2"]])
+        assert t["distance"][k][ix[n]] == pytest.approx(dist[ix["city1"]][ix[n]])
+    assert mission["waypoints"][trip["waypoint"]] == mission["waypoints"]["city1"]

@@ -13,7 +13,7 @@ import os
 import subprocess
 import tempfile
 from dataclasses import dataclass, field
-from typing import Dict, List, Mapping, Optional, Sequence
+from typing import Dict, List, Mapping, Optional, Sequence, Tuple
 
 from dhrta.alloc.capabilities import Capabilities
 from dhrta.util import paths
@@ -72,7 +72,7 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
                   improve_budget_s: Optional[float] = None, data_model: bool = True,
                   data_initial: Optional[Mapping[str, float]] = None,
                   travel_durations: Optional[Mapping[str, Sequence[Sequence[Optional[float]]]]] = None,
-                  seed: Optional[int] = None):
+                  seed: Optional[int] = None, chains: Optional[Mapping[str, Mapping[str, object]]] = None):
     """The dhrta_allocate input for the goals of ``caps`` (dependent goals grouped
     into one allocation goal, named after its last member).
 
@@ -90,6 +90,19 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
     capacity ``C``, a robot expects ``max(0, U/n/C - 1)`` offloads, each
     ``empty_duration + 2 * travel to the nearest emptying point`` (slowest capable
     robot), shared by its ``U/n`` units: 0 when the data fits in the buffers.
+
+    ``chains`` (per goal and robot its :class:`dhrta.alloc.chains.Chain`) makes a
+    goal whose chain starts at one place and ends at another (a passenger boarded
+    at its origin and set down at its destination) a *trip*: the robot travels to
+    the chain's first place, the goal's duration is the chain's work and its
+    travel from there, and the robot is left at the chain's last place.  Each trip
+    gets a waypoint of its own in the travel matrices (entering it costs the
+    travel to the first place, leaving it the travel from the last), since the
+    allocation core knows one place per goal.  Goals whose trips take every
+    capable robot through the same places (and consume no unit store) are one
+    allocation goal: one robot makes that trip once for all of them.  A goal that
+    is where a robot must end (its position at the end: a parked vehicle, a final
+    pointing) is marked ``final``: the core counts it after the robot's other goals.
     """
     import math
 
@@ -129,10 +142,22 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
         speed = min(float(speeds.get(r, 1.0) or 1.0) for r in robots_)
         detour = data.empty_duration + 2.0 * min(dist(wp, p) for p in pts) / speed
         return data.usage[g.name] * per_unit * detour
+    trips = _trips(caps, chains, idx) if chains and travel_names is not None else {}
+
+    def leg(r: str, a: str, b: str) -> float:
+        """Robot r's travel time a -> b, in the allocation's units."""
+        if a == b:
+            return 0.0
+        if travel_durations and r in travel_durations:
+            v = travel_durations[r][idx[a]][idx[b]]
+            return math.inf if v is None else float(v)
+        return dist(a, b) / float(speeds.get(r, 1.0) or 1.0)
+
     skipped: List[Dict[str, str]] = []
     goals = []
     groups: Dict[str, List[str]] = {}
-    for members in caps.groups():
+    trip_ends: Dict[str, Tuple[str, str]] = {}  # trip waypoint -> (first place, last place)
+    for members in _merge_trips(caps.groups(), trips, chains):
         infos = [caps.goal(n) for n in members]
         bad = next((g for g in infos if not g.robots), None)
         if bad is not None:
@@ -148,11 +173,25 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
             continue
         last = infos[-1]
         common = set(last.robots)
-        duration = sum(min(g.durations[r] for r in common) + data_share(g, wp, sorted(common))
-                       for g in infos)
+        trip = _group_trip(members, trips, common)
+        if trip is not None:
+            first, final, per = trip
+            work = {r: sum(chains[m][r].work for m in members) for r in common}
+            duration = min(work[r] + sum(leg(r, a, b) for a, b in zip(per[r], per[r][1:])) for r in common)
+            duration += sum(data_share(g, final, sorted(common)) for g in infos)
+            wp = "%s@%s>%s" % (last.name, first, final)
+            trip_ends[wp] = (first, final)
+            where = positions[final]
+        else:
+            duration = sum(min(g.durations[r] for r in common) + data_share(g, wp, sorted(common))
+                           for g in infos)
+            where = positions[wp]
         goals.append({"name": last.name, "type": last.predicate, "waypoint": wp,
-                      "position": [float(v) for v in positions[wp]],
+                      "position": [float(v) for v in where],
                       "capability": last.capability, "duration": float(duration)})
+        if chains and all(chains.get(last.name, {}).get(r) is not None and chains[last.name][r].final
+                          for r in common):
+            goals[-1]["final"] = True  # where the robot must end: counted after its other goals
         groups[last.name] = list(members)
     robots = []
     for r in caps.robots:
@@ -183,8 +222,9 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
                 if c is not None and c > 0 and math.isfinite(c):
                     r["data"] = {"capacity": float(c),
                                  "initial": float(max(0.0, (data_initial or {}).get(r["name"], 0.0) or 0.0))}
-    mission = {"robots": robots, "goals": goals,
-               "waypoints": {n: [float(v) for v in p] for n, p in positions.items()},
+    waypoints = {n: [float(v) for v in p] for n, p in positions.items()}
+    waypoints.update({t: waypoints[final] for t, (_, final) in trip_ends.items()})
+    mission = {"robots": robots, "goals": goals, "waypoints": waypoints,
                "settings": {"improve": bool(improve)}}
     if gamma is not None:
         mission["settings"]["gamma"] = float(gamma)
@@ -205,12 +245,80 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
         return [[-1.0 if v is None else float(v) for v in row] for row in m]
 
     if travel_names is not None and (travel_distance is not None or travel_durations):
-        mission["travel"] = {"waypoints": list(travel_names)}
+        names = list(travel_names) + list(trip_ends)
+        # a trip waypoint is its first place as a destination, its last place as an origin
+        to_ix = [idx[n] if n in idx else idx[trip_ends[n][0]] for n in names]
+        from_ix = [idx[n] if n in idx else idx[trip_ends[n][1]] for n in names]
+
+        def extend(m):
+            return [[0.0 if i == j else m[from_ix[i]][to_ix[j]] for j in range(len(names))]
+                    for i in range(len(names))] if trip_ends else m
+
+        mission["travel"] = {"waypoints": names}
         if travel_distance is not None:
-            mission["travel"]["distance"] = rows(travel_distance)
+            mission["travel"]["distance"] = rows(extend(travel_distance))
         if travel_durations:
-            mission["travel"]["durations"] = {r: rows(m) for r, m in travel_durations.items()}
+            mission["travel"]["durations"] = {r: rows(extend(m)) for r, m in travel_durations.items()}
     return mission, groups, skipped
+
+
+def _trips(caps: Capabilities, chains, idx: Mapping[str, int]) -> Dict[str, Dict[str, List[str]]]:
+    """Per goal whose chain (for each capable robot) starts at one known place and
+    ends at another: the places of each robot's chain."""
+    out: Dict[str, Dict[str, List[str]]] = {}
+    for g in caps.goals:
+        per = chains.get(g.name) or {}
+        if not g.robots or any(r not in per or per[r].final for r in g.robots):
+            continue
+        places = {r: [p for i, p in enumerate(per[r].places) if i == 0 or p != per[r].places[i - 1]]
+                  for r in g.robots}
+        ends = {(ps[0], ps[-1]) for ps in places.values() if ps}
+        if len(ends) == 1 and len(places) == len(g.robots):
+            first, final = next(iter(ends))
+            if first != final and first in idx and final in idx:
+                out[g.name] = places
+    return out
+
+
+def _group_trip(members: Sequence[str], trips, common) -> Optional[Tuple[str, str, Dict[str, List[str]]]]:
+    """(first place, last place, per robot its places) of a group of trips done
+    one after the other by one robot (a trip that goes through the same places as
+    the one before it is made with it), or None when a member is no trip."""
+    if not members or any(m not in trips for m in members) or any(r not in trips[m] for m in members
+                                                                   for r in common):
+        return None
+    per = {}
+    for r in common:
+        ps: List[str] = []
+        for i, m in enumerate(members):
+            if i and trips[m][r] == trips[members[i - 1]][r]:
+                continue
+            for p in trips[m][r]:
+                if not ps or ps[-1] != p:
+                    ps.append(p)
+        per[r] = ps
+    ends = {(ps[0], ps[-1]) for ps in per.values()}
+    return (ends.pop() + (per,)) if len(ends) == 1 else None
+
+
+def _merge_trips(groups: List[List[str]], trips, chains) -> List[List[str]]:
+    """The dependency groups, with the single goals whose trips take every robot
+    through the same places, consuming no unit store, merged into one group (one
+    robot, one trip)."""
+    out: List[List[str]] = []
+    seen: Dict[Tuple, int] = {}
+    for members in groups:
+        key = None
+        if (len(members) == 1 and members[0] in trips
+                and not any(c.restores for c in chains[members[0]].values())):
+            key = tuple(sorted((r, tuple(ps)) for r, ps in trips[members[0]].items()))
+        if key is not None and key in seen:
+            out[seen[key]].extend(members)
+            continue
+        if key is not None:
+            seen[key] = len(out)
+        out.append(list(members))
+    return out
 
 
 def run_allocator(mission: dict, binary: Optional[str] = None, timeout_s: float = 60.0,

@@ -445,7 +445,8 @@ class Run:
                                                  improve_budget_s=args.improve_budget,
                                                  data_initial=data_initial, seed=args.seed,
                                                  travel_durations=(model.travel.time if domain_travel
-                                                                   else None))
+                                                                   else None),
+                                                 chains=model.chains)
         binary = find_allocator(self.env)
         if binary is None:
             raise ToolError("dhrta_allocate is not built: run `make build` (or set DHRTA_ALLOCATE, "
