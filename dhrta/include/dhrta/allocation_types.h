@@ -33,6 +33,9 @@ struct EnergyModel
   double initial = -1.0;           ///< energy at the start; < 0 = full
   double per_metre = 0.0;          ///< consumption per metre travelled (>= 0)
   double per_action_second = 0.0;  ///< consumption per second of goal execution (>= 0)
+  /// Energy per second this robot takes on when recharging (a refuel rate of its
+  /// own); 0 = the recharge point's rate.
+  double recharge_rate = 0.0;
   bool enabled() const { return capacity > 0.0; }
 };
 

@@ -117,7 +117,7 @@ RouteEstimate estimateRoute(const Mission& mission, const TravelTimeFn& travel, 
         const double to_dock = f * dist(pos, dock.position);
         const double to_goal = f * (dist(dock.position, via) + (sp ? dist(via, goal.position) : 0.0));
         energy -= em.per_metre * to_dock;
-        charge_time = (em.capacity - energy) / dock.rate;
+        charge_time = (em.capacity - energy) / (em.recharge_rate > 0.0 ? em.recharge_rate : dock.rate);
         energy = em.capacity;
         if (energy < em.per_metre * to_goal + action + reserve)
           return infeasible();

@@ -294,13 +294,14 @@ private:
       if (e.initial < 0.0 || e.initial > e.capacity)
         fail(n["initial"], field + ".initial", "must be in [0, capacity]");
     }
-    for (const char* key : {"per_metre", "per_action_second"})
+    for (const char* key : {"per_metre", "per_action_second", "recharge_rate"})
       if (n[key])
       {
         const double v = finite(n[key], field + "." + key);
         if (v < 0.0)
           fail(n[key], field + "." + key, "must be >= 0");
-        (std::string(key) == "per_metre" ? e.per_metre : e.per_action_second) = v;
+        const std::string k(key);
+        (k == "per_metre" ? e.per_metre : k == "per_action_second" ? e.per_action_second : e.recharge_rate) = v;
       }
     return e;
   }

@@ -644,6 +644,11 @@ TEST(Energy, RouteEstimateCountsRechargeDetours)
   EXPECT_DOUBLE_EQ(e.travel, 120.0);
   EXPECT_EQ(e.recharges, 1);
   EXPECT_DOUBLE_EQ(e.recharge_time, 8.0);
+  m.robots[0].energy.recharge_rate = 2.0;  // the robot's own (slower) rate: 80 / 2 = 40 s
+  e = estimateRoute(m, t, 0, {0, 1});
+  EXPECT_DOUBLE_EQ(e.recharge_time, 40.0);
+  EXPECT_DOUBLE_EQ(e.makespan, 40.0 + 80.0 + 40.0);
+  m.robots[0].energy.recharge_rate = 0.0;
   e = estimateRoute(m, t, 0, {2});  // 200 m each way from any full charge: impossible
   EXPECT_FALSE(e.feasible);
   EXPECT_EQ(e.makespan, kInf);

@@ -55,6 +55,8 @@ def test_rovers_chain_sample_then_communicate_with_store_and_energy():
     assert e.robots["rover0"]["capacity"] == 80.0
     assert e.robots["rover0"]["per_metre"] == pytest.approx(8.0 / 5.0)  # per second of travel
     assert e.recharge_points[0]["rate"] == pytest.approx(80.0 / (80.0 / 15.0))  # rover0's rate
+    assert {r: v["recharge_rate"] for r, v in e.robots.items()} == pytest.approx(
+        {r: p.fluents()[("recharge-rate", r)] for r in e.robots})  # each rover's own
     assert m.stores == [{"restore_action": "drop", "goals": 3}]  # (goal, robot) pairs
     assert m.unmodelled == [] and m.cooperation == []
 
@@ -80,6 +82,8 @@ def test_zenotravel_fuel_with_refuel_everywhere():
     assert sorted(pt["waypoint"] for pt in e.recharge_points) == ["city0", "city1", "city2"]
     r = e.robots["plane1"]
     assert r["capacity"] == 6830 and r["initial"] == 1773
+    # refuel takes (capacity - fuel) / refuel-rate: the plane's own rate
+    assert r["recharge_rate"] == pytest.approx(470)
     # the fastest mover (zoom) sets the travel times; its fuel per second is fast-burn * fast-speed
     assert sorted(m.travel.movers) == ["fly", "zoom"]
     assert r["per_metre"] == pytest.approx(11 * 287)

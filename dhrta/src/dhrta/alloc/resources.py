@@ -153,11 +153,13 @@ def infer_energy(domain: Domain, problem: Problem, caps: Capabilities,
                 points = _places(an, caps, a, arp, caps.robots[0])
                 if not points:
                     continue
-                r0 = caps.robots[0]
-                dur = _with_fluent(an, (fname, r0), 0.0, lambda: an.duration(a, {arp: r0}))
-                if not dur or dur <= 0:
-                    dur = an.duration(a, {arp: r0}) or 60.0
-                rate = max(v["capacity"] for v in robots.values()) / max(dur, 1e-6)
+                # each robot's own rate: its capacity over a refill from empty
+                for r in caps.robots:
+                    dur = _with_fluent(an, (fname, r), 0.0, lambda: an.duration(a, {arp: r}))
+                    if not dur or dur <= 0:
+                        dur = an.duration(a, {arp: r}) or 60.0
+                    robots[r]["recharge_rate"] = robots[r]["capacity"] / max(dur, 1e-6)
+                rate = robots[caps.robots[0]]["recharge_rate"]  # the places' rate: the first robot's
                 return EnergyInfo(fname, a.name, robots,
                                   [{"name": p, "waypoint": p, "rate": rate} for p in points])
     return None
