@@ -529,7 +529,8 @@ class Run:
             merged, v = self.merge_and_validate(results)
             bad = self.bad_robots(results, v)
             if not v.valid and not bad:
-                merged, v = self.repair_interactions(results, merged, v, t_budget + PHASE_REALLOC * args.timeout)
+                merged, v = self.repair_interactions(
+                    results, merged, v, max(t_budget + PHASE_REALLOC * args.timeout, time.monotonic() + REPAIR_MIN_S))
             if bad and time.monotonic() < t_budget + PHASE_REALLOC * args.timeout:
                 reallocated = self.reallocate(bad, results, pos, speeds, starts,
                                               t_budget + PHASE_REALLOC * args.timeout)
@@ -538,7 +539,8 @@ class Run:
                     bad = self.bad_robots(results, v)
                     if not v.valid and not bad:
                         merged, v = self.repair_interactions(
-                            results, merged, v, max(t_budget + PHASE_REALLOC * args.timeout, time.monotonic() + 2.0))
+                            results, merged, v, max(t_budget + PHASE_REALLOC * args.timeout,
+                                                    time.monotonic() + REPAIR_MIN_S))
         planning = time.monotonic() - t_plan
         if fallback is None and not (v.valid and not bad and not unallocated):
             fallback = self.central_fallback("unsolved robots: " + ", ".join(sorted(bad)) if bad else
@@ -889,6 +891,10 @@ class Run:
 #: shares of the budget: the per-robot phase ends at PHASE_ROBOTS, reallocation at
 #: PHASE_REALLOC; the central fallback then gets a whole budget of its own
 PHASE_ROBOTS, PHASE_REALLOC = 0.3, 0.4
+#: the merge repair (waits for a shared resource) runs at least this long, even
+#: when the robots' plans came late: it takes milliseconds a try, the central
+#: fallback it may spare takes a whole budget
+REPAIR_MIN_S = 5.0
 
 
 _KAIROS_STEP = re.compile(r"step \d+ \(([^()]+)\) at ([-+0-9.eE]+):")
