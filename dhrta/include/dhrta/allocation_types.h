@@ -33,6 +33,9 @@ struct EnergyModel
   double initial = -1.0;           ///< energy at the start; < 0 = full
   double per_metre = 0.0;          ///< consumption per metre travelled (>= 0)
   double per_action_second = 0.0;  ///< consumption per second of goal execution (>= 0)
+  /// Energy per second this robot takes on when recharging (a refuel rate of its
+  /// own); 0 = the recharge point's rate.
+  double recharge_rate = 0.0;
   bool enabled() const { return capacity > 0.0; }
 };
 
@@ -85,6 +88,9 @@ struct Goal
   std::string capability;  ///< required capability; empty = every robot can do it
   double duration = 0.0;   ///< execution time of the task, s (>= 0)
   double data = 0.0;       ///< data units it records (robots with a DataModel), >= 0
+  /// A final state of the robot (where it must end, e.g. parked or pointing): the
+  /// estimates count it after the robot's other goals, and results list it last.
+  bool final = false;
 };
 
 /// The allocation input.

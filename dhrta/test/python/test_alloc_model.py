@@ -55,6 +55,8 @@ def test_rovers_chain_sample_then_communicate_with_store_and_energy():
     assert e.robots["rover0"]["capacity"] == 80.0
     assert e.robots["rover0"]["per_metre"] == pytest.approx(8.0 / 5.0)  # per second of travel
     assert e.recharge_points[0]["rate"] == pytest.approx(80.0 / (80.0 / 15.0))  # rover0's rate
+    assert {r: v["recharge_rate"] for r, v in e.robots.items()} == pytest.approx(
+        {r: p.fluents()[("recharge-rate", r)] for r in e.robots})  # each rover's own
     assert m.stores == [{"restore_action": "drop", "goals": 3}]  # (goal, robot) pairs
     assert m.unmodelled == [] and m.cooperation == []
 
@@ -80,6 +82,8 @@ def test_zenotravel_fuel_with_refuel_everywhere():
     assert sorted(pt["waypoint"] for pt in e.recharge_points) == ["city0", "city1", "city2"]
     r = e.robots["plane1"]
     assert r["capacity"] == 6830 and r["initial"] == 1773
+    # refuel takes (capacity - fuel) / refuel-rate: the plane's own rate
+    assert r["recharge_rate"] == pytest.approx(470)
     # the fastest mover (zoom) sets the travel times; its fuel per second is fast-burn * fast-speed
     assert sorted(m.travel.movers) == ["fly", "zoom"]
     assert r["per_metre"] == pytest.approx(11 * 287)
@@ -217,3 +221,42 @@ def test_travel_edges_are_the_per_pair_relaxed_condition_and_duration():
     assert t.cost("c", "p1", "p2") is None         # range 3: p1->p2 (4) is too far and p1->p3 blocked
     assert t.cost("c", "p3", "p2") == 3.0
     assert t.cost("a", "p1", "p4") is None
+
+
+def test_transport_goals_are_trips_and_one_trip_serves_every_goal_that_shares_it():
+    # ZenoTravel instance-2 with person3 sent to city1 too: person1 and person3 both
+    # board at city2 and leave the plane at city1, so one flight carries both
+    from dhrta.alloc.allocator import build_mission
+    from dhrta.alloc.capabilities import robot_speeds
+    from dhrta.alloc.positions import distance_matrix, positions_from_distances
+    d = read_domain(os.path.join(DATA, "zenotravel", "domain.pddl"))
+    with open(os.path.join(DATA, "zenotravel", "instance-2.pddl")) as fh:
+        text = fh.read()
+    p = parse_problem(text.replace("(at person3 city2)\n\t))", "(at person3 city1)\n\t))"), d)
+    caps = infer_capabilities(d, p)
+    names = p.objects_of_type(d, caps.location_type)
+    dist = distance_matrix(p, names, "distance")
+    dists = {(a, b): dist[i][j] for i, a in enumerate(names) for j, b in enumerate(names)}
+    m = infer_model(d, p, caps, dists)
+    speeds = robot_speeds(d, p, caps, dists)
+    mission, groups, skipped = build_mission(caps, positions_from_distances(p, names, "distance"),
+                                             caps.robot_start(p), speeds, names, dist, chains=m.chains,
+                                             data_model=False)
+    assert not skipped
+    trips = [g for g in mission["goals"] if g["waypoint"] not in names]
+    assert len(trips) == 1
+    trip = trips[0]
+    assert groups[trip["name"]] == ["g01_at_person1_city1", "g02_at_person3_city1"]
+    assert trip["waypoint"].endswith("@city2>city1")
+    # two boardings and two debarkings, one flight city2 -> city1
+    work = sum(m.chains[g]["plane1"].work for g in groups[trip["name"]])
+    assert work == pytest.approx(2 * (0.3 + 0.6))
+    ix = {n: i for i, n in enumerate(names)}
+    assert trip["duration"] == pytest.approx(work + dist[ix["city2"]][ix["city1"]] / speeds["plane1"])
+    # entering the trip is travelling to city2, leaving it starts from city1
+    t = mission["travel"]
+    k = t["waypoints"].index(trip["waypoint"])
+    for n in names:
+        assert t["distance"][ix[n]][k] == pytest.approx(dist[ix[n]][ix["city2"]])
+        assert t["distance"][k][ix[n]] == pytest.approx(dist[ix["city1"]][ix[n]])
+    assert mission["waypoints"][trip["waypoint"]] == mission["waypoints"]["city1"]

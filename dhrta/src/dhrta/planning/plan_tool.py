@@ -34,8 +34,10 @@ the first robot's problem, the same as the centralised planner gets):
    fails keeps the robot's earlier plan;
 4. what is still unsolved (goals no robot can be given alone: "not
    decomposable", and the rest) makes the whole problem be planned centrally
-   (``--fallback-planner``, default ``--planner``) with the rest of the budget,
-   and that plan is kept when it is valid.  A problem whose goals cannot be
+   (``--fallback-planner``, default ``--planner``) with a whole budget of its
+   own, the one ``--mode centralised`` gets, and that plan is kept when it is
+   valid: no problem the centralised mode solves is lost, at the price of up to
+   40% more time on the problems that needed it.  A problem whose goals cannot be
    allocated at all (no robot type, no travel model) is planned centrally from
    the start with the whole budget.
 
@@ -167,7 +169,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="portfolio (default), portfolio-full, kairos, kairos-fast, kairos-first, lpg, lpg-quality, "
                         "or a command template with {domain} {problem} [{plan}]")
     add_timeout(p, 60.0, "both modes (dhrta: the per-robot plans get up to 30%% of it, reallocation "
-                         "the next 10%%, the central fallback what is left)")
+                         "the next 10%%; a central fallback gets a whole budget of its own)")
     p.add_argument("--gamma", type=float, default=None,
                    help="DHRTA weight of makespan vs distance (default: the allocation core's)")
     p.add_argument("--seed", type=int, default=None, help="allocation (k-means) seed (default: the core's)")
@@ -443,7 +445,8 @@ class Run:
                                                  improve_budget_s=args.improve_budget,
                                                  data_initial=data_initial, seed=args.seed,
                                                  travel_durations=(model.travel.time if domain_travel
-                                                                   else None))
+                                                                   else None),
+                                                 chains=model.chains)
         binary = find_allocator(self.env)
         if binary is None:
             raise ToolError("dhrta_allocate is not built: run `make build` (or set DHRTA_ALLOCATE, "
@@ -495,8 +498,9 @@ class Run:
             "unallocated": [{"goal": u["literal"], "reason": u["reason"]} for u in unallocated],
         }
         atomic_write(os.path.join(self.out, "allocation.yaml"), _yaml_dump(alloc_yaml))
-        # the weight the allocator used (its answer names it; the default lives in its config)
-        self.gamma = float((alloc.raw.get("settings") or {})["gamma"])
+        # the weight the allocator used (its answer names it; the default lives in its config);
+        # none when there was nothing to allocate (then nothing is reallocated either)
+        self.gamma = (alloc.raw.get("settings") or {}).get("gamma", args.gamma)
         # per-robot problems
         self.pruning = None if args.no_prune else location_pruning(dom, caps)
         self.robot_goals = robot_goals
@@ -525,7 +529,8 @@ class Run:
             merged, v = self.merge_and_validate(results)
             bad = self.bad_robots(results, v)
             if not v.valid and not bad:
-                merged, v = self.repair_interactions(results, merged, v, t_budget + PHASE_REALLOC * args.timeout)
+                merged, v = self.repair_interactions(
+                    results, merged, v, max(t_budget + PHASE_REALLOC * args.timeout, time.monotonic() + REPAIR_MIN_S))
             if bad and time.monotonic() < t_budget + PHASE_REALLOC * args.timeout:
                 reallocated = self.reallocate(bad, results, pos, speeds, starts,
                                               t_budget + PHASE_REALLOC * args.timeout)
@@ -534,7 +539,8 @@ class Run:
                     bad = self.bad_robots(results, v)
                     if not v.valid and not bad:
                         merged, v = self.repair_interactions(
-                            results, merged, v, max(t_budget + PHASE_REALLOC * args.timeout, time.monotonic() + 2.0))
+                            results, merged, v, max(t_budget + PHASE_REALLOC * args.timeout,
+                                                    time.monotonic() + REPAIR_MIN_S))
         planning = time.monotonic() - t_plan
         if fallback is None and not (v.valid and not bad and not unallocated):
             fallback = self.central_fallback("unsolved robots: " + ", ".join(sorted(bad)) if bad else
@@ -850,14 +856,13 @@ class Run:
         return out
 
     def central_fallback(self, reason: str) -> Optional[Dict]:
-        """Plan the whole problem centrally with what is left of the budget."""
+        """Plan the whole problem centrally with the whole budget, the one ``--mode
+        centralised`` gets (however much of it the robots used): so a problem the
+        centralised mode solves is not lost because dhrta tried its robots first."""
         from dhrta.planning import format_plan, validate_plan
-        left = self.deadline - time.monotonic()
-        if left <= 0.1:
-            return {"used": False, "reason": reason, "status": "no time left", "valid": False,
-                    "makespan": None, "time_s": 0.0}
+        left = max(self.deadline - time.monotonic(), self.args.timeout)
         t = time.monotonic()
-        self.log(f"{reason}: planning the whole problem centrally ({left:.1f} s left)")
+        self.log(f"{reason}: planning the whole problem centrally ({left:.1f} s)")
         work = os.path.join(self.out, "centralised")
         res = self.fallback_planner.solve(self.domain_path, self.problem_path, work, left)
         out = {"used": True, "reason": reason, "status": res.status, "planner": res.planner,
@@ -888,8 +893,12 @@ class Run:
 
 
 #: shares of the budget: the per-robot phase ends at PHASE_ROBOTS, reallocation at
-#: PHASE_REALLOC; the central fallback gets the rest (at least 60% of it)
+#: PHASE_REALLOC; the central fallback then gets a whole budget of its own
 PHASE_ROBOTS, PHASE_REALLOC = 0.3, 0.4
+#: the merge repair (waits for a shared resource) runs at least this long, even
+#: when the robots' plans came late: it takes milliseconds a try, the central
+#: fallback it may spare takes a whole budget
+REPAIR_MIN_S = 5.0
 
 
 _KAIROS_STEP = re.compile(r"step \d+ \(([^()]+)\) at ([-+0-9.eE]+):")
