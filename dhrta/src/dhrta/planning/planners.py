@@ -143,7 +143,7 @@ def call_profile(res: PlanResult) -> List[dict]:
 
 def _solved(actions: List[TimedAction], out_dir: str, elapsed: float, planner: str, message: str = "") -> PlanResult:
     path = os.path.join(out_dir, "plan.txt")
-    atomic_write(path, format_plan(actions))
+    atomic_write(path, format_plan(actions), sync=False)  # read back at once; the caller keeps its own copy
     return PlanResult(SOLVED, list(actions), path, plan_makespan(actions), elapsed, planner, message)
 
 
