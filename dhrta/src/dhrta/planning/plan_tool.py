@@ -51,10 +51,12 @@ batch at a time in the allocation's order, each batch from the simulated end
 state of the previous ones (time windows shifted), with only the locations that
 matter to that batch, and keeping the goals of the earlier batches (a state goal
 such as a satellite's final ``pointing`` still holds at the end); ``best``
-(default) plans all the robot's goals in one call, then (with
+(default) plans the sequenced strategy first (when the robot has more than one
+batch), then all the robot's goals in one call for no longer than the batches took
+(the planner's own order can be shorter; on robots of dozens of goals one call
+takes far longer than the batches and is cut short), then (with
 ``--fallback-planner``) the same problem briefly with the central planner's
-search, then the sequenced strategy (when the robot has more than one batch), and
-keeps the shortest plan that passes kairos' validator.  Measured before the warm workers with kairos-fast, 60 s, on this
+search, and keeps the shortest plan that passes kairos' validator.  Measured before the warm workers with kairos-fast, 60 s, on this
 2-core machine (dhrta / centralised, geometric means over the 9 problems of the
 seed-1 ``make_problems`` suite that centralised planning solved; dhrta solved
 and validated 12/12 with each strategy): best 0.64x makespan, 0.42x time
@@ -453,14 +455,6 @@ class Run:
         except AllocationError as exc:
             raise ToolError(str(exc)) from exc
         allocation_s = time.monotonic() - t_alloc
-        # the estimate is a target for the per-robot plans only when the goal
-        # durations were not inflated by the data-offload share
-        inflated = False
-        for mg in mission["goals"]:
-            members = [caps.goal(m) for m in groups[mg["name"]]]
-            common = set(members[-1].robots)
-            base = sum(min(g.durations[r] for r in common) for g in members)
-            inflated = inflated or mg["duration"] > base + 1e-6
         unallocated = [dict(u, literal=_lit(caps.goal(u["goal"]).literal)) for u in skipped]
         for u in alloc.unallocated:
             for m in groups.get(u["goal"], [u["goal"]]):
@@ -494,7 +488,7 @@ class Run:
                        for r in caps.robots},
             "unallocated": [{"goal": u["literal"], "reason": u["reason"]} for u in unallocated],
         }
-        atomic_write(os.path.join(self.out, "allocation.yaml"), _yaml_dump(alloc_yaml))
+        atomic_write(os.path.join(self.out, "allocation.yaml"), _yaml_dump(alloc_yaml), sync=False)
         # the weight the allocator used (its answer names it; the default lives in its config)
         self.gamma = float((alloc.raw.get("settings") or {})["gamma"])
         # per-robot problems
@@ -503,7 +497,6 @@ class Run:
         self.profile = {r: _new_profile() for r in caps.robots}
         self.checks: Dict = {}
         self.owners = None
-        targets = None if inflated else {r: ra.makespan for r, ra in alloc.robots.items() if ra.makespan > 0}
         t_plan = time.monotonic()
         self.owners = owners(prob, caps.robots)
         jobs = {r: ([caps.goal(g).literal for g in robot_goals[r]], r) for r in caps.robots if robot_goals[r]}
@@ -521,7 +514,7 @@ class Run:
             results, merged, v, bad = {}, [], fallback["_check"], set()
         else:
             results = self.plan_robots(jobs, max(time.monotonic(), t_budget + PHASE_ROBOTS * args.timeout)
-                                       if fallback is None else self.deadline, targets)
+                                       if fallback is None else self.deadline)
             merged, v = self.merge_and_validate(results)
             bad = self.bad_robots(results, v)
             if not v.valid and not bad:
@@ -610,11 +603,11 @@ class Run:
         rp = robot_problem(self.domain, self.problem, r, self.caps.robots, goals, own=self.owners)
         rp = prune_locations(self.domain, rp, r, self.pruning)
         path = os.path.join(rdir, "problem.pddl")
-        atomic_write(path, write_problem(rp))
+        atomic_write(path, write_problem(rp), sync=False)
         self.profile[r]["pddl_write_s"] += time.monotonic() - t
         return PlanJob(r, self.domain_path, path, rdir), rp
 
-    def plan_robots(self, jobs: Dict, phase_end: float, targets: Optional[Dict[str, float]]) -> Dict:
+    def plan_robots(self, jobs: Dict, phase_end: float) -> Dict:
         """Write and plan every robot's problem (robot -> (goals, directory under OUT))
         in threads as many as the planner workers, so one robot's problem is written
         while another plans; nothing runs past ``phase_end``."""
@@ -649,8 +642,7 @@ class Run:
             else:
                 try:
                     res = plan_robot(job, rp, self.domain, self.planner, budget, args.strategy,
-                                     max(1, args.batch), self.log, self.pruning,
-                                     (targets or {}).get(r), prof,
+                                     max(1, args.batch), self.log, self.pruning, prof,
                                      None if self.fallback_planner is self.planner else self.fallback_planner)
                 except Exception as exc:  # one robot's failure must not lose the others
                     res = PlanResult("error", time_s=time.monotonic() - t0,
@@ -673,7 +665,7 @@ class Run:
             if res.solved:
                 plan_file = os.path.join(self.out, r, "plan.txt")
                 if res.plan_file != plan_file:
-                    atomic_write(plan_file, format_plan(res.actions))
+                    atomic_write(plan_file, format_plan(res.actions), sync=False)
                     res.plan_file = plan_file
                 plans[r] = res.actions
         merged = merge_plans(plans)
@@ -736,7 +728,7 @@ class Run:
                            if a.start >= a0.start - 1e-9 else a for a in acts[owner]]
             shifted += 1
             text = format_plan(merge_plans(acts))
-            atomic_write(merged_file, text)
+            atomic_write(merged_file, text, sync=False)
             t0 = time.monotonic()
             k = quick(text, merged_file)
             self.validation_s += time.monotonic() - t0
@@ -749,13 +741,13 @@ class Run:
         v2 = validate_plan(self.domain_path, self.problem_path, merged_file)
         self.validation_s += time.monotonic() - t0
         if not v2.valid:
-            atomic_write(merged_file, format_plan(merged))  # keep what was there
+            atomic_write(merged_file, format_plan(merged), sync=False)  # keep what was there
             return merged, v
         from dhrta.planning import plan_makespan
         for r, lst in acts.items():
             res = results[r]
             res.actions, res.makespan = lst, plan_makespan(lst)
-            atomic_write(os.path.join(self.out, r, "plan.txt"), format_plan(lst))
+            atomic_write(os.path.join(self.out, r, "plan.txt"), format_plan(lst), sync=False)
             res.message = (res.message + "; " if res.message else "") + "waits for shared resources"
         self.log(f"merged plan repaired: {shifted} wait(s) for shared resources")
         return merge_plans(acts), v2
@@ -826,7 +818,7 @@ class Run:
         self.log("reallocating %d goal(s) of %s" % (sum(map(len, moved.values())), ", ".join(sorted(bad))))
         jobs = {r: ([caps.goal(g).literal for g in self.robot_goals[r] + gs], os.path.join(r, "realloc"))
                 for r, gs in moved.items()}
-        new = self.plan_robots(jobs, phase_end, None)
+        new = self.plan_robots(jobs, phase_end)
         for r, res in new.items():
             if res.solved:
                 self.robot_goals[r] = self.robot_goals[r] + moved[r]
@@ -950,8 +942,7 @@ def _not_decomposable(unallocated: List[Dict], cooperation=()) -> Dict:
 
 
 def plan_robot(job, rproblem: Problem, domain: Domain, planner, timeout_s: float, strategy: str = "best",
-               batch: int = 1, log=None, pruning=None, target: Optional[float] = None,
-               profile: Optional[Dict] = None, other=None):
+               batch: int = 1, log=None, pruning=None, profile: Optional[Dict] = None, other=None):
     """One robot's plan by ``strategy`` (whole, sequenced or best)."""
     planner = _Profiled(planner, profile)
     other = _Profiled(other, profile) if other is not None else None
@@ -959,10 +950,11 @@ def plan_robot(job, rproblem: Problem, domain: Domain, planner, timeout_s: float
         return planner.solve(job.domain, job.problem, job.out_dir, timeout_s)
     if strategy == "sequenced":
         return plan_sequenced(job, rproblem, domain, planner, timeout_s, batch, log, pruning, profile=profile)
-    return _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning, target, profile, other)
+    return _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning, profile, other)
 
 
 SEQ_GAP_S = 0.01  # seconds between the end of one batch's plan and the next one's start
+SEQ_SHARE = 0.6  # of a robot's budget, the most ``best`` gives its sequenced plan
 
 
 def _chunks(goals, batch: int, problem: Problem, location_type: Optional[str]):
@@ -984,26 +976,30 @@ def _chunks(goals, batch: int, problem: Problem, location_type: Optional[str]):
 
 
 def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: float,
-                   batch: int = 1, log=None, pruning=None, profile: Optional[Dict] = None):
+                   batch: int = 1, log=None, pruning=None, profile: Optional[Dict] = None,
+                   whole_fallback: bool = True):
     """Plan a robot's goals in the order listed in ``rproblem`` (the allocation's
     visiting order), ``batch`` goals at a time (goals at one location together): each batch is planned from the end
     state of the previous ones (simulated, timed initial literals shifted), and
-    the plans are concatenated.  Every batch keeps the goals of the earlier ones, so
-    a state goal that a later batch undoes (a satellite turned away from its final
-    ``pointing``) is restored before the end.  When a batch fails it is retried together with
+    the plans are concatenated.  Every batch keeps the goals of the earlier ones that
+    something can undo, so a state goal that a later batch undoes (a satellite
+    turned away from its final ``pointing``) is restored before the end; goals no
+    action deletes (an image taken) are not repeated.  When a batch fails it is retried together with
     the previous batch; when that fails too, all the goals are planned at once
-    from the initial state.  Returns a PlanResult (plan in ``job.out_dir/plan.txt``)."""
+    from the initial state (with ``whole_fallback``; else the failure is returned:
+    the caller plans them at once itself).  Returns a PlanResult (plan in ``job.out_dir/plan.txt``)."""
     from dhrta.pddl import write_problem
     from dhrta.pddl.model import conjuncts
     from dhrta.planning import format_plan, plan_makespan
     from dhrta.planning.planners import PlanResult
     from dhrta.planning.plan import TimedAction
-    from dhrta.planning.split import prune_locations, simulate, with_init_state
+    from dhrta.planning.split import prune_locations, simulate, undoable_goals, with_init_state
 
     t0 = time.monotonic()
     deadline = t0 + timeout_s
     goals = [tuple(g) for g in conjuncts(rproblem.goal)]
     chunks = _chunks(goals, batch, rproblem, pruning.location_type if pruning else None)
+    undo = set(undoable_goals(domain, rproblem, goals))
     seq_dir = os.path.join(job.out_dir, "sequenced")
     os.makedirs(seq_dir, exist_ok=True)
     history = []  # per done chunk: (actions so far, offset) before it
@@ -1026,7 +1022,7 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
         sdir = os.path.join(seq_dir, tag)
         os.makedirs(sdir, exist_ok=True)
         path = os.path.join(sdir, "problem.pddl")
-        atomic_write(path, write_problem(p))
+        atomic_write(path, write_problem(p), sync=False)
         if profile is not None:
             profile["sequencing_s"] += t1 - t
             profile["pddl_write_s"] += time.monotonic() - t1
@@ -1036,7 +1032,8 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
         return planner.solve(job.domain, path, sdir, left)
 
     while i < len(chunks):
-        earlier = [g for c in chunks[:i] for g in c]
+        # the earlier goals that a later step could undo (a monotone goal stays achieved)
+        earlier = [g for c in chunks[:i] for g in c if g in undo]
         res = step(earlier + chunks[i], actions, offset, "b%02d" % i)
         if res is not None and res.solved:
             history.append((list(actions), offset))
@@ -1060,6 +1057,10 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
         if log:
             log(f"{job.name}: sequenced planning failed at batch {i} "
                 f"({res.message if res else 'no time left'}); planning all goals at once")
+        if not whole_fallback:
+            return PlanResult(res.status if res is not None else "timeout", time_s=time.monotonic() - t0,
+                              planner=name, message="sequenced failed at batch %d: %s" % (
+                                  i, res.message if res is not None else "no time left"))
         left = deadline - time.monotonic()
         if left <= 0.05:
             return PlanResult("timeout", time_s=time.monotonic() - t0, planner=name,
@@ -1069,7 +1070,7 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
         out.message = (out.message + "; " if out.message else "") + "sequenced failed, planned whole"
         return out
     plan_file = os.path.join(job.out_dir, "plan.txt")
-    atomic_write(plan_file, format_plan(actions))
+    atomic_write(plan_file, format_plan(actions), sync=False)
     return PlanResult("solved", actions=actions, plan_file=plan_file, makespan=plan_makespan(actions),
                       time_s=time.monotonic() - t0, planner=name,
                       message=f"sequenced: {calls} planner calls")
@@ -1088,44 +1089,47 @@ def _quick_check(domain: str, problem: str, plan_file: str) -> bool:
     return validate_plan(domain, problem, plan_file).valid
 
 
-def _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning, target=None, profile=None,
-                  other=None):
-    """All the robot's goals in one call (half the budget at most, its plan written at
-    once); then the ``other`` planner (the central fallback's,
-    when it differs) on the same problem for a short while, and the sequenced plan in
-    the allocation's order with the rest of the budget (unless the robot has one
-    batch only).  Of the plans the shortest one that passes
-    validation against the robot's problem is kept: never an invalid plan when the
-    other candidate is valid."""
+def _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning, profile=None, other=None):
+    """The sequenced plan in the allocation's order first, with most of the budget
+    (unless the robot has one batch only: then one call is that plan); then all the
+    robot's goals in one call, for no longer than the sequenced plan took (the
+    planner's own order can still be shorter; where it needs longer than the
+    batches together, as on robots of dozens of goals, it does not pay), or with
+    what is left when a batch failed; then the ``other`` planner (the central
+    fallback's, when it differs) on the same problem for a short while.  Of the
+    plans the shortest one that passes validation against the robot's problem is
+    kept: never an invalid plan when another candidate is valid."""
     from dhrta.planning import format_plan
-    t0 = time.monotonic()
-    wdir = os.path.join(job.out_dir, "whole")
-    os.makedirs(wdir, exist_ok=True)
-    whole = planner.solve(job.domain, job.problem, wdir, timeout_s * 0.5)
-    plan_file = os.path.join(job.out_dir, "plan.txt")
-    if whole.solved:
-        atomic_write(plan_file, format_plan(whole.actions))  # nothing planned is lost
-    left = timeout_s - (time.monotonic() - t0)
-    seq = None
-    # the sequenced plan can differ only when there is more than one batch; it runs even
-    # when the one-call plan meets the allocation's estimate (the estimate is not a
-    # lower bound: skipping it lost makespan on the make_problems suite)
     from dhrta.pddl.model import conjuncts
+    t0 = time.monotonic()
+    plan_file = os.path.join(job.out_dir, "plan.txt")
     goals = [tuple(g) for g in conjuncts(rproblem.goal)]
     one_batch = len(_chunks(goals, batch, rproblem, pruning.location_type if pruning else None)) <= 1
-    good_enough = whole.solved and (one_batch or (whole.makespan <= 1e-9))
-    alt = None
-    if left > 0.1 and other is not None:
-        # the other planner's search on the robot's whole problem, briefly
-        adir = os.path.join(job.out_dir, "whole-" + getattr(other, "name", "other"))
-        cap = min(left * 0.5, 0.1 + 2.0 * whole.time_s)
-        alt = other.solve(job.domain, job.problem, adir, cap)
-        left = timeout_s - (time.monotonic() - t0)
-    if left > 0.1 and not good_enough:
+    seq = whole = alt = None
+    if not one_batch:
         sjob = type(job)(job.name, job.domain, job.problem, os.path.join(job.out_dir, "seq"))
         os.makedirs(sjob.out_dir, exist_ok=True)
-        seq = plan_sequenced(sjob, rproblem, domain, planner, left, batch, log, pruning, profile=profile)
-    cands = sorted([r for r in (whole, alt, seq) if r is not None and r.solved], key=lambda r: r.makespan)
+        # a batch that cannot be planned must leave the one-call plan some time
+        seq = plan_sequenced(sjob, rproblem, domain, planner, SEQ_SHARE * timeout_s, batch, log, pruning,
+                             profile=profile, whole_fallback=False)
+        if seq.solved:
+            atomic_write(plan_file, format_plan(seq.actions), sync=False)  # nothing planned is lost
+    left = timeout_s - (time.monotonic() - t0)
+    if one_batch or not seq.solved:
+        cap = left
+    else:
+        cap = min(left, max(0.1, seq.time_s))
+    if cap > 0.05:
+        wdir = os.path.join(job.out_dir, "whole")
+        os.makedirs(wdir, exist_ok=True)
+        whole = planner.solve(job.domain, job.problem, wdir, cap)
+    left = timeout_s - (time.monotonic() - t0)
+    ref = whole if whole is not None and whole.solved else seq
+    if left > 0.1 and other is not None and ref is not None and ref.solved:
+        # the other planner's search on the robot's whole problem, briefly
+        adir = os.path.join(job.out_dir, "whole-" + getattr(other, "name", "other"))
+        alt = other.solve(job.domain, job.problem, adir, min(left * 0.5, 0.1 + 2.0 * ref.time_s))
+    cands = sorted([r for r in (seq, whole, alt) if r is not None and r.solved], key=lambda r: r.makespan)
     if len(cands) > 1:
         # the shortest plan that passes validation (one check when the shortest does)
         t = time.monotonic()
@@ -1141,17 +1145,21 @@ def _best_of_both(job, rproblem, domain, planner, timeout_s, batch, log, pruning
             profile["validation_s"] += time.monotonic() - t
     elapsed = time.monotonic() - t0
     if not cands:
-        res = seq if seq is not None else whole
+        res = whole if whole is not None else seq
+        if res is None:
+            from dhrta.planning.planners import PlanResult
+            res = PlanResult("timeout", planner=getattr(planner, "name", "?"), message="no time left")
         res.time_s = elapsed
         return res
     best = cands[0]
-    atomic_write(plan_file, format_plan(best.actions))
+    atomic_write(plan_file, format_plan(best.actions), sync=False)
     best.plan_file = plan_file
     best.time_s = elapsed
+
     def tag(r):
         return "sequenced" if r is seq else ("whole " + r.planner) if r is alt else "whole"
 
-    rest = [f"{tag(r)} {r.makespan:.1f}" for r in (whole, alt, seq) if r is not None and r.solved and r is not best]
+    rest = [f"{tag(r)} {r.makespan:.1f}" for r in (seq, whole, alt) if r is not None and r.solved and r is not best]
     best.message = f"best: {tag(best)} {best.makespan:.1f}" + (f" (vs {', '.join(rest)})" if rest else "")
     return best
 

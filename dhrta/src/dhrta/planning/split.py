@@ -87,6 +87,19 @@ def robot_problem(domain: Domain, problem: Problem, robot: str, robots: Sequence
                    objects=objects, init=init, goal=goal, metric=metric)
 
 
+def undoable_goals(domain: Domain, problem: Problem, goals: Sequence[Tuple[str, ...]]) -> List[Tuple[str, ...]]:
+    """The ``goals`` that something can make false again once they hold: an atom
+    whose predicate an action or a timed initial literal deletes, and every goal
+    that is not a plain atom (a negation, a comparison).  The others stay true
+    for good, so a later batch of the sequenced strategy need not repeat them."""
+    from dhrta.pddl.model import effect_literals
+    deleted = {lit[0] for a in domain.actions for pos, lit in effect_literals(a.effect) if not pos}
+    deleted |= {lit[1][0] for _, lit in problem.tils()
+                if isinstance(lit, tuple) and len(lit) == 2 and lit[0] == "not" and isinstance(lit[1], tuple)}
+    plain = set(domain.predicates) - {"=", "not"}
+    return [g for g in goals if not (isinstance(g, tuple) and g and g[0] in plain and g[0] not in deleted)]
+
+
 def with_init_state(problem: Problem, facts: Iterable[Tuple[str, ...]],
                     fluents: Dict[Tuple[str, ...], float], time_offset: float = 0.0,
                     goals: Optional[Sequence[Tuple[str, ...]]] = None,
