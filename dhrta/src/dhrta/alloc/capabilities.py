@@ -37,6 +37,7 @@ one robot, in dependency order.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+import threading
 from typing import Dict, Iterable, List, Optional, Sequence, Set, Tuple
 
 from dhrta.pddl.model import (ARITHMETIC, COMPARATORS, TIME_SPECS, Action, Domain, Problem, atoms_in,
@@ -197,13 +198,81 @@ def _unify(pattern: Sequence[str], ground: Sequence[str], binding: Dict[str, str
     return b
 
 
+class ScalarOps:
+    """The operations :func:`duration_of` needs, on floats with None for unknown."""
+    unknown = None
+
+    @staticmethod
+    def known(v):
+        return v is not None
+
+    @staticmethod
+    def fmax(x, y):
+        return y if x is None else x if y is None else max(x, y)
+
+    @staticmethod
+    def where(cond, x, y):
+        return x if cond else y
+
+
+def duration_of(a: Action, number, ops=ScalarOps):
+    """The duration of action ``a``: 0 for a plain action; else the exact value of
+    ``(= ?duration e)``, else the largest lower bound (``>=``, ``>``), else 0 when
+    it is only bounded above, else unknown.  ``number(e)`` evaluates an
+    expression; ``ops`` are the operations on its values (:class:`ScalarOps`, or
+    arrays with NaN for unknown: :class:`dhrta.alloc.travel` evaluates every pair
+    of locations at once).  The one place of that rule."""
+    if not a.durative:
+        return 0.0
+    exact = lower = upper = ops.unknown
+    for c in conjuncts(a.duration):
+        c = strip_time(c)
+        if not isinstance(c, tuple) or len(c) != 3:
+            continue
+        v = number(c[2])
+        if c[0] == "=":
+            exact = v
+        elif c[0] in (">=", ">"):
+            lower = ops.fmax(lower, v)
+        elif c[0] in ("<=", "<"):
+            upper = v
+    out = ops.where(ops.known(upper), 0.0, ops.unknown)
+    out = ops.where(ops.known(lower), lower, out)
+    return ops.where(ops.known(exact), exact, out)
+
+
+_WORLDS: List[Tuple[Domain, Problem, Tuple, "_World"]] = []  # the last few, newest first
+_WORLDS_LOCK = threading.Lock()
+
+
+def _world(domain: Domain, problem: Problem) -> _World:
+    """The indexed initial state of ``problem``, built once: the capability, travel,
+    resource and chain analyses of one problem each make an Analyzer of it (on
+    a 400-goal problem each index took a second).  Keyed by identity and by the
+    identities of the problem's parts, so a changed problem gets a new one.  Each
+    caller gets its own copy of the fluent values (an analysis may try another
+    initial value); the indexes are shared and read only."""
+    import copy
+    key = (id(problem.init), len(problem.init), id(problem.objects), len(problem.objects))
+    with _WORLDS_LOCK:
+        found = next((w for d, p, k, w in _WORLDS if d is domain and p is problem and k == key), None)
+    if found is None:
+        found = _World(domain, problem)
+        with _WORLDS_LOCK:
+            _WORLDS.insert(0, (domain, problem, key, found))
+            del _WORLDS[4:]
+    w = copy.copy(found)
+    w.fluents = dict(found.fluents)
+    return w
+
+
 class Analyzer:
     """Relaxed reachability of goal literals per robot (see the module doc)."""
 
     def __init__(self, domain: Domain, problem: Problem, robot_type: Optional[str] = None):
         self.domain = domain
         self.problem = problem
-        self.world = _World(domain, problem)
+        self.world = _world(domain, problem)
         self.mover = _find_mover(domain)
         self._adds: Dict[str, List[Tuple[Action, Tuple[str, ...]]]] = {}
         for a in domain.actions:
@@ -397,27 +466,7 @@ class Analyzer:
 
     def duration(self, a: Action, b: Dict[str, str]) -> Optional[float]:
         """The action's duration (lower bound for inequalities), 0 for plain actions."""
-        if not a.durative:
-            return 0.0
-        exact = lower = upper = None
-        for c in conjuncts(a.duration):
-            c = strip_time(c)
-            if not isinstance(c, tuple) or len(c) != 3:
-                continue
-            v = self.number(c[2], b)
-            if c[0] == "=":
-                exact = v
-            elif c[0] in (">=", ">"):
-                lower = v if lower is None or (v is not None and v > lower) else lower
-            elif c[0] in ("<=", "<"):
-                upper = v
-        if exact is not None:
-            return exact
-        if lower is not None:
-            return lower
-        if upper is not None:
-            return 0.0
-        return None
+        return duration_of(a, lambda e: self.number(e, b))
 
     # -- per robot ------------------------------------------------------------
     def options(self, robot: Optional[str], atom: Tuple[str, ...], depth: int):

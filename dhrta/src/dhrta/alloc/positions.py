@@ -77,29 +77,19 @@ def distance_matrix(problem: Problem, names: Sequence[str], function: str = "dis
     """Pairwise distances between ``names`` from the ``(= (function a b) v)`` of :init.
     A missing pair takes the reverse one; with ``complete`` the rest are shortest
     paths over the known pairs; still unknown pairs are None (unreachable)."""
+    import numpy as np
     idx = {n: i for i, n in enumerate(names)}
     n = len(names)
-    inf = math.inf
-    d = [[0.0 if i == j else inf for j in range(n)] for i in range(n)]
+    d = np.full((n, n), np.inf)
+    np.fill_diagonal(d, 0.0)
     for key, v in problem.fluents().items():
         if len(key) == 3 and key[0] == function and key[1] in idx and key[2] in idx:
-            d[idx[key[1]]][idx[key[2]]] = v
-    for i in range(n):
-        for j in range(n):
-            if d[i][j] == inf and d[j][i] != inf:
-                d[i][j] = d[j][i]
+            d[idx[key[1]], idx[key[2]]] = v
+    d = np.where(np.isinf(d) & ~np.isinf(d.T), d.T, d)  # a missing pair takes the reverse one
     if complete:
-        for k in range(n):
-            dk = d[k]
-            for i in range(n):
-                dik = d[i][k]
-                if dik == inf:
-                    continue
-                di = d[i]
-                for j in range(n):
-                    if dik + dk[j] < di[j]:
-                        di[j] = dik + dk[j]
-    return [[None if v == inf else v for v in row] for row in d]
+        for k in range(n):  # Floyd-Warshall, one row/column at a time
+            d = np.minimum(d, d[:, k:k + 1] + d[k:k + 1, :])
+    return [[None if not math.isfinite(v) else v for v in row] for row in d.tolist()]
 
 
 def classical_mds(dist: Sequence[Sequence[float]], dims: int = 3):

@@ -28,8 +28,8 @@ import math
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence, Tuple
 
-from dhrta.pddl.model import (ARITHMETIC, COMPARATORS, TIME_SPECS, Action, Domain, Problem, atoms_in, conjuncts,
-                              effect_literals, is_number, is_var, numeric_effects, strip_time)
+from dhrta.pddl.model import (ARITHMETIC, COMPARATORS, TIME_SPECS, Action, Domain, Problem, effect_literals,
+                              is_number, is_var, numeric_effects)
 
 Matrix = List[List[Optional[float]]]
 
@@ -426,29 +426,28 @@ class _Grid:
 
     def duration(self, a: Action):
         """:meth:`Analyzer.duration` over the grid (NaN: none)."""
+        from dhrta.alloc.capabilities import duration_of
+        return duration_of(a, lambda e: self.number(e), _ArrayOps)
+
+
+class _ArrayOps:
+    """:class:`dhrta.alloc.capabilities.ScalarOps` over numpy arrays, NaN for unknown."""
+    unknown = math.nan
+
+    @staticmethod
+    def known(v):
         import numpy as np
-        if not a.durative:
-            return 0.0
-        exact = lower = upper = None
-        for c in conjuncts(a.duration):
-            c = strip_time(c)
-            if not isinstance(c, tuple) or len(c) != 3:
-                continue
-            v = np.asarray(self.number(c[2]), dtype=float)
-            if c[0] == "=":
-                exact = v
-            elif c[0] in (">=", ">"):
-                lower = v if lower is None else np.fmax(lower, v)
-            elif c[0] in ("<=", "<"):
-                upper = v
-        out = np.asarray(math.nan)
-        if upper is not None:
-            out = np.where(np.isnan(upper), out, 0.0)
-        if lower is not None:
-            out = np.where(np.isnan(lower), out, lower)
-        if exact is not None:
-            out = np.where(np.isnan(exact), out, exact)
-        return out
+        return ~np.isnan(np.asarray(v, dtype=float))
+
+    @staticmethod
+    def fmax(x, y):
+        import numpy as np
+        return np.fmax(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+
+    @staticmethod
+    def where(cond, x, y):
+        import numpy as np
+        return np.where(cond, x, y)
 
 
 def infer_travel(domain: Domain, problem: Problem, analyzer, robots: Sequence[str],
@@ -467,9 +466,11 @@ def infer_travel(domain: Domain, problem: Problem, analyzer, robots: Sequence[st
         return None
     idx = {n: i for i, n in enumerate(locs)}
     n = len(locs)
-    edges: Dict[str, Dict[Tuple[str, str], Tuple[float, str]]] = {r: {} for r in robots}
     notes: List[str] = []
     unknown_duration = set()
+    # per robot, the edge sets of its movers; robots with the same sets share one
+    # edge table and one matrix (the classes of a fleet, not every robot)
+    per_robot: Dict[str, List[Tuple[str, Dict[Tuple[str, str], float]]]] = {r: [] for r in robots}
     for mv in movers:
         a = domain.action(mv.action)
         cond = _without_position(a.condition, mv)
@@ -493,29 +494,33 @@ def infer_travel(domain: Domain, problem: Problem, analyzer, robots: Sequence[st
                         unknown_duration.add(mv.action)
                 if key is not None:
                     shared[key] = found
-            er = edges[r]
-            for k, d in found.items():
-                if k not in er or d < er[k][0]:
-                    er[k] = (d, mv.action)
+            per_robot[r].append((mv.action, found))
     for name in sorted(unknown_duration):
         notes.append(f"mover {name!r}: some edges have no evaluable duration (left out)")
+    edges: Dict[str, Dict[Tuple[str, str], Tuple[float, str]]] = {}
     time: Dict[str, Matrix] = {}
-    cache: Dict[bytes, Matrix] = {}
+    groups: Dict[Tuple[int, ...], str] = {}  # identities of a robot's edge sets -> first robot with them
     for r in robots:
-        D = np.full((n, n), np.inf)
-        np.fill_diagonal(D, 0.0)
-        for (x, y), (d, _) in edges[r].items():
-            i, j = idx[x], idx[y]
-            D[i, j] = min(D[i, j], d)
-        key = D.tobytes()
-        if key in cache:
-            time[r] = cache[key]
+        gk = tuple(id(f) for _, f in per_robot[r])
+        first = groups.get(gk)
+        if first is not None:
+            edges[r], time[r] = edges[first], time[first]
             continue
+        groups[gk] = r
+        er: Dict[Tuple[str, str], Tuple[float, str]] = {}
+        for name, found in per_robot[r]:  # the fastest mover per edge
+            for k, d in found.items():
+                if k not in er or d < er[k][0]:
+                    er[k] = (d, name)
+        edges[r] = er
+        D = np.full((n, n), np.inf)
+        if er:
+            ij = np.array([(idx[x], idx[y]) for x, y in er], dtype=np.intp).reshape(-1, 2)
+            np.minimum.at(D, (ij[:, 0], ij[:, 1]), np.fromiter((d for d, _ in er.values()), float, len(er)))
+        np.fill_diagonal(D, 0.0)
         for k in range(n):  # Floyd-Warshall, one row/column at a time
             D = np.minimum(D, D[:, k:k + 1] + D[k:k + 1, :])
-        m = [[None if not math.isfinite(v) else float(v) for v in row] for row in D.tolist()]
-        cache[key] = m
-        time[r] = m
+        time[r] = [[None if not math.isfinite(v) else float(v) for v in row] for row in D.tolist()]
     return TravelModel(locations=list(locs), time=time, movers=[m.action for m in movers],
                        edges=edges, notes=notes)
 

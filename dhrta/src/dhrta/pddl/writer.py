@@ -114,7 +114,7 @@ _OPERATORS = {"=", "<", "<=", ">", ">=", "+", "-", "*", "/"}
 
 def _check_symbols(tree, what: str) -> None:
     from dhrta.pddl.model import is_number, symbols_in
-    for sym in symbols_in(tree):
+    for sym in dict.fromkeys(symbols_in(tree)):  # each name once, in order: an :init repeats them
         if sym in _OPERATORS or is_number(sym) or (is_var(sym) and check_name(sym[1:], what)):
             continue
         check_name(sym, what)
