@@ -400,3 +400,57 @@ def test_rovers_sharing_the_lander_channel_wait_for_it(tmp_path):
     assert "merged plan repaired" in err
     assert any("waits for shared resources" in v.get("message", "") for v in summary["robots"].values())
     assert validate_plan(dom, prob, str(out / "plan.txt")).valid
+
+
+class _Recording:
+    """kairos-fast, recording (kind of call, budget) for every call."""
+
+    def __init__(self):
+        from dhrta.planning import make_planner
+        self.real = make_planner("kairos-fast")
+        self.name = "recording"
+        self.calls = []
+
+    def solve(self, domain, problem, out_dir, timeout_s):
+        kind = "batch" if os.sep + "sequenced" + os.sep in out_dir else os.path.basename(out_dir)
+        self.calls.append((kind, timeout_s))
+        return self.real.solve(domain, problem, out_dir, timeout_s)
+
+
+def test_best_plans_the_batches_first_then_one_call_no_longer_than_they_took(tmp_path):
+    from dhrta.alloc.capabilities import infer_capabilities
+    from dhrta.pddl import read_domain, read_problem, write_problem
+    from dhrta.planning import PlanJob
+    from dhrta.planning.split import robot_problem
+    d = read_domain(DOMAIN)
+    p = read_problem(os.path.join(EX, "small.pddl"), d)
+    caps = infer_capabilities(d, p)
+    goals = [("image_taken", "poi2"), ("valve_inspected", "poi1"), ("valve_turned", "poi1")]
+    rp = robot_problem(d, p, "auv1", caps.robots, goals)
+    path = tmp_path / "problem.pddl"
+    path.write_text(write_problem(rp))
+    planner = _Recording()
+    res = plan_tool._best_of_both(PlanJob("auv1", DOMAIN, str(path), str(tmp_path)), rp, d, planner, 60.0, 1,
+                                  None, None)
+    kinds = [k for k, _ in planner.calls]
+    # one batch per goal (no location pruning given), then the one call
+    assert kinds == ["batch", "batch", "batch", "whole"]
+    seq_budget = planner.calls[0][1]
+    assert seq_budget <= plan_tool.SEQ_SHARE * 60.0 + 1e-9
+    assert planner.calls[-1][1] < seq_budget  # capped by the batches' time, not the budget
+    assert res.solved and res.message.startswith("best: ")
+    assert validate_plan(DOMAIN, str(path), str(tmp_path / "plan.txt")).valid
+
+
+def test_batches_repeat_only_the_goals_something_can_undo():
+    from dhrta.pddl import read_domain, read_problem
+    from dhrta.planning.split import undoable_goals
+    d = read_domain(DOMAIN)
+    p = read_problem(os.path.join(EX, "small.pddl"), d)
+    goals = [("image_taken", "poi2"), ("valve_turned", "poi1"), ("at", "auv1", "wp1")]
+    assert undoable_goals(d, p, goals) == [("at", "auv1", "wp1")]   # nothing undoes an image
+    sd = read_domain(SAT_DOMAIN)
+    sp = read_problem(SAT_POINTING, sd)
+    sgoals = [tuple(g) for g in sp.goal_literals()]
+    kept = undoable_goals(sd, sp, sgoals)
+    assert [g[0] for g in kept] == ["pointing"] and all(g[0] in ("pointing", "have_image") for g in sgoals)

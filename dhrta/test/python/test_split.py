@@ -87,3 +87,20 @@ def test_simulate_and_chain_the_end_state():
     # time windows shifted back by the elapsed time
     assert sorted(t for t, _ in nxt.tils()) == pytest.approx(sorted(t - end for t, _ in p.tils() if t > end))
     assert parse_problem(write_problem(nxt), "n", d) == nxt
+
+
+def test_pruning_keeps_the_nearest_support_point_of_each_kept_location():
+    import dataclasses
+    d, p = _load("small")
+    caps = infer_capabilities(d, p)
+    info = location_pruning(d, caps)
+    # poi4 is a second surface point, farther than surface1 from both start and poi3
+    fl = p.fluents()
+    assert all(fl[("distance", a, "surface1")] < fl[("distance", a, "poi4")] for a in ("start", "poi3"))
+    p2 = dataclasses.replace(p, init=p.init + (("surface_at", "poi4"),))
+    rp = robot_problem(d, p2, "auv2", caps.robots, [("rock_sampled", "poi3")])
+    pr = prune_locations(d, rp, "auv2", info)
+    assert set(pr.objects_of_type(d, "waypoint")) == {"start", "poi3", "dock1", "surface1"}
+    # the place of a goal stays, wherever it is
+    rp4 = robot_problem(d, p2, "auv2", caps.robots, [("rock_sampled", "poi3"), ("image_taken", "poi4")])
+    assert "poi4" in prune_locations(d, rp4, "auv2", info).objects_of_type(d, "waypoint")
