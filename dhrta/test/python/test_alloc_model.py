@@ -185,7 +185,11 @@ GRID_PROBLEM = """(define (problem g1) (:domain grid)
 """
 
 
-def test_travel_edges_are_the_per_pair_relaxed_condition_and_duration():
+@pytest.mark.parametrize("small_graph", [48, 0])  # pair by pair, and over numpy arrays
+def test_travel_edges_are_the_per_pair_relaxed_condition_and_duration(monkeypatch, small_graph):
+    from dhrta.alloc import positions, travel
+    monkeypatch.setattr(travel, "SMALL_GRAPH", small_graph)
+    monkeypatch.setattr(positions, "SMALL_GRAPH", small_graph)
     from dhrta.alloc.capabilities import Analyzer
     from dhrta.alloc.travel import _without_position, find_movers, infer_travel
     d = parse_domain(GRID_DOMAIN)

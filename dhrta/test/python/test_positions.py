@@ -69,3 +69,21 @@ def test_distance_matrix_completes_by_shortest_paths():
     m = distance_matrix(p, ["a", "b", "c", "z"])
     assert m[0][2] == 7 and m[2][0] == 7 and m[0][3] is None
     assert distance_matrix(p, ["a", "b", "c"], complete=False)[0][2] is None
+
+
+def test_shortest_paths_is_the_same_in_python_and_numpy(monkeypatch):
+    import math
+    import random
+    from dhrta.alloc import positions
+    rng = random.Random(3)
+    n = 12
+    d = [[0.0 if i == j else (rng.uniform(1, 10) if rng.random() < 0.3 else math.inf) for j in range(n)]
+         for i in range(n)]
+    small = positions.shortest_paths(d)
+    monkeypatch.setattr(positions, "SMALL_GRAPH", 0)
+    big = positions.shortest_paths(d)
+    assert any(v is None for row in small for v in row) and any(v is not None for row in small for v in row)
+    for a, b in zip(small, big):
+        assert [None if x is None else round(x, 9) for x in a] == [None if y is None else round(y, 9) for y in b]
+    # a path never costs more than its direct edge
+    assert all(small[i][j] <= d[i][j] for i in range(n) for j in range(n) if d[i][j] != math.inf)

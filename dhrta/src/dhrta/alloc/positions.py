@@ -77,19 +77,51 @@ def distance_matrix(problem: Problem, names: Sequence[str], function: str = "dis
     """Pairwise distances between ``names`` from the ``(= (function a b) v)`` of :init.
     A missing pair takes the reverse one; with ``complete`` the rest are shortest
     paths over the known pairs; still unknown pairs are None (unreachable)."""
-    import numpy as np
     idx = {n: i for i, n in enumerate(names)}
     n = len(names)
-    d = np.full((n, n), np.inf)
-    np.fill_diagonal(d, 0.0)
+    inf = math.inf
+    d = [[0.0 if i == j else inf for j in range(n)] for i in range(n)]
     for key, v in problem.fluents().items():
         if len(key) == 3 and key[0] == function and key[1] in idx and key[2] in idx:
-            d[idx[key[1]], idx[key[2]]] = v
-    d = np.where(np.isinf(d) & ~np.isinf(d.T), d.T, d)  # a missing pair takes the reverse one
+            d[idx[key[1]]][idx[key[2]]] = v
+    for i in range(n):
+        for j in range(n):
+            if d[i][j] == inf and d[j][i] != inf:
+                d[i][j] = d[j][i]
     if complete:
-        for k in range(n):  # Floyd-Warshall, one row/column at a time
-            d = np.minimum(d, d[:, k:k + 1] + d[k:k + 1, :])
-    return [[None if not math.isfinite(v) else v for v in row] for row in d.tolist()]
+        return shortest_paths(d)
+    return [[None if v == inf else v for v in row] for row in d]
+
+
+#: up to this many points the shortest paths are computed in plain Python: importing
+#: numpy costs more CPU (0.1-0.2 s) than Floyd-Warshall over them
+SMALL_GRAPH = 48
+
+
+def shortest_paths(d: Sequence[Sequence[float]]) -> List[List[Optional[float]]]:
+    """All-pairs shortest paths (Floyd-Warshall) of the edge costs ``d`` (``math.inf``:
+    no edge); None where no path exists.  The one implementation: numpy for large
+    graphs, plain Python for small ones."""
+    n = len(d)
+    inf = math.inf
+    if n > SMALL_GRAPH:
+        import numpy as np
+        D = np.array(d, dtype=float).reshape(n, n)
+        for k in range(n):  # one row/column at a time
+            D = np.minimum(D, D[:, k:k + 1] + D[k:k + 1, :])
+        return [[None if not math.isfinite(v) else v for v in row] for row in D.tolist()]
+    out = [list(row) for row in d]
+    for k in range(n):
+        dk = out[k]
+        for i in range(n):
+            dik = out[i][k]
+            if dik == inf:
+                continue
+            di = out[i]
+            for j in range(n):
+                if dik + dk[j] < di[j]:
+                    di[j] = dik + dk[j]
+    return [[None if v == inf else v for v in row] for row in out]
 
 
 def classical_mds(dist: Sequence[Sequence[float]], dims: int = 3):

@@ -13,8 +13,9 @@ counts.  All-pairs shortest paths over those edges give each robot its own
 travel-time matrix; a pair without a path is unreachable for that robot: a
 capability constraint, not an error.
 
-The condition and the duration are evaluated for all (from, to) pairs at once,
-over numpy arrays (:class:`_Grid`: the same Kleene values and numbers as the
+The condition and the duration are evaluated for all (from, to) pairs at once
+(beyond :data:`dhrta.alloc.positions.SMALL_GRAPH` locations; below it pair by pair,
+which costs less than importing numpy), over numpy arrays (:class:`_Grid`: the same Kleene values and numbers as the
 per-pair calls), once per binding of the static atoms, and robots with the same
 static bindings and the same facts and fluents read by the condition and the
 duration share their edges.
@@ -30,6 +31,8 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 from dhrta.pddl.model import (ARITHMETIC, COMPARATORS, TIME_SPECS, Action, Domain, Problem, effect_literals,
                               is_number, is_var, numeric_effects)
+
+from dhrta.alloc.positions import SMALL_GRAPH
 
 Matrix = List[List[Optional[float]]]
 
@@ -227,13 +230,14 @@ class _Grid:
         """Add to ``found`` the edges the solution ``s`` allows (the first duration
         per edge counts, as in the per-pair loop); False when some possible edge
         has no evaluable duration."""
-        import numpy as np
         mv = self.mv
         if (mv.from_var in s and s[mv.from_var] not in self.idx) or \
                 (mv.to_var in s and s[mv.to_var] not in self.idx):
             return True
-        if mv.from_var in s and mv.to_var in s:  # one edge: cheaper without arrays
+        if (mv.from_var in s and mv.to_var in s) or len(self.locs) <= SMALL_GRAPH:
+            # one edge, or a few locations: cheaper without arrays (and without importing numpy)
             return self._per_pair(cond, a, s, robot, found)
+        import numpy as np
         rows = [self.idx[s[mv.from_var]]] if mv.from_var in s else list(range(len(self.locs)))
         cols = [self.idx[s[mv.to_var]]] if mv.to_var in s else list(range(len(self.locs)))
         b = {k: v for k, v in s.items() if k not in (mv.from_var, mv.to_var)}
@@ -456,7 +460,7 @@ def infer_travel(domain: Domain, problem: Problem, analyzer, robots: Sequence[st
     """The travel model of ``robots`` over the objects of ``location_type``
     (see the module doc); None when the robot type has no mover.
     ``analyzer`` is a :class:`dhrta.alloc.capabilities.Analyzer` of the problem."""
-    import numpy as np
+    from dhrta.alloc.positions import shortest_paths
 
     movers = find_movers(domain, analyzer.robot_type, position_predicate)
     locs = problem.objects_of_type(domain, location_type)
@@ -513,14 +517,13 @@ def infer_travel(domain: Domain, problem: Problem, analyzer, robots: Sequence[st
                 if k not in er or d < er[k][0]:
                     er[k] = (d, name)
         edges[r] = er
-        D = np.full((n, n), np.inf)
-        if er:
-            ij = np.array([(idx[x], idx[y]) for x, y in er], dtype=np.intp).reshape(-1, 2)
-            np.minimum.at(D, (ij[:, 0], ij[:, 1]), np.fromiter((d for d, _ in er.values()), float, len(er)))
-        np.fill_diagonal(D, 0.0)
-        for k in range(n):  # Floyd-Warshall, one row/column at a time
-            D = np.minimum(D, D[:, k:k + 1] + D[k:k + 1, :])
-        time[r] = [[None if not math.isfinite(v) else float(v) for v in row] for row in D.tolist()]
+        D = [[math.inf] * n for _ in range(n)]
+        for i in range(n):
+            D[i][i] = 0.0
+        for (x, y), (d, _) in er.items():
+            i, j = idx[x], idx[y]
+            D[i][j] = min(D[i][j], d)
+        time[r] = shortest_paths(D)
     return TravelModel(locations=list(locs), time=time, movers=[m.action for m in movers],
                        edges=edges, notes=notes)
 

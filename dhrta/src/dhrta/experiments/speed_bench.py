@@ -5,8 +5,8 @@
 
 ``SRC`` is the ``dhrta/src`` folder of another version of this package (e.g.
 ``git archive BASE dhrta/src | tar -x -C /tmp/base``, then ``/tmp/base/dhrta/src``).
-Every problem (``NAME.pddl`` next to ``domain.pddl``, with ``NAME_waypoints.csv``
-when it exists) is planned ``N`` times by the baseline and by this version,
+Every problem (``NAME.pddl`` next to ``domain.pddl`` or in ``instances/`` below
+it, with ``NAME_waypoints.csv`` when it exists) is planned ``N`` times by the baseline and by this version,
 alternating (baseline, current, baseline, ...), so that both see the same
 machine load; with ``--central`` the centralised baseline (``--mode
 centralised``, this version) runs in the same rotation.  Per run: the wall time
@@ -90,11 +90,14 @@ def find(problems: Sequence[str]) -> List[Dict]:
     out = []
     for p in problems:
         p = os.path.abspath(p)
-        domain = os.path.join(os.path.dirname(p), "domain.pddl")
+        here = os.path.dirname(p)
+        # domain.pddl next to the problem (make_problems), or above instances/ (IPC)
+        domain = next((d for d in (os.path.join(here, "domain.pddl"),
+                                   os.path.join(os.path.dirname(here), "domain.pddl")) if os.path.isfile(d)), None)
         wp = p[:-len(".pddl")] + "_waypoints.csv"
-        if not p.endswith(".pddl") or not os.path.isfile(p) or not os.path.isfile(domain):
-            raise ValueError(f"{p}: not a problem file next to a domain.pddl")
-        out.append({"name": os.path.basename(p)[:-5], "problem": p, "domain": domain,
+        if not p.endswith(".pddl") or not os.path.isfile(p) or domain is None:
+            raise ValueError(f"{p}: not a problem file with a domain.pddl next to it or one folder up")
+        out.append({"name": os.path.basename(os.path.dirname(domain)) + "/" + os.path.basename(p)[:-5], "problem": p, "domain": domain,
                     "waypoints": wp if os.path.isfile(wp) else None})
     return out
 
@@ -133,7 +136,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         runs: Dict[str, List[Dict]] = {v[0]: [] for v in versions}
         for i in range(a.repeat):
             for name, src, mode, extra in versions:
-                out = os.path.join(work, p["name"], f"{name}{i}")
+                out = os.path.join(work, p["name"].replace("/", "_"), f"{name}{i}")
                 c0 = _cpu_children()
                 r = run_once(src, p["domain"], p["problem"], p["waypoints"], out, a.timeout, mode, extra)
                 r["cpu_s"] = _cpu_children() - c0
