@@ -184,10 +184,14 @@ def _signature(analyzer, mv: Mover, robot: str, sols, cond, duration) -> Optiona
     bindings of the static atoms and every fact and fluent of a predicate or
     function the condition or the duration applies to the robot; None when the
     robot's name itself matters (an equality, a binding to it)."""
-    heads = _heads(cond, mv.robot_var, set()) | _heads(duration, mv.robot_var, set())
+    w = analyzer.world
+    # the condition reads facts, and only the static fluents (a fluent the movers
+    # change, such as the battery, is unknown there); the duration reads every fluent
+    cond_heads = _heads(cond, mv.robot_var, set())
+    heads = cond_heads | _heads(duration, mv.robot_var, set())
     if "=" in heads:
         return None
-    w = analyzer.world
+    fluent_heads = {h for h in cond_heads if h in w.static_funcs} | _heads(duration, mv.robot_var, set())
 
     def ren(t):
         return tuple("?self" if x == robot else x for x in t)
@@ -204,7 +208,7 @@ def _signature(analyzer, mv: Mover, robot: str, sols, cond, duration) -> Optiona
                 facts.append(ren(f))
     fl = []
     for k, v in w.fluents.items():
-        if k[0] in heads and robot in k[1:]:
+        if k[0] in fluent_heads and robot in k[1:]:
             fl.append((ren(k), v))
     return (tuple(out), tuple(sorted(facts)), tuple(sorted(fl)))
 
