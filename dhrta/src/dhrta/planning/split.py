@@ -15,6 +15,7 @@ windows of the world) passes through unchanged.
 from __future__ import annotations
 
 import functools
+import threading
 from dataclasses import dataclass, field
 from typing import Dict, Iterable, List, Optional, Sequence, Set, Tuple
 
@@ -42,12 +43,42 @@ def _syms(entry) -> frozenset:
     return frozenset(out)
 
 
+_INIT_SYMS: Dict[int, Tuple[tuple, List[frozenset]]] = {}  # id(init) -> (init, its entries' symbols)
+_INIT_SYMS_LOCK = threading.Lock()  # robots are split in several threads
+
+
+def _init_syms(init: tuple) -> List[frozenset]:
+    """:func:`_syms` of every entry of an :init, kept for the last few inits (the
+    whole problem's, and each robot's while it is pruned): no entry is hashed again."""
+    with _INIT_SYMS_LOCK:
+        got = _INIT_SYMS.get(id(init))
+    if got is not None and got[0] is init:
+        return got[1]
+    syms = [_syms(e) for e in init]
+    _remember(init, syms)
+    return syms
+
+
+def _remember(init: tuple, syms: List[frozenset]) -> None:
+    with _INIT_SYMS_LOCK:
+        while len(_INIT_SYMS) >= 8:
+            _INIT_SYMS.pop(next(iter(_INIT_SYMS)))
+        _INIT_SYMS[id(init)] = (init, syms)
+
+
+def _without(init: tuple, drop: Set[str]) -> tuple:
+    """The entries of ``init`` that mention nothing of ``drop``."""
+    kept = [(e, s) for e, s in zip(init, _init_syms(init)) if s.isdisjoint(drop)]
+    out = tuple(e for e, _ in kept)
+    _remember(out, [s for _, s in kept])
+    return out
+
+
 def owners(problem: Problem, robots: Iterable[str]) -> Dict[str, str]:
     """``{object: robot}`` for objects that only occur in :init entries with that robot."""
     robots = set(robots)
     mentions: Dict[str, List[Set[str]]] = {}
-    for e in problem.init:
-        syms = _syms(e)
+    for e, syms in zip(problem.init, _init_syms(problem.init)):
         rs = syms & robots
         for s in syms:
             if s in problem.objects and s not in robots:
@@ -72,7 +103,7 @@ def robot_problem(domain: Domain, problem: Problem, robot: str, robots: Sequence
     pruned = {r for r in robots if r != robot}
     pruned |= {o for o, r in own.items() if r != robot and o not in keep_goal_syms}
     objects = {o: t for o, t in problem.objects.items() if o not in pruned}
-    init = tuple(e for e in problem.init if _syms(e).isdisjoint(pruned))
+    init = _without(problem.init, pruned)
     metric = problem.metric
     if metric is not None and set(symbols_in(metric)) & pruned:
         metric = None
@@ -285,6 +316,6 @@ def prune_locations(domain: Domain, problem: Problem, robot: str, info: Optional
                 if a != b and dist(a, b) is None:
                     return problem
     objects = {o: t for o, t in problem.objects.items() if o not in drop}
-    init = tuple(e for e in problem.init if _syms(e).isdisjoint(drop))
+    init = _without(problem.init, drop)
     return Problem(name=problem.name, domain_name=problem.domain_name, requirements=problem.requirements,
                    objects=objects, init=init, goal=problem.goal, metric=problem.metric)
