@@ -14,10 +14,15 @@ namespace dhrta
 {
 namespace
 {
-double dist(const Point& a, const Point& b)
+double dist2(const Point& a, const Point& b)
 {
   const double dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;
-  return std::sqrt(dx * dx + dy * dy + dz * dz);
+  return dx * dx + dy * dy + dz * dz;
+}
+
+double dist(const Point& a, const Point& b)
+{
+  return std::sqrt(dist2(a, b));
 }
 }  // namespace
 
@@ -46,10 +51,13 @@ RouteEstimate estimateRoute(const Mission& mission, const TravelTimeFn& travel, 
   auto reserveAt = [&](const Point& p) {
     if (docks.empty())
       return 0.0;
+    // the nearest by squared distance, one square root: the same value (sqrt is
+    // monotone and correctly rounded), and the improvement phase calls this for
+    // every goal of every candidate route
     double best = inf;
     for (const RechargePoint& c : docks)
-      best = std::min(best, dist(p, c.position));
-    return em.per_metre * best;
+      best = std::min(best, dist2(p, c.position));
+    return em.per_metre * std::sqrt(best);
   };
   double energy = em.initial < 0.0 ? em.capacity : std::min(em.initial, em.capacity);
   double buffer = std::max(0.0, dm.initial);

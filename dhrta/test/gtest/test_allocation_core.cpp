@@ -579,6 +579,22 @@ TEST(Energy, RouteEstimateCountsRechargeDetours)
   EXPECT_EQ(e.recharges, 0);
 }
 
+TEST(Energy, ReserveIsToTheNearestOfSeveralDocks)
+{
+  Mission m;
+  m.robots = {robot("r", {"x"}, 0, 0)};
+  m.robots[0].energy.capacity = 50.0;
+  m.robots[0].energy.per_metre = 1.0;
+  m.goals = {goal("g0", 40, 0, "x", 0)};
+  m.recharge_points = {{"far", {-10, 0, 0}, 10.0}, {"near", {43, 4, 0}, 10.0}};
+  // 40 m there and a 5 m reserve to "near" fit in 50: no detour (the reserve
+  // to "far", 50 m, would not)
+  const RouteEstimate e = estimateRoute(m, euclideanTravelTime(m), 0, {0});
+  EXPECT_TRUE(e.feasible);
+  EXPECT_EQ(e.recharges, 0);
+  EXPECT_DOUBLE_EQ(e.makespan, 40.0);
+}
+
 TEST(Energy, ImprovementSeesEnergyLimits)
 {
   // GA (energy-blind, unchanged) gives `small` the goals next to it, which its
