@@ -993,13 +993,16 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
     from dhrta.planning import format_plan, plan_makespan
     from dhrta.planning.planners import PlanResult
     from dhrta.planning.plan import TimedAction
-    from dhrta.planning.split import prune_locations, simulate, undoable_goals, with_init_state
+    from dhrta.planning.split import (dropped_locations, simulate, undoable_goals, with_init_state,
+                                      without_locations)
 
     t0 = time.monotonic()
     deadline = t0 + timeout_s
     goals = [tuple(g) for g in conjuncts(rproblem.goal)]
     chunks = _chunks(goals, batch, rproblem, pruning.location_type if pruning else None)
     undo = set(undoable_goals(domain, rproblem, goals))
+    if pruning is not None and pruning.known is None:
+        dropped_locations(domain, rproblem, job.name, pruning)  # reads the distances once
     seq_dir = os.path.join(job.out_dir, "sequenced")
     os.makedirs(seq_dir, exist_ok=True)
     history = []  # per done chunk: (actions so far, offset) before it
@@ -1016,8 +1019,15 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
         t = time.monotonic()
         facts, fluents = simulate(domain, rproblem, acts, until=off) if acts else (
             set(rproblem.facts()), rproblem.fluents())
-        p = with_init_state(rproblem, sorted(facts), fluents, off, goal_list)
-        p = prune_locations(domain, p, job.name, pruning)
+        facts = sorted(facts)
+        # which locations the batch needs is read off its facts and goals; the
+        # function values of the others (most of the distances) are never written
+        drop = dropped_locations(domain, with_init_state(rproblem, facts, {}, off, goal_list), job.name, pruning)
+        if drop:
+            fluents = {k: v for k, v in fluents.items() if drop.isdisjoint(k[1:])}
+        p = with_init_state(rproblem, facts, fluents, off, goal_list)
+        if drop:
+            p = without_locations(p, drop)
         t1 = time.monotonic()
         sdir = os.path.join(seq_dir, tag)
         os.makedirs(sdir, exist_ok=True)

@@ -263,19 +263,32 @@ def location_pruning(domain: Domain, caps) -> Optional[LocationPruning]:
 
 
 def prune_locations(domain: Domain, problem: Problem, robot: str, info: Optional[LocationPruning]) -> Problem:
-    """Drop the locations that cannot matter to ``robot`` reaching its goals: kept
+    """``problem`` without the locations :func:`dropped_locations` names."""
+    drop = dropped_locations(domain, problem, robot, info)
+    return without_locations(problem, drop) if drop else problem
+
+
+def without_locations(problem: Problem, drop: Set[str]) -> Problem:
+    """``problem`` without the objects ``drop`` and every :init entry naming one."""
+    objects = {o: t for o, t in problem.objects.items() if o not in drop}
+    return Problem(name=problem.name, domain_name=problem.domain_name, requirements=problem.requirements,
+                   objects=objects, init=_without(problem.init, drop), goal=problem.goal, metric=problem.metric)
+
+
+def dropped_locations(domain: Domain, problem: Problem, robot: str, info: Optional[LocationPruning]) -> Set[str]:
+    """The locations that cannot matter to ``robot`` reaching its goals.  Kept
     are the goals' arguments, locations that share a fact with a goal argument or
     with the robot (its position, a point a target is visible from), and of the
     places of each support predicate (docks, surface points) the nearest one to
     each of those (all of them when a distance is unknown).  A planner's work
     grows with the locations: on a 20-robot fleet's problem one batch with its 30
     docks and surface points took 15 times as long as with the 4 nearest.
-    Nothing is pruned unless the distance function is known between every two
-    kept locations."""
+    Nothing is dropped unless the distance function is known between every two
+    kept locations.  Reads facts only (and the distances, once, into ``info``)."""
     from dhrta.pddl.model import conjuncts
 
     if info is None:
-        return problem
+        return set()
     locs = set(problem.objects_of_type(domain, info.location_type))
     goal_syms = {s for g in conjuncts(problem.goal) if isinstance(g, tuple) for s in symbols_in(g)}
     keep = locs & goal_syms
@@ -308,14 +321,9 @@ def prune_locations(domain: Domain, problem: Problem, robot: str, info: Optional
             continue
         keep |= {min(places, key=lambda b: (dist(a, b), b)) for a in core}
     drop = locs - keep
-    if not drop:
-        return problem
-    if info.distance_function:
+    if drop and info.distance_function:
         for a in keep:
             for b in keep:
                 if a != b and dist(a, b) is None:
-                    return problem
-    objects = {o: t for o, t in problem.objects.items() if o not in drop}
-    init = _without(problem.init, drop)
-    return Problem(name=problem.name, domain_name=problem.domain_name, requirements=problem.requirements,
-                   objects=objects, init=init, goal=problem.goal, metric=problem.metric)
+                    return set()
+    return drop
