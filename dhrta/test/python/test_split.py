@@ -104,3 +104,23 @@ def test_pruning_keeps_the_nearest_support_point_of_each_kept_location():
     # the place of a goal stays, wherever it is
     rp4 = robot_problem(d, p2, "auv2", caps.robots, [("rock_sampled", "poi3"), ("image_taken", "poi4")])
     assert "poi4" in prune_locations(d, rp4, "auv2", info).objects_of_type(d, "waypoint")
+
+
+def test_pruning_keeps_every_place_of_a_support_fact_about_something_else():
+    # Satellite: (calibration_target instrument direction) is a support fact; the
+    # directions are not alike (each instrument has its own), so none is dropped
+    # for being farther than another by slew time
+    from dhrta.pddl import read_domain, read_problem
+    sat = os.path.join(HERE, "data", "ipc2002", "satellite")
+    d = read_domain(os.path.join(sat, "domain.pddl"))
+    p = read_problem(os.path.join(sat, "instance-3.pddl"), d)
+    caps = infer_capabilities(d, p)
+    info = location_pruning(d, caps)
+    assert info is not None and "calibration_target" in info.support_predicates
+    for sat_name in caps.robots:
+        goals = [tuple(caps.goal(g).literal) for g in [x.name for x in caps.goals] if sat_name in caps.goal(g).robots]
+        rp = robot_problem(d, p, sat_name, caps.robots, goals[:1])
+        mine = {f[1] for f in rp.facts() if f[0] == "on_board" and f[2] == sat_name}
+        targets = {f[2] for f in rp.facts() if f[0] == "calibration_target" and f[1] in mine}
+        kept = set(prune_locations(d, rp, sat_name, info).objects_of_type(d, "direction"))
+        assert targets and targets <= kept, sat_name

@@ -278,9 +278,11 @@ def without_locations(problem: Problem, drop: Set[str]) -> Problem:
 def dropped_locations(domain: Domain, problem: Problem, robot: str, info: Optional[LocationPruning]) -> Set[str]:
     """The locations that cannot matter to ``robot`` reaching its goals.  Kept
     are the goals' arguments, locations that share a fact with a goal argument or
-    with the robot (its position, a point a target is visible from), and of the
-    places of each support predicate (docks, surface points) the nearest one to
-    each of those (all of them when a distance is unknown).  A planner's work
+    with the robot (its position, a point a target is visible from), the places
+    of the support predicates (docks, surface points, calibration targets), and
+    of the places a one-argument support predicate makes alike (docks, surface
+    points) only the nearest one to each of the others (all of them when a
+    distance is unknown).  A planner's work
     grows with the locations: on a 20-robot fleet's problem one batch with its 30
     docks and surface points took 15 times as long as with the 4 nearest.
     Nothing is dropped unless the distance function is known between every two
@@ -302,7 +304,10 @@ def dropped_locations(domain: Domain, problem: Problem, robot: str, info: Option
         if not syms.isdisjoint(anchors):
             keep |= syms & locs
         elif f[0] in info.support_predicates:
-            support.setdefault(f[0], set()).update(syms & locs)
+            if len(f) == 2:  # a property of the place alone (a dock): the places are alike
+                support.setdefault(f[0], set()).update(syms & locs)
+            else:  # a place of something (an instrument's calibration target): every one
+                keep |= syms & locs
     if info.distance_function and info.known is None:
         info.known = {(k[1], k[2]): v for k, v in problem.fluents().items()
                       if k[0] == info.distance_function and len(k) == 3}
