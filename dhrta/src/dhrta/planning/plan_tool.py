@@ -954,7 +954,10 @@ def plan_robot(job, rproblem: Problem, domain: Domain, planner, timeout_s: float
 
 
 SEQ_GAP_S = 0.01  # seconds between the end of one batch's plan and the next one's start
-SEQ_SHARE = 0.6  # of a robot's budget, the most ``best`` gives its sequenced plan
+#: of a robot's budget, the most ``best`` gives its sequenced plan: one call of all
+#: its goals is slower than the batches wherever that matters (under load the
+#: batches need the time); the rest is for one call when a batch failed
+SEQ_SHARE = 0.85
 
 
 def _chunks(goals, batch: int, problem: Problem, location_type: Optional[str]):
