@@ -89,17 +89,39 @@ def distance_matrix(problem: Problem, names: Sequence[str], function: str = "dis
             if d[i][j] == inf and d[j][i] != inf:
                 d[i][j] = d[j][i]
     if complete:
-        for k in range(n):
-            dk = d[k]
-            for i in range(n):
-                dik = d[i][k]
-                if dik == inf:
-                    continue
-                di = d[i]
-                for j in range(n):
-                    if dik + dk[j] < di[j]:
-                        di[j] = dik + dk[j]
+        return shortest_paths(d)
     return [[None if v == inf else v for v in row] for row in d]
+
+
+#: up to this many points the shortest paths are computed in plain Python: importing
+#: numpy costs more CPU (0.1-0.2 s) than Floyd-Warshall over them
+SMALL_GRAPH = 48
+
+
+def shortest_paths(d: Sequence[Sequence[float]]) -> List[List[Optional[float]]]:
+    """All-pairs shortest paths (Floyd-Warshall) of the edge costs ``d`` (``math.inf``:
+    no edge); None where no path exists.  The one implementation: numpy for large
+    graphs, plain Python for small ones."""
+    n = len(d)
+    inf = math.inf
+    if n > SMALL_GRAPH:
+        import numpy as np
+        D = np.array(d, dtype=float).reshape(n, n)
+        for k in range(n):  # one row/column at a time
+            D = np.minimum(D, D[:, k:k + 1] + D[k:k + 1, :])
+        return [[None if not math.isfinite(v) else v for v in row] for row in D.tolist()]
+    out = [list(row) for row in d]
+    for k in range(n):
+        dk = out[k]
+        for i in range(n):
+            dik = out[i][k]
+            if dik == inf:
+                continue
+            di = out[i]
+            for j in range(n):
+                if dik + dk[j] < di[j]:
+                    di[j] = dik + dk[j]
+    return [[None if v == inf else v for v in row] for row in out]
 
 
 def classical_mds(dist: Sequence[Sequence[float]], dims: int = 3):

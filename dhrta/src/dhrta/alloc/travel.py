@@ -13,8 +13,9 @@ counts.  All-pairs shortest paths over those edges give each robot its own
 travel-time matrix; a pair without a path is unreachable for that robot: a
 capability constraint, not an error.
 
-The condition and the duration are evaluated for all (from, to) pairs at once,
-over numpy arrays (:class:`_Grid`: the same Kleene values and numbers as the
+The condition and the duration are evaluated for all (from, to) pairs at once
+(beyond :data:`dhrta.alloc.positions.SMALL_GRAPH` locations; below it pair by pair,
+which costs less than importing numpy), over numpy arrays (:class:`_Grid`: the same Kleene values and numbers as the
 per-pair calls), once per binding of the static atoms, and robots with the same
 static bindings and the same facts and fluents read by the condition and the
 duration share their edges.
@@ -28,8 +29,10 @@ import math
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence, Tuple
 
-from dhrta.pddl.model import (ARITHMETIC, COMPARATORS, TIME_SPECS, Action, Domain, Problem, atoms_in, conjuncts,
-                              effect_literals, is_number, is_var, numeric_effects, strip_time)
+from dhrta.pddl.model import (ARITHMETIC, COMPARATORS, TIME_SPECS, Action, Domain, Problem, effect_literals,
+                              is_number, is_var, numeric_effects)
+
+from dhrta.alloc.positions import SMALL_GRAPH
 
 Matrix = List[List[Optional[float]]]
 
@@ -181,10 +184,14 @@ def _signature(analyzer, mv: Mover, robot: str, sols, cond, duration) -> Optiona
     bindings of the static atoms and every fact and fluent of a predicate or
     function the condition or the duration applies to the robot; None when the
     robot's name itself matters (an equality, a binding to it)."""
-    heads = _heads(cond, mv.robot_var, set()) | _heads(duration, mv.robot_var, set())
+    w = analyzer.world
+    # the condition reads facts, and only the static fluents (a fluent the movers
+    # change, such as the battery, is unknown there); the duration reads every fluent
+    cond_heads = _heads(cond, mv.robot_var, set())
+    heads = cond_heads | _heads(duration, mv.robot_var, set())
     if "=" in heads:
         return None
-    w = analyzer.world
+    fluent_heads = {h for h in cond_heads if h in w.static_funcs} | _heads(duration, mv.robot_var, set())
 
     def ren(t):
         return tuple("?self" if x == robot else x for x in t)
@@ -201,7 +208,7 @@ def _signature(analyzer, mv: Mover, robot: str, sols, cond, duration) -> Optiona
                 facts.append(ren(f))
     fl = []
     for k, v in w.fluents.items():
-        if k[0] in heads and robot in k[1:]:
+        if k[0] in fluent_heads and robot in k[1:]:
             fl.append((ren(k), v))
     return (tuple(out), tuple(sorted(facts)), tuple(sorted(fl)))
 
@@ -227,13 +234,14 @@ class _Grid:
         """Add to ``found`` the edges the solution ``s`` allows (the first duration
         per edge counts, as in the per-pair loop); False when some possible edge
         has no evaluable duration."""
-        import numpy as np
         mv = self.mv
         if (mv.from_var in s and s[mv.from_var] not in self.idx) or \
                 (mv.to_var in s and s[mv.to_var] not in self.idx):
             return True
-        if mv.from_var in s and mv.to_var in s:  # one edge: cheaper without arrays
+        if (mv.from_var in s and mv.to_var in s) or len(self.locs) <= SMALL_GRAPH:
+            # one edge, or a few locations: cheaper without arrays (and without importing numpy)
             return self._per_pair(cond, a, s, robot, found)
+        import numpy as np
         rows = [self.idx[s[mv.from_var]]] if mv.from_var in s else list(range(len(self.locs)))
         cols = [self.idx[s[mv.to_var]]] if mv.to_var in s else list(range(len(self.locs)))
         b = {k: v for k, v in s.items() if k not in (mv.from_var, mv.to_var)}
@@ -426,29 +434,28 @@ class _Grid:
 
     def duration(self, a: Action):
         """:meth:`Analyzer.duration` over the grid (NaN: none)."""
+        from dhrta.alloc.capabilities import duration_of
+        return duration_of(a, lambda e: self.number(e), _ArrayOps)
+
+
+class _ArrayOps:
+    """:class:`dhrta.alloc.capabilities.ScalarOps` over numpy arrays, NaN for unknown."""
+    unknown = math.nan
+
+    @staticmethod
+    def known(v):
         import numpy as np
-        if not a.durative:
-            return 0.0
-        exact = lower = upper = None
-        for c in conjuncts(a.duration):
-            c = strip_time(c)
-            if not isinstance(c, tuple) or len(c) != 3:
-                continue
-            v = np.asarray(self.number(c[2]), dtype=float)
-            if c[0] == "=":
-                exact = v
-            elif c[0] in (">=", ">"):
-                lower = v if lower is None else np.fmax(lower, v)
-            elif c[0] in ("<=", "<"):
-                upper = v
-        out = np.asarray(math.nan)
-        if upper is not None:
-            out = np.where(np.isnan(upper), out, 0.0)
-        if lower is not None:
-            out = np.where(np.isnan(lower), out, lower)
-        if exact is not None:
-            out = np.where(np.isnan(exact), out, exact)
-        return out
+        return ~np.isnan(np.asarray(v, dtype=float))
+
+    @staticmethod
+    def fmax(x, y):
+        import numpy as np
+        return np.fmax(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+
+    @staticmethod
+    def where(cond, x, y):
+        import numpy as np
+        return np.where(cond, x, y)
 
 
 def infer_travel(domain: Domain, problem: Problem, analyzer, robots: Sequence[str],
@@ -457,7 +464,7 @@ def infer_travel(domain: Domain, problem: Problem, analyzer, robots: Sequence[st
     """The travel model of ``robots`` over the objects of ``location_type``
     (see the module doc); None when the robot type has no mover.
     ``analyzer`` is a :class:`dhrta.alloc.capabilities.Analyzer` of the problem."""
-    import numpy as np
+    from dhrta.alloc.positions import shortest_paths
 
     movers = find_movers(domain, analyzer.robot_type, position_predicate)
     locs = problem.objects_of_type(domain, location_type)
@@ -467,9 +474,11 @@ def infer_travel(domain: Domain, problem: Problem, analyzer, robots: Sequence[st
         return None
     idx = {n: i for i, n in enumerate(locs)}
     n = len(locs)
-    edges: Dict[str, Dict[Tuple[str, str], Tuple[float, str]]] = {r: {} for r in robots}
     notes: List[str] = []
     unknown_duration = set()
+    # per robot, the edge sets of its movers; robots with the same sets share one
+    # edge table and one matrix (the classes of a fleet, not every robot)
+    per_robot: Dict[str, List[Tuple[str, Dict[Tuple[str, str], float]]]] = {r: [] for r in robots}
     for mv in movers:
         a = domain.action(mv.action)
         cond = _without_position(a.condition, mv)
@@ -493,29 +502,32 @@ def infer_travel(domain: Domain, problem: Problem, analyzer, robots: Sequence[st
                         unknown_duration.add(mv.action)
                 if key is not None:
                     shared[key] = found
-            er = edges[r]
-            for k, d in found.items():
-                if k not in er or d < er[k][0]:
-                    er[k] = (d, mv.action)
+            per_robot[r].append((mv.action, found))
     for name in sorted(unknown_duration):
         notes.append(f"mover {name!r}: some edges have no evaluable duration (left out)")
+    edges: Dict[str, Dict[Tuple[str, str], Tuple[float, str]]] = {}
     time: Dict[str, Matrix] = {}
-    cache: Dict[bytes, Matrix] = {}
+    groups: Dict[Tuple[int, ...], str] = {}  # identities of a robot's edge sets -> first robot with them
     for r in robots:
-        D = np.full((n, n), np.inf)
-        np.fill_diagonal(D, 0.0)
-        for (x, y), (d, _) in edges[r].items():
-            i, j = idx[x], idx[y]
-            D[i, j] = min(D[i, j], d)
-        key = D.tobytes()
-        if key in cache:
-            time[r] = cache[key]
+        gk = tuple(id(f) for _, f in per_robot[r])
+        first = groups.get(gk)
+        if first is not None:
+            edges[r], time[r] = edges[first], time[first]
             continue
-        for k in range(n):  # Floyd-Warshall, one row/column at a time
-            D = np.minimum(D, D[:, k:k + 1] + D[k:k + 1, :])
-        m = [[None if not math.isfinite(v) else float(v) for v in row] for row in D.tolist()]
-        cache[key] = m
-        time[r] = m
+        groups[gk] = r
+        er: Dict[Tuple[str, str], Tuple[float, str]] = {}
+        for name, found in per_robot[r]:  # the fastest mover per edge
+            for k, d in found.items():
+                if k not in er or d < er[k][0]:
+                    er[k] = (d, name)
+        edges[r] = er
+        D = [[math.inf] * n for _ in range(n)]
+        for i in range(n):
+            D[i][i] = 0.0
+        for (x, y), (d, _) in er.items():
+            i, j = idx[x], idx[y]
+            D[i][j] = min(D[i][j], d)
+        time[r] = shortest_paths(D)
     return TravelModel(locations=list(locs), time=time, movers=[m.action for m in movers],
                        edges=edges, notes=notes)
 

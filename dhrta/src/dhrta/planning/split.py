@@ -15,6 +15,7 @@ windows of the world) passes through unchanged.
 from __future__ import annotations
 
 import functools
+import threading
 from dataclasses import dataclass, field
 from typing import Dict, Iterable, List, Optional, Sequence, Set, Tuple
 
@@ -42,12 +43,42 @@ def _syms(entry) -> frozenset:
     return frozenset(out)
 
 
+_INIT_SYMS: Dict[int, Tuple[tuple, List[frozenset]]] = {}  # id(init) -> (init, its entries' symbols)
+_INIT_SYMS_LOCK = threading.Lock()  # robots are split in several threads
+
+
+def _init_syms(init: tuple) -> List[frozenset]:
+    """:func:`_syms` of every entry of an :init, kept for the last few inits (the
+    whole problem's, and each robot's while it is pruned): no entry is hashed again."""
+    with _INIT_SYMS_LOCK:
+        got = _INIT_SYMS.get(id(init))
+    if got is not None and got[0] is init:
+        return got[1]
+    syms = [_syms(e) for e in init]
+    _remember(init, syms)
+    return syms
+
+
+def _remember(init: tuple, syms: List[frozenset]) -> None:
+    with _INIT_SYMS_LOCK:
+        while len(_INIT_SYMS) >= 8:
+            _INIT_SYMS.pop(next(iter(_INIT_SYMS)))
+        _INIT_SYMS[id(init)] = (init, syms)
+
+
+def _without(init: tuple, drop: Set[str]) -> tuple:
+    """The entries of ``init`` that mention nothing of ``drop``."""
+    kept = [(e, s) for e, s in zip(init, _init_syms(init)) if s.isdisjoint(drop)]
+    out = tuple(e for e, _ in kept)
+    _remember(out, [s for _, s in kept])
+    return out
+
+
 def owners(problem: Problem, robots: Iterable[str]) -> Dict[str, str]:
     """``{object: robot}`` for objects that only occur in :init entries with that robot."""
     robots = set(robots)
     mentions: Dict[str, List[Set[str]]] = {}
-    for e in problem.init:
-        syms = _syms(e)
+    for e, syms in zip(problem.init, _init_syms(problem.init)):
         rs = syms & robots
         for s in syms:
             if s in problem.objects and s not in robots:
@@ -72,7 +103,7 @@ def robot_problem(domain: Domain, problem: Problem, robot: str, robots: Sequence
     pruned = {r for r in robots if r != robot}
     pruned |= {o for o, r in own.items() if r != robot and o not in keep_goal_syms}
     objects = {o: t for o, t in problem.objects.items() if o not in pruned}
-    init = tuple(e for e in problem.init if _syms(e).isdisjoint(pruned))
+    init = _without(problem.init, pruned)
     metric = problem.metric
     if metric is not None and set(symbols_in(metric)) & pruned:
         metric = None
@@ -85,6 +116,19 @@ def robot_problem(domain: Domain, problem: Problem, robot: str, robots: Sequence
     goal = ("and",) + tuple(tuple(g) for g in goals)
     return Problem(name=pname, domain_name=problem.domain_name, requirements=problem.requirements,
                    objects=objects, init=init, goal=goal, metric=metric)
+
+
+def undoable_goals(domain: Domain, problem: Problem, goals: Sequence[Tuple[str, ...]]) -> List[Tuple[str, ...]]:
+    """The ``goals`` that something can make false again once they hold: an atom
+    whose predicate an action or a timed initial literal deletes, and every goal
+    that is not a plain atom (a negation, a comparison).  The others stay true
+    for good, so a later batch of the sequenced strategy need not repeat them."""
+    from dhrta.pddl.model import effect_literals
+    deleted = {lit[0] for a in domain.actions for pos, lit in effect_literals(a.effect) if not pos}
+    deleted |= {lit[1][0] for _, lit in problem.tils()
+                if isinstance(lit, tuple) and len(lit) == 2 and lit[0] == "not" and isinstance(lit[1], tuple)}
+    plain = set(domain.predicates) - {"=", "not"}
+    return [g for g in goals if not (isinstance(g, tuple) and g and g[0] in plain and g[0] not in deleted)]
 
 
 def with_init_state(problem: Problem, facts: Iterable[Tuple[str, ...]],
@@ -187,9 +231,9 @@ class LocationPruning:
     location_type: str
     support_predicates: Set[str]     # static predicates of the non-goal actions (docks, surface points)
     distance_function: Optional[str]
-    #: the location pairs with a known distance, read once from the first problem pruned
-    #: (the distances are static: every robot problem and batch of one run has the same)
-    known: Optional[Set[Tuple[str, str]]] = field(default=None, repr=False)
+    #: the known distances, read once from the first problem pruned (they are
+    #: static: every robot problem and batch of one run has the same)
+    known: Optional[Dict[Tuple[str, str], float]] = field(default=None, repr=False)
 
 
 def location_pruning(domain: Domain, caps) -> Optional[LocationPruning]:
@@ -219,39 +263,72 @@ def location_pruning(domain: Domain, caps) -> Optional[LocationPruning]:
 
 
 def prune_locations(domain: Domain, problem: Problem, robot: str, info: Optional[LocationPruning]) -> Problem:
-    """Drop the locations that cannot matter to ``robot`` reaching its goals: kept
+    """``problem`` without the locations :func:`dropped_locations` names."""
+    drop = dropped_locations(domain, problem, robot, info)
+    return without_locations(problem, drop) if drop else problem
+
+
+def without_locations(problem: Problem, drop: Set[str]) -> Problem:
+    """``problem`` without the objects ``drop`` and every :init entry naming one."""
+    objects = {o: t for o, t in problem.objects.items() if o not in drop}
+    return Problem(name=problem.name, domain_name=problem.domain_name, requirements=problem.requirements,
+                   objects=objects, init=_without(problem.init, drop), goal=problem.goal, metric=problem.metric)
+
+
+def dropped_locations(domain: Domain, problem: Problem, robot: str, info: Optional[LocationPruning]) -> Set[str]:
+    """The locations that cannot matter to ``robot`` reaching its goals.  Kept
     are the goals' arguments, locations that share a fact with a goal argument or
-    with the robot (its position, a point a target is visible from), and those of
-    the support predicates (docks, surface points).  Nothing is pruned unless the
-    distance function is known between every two kept locations."""
+    with the robot (its position, a point a target is visible from), the places
+    of the support predicates (docks, surface points, calibration targets), and
+    of the places a one-argument support predicate makes alike (docks, surface
+    points) only the nearest one to each of the others (all of them when a
+    distance is unknown).  A planner's work
+    grows with the locations: on a 20-robot fleet's problem one batch with its 30
+    docks and surface points took 15 times as long as with the 4 nearest.
+    Nothing is dropped unless the distance function is known between every two
+    kept locations.  Reads facts only (and the distances, once, into ``info``)."""
     from dhrta.pddl.model import conjuncts
 
     if info is None:
-        return problem
+        return set()
     locs = set(problem.objects_of_type(domain, info.location_type))
     goal_syms = {s for g in conjuncts(problem.goal) if isinstance(g, tuple) for s in symbols_in(g)}
     keep = locs & goal_syms
     anchors = goal_syms | {robot}
+    support: Dict[str, Set[str]] = {}
     for f in problem.init:
         if not isinstance(f, tuple) or not f or f[0] == "=" or (
                 f[0] == "at" and len(f) == 3 and isinstance(f[2], tuple)):
             continue  # facts only: function values and timed literals do not anchor
         syms = _syms(f)
-        if f[0] in info.support_predicates or not syms.isdisjoint(anchors):
+        if not syms.isdisjoint(anchors):
             keep |= syms & locs
+        elif f[0] in info.support_predicates:
+            if len(f) == 2:  # a property of the place alone (a dock): the places are alike
+                support.setdefault(f[0], set()).update(syms & locs)
+            else:  # a place of something (an instrument's calibration target): every one
+                keep |= syms & locs
+    if info.distance_function and info.known is None:
+        info.known = {(k[1], k[2]): v for k, v in problem.fluents().items()
+                      if k[0] == info.distance_function and len(k) == 3}
+    known = info.known or {}
+
+    def dist(a, b):
+        return known.get((a, b), known.get((b, a)))
+
+    core = sorted(keep)
+    for places in support.values():
+        places = sorted(places - keep)
+        if not places:
+            continue
+        if not core or not info.distance_function or any(dist(a, b) is None for a in core for b in places):
+            keep |= set(places)
+            continue
+        keep |= {min(places, key=lambda b: (dist(a, b), b)) for a in core}
     drop = locs - keep
-    if not drop:
-        return problem
-    if info.distance_function:
-        if info.known is None:
-            info.known = {(k[1], k[2]) for k in problem.fluents()
-                          if k[0] == info.distance_function and len(k) == 3}
-        known = info.known
+    if drop and info.distance_function:
         for a in keep:
             for b in keep:
-                if a != b and (a, b) not in known and (b, a) not in known:
-                    return problem
-    objects = {o: t for o, t in problem.objects.items() if o not in drop}
-    init = tuple(e for e in problem.init if _syms(e).isdisjoint(drop))
-    return Problem(name=problem.name, domain_name=problem.domain_name, requirements=problem.requirements,
-                   objects=objects, init=init, goal=problem.goal, metric=problem.metric)
+                if a != b and dist(a, b) is None:
+                    return set()
+    return drop
