@@ -31,6 +31,8 @@
   <exec_depend>rosgraph</exec_depend>
   <!-- roslaunch and roscore: fleet_launcher and run_mission run them -->
   <exec_depend>roslaunch</exec_depend>
+  <!-- rosrun: mission_graph starts a coordinator per mission with it -->
+  <exec_depend>rosbash</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
@@ -45,7 +47,6 @@
   <test_depend>python3-pytest</test_depend>
   <test_depend>roslib</test_depend>
   <test_depend>rosnode</test_depend>
-  <test_depend>rosbash</test_depend>
   <!-- the rostests run whole missions: the simulator, the domain and dhrta_bringup's
        launch files (dhrta_bringup is not declared: it runs dhrta, and a test_depend
        on it would be a cycle in catkin's build order) -->

@@ -251,7 +251,7 @@ def test_transport_goals_are_trips_and_one_trip_serves_every_goal_that_shares_it
     assert len(trips) == 1
     trip = trips[0]
     assert groups[trip["name"]] == ["g01_at_person1_city1", "g02_at_person3_city1"]
-    assert trip["waypoint"].endswith("@city2>city1")
+    assert trip["waypoint"].endswith("__trip__city2__city1")
     # two boardings and two debarkings, one flight city2 -> city1
     work = sum(m.chains[g]["plane1"].work for g in groups[trip["name"]])
     assert work == pytest.approx(2 * (0.3 + 0.6))

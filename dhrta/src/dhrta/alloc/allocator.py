@@ -179,7 +179,10 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
             work = {r: sum(chains[m][r].work for m in members) for r in common}
             duration = min(work[r] + sum(leg(r, a, b) for a, b in zip(per[r], per[r][1:])) for r in common)
             duration += sum(data_share(g, final, sorted(common)) for g in infos)
-            wp = "%s@%s>%s" % (last.name, first, final)
+            # a PDDL identifier (the allocator checks every name), unlike any place's
+            wp = "%s__trip__%s__%s" % (last.name, first, final)
+            while wp in positions or wp in trip_ends:
+                wp += "_"
             trip_ends[wp] = (first, final)
             where = positions[final]
         else:
