@@ -1,9 +1,12 @@
-"""dhrta.system.mission_graph: one ROS graph, two missions in a row. The second
-runs on the world reset to its start (same makespan, every goal confirmed by the
-simulator), and stopping the graph leaves no process behind."""
+"""dhrta.system.mission_graph: one ROS graph, missions in a row. Each runs on the
+world reset to its start (same makespan, every goal confirmed by the simulator),
+a centralised mission after another one has its plans executed (their ids are new
+to the executors), and stopping the graph leaves no process behind."""
 import json
 import os
 import shutil
+
+import yaml
 
 from ci_deps import required
 from support import pid_alive
@@ -26,16 +29,23 @@ def test_two_missions_on_one_graph(tmp_path):
     g.start(180.0)
     pids = [p.pid for p in g.children.procs]
     try:
+        doc = yaml.safe_load(open(SMALL))
+        doc["coordination"] = "centralised"
+        central = str(tmp_path / "small_centralised.yaml")
+        with open(central, "w") as f:
+            yaml.safe_dump(doc, f)
         reps = []
-        for k in (1, 2):
+        for k, mission in enumerate((SMALL, SMALL, central, central)):
             out = str(tmp_path / ("m%d" % k))
-            code, _wall, msg = g.run(SMALL, out, 240.0)
+            code, _wall, msg = g.run(mission, out, 240.0)
             assert code == 0, (k, msg, open(os.path.join(out, "coordinator.log")).read()[-3000:])
             reps.append(_report(out))
-        assert g.alive() and g.missions == 2
+        assert g.alive() and g.missions == 4
     finally:
         g.stop()
-    first, second = reps
+    first, second = reps[:2]
+    c1, c2 = reps[2:]
+    assert c1["totals"]["makespan"] > 0 and abs(c1["totals"]["makespan"] - c2["totals"]["makespan"]) < 0.02 * c1["totals"]["makespan"]
     for rep in reps:
         t = rep["totals"]
         assert rep["complete"] and t["achieved"] == t["goals"] == 8

@@ -27,6 +27,9 @@ from dhrta.rosplan.plan_parser import dispatches_from_actions
 __all__ = ["CentralisedCoordinator", "FIRST_PLAN_ID"]
 
 FIRST_PLAN_ID = 100000      # the central plans' ids start above it
+#: ids kept free per second of clock before this coordinator started: the executors run
+#: each (plan, action) once over their whole life, and one graph may run many missions
+PLAN_IDS_PER_SECOND = 100
 
 
 class CentralisedCoordinator(Coordinator):
@@ -42,6 +45,8 @@ class CentralisedCoordinator(Coordinator):
     def execute(self) -> None:
         """Plan every open goal together, give each robot its part, dispatch; any
         failure stops all and replans all remaining goals from the current state."""
+        # above every id an earlier mission on these stacks used (the clock never runs back)
+        self.next_plan_id = max(self.next_plan_id, FIRST_PLAN_ID + PLAN_IDS_PER_SECOND * int(self.client.now()))
         tr = self.tracker
         t = time.monotonic()
         parts = self.central_plan(first=True)
