@@ -185,3 +185,19 @@ def test_map_legend_has_starts_task_types_and_failures():
     labels = _legend(allocation_map_figure(data))
     assert labels == ["auv1 (3 goals)", "auv2 (2 goals)", "auv3 (2 goals)", "start (robot's colour)",
                       "inspect-valve", "take-image", "failed goal", "dock", "surface point"]
+
+
+def test_json_last_normally_first_when_stopped(tmp_path, monkeypatch):
+    # a stop that does not wait for the plots (killed while plotting) keeps the record
+    import dhrta.coordinator.report as rpt
+
+    def killed(data, path):
+        raise KeyboardInterrupt("killed while plotting")
+    monkeypatch.setattr(rpt, "plot_gantt", killed)
+    for plots_first, kept in ((True, False), (False, True)):
+        out = tmp_path / ("first" if plots_first else "stopped")
+        with pytest.raises(KeyboardInterrupt):
+            write_report(synthetic(), str(out), plots_first=plots_first)
+        assert (out / "report.json").is_file() == kept
+        if kept:
+            assert set(REPORT_KEYS) <= set(json.load(open(out / "report.json")))

@@ -339,23 +339,30 @@ def plot_energy(data: dict, path: str) -> None:
     plt.close(fig)
 
 
-def write_report(data: dict, report_dir: str) -> Dict[str, str]:
+def write_report(data: dict, report_dir: str, plots_first: bool = True) -> Dict[str, str]:
     """Write ``report.json`` (atomically) and the three PNGs into ``report_dir``.
     Returns ``{"report": path, "<plot>": path, ...}``.  Raises KeyError when
-    ``data`` lacks one of :data:`REPORT_KEYS`."""
+    ``data`` lacks one of :data:`REPORT_KEYS`.
+
+    ``plots_first``: the JSON last, so its presence means the whole report is there
+    (a runner waits for it). False (a stopped mission, whose stop may not wait for
+    the plots): the JSON first, so the record survives a kill during plotting."""
     missing = [k for k in REPORT_KEYS if k not in data]
     if missing:
         raise KeyError("report data lacks %s" % ", ".join(missing))
     os.makedirs(report_dir, exist_ok=True)
     paths = {p: os.path.join(report_dir, p) for p in PLOTS}
-    plot_allocation_map(data, paths["allocation_map.png"])
-    plot_gantt(data, paths["gantt.png"])
-    plot_energy(data, paths["energy.png"])
     out = dict(data)
     out["plots"] = {k: os.path.abspath(v) for k, v in paths.items()}
     out["execution_timing"] = execution_timing(data)
     rp = os.path.join(report_dir, "report.json")
-    atomic_write_json(rp, out)   # last: its presence means the report is complete
+    if not plots_first:
+        atomic_write_json(rp, out)
+    plot_allocation_map(data, paths["allocation_map.png"])
+    plot_gantt(data, paths["gantt.png"])
+    plot_energy(data, paths["energy.png"])
+    if plots_first:
+        atomic_write_json(rp, out)
     paths["report"] = rp
     return paths
 
