@@ -522,3 +522,49 @@ def test_batches_repeat_only_the_goals_something_can_undo():
     sgoals = [tuple(g) for g in sp.goal_literals()]
     kept = undoable_goals(sd, sp, sgoals)
     assert [g[0] for g in kept] == ["pointing"] and all(g[0] in ("pointing", "have_image") for g in sgoals)
+
+
+@needs_allocator
+@pytest.mark.parametrize("domain,instance", [("zenotravel", "instance-2"), ("satellite", "instance-3"),
+                                              ("rovers", "instance-3")])
+def test_ipc_fixtures_are_allocated_and_planned_per_robot(tmp_path, domain, instance):
+    # the allocator takes only identifiers as capability names: a capability that is a
+    # chain of several actions (ZenoTravel's board, fly, debark) must still be allocated
+    dom, prob = os.path.join(IPC, domain, "domain.pddl"), os.path.join(IPC, domain, instance + ".pddl")
+    out = tmp_path / "o"
+    code, summary, err = run("--domain", dom, "--problem", prob, "--out", str(out), "--planner", "kairos-fast",
+                             "--timeout", "60", "--json")
+    assert code == 0, err
+    assert summary["solved"] and summary["valid"], err
+    assert summary["fallback"] is None, summary["fallback"]
+    assert summary["validation"]["val"]["valid"] and summary["validation"]["kairos"]["valid"]
+    assert any(v["goals"] and v["valid"] for v in summary["robots"].values())
+    assert validate_plan(dom, prob, str(out / "plan.txt")).valid
+
+
+def test_capability_labels_are_identifiers():
+    from dhrta.alloc.capabilities import infer_capabilities
+    from dhrta.pddl import read_domain, read_problem
+    from dhrta.pddl.model import is_valid_name
+    dom = read_domain(os.path.join(IPC, "zenotravel", "domain.pddl"))
+    caps = infer_capabilities(dom, read_problem(os.path.join(IPC, "zenotravel", "instance-2.pddl"), dom))
+    labels = {c for cs in caps.robot_capabilities.values() for c in cs}
+    assert any(len(g.actions) > 1 for g in caps.goals)  # a chain: the case that needs joining
+    assert labels and all(is_valid_name(c) for c in labels), labels
+
+
+@needs_allocator
+def test_a_failed_allocation_is_planned_centrally_and_said(tmp_path, monkeypatch):
+    from dhrta.alloc import allocator
+    def refuse(*a, **kw):
+        raise allocator.AllocationError("dhrta_allocate failed (exit 2): mission.json: robots[0]: refused")
+    monkeypatch.setattr(allocator, "run_allocator", refuse)
+    problem = os.path.join(EX, "small.pddl")
+    out = tmp_path / "o"
+    code, summary, err = run("--domain", DOMAIN, "--problem", problem, "--out", str(out), "--planner", "kairos-fast",
+                             "--timeout", "60", "--json")
+    assert code == 0, err
+    assert "allocation failed, planned centrally" in err and "robots[0]: refused" in err
+    assert summary["valid"] and summary["fallback"]["used"] and summary["fallback"]["valid"]
+    assert summary["not_decomposable"]["goals"] == 0
+    assert validate_plan(DOMAIN, problem, str(out / "plan.txt")).valid

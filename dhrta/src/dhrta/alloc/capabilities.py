@@ -665,9 +665,11 @@ def _apply_goal_override(g: GoalInfo, over: dict, robot_over: dict, robots: List
 
 
 def _label(caps: Capabilities) -> None:
-    """One label per (achieving actions, capable robots) class; robots get theirs."""
+    """One label per (achieving actions, capable robots) class; robots get theirs.
+    A label is a PDDL identifier (the allocator takes no other name): the achieving
+    actions' names joined by ``__``, numbered where two classes would share one."""
     classes: Dict[Tuple[str, frozenset], str] = {}
-    per_base: Dict[str, int] = {}
+    used = {g.capability for g in caps.goals if g.robots and g.capability}
     for g in caps.goals:
         if not g.robots:
             continue
@@ -675,11 +677,15 @@ def _label(caps: Capabilities) -> None:
             key = (g.capability, frozenset(g.robots))
             classes.setdefault(key, g.capability)
             continue
-        base = "+".join(g.actions) if g.actions else g.predicate
+        base = "__".join(g.actions) if g.actions else g.predicate
         key = (base, frozenset(g.robots))
         if key not in classes:
-            per_base[base] = per_base.get(base, 0) + 1
-            classes[key] = base if per_base[base] == 1 else f"{base}_{per_base[base]}"
+            label, n = base, 1
+            while label in used:
+                n += 1
+                label = f"{base}_{n}"
+            used.add(label)
+            classes[key] = label
         g.capability = classes[key]
     for (_, robots), label in classes.items():
         for r in robots:

@@ -132,6 +132,10 @@ class NotDecomposable(Exception):
     """The goals cannot be allocated to robots: the whole problem is planned centrally."""
 
 
+class AllocationFailed(Exception):
+    """The allocator ran and gave no allocation: the whole problem is planned centrally."""
+
+
 def _process_age() -> float:
     """Seconds since this process started (interpreter start-up and imports), 0 if unknown."""
     try:
@@ -388,6 +392,10 @@ class Run:
             return self.dhrta_decomposed()
         except NotDecomposable as exc:
             return self.not_decomposable(str(exc))
+        except AllocationFailed as exc:
+            # the goals are still there to be planned: whatever went wrong in the
+            # allocation, the problem is planned as the centralised mode would
+            return self.not_decomposable(f"allocation failed, planned centrally: {exc}", decomposable=True)
 
     def warm_workers(self) -> None:
         """Start the planner workers now: they import kairos while the goals are allocated."""
@@ -395,14 +403,15 @@ class Run:
         if _uses_workers(self.planner) and workers.available():
             workers.shared_pool().warm(min(len(self.caps.robots), os.cpu_count() or 1))
 
-    def not_decomposable(self, reason: str) -> int:
-        """The whole problem centrally with the whole budget; reported as not decomposable."""
-        self.log(f"not decomposable: {reason}")
+    def not_decomposable(self, reason: str, decomposable: bool = False) -> int:
+        """The whole problem centrally with the whole budget; reported as not decomposable
+        (or, with ``decomposable``, as planned centrally because the allocation failed)."""
+        self.log(f"{'warning' if decomposable else 'not decomposable'}: {reason}")
         self.planner = self.fallback_planner
         code = self.centralised()
-        n = self.summary.get("goals") or 0
+        n = 0 if decomposable else (self.summary.get("goals") or 0)
         self.summary.update(mode="dhrta", strategy=self.args.strategy,
-                            not_decomposable={"goals": n, "reasons": [reason]},
+                            not_decomposable={"goals": n, "reasons": [] if decomposable else [reason]},
                             fallback={"used": True, "reason": reason, "status": self.summary.get("status"),
                                       "valid": self.summary.get("valid"), "makespan": self.summary.get("makespan")})
         self.write_summary()
@@ -456,7 +465,7 @@ class Run:
         try:
             alloc = run_allocator(mission, binary, workdir=self.out)
         except AllocationError as exc:
-            raise ToolError(str(exc)) from exc
+            raise AllocationFailed(str(exc)) from exc
         allocation_s = time.monotonic() - t_alloc
         unallocated = [dict(u, literal=_lit(caps.goal(u["goal"]).literal)) for u in skipped]
         for u in alloc.unallocated:
