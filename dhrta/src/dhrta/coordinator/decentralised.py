@@ -12,7 +12,12 @@
    and only the robots that gain goals replan; so are the goals of a robot that
    cannot plan them (no plan, a plan the validators reject, its stack does not
    answer), which then gets no goals again;
-5. resume: a restarted coordinator keeps the goals achieved before, each running
+5. a robot whose plan fails (no plan, a plan the validators reject) while it has
+   several goals first isolates the goals that make it fail, by bisecting its goal
+   set (:func:`dhrta.coordinator.recovery.isolate_goals`): it keeps and runs the
+   goals it can plan, and only the culprits are reallocated (never back to a
+   robot that could not plan them) or named unachievable;
+6. resume: a restarted coordinator keeps the goals achieved before, each running
    robot's dispatch is cancelled, its knowledge base keeps only its open goals,
    and it replans from its current state.
 """
@@ -23,10 +28,10 @@ import math
 import os
 import threading
 import time
-from typing import Dict, List, Tuple
+from typing import Dict, List, Optional, Tuple
 
 from dhrta.coordinator.core import AT_WAYPOINT_M, UNAVAILABLE, Coordinator
-from dhrta.coordinator.recovery import (RobotSnapshot, extension_updates, new_goals_from_response,
+from dhrta.coordinator.recovery import (RobotSnapshot, extension_updates, isolate_goals, new_goals_from_response,
                                         reallocation_request)
 from dhrta.mission.pddl import problem_text, robot_problem
 from dhrta.pddl.writer import atomic_write
@@ -46,6 +51,10 @@ class DecentralisedCoordinator(Coordinator):
         self.handled_lost: set = set()
         self.unplannable: set = set()               # robots that gave their goals away: they could not plan
         self.cannot_plan: List[Tuple[str, str]] = []   # (robot, why) found before the dispatch starts
+        #: robot -> [(goal, why)] its last planning isolated as what made its plan fail
+        self.isolated: Dict[str, List[Tuple[str, str]]] = {}
+        self.refused: Dict[str, set] = {}           # goal -> robots that could not plan it
+        self.cannot_plan_goals: List[str] = []      # robots whose first plan left isolated goals out
         self.threads: List[threading.Thread] = []
 
     def execute(self) -> None:
@@ -112,19 +121,92 @@ class DecentralisedCoordinator(Coordinator):
         return loaded
 
     # -- planning ---------------------------------------------------------------------
-    def plan_robot(self, robot: str) -> Tuple[bool, str, List[dict], float]:
-        """Problem generation -> planning -> parsing on one robot; (ok, message, plan, wall s)."""
-        t = time.monotonic()
+    def plan_once(self, robot: str) -> Tuple[bool, str, List[dict], bool]:
+        """One problem generation -> planning -> parsing -> validation cycle on the
+        robot's stack: (ok, message, plan, the stack did not answer)."""
         try:
             res = self.client.plan(robot, self.planner_name)
         except UNAVAILABLE as exc:
-            return False, str(exc), [], time.monotonic() - t
+            return False, str(exc), [], True
         if res.ok:
             v = self.check_plan(res.problem_path, res.plan_path)
             self.tracker.set_validation(robot, v.to_json())
             if not v.valid:
-                return False, "plan rejected by validation: %s" % v.message, [], time.monotonic() - t
-        return res.ok, res.message, list(res.actions), time.monotonic() - t
+                return False, "plan rejected by validation: %s" % v.message, [], False
+        return res.ok, res.message, list(res.actions), False
+
+    def plan_robot(self, robot: str) -> Tuple[bool, str, List[dict], float]:
+        """Plan the robot's open goals; (ok, message, plan, wall s).  When the plan
+        fails for a reason of the planner (not a stack that does not answer) and the
+        robot has several goals, the goals that make it fail are isolated: the robot
+        keeps a plan for the others, and ``self.isolated[robot]`` lists the culprits
+        (the caller gives them away)."""
+        t = time.monotonic()
+        good, msg, plan, down = self.plan_once(robot)
+        goals = self.tracker.open_goals(robot)
+        with self.flock:
+            self.isolated.pop(robot, None)
+        if good or down or len(goals) < 2 or self.client.shutting_down():
+            return good, msg, plan, time.monotonic() - t
+        self.tracker.event("isolating", robot, "its plan for %d goals failed (%s): bisecting its goal set"
+                           % (len(goals), msg))
+        last = {}
+
+        def attempt(subset: List[str]) -> Tuple[bool, str]:
+            if self.client.shutting_down():
+                return False, "shutting down"
+            self.set_kb_goals(robot, subset)
+            ok, why, actions, _ = self.plan_once(robot)
+            last["plan"], last["goals"] = (actions if ok else None), list(subset)
+            return ok, why
+
+        try:
+            kept, culprits, tries = isolate_goals(goals, attempt, first_failure=msg)
+            if kept and last.get("goals") != kept:
+                # the stack's current plan must be the one for the kept goals
+                ok, why = attempt(kept)
+                if not ok:
+                    culprits += [(g, why) for g in kept]
+                    kept = []
+            if not kept:
+                self.set_kb_goals(robot, goals)
+        except UNAVAILABLE + (RuntimeError,) as exc:
+            return False, "%s (isolating the culprit goal failed: %s)" % (msg, exc), [], time.monotonic() - t
+        if not kept:
+            self.tracker.event("isolated", robot, "no goal of it can be planned (%d tries)" % tries)
+            return False, msg, [], time.monotonic() - t
+        with self.flock:
+            self.isolated[robot] = culprits
+        self.tracker.event("isolated", robot, "%s made its plan fail (%d tries); it keeps %s" % (
+            "; ".join("%s: %s" % c for c in culprits), tries, " ".join(kept)))
+        return True, "%d actions for %d of its %d goals (%s given away)" % (
+            len(last["plan"]), len(kept), len(goals), " ".join(g for g, _ in culprits)), last["plan"], \
+            time.monotonic() - t
+
+    def set_kb_goals(self, robot: str, goals: List[str]) -> None:
+        """Make ``goals`` the robot's knowledge-base goals (RuntimeError when refused)."""
+        kb = self.client.knowledge_base(robot)
+        want = [self.mission.goal(g).atom for g in goals]
+        have = {(k.attribute_name,) + tuple(k.args()): k for k in kb.goals()}
+        ups = [Update(REMOVE_GOAL, k) for a, k in have.items() if a not in want]
+        ups += [Update(ADD_GOAL, Knowledge.fact(a[0], list(a[1:]))) for a in want if a not in have]
+        if ups:
+            ok, why = kb.update_array(ups)
+            if not ok:
+                raise RuntimeError("knowledge base of %s refused its goals: %s" % (robot, why))
+
+    def give_away(self, robot: str) -> None:
+        """Reallocate the goals :meth:`plan_robot` isolated as making ``robot``'s
+        plan fail, never to a robot that could not plan them already."""
+        with self.flock:
+            culprits = self.isolated.pop(robot, [])
+            groups: Dict[frozenset, List[str]] = {}
+            for g, _ in culprits:
+                self.refused.setdefault(g, set()).add(robot)
+                groups.setdefault(frozenset(self.refused[g]), []).append(g)
+        for refused, goals in groups.items():
+            why = "; ".join("%s: %s" % c for c in culprits if c[0] in goals)
+            self.reallocate(robot, "could not plan it (%s)" % why, goals=goals, exclude=refused)
 
     def plan_all(self, robots: List[str]) -> List[str]:
         """Plan ``robots`` in parallel (a thread each); returns those with a plan."""
@@ -141,6 +223,8 @@ class DecentralisedCoordinator(Coordinator):
             self.tracker.set_plan(r, plan, round(dt, 3), good, msg, fail_goals=False)
             if not good:
                 self.cannot_plan.append((r, msg))
+            elif self.isolated.get(r):
+                self.cannot_plan_goals.append(r)
             self.emit("[mission] planning %s: %s in %.2f s" % (r, msg if good else "FAILED: " + msg, dt))
             if good:
                 ok.append(r)
@@ -166,6 +250,7 @@ class DecentralisedCoordinator(Coordinator):
         good, msg, plan, dt = self.plan_robot(robot)
         if good:
             self.tracker.set_plan(robot, plan, round(dt, 3), True, "replanned: " + msg)
+            self.give_away(robot)
         else:
             self.tracker.event("planner-failure", robot, msg)
         return good, msg, not good
@@ -177,11 +262,18 @@ class DecentralisedCoordinator(Coordinator):
         if not robots:
             self.release_start_hold(None)
         self.tracker.start()
-        threads = [threading.Thread(target=self.dispatch_robot, args=(r,), name="dispatch-" + r, daemon=True)
-                   for r in robots]
         with self.flock:    # before any reallocation looks at who runs
             for r in robots:
                 self.active[r] = True
+        # goals isolated out of a robot's first plan move before anyone dispatches, so
+        # that robot's end never finds them still its own; a robot gaining some replans first
+        for r in self.cannot_plan_goals:
+            self.give_away(r)
+        self.cannot_plan_goals = []
+        with self.flock:
+            first = {r: self.replan_wanted.pop(r, None) is not None for r in robots}
+        threads = [threading.Thread(target=self.dispatch_robot, args=(r, first[r]), name="dispatch-" + r,
+                                    daemon=True) for r in robots]
         for th in threads:
             self.start_thread(th)
         for r, why in self.cannot_plan:
@@ -307,9 +399,10 @@ class DecentralisedCoordinator(Coordinator):
         self.tracker.event("cannot-plan", robot, why)
         self.reallocate(robot, "could not plan it (%s)" % why)
 
-    def reallocate(self, robot: str, cause: str) -> None:
-        """Give ``robot``'s open goals to the capable robots still running (Goal
-        Allocation from their current state); the robots that gain goals replan."""
+    def reallocate(self, robot: str, cause: str, goals: Optional[List[str]] = None, exclude=()) -> None:
+        """Give ``robot``'s open goals (only ``goals`` when given) to the capable robots
+        still running but those of ``exclude`` (Goal Allocation from their current
+        state); the robots that gain goals replan."""
         tr = self.tracker
         if self.client.shutting_down():
             # the stack going down is no robot's failure: its goals stay open (a restart retries them)
@@ -318,8 +411,11 @@ class DecentralisedCoordinator(Coordinator):
         with tr.lock:
             snaps = {v.name: self.snapshot(v.name) for v in self.mission.vehicles}
             with self.flock:
-                for r in self.unplannable:      # no goals to a robot that could not plan its own
-                    snaps[r] = dataclasses.replace(snaps[r], lost=True)
+                for r in self.unplannable | set(exclude):   # no goals to a robot that could not plan them
+                    if r != robot:
+                        snaps[r] = dataclasses.replace(snaps[r], lost=True)
+            if goals is not None:
+                snaps[robot] = dataclasses.replace(snaps[robot], goals=list(goals))
             statuses = {g: s.status for g, s in tr.goals.items()}
         req = reallocation_request(self.mission, statuses, snaps, robot, cause)
         allocations: Dict[str, List[str]] = {}

@@ -27,13 +27,13 @@ import hashlib
 import json
 import random
 from dataclasses import dataclass, field
-from typing import Dict, Iterable, List, Mapping, Optional, Sequence, Set, Tuple
+from typing import Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Set, Tuple
 
 from dhrta.mission.model import Failures, Mission
 
 __all__ = ["ScheduledFailure", "failure_schedule", "Dice", "RobotSnapshot", "ReallocationRequest",
            "reallocation_request", "new_goals_from_response", "load_status", "resume_state",
-           "ResumeState", "ResumeRefused", "mission_fingerprint", "resume_check", "extension_updates", "ACTION", "VEHICLE", "PLANNER", "KINDS"]
+           "ResumeState", "ResumeRefused", "isolate_goals", "mission_fingerprint", "resume_check", "extension_updates", "ACTION", "VEHICLE", "PLANNER", "KINDS"]
 
 ACTION, VEHICLE, PLANNER = "action", "vehicle", "planner"
 KINDS = (ACTION, VEHICLE, PLANNER)
@@ -191,6 +191,58 @@ def new_goals_from_response(request: ReallocationRequest, allocations: Mapping[s
         if g not in given:
             unach[g] = unallocated.get(g) or "the reallocation gave it to no robot"
     return gains, unach
+
+
+# ---------------------------------------------------------------------------
+# One goal that sinks a robot's plan
+
+
+#: planner calls :func:`isolate_goals` may make (beyond the failed plan it starts from)
+ISOLATION_TRIES = 10
+
+
+def isolate_goals(goals: Sequence[str], attempt: Callable[[List[str]], Tuple[bool, str]],
+                  first_failure: str = "", max_tries: int = ISOLATION_TRIES
+                  ) -> Tuple[List[str], List[Tuple[str, str]], int]:
+    """Find the goals that make a robot's plan fail, by bisection.
+
+    ``goals``: the robot's goals, in order, whose plan together failed (with
+    ``first_failure``); ``attempt(subset)`` plans ``subset`` and says (ok, why).
+    Goals are added to a kept set half by half: a part that plans together with
+    what is kept is kept, a part that does not is split again, and a single goal
+    that does not is a culprit (with the reason of its failed plan).  Planning the
+    kept set together each time catches goals that fail only in combination.
+
+    Returns (kept goals, [(culprit, why)], planner calls made); the last successful
+    call was for exactly the kept goals.  After ``max_tries`` calls the goals not
+    tried yet count as culprits too (they are given away, not lost)."""
+    kept: List[str] = []
+    culprits: List[Tuple[str, str]] = []
+    tries = 0
+
+    def walk(part: List[str], known_failure: Optional[str]) -> None:
+        nonlocal tries, kept
+        if known_failure is None:
+            if tries >= max_tries:
+                culprits.extend((g, "not isolated: the %d planner calls of the search were spent"
+                                 % max_tries) for g in part)
+                return
+            tries += 1
+            ok, why = attempt(kept + part)
+            if ok:
+                kept = kept + part
+                return
+        else:
+            why = known_failure
+        if len(part) == 1:
+            culprits.append((part[0], why))
+            return
+        half = (len(part) + 1) // 2
+        walk(part[:half], None)
+        walk(part[half:], None)
+
+    walk(list(goals), first_failure or "its plan failed")
+    return kept, culprits, tries
 
 
 # ---------------------------------------------------------------------------
