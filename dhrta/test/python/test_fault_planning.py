@@ -82,7 +82,8 @@ def test_a_goal_beyond_a_robots_battery_costs_only_that_goal(tmp_path):
     core.load_knowledge_bases = low
     assert core.run() == EXIT_OK
     tr = core.tracker
-    assert all(s.status == "achieved" for s in tr.goals.values()), {g: (s.status, s.reason) for g, s in tr.goals.items()}
+    assert all(s.status == "achieved" for s in tr.goals.values()), {g: (s.status, s.reason)
+                                                                    for g, s in tr.goals.items()}
     assert tr.goals["g1"].robot == "auv3" and tr.goals["g1"].reallocated_from == ["auv1"]
     assert {g for g in ("g2", "g3", "g4") if tr.goals[g].robot == "auv1"} == {"g2", "g3", "g4"}
     assert fleet.count("dispatch", "auv1") == 1

@@ -40,6 +40,9 @@ from dhrta.rosplan.kb import (ADD_GOAL, ADD_KNOWLEDGE, REMOVE_GOAL, REMOVE_KNOWL
 
 __all__ = ["DecentralisedCoordinator"]
 
+#: wall time the search for the goals that sink a robot's plan may take, in planning budgets
+ISOLATION_BUDGETS = 3.0
+
 
 class DecentralisedCoordinator(Coordinator):
     """See the module doc."""
@@ -151,10 +154,14 @@ class DecentralisedCoordinator(Coordinator):
         self.tracker.event("isolating", robot, "its plan for %d goals failed (%s): bisecting its goal set"
                            % (len(goals), msg))
         last = {}
+        # a planner that times out on every part would make the search cost many budgets
+        deadline = time.monotonic() + ISOLATION_BUDGETS * max(1.0, float(self.planner_timeout or 0.0))
 
-        def attempt(subset: List[str]) -> Tuple[bool, str]:
+        def attempt(subset: List[str], final: bool = False) -> Tuple[bool, str]:
             if self.client.shutting_down():
                 return False, "shutting down"
+            if time.monotonic() > deadline and not final:
+                return False, "not isolated: the search had %g planning budgets" % ISOLATION_BUDGETS
             self.set_kb_goals(robot, subset)
             ok, why, actions, _ = self.plan_once(robot)
             last["plan"], last["goals"] = (actions if ok else None), list(subset)
@@ -164,7 +171,7 @@ class DecentralisedCoordinator(Coordinator):
             kept, culprits, tries = isolate_goals(goals, attempt, first_failure=msg)
             if kept and last.get("goals") != kept:
                 # the stack's current plan must be the one for the kept goals
-                ok, why = attempt(kept)
+                ok, why = attempt(kept, final=True)
                 if not ok:
                     culprits += [(g, why) for g in kept]
                     kept = []

@@ -208,10 +208,11 @@ class Context:
 
 def _first_error(text: str, pattern: str, folder: str = "") -> str:
     """The first line of ``text`` matching ``pattern`` (the error naming the item), else '';
-    ``folder`` (the case's, named in most messages) is left out."""
+    ``folder`` (the case's, named in most messages) is written ``CASE`` and not matched."""
     for line in text.splitlines():
+        line = line.replace(folder, "CASE") if folder else line
         if re.search(pattern, line):
-            return line.replace(folder + os.sep, "").strip() if folder else line.strip()
+            return line.strip()
     return ""
 
 
@@ -411,7 +412,7 @@ def rerun_finished(ctx: Context) -> CaseResult:
     after = _report(d)
     runs.append(Runner(argv + ["--fresh"], d).finish(ctx.run_timeout + 90.0))
     try:
-        with open(os.path.join(d, "previous", "1", "report", "report.json")) as f:
+        with open(os.path.join(d, "data", "previous", "1", "report", "report.json")) as f:
             kept = json.load(f)
     except (OSError, ValueError):
         kept = None
@@ -461,15 +462,17 @@ CASES: Dict[str, Callable[[Context], CaseResult]] = {
     "duplicate_object": pddl_refusal("duplicate_object", "a problem declaring auv1 twice",
                                      ("    auv1 auv2 - auv", "    auv1 auv2 auv1 - auv"), r"auv1"),
     "unreachable_waypoint": broken_part(
-        "unreachable_waypoint", "soil1 inside the structure (no path reaches it)", ["g7"], r"unreachable",
+        "unreachable_waypoint", "soil1 inside the structure (no path reaches it)", ["g7"],
+        r"goal g7.*unreachable|g7: .*unreachable",
         edit=("{name: soil1, x: 140, y: 5, z: -55}", "{name: soil1, x: 101, y: 41, z: -50}")),
     "lying_planner": broken_part("lying_planner", "auv1's planner prints a plan that does not solve its problem",
                                  ["g2"], r"rejected by validation", planner=["lie", "auv1"]),
-    "one_goal_sinks_plan": broken_part("one_goal_sinks_plan", "auv1's planner fails while its goals include pipe1",
-                                       [], r"isolat|made its plan fail", planner=["poison", "auv1", "pipe1"],
+    "one_goal_sinks_plan": broken_part("one_goal_sinks_plan",
+                                       "auv1's planner fails while its goals include bop1_n (valve v1)",
+                                       [], r"isolated: .*made its plan fail", planner=["poison", "auv1", "bop1_n"],
                                        want_rc=(0,)),
     "hanging_planner": broken_part("hanging_planner", "every planner hangs (run-timeout 40 s)", SMALL_GOALS,
-                                   r"run-timeout|wall-clock|timed out|timeout", planner=["hang"], want_rc=(124,),
+                                   r"wall-clock timeout", planner=["hang"], want_rc=(124,),
                                    run_timeout=40.0),
     "kill_knowledge_base": mid_mission("kill_knowledge_base", "SIGKILL /auv1/knowledge_base mid-mission",
                                        "/auv1/knowledge_base"),
@@ -480,7 +483,7 @@ CASES: Dict[str, Callable[[Context], CaseResult]] = {
     "kill_master": mid_mission("kill_master", "SIGKILL the ROS master, then the same command", "/rosmaster",
                                r"the ROS master"),
     "sigint_resume": mid_mission("sigint_resume", "SIGINT mid-mission, then the same command", "SIGINT",
-                                 r"interrupted"),
+                                 r"run_mission: interrupted"),
     "rerun_finished": rerun_finished,
 }
 
