@@ -27,7 +27,7 @@ include(cmake/allocation_core.cmake)
 include(cmake/allocation_nodes.cmake)
 # The per-AUV ROSPlan-style stack (knowledge base, problem/planner/parsing interfaces, dispatcher).
 include(cmake/rosplan_stack.cmake OPTIONAL)
-# The running mission: action executors, fleet launcher, launch files.
+# The running mission: action executors, the fleet's launch file, launch files.
 include(cmake/mission_stack.cmake OPTIONAL)
 include(cmake/coordinator.cmake OPTIONAL)
 include(cmake/failures.cmake OPTIONAL)

@@ -29,7 +29,7 @@
   <exec_depend>actionlib_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>rosgraph</exec_depend>
-  <!-- roslaunch and roscore: fleet_launcher and run_mission run them -->
+  <!-- roslaunch and roscore: run_mission runs them; fleet_launch writes a roslaunch file -->
   <exec_depend>roslaunch</exec_depend>
   <!-- rosrun: mission_graph starts a coordinator per mission with it -->
   <exec_depend>rosbash</exec_depend>

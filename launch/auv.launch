@@ -2,8 +2,8 @@
        knowledge_base, problem_interface, planner_interface, parsing_interface,
        plan_dispatcher (dhrta.rosplan, ROSPlan-style) and action_executor (auv_sim).
      Parameters are private to each node, so they resolve inside the group; every
-     AUV writes its files to $(arg data_dir)/$(arg auv)/. Started once per AUV by
-     fleet_launcher (mission.launch); run it by hand with
+     AUV writes its files to $(arg data_dir)/$(arg auv)/. Included once per AUV by
+     mission.launch (through the file fleet_launch writes); run it by hand with
        roslaunch dhrta_bringup auv.launch auv:=auv1 mission:=FILE
      Across machines: machine:=NAME machine_address:=HOST env_loader:=SCRIPT declares
      a <machine> and runs the nodes there; machine:="" (default) runs them locally. -->

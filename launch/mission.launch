@@ -3,8 +3,8 @@
      auv_sim (the world, /clock), navigation (/navigation/plan_path,
      /navigation/distance_matrix), the DHRTA allocation services
      (/dhrta/robots_distribution, /dhrta/goal_allocation), one auv.launch per AUV
-     of the mission file (fleet_launcher: /<auv>/knowledge_base, ...,
-     /<auv>/action_executor) and the mission coordinator, which is required: the
+     of the mission file (/<auv>/knowledge_base, ..., /<auv>/action_executor, included
+     from the file fleet_launch writes: one launch tree) and the mission coordinator, which is required: the
      launch ends when the mission ends. Every AUV writes to $(arg data_dir)/<auv>/.
      fast:=true runs the simulator in lock-step as fast as the nodes keep up (no wall
      pacing; speed_factor unused); without it mission time runs at speed_factor x wall
@@ -38,6 +38,10 @@
        vehicle waits for the wall clock (the executors' own wall-clock bound holds there) -->
   <arg name="action_timeout_factor" default="$(eval 0.0 if arg('fast') else 3.0)"/>
   <arg name="auv_output" default="log"/>
+  <!-- a subset of the mission's vehicles, comma-separated ("" = all); per-vehicle auv.launch
+       args as YAML, e.g. "{auv2: {machine: pc2, machine_address: 10.0.0.12, env_loader: /opt/env.sh}}" -->
+  <arg name="vehicles" default=""/>
+  <arg name="auv_args" default="{}"/>
   <!-- plan s per ROS-clock s for the KBs and dispatchers: 1 on sim time -->
   <arg name="clock_factor" default="$(eval 1.0 if arg('use_sim_time') else float(arg('speed_factor')))"/>
 
@@ -58,22 +62,19 @@
     <arg name="config" value="$(arg allocation_config)"/>
   </include>
 
-  <node pkg="dhrta" type="fleet_launcher" name="fleet_launcher" required="true" output="screen">
-    <param name="mission" value="$(arg mission_path)"/>
-    <param name="launch_file" value="$(dirname)/auv.launch"/>
-    <param name="log_dir" value="$(arg data_dir)/launch"/>
-    <rosparam param="args" subst_value="true">
-      domain: "$(arg domain)"
-      data_dir: "$(arg data_dir)"
-      planner: "$(arg planner)"
-      timeout: $(arg timeout)
-      speed_factor: $(arg speed_factor)
-      clock_factor: $(arg clock_factor)
-      respawn: $(arg respawn)
-      action_timeout_factor: $(arg action_timeout_factor)
-      output: "$(arg auv_output)"
-    </rosparam>
-  </node>
+  <!-- one auv.launch per vehicle of the mission, in this same launch tree (one roslaunch,
+       one process monitor): roslaunch runs fleet_launch while it reads this file, before
+       any node starts; it writes $(arg data_dir)/launch/fleet.launch, included next, and
+       prints the vehicle names (/mission_vehicles). A bad mission file stops the launch
+       here with fleet_launch's message naming the field. -->
+  <param name="/mission_vehicles" type="yaml"
+         command="rosrun dhrta fleet_launch --mission '$(arg mission_path)' --auv-launch '$(dirname)/auv.launch'
+                  --out '$(arg data_dir)/launch' --vehicles '$(arg vehicles)' --auv-args '$(arg auv_args)'
+                  domain:='$(arg domain)' data_dir:='$(arg data_dir)' planner:='$(arg planner)'
+                  timeout:='$(arg timeout)' speed_factor:='$(arg speed_factor)' clock_factor:='$(arg clock_factor)'
+                  respawn:='$(arg respawn)' action_timeout_factor:='$(arg action_timeout_factor)'
+                  output:='$(arg auv_output)'"/>
+  <include file="$(arg data_dir)/launch/fleet.launch"/>
 
   <node if="$(arg coordinator)" pkg="dhrta" type="mission_coordinator" name="mission_coordinator"
         required="true" output="screen">

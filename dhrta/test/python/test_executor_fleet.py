@@ -1,34 +1,20 @@
-"""Fleet launcher core (no ROS): vehicle names, per-AUV roslaunch argv, child
-processes started, restarted and stopped (fake children instead of roslaunch)."""
-import json
+"""The fleet's launch file (no ROS): vehicle names, one auv.launch include per AUV
+with its args, bad input refused with exit 2 naming it; auv.launch itself."""
+import io
 import os
-import sys
-import time
+import re
+import xml.etree.ElementTree as ET
 
 import pytest
 from ci_deps import import_required
 import yaml
 
-from dhrta.system.fleet_launcher import Fleet, FleetError, child_argv, fleet_args, vehicle_names
+from dhrta.system.fleet_launcher import FleetError, fleet_args, fleet_launch_xml, vehicle_names
+from dhrta.system.fleet_launcher import main as fleet_main
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..")
 SMALL = os.path.join(ROOT, "pddl", "missions", "small.yaml")
-
-# a child that records its argv, then waits for SIGINT and exits 0 (as roslaunch does)
-WAITER = """
-import json, os, signal, sys, time
-out = os.environ["FLEET_TEST_DIR"]
-auv = [a for a in sys.argv[1:] if a.startswith("auv:=")][0][5:]
-stop = []
-signal.signal(signal.SIGINT, lambda *a: stop.append(1))
-with open(os.path.join(out, auv + ".json"), "w") as f:
-    json.dump(sys.argv[1:], f)
-deadline = time.monotonic() + 60
-while not stop and time.monotonic() < deadline:
-    time.sleep(0.02)
-sys.exit(0 if stop else 9)
-"""
-
+LAUNCH = os.path.join(ROOT, "launch")
 
 def test_vehicle_names_of_the_small_mission():
     with open(SMALL) as f:
@@ -47,84 +33,74 @@ def test_bad_vehicles(data, match):
         vehicle_names(data, "m.yaml")
 
 
-def test_child_argv_is_a_word_list():
-    argv = child_argv(["roslaunch", "--wait"], "/l/auv.launch", "auv2",
-                      {"mission": "/m y.yaml", "respawn": True, "timeout": 20, "auv": "ignored"})
-    assert argv == ["roslaunch", "--wait", "/l/auv.launch", "auv:=auv2", "mission:=/m y.yaml", "respawn:=true",
-                    "timeout:=20"]
-    with pytest.raises(FleetError, match="not valid"):
-        child_argv(["roslaunch"], "f", "a", {"bad name": 1})
-
-
 def test_fleet_args_take_planner_and_timeout_from_the_mission():
     m = {"planning": {"planner": "kairos-fast", "timeout": 20}}
     assert fleet_args(m, {"planner": "", "timeout": 0, "x": 1}) == {"planner": "kairos-fast", "timeout": 20, "x": 1}
+    assert fleet_args(m, {"planner": "", "timeout": "0"}) == {"planner": "kairos-fast", "timeout": 20}
     assert fleet_args(m, {"planner": "lpg", "timeout": 5}) == {"planner": "lpg", "timeout": 5}
     assert fleet_args({}, {"planner": "", "timeout": 0}) == {}  # auv.launch's defaults
 
 
+def test_fleet_launch_xml_is_one_include_per_auv():
+    text = fleet_launch_xml("/l/auv.launch", ["auv1", "auv2"], {"mission": "/m y.yaml", "respawn": True, "timeout": 20},
+                            {"auv2": {"machine": "m2"}})
+    root = ET.fromstring(text)
+    incs = root.findall("include")
+    assert [i.get("file") for i in incs] == ["/l/auv.launch"] * 2
+    args = [[(a.get("name"), a.get("value")) for a in i.findall("arg")] for i in incs]
+    assert args[0] == [("auv", "auv1"), ("mission", "/m y.yaml"), ("respawn", "true"), ("timeout", "20")]
+    assert args[1] == [("auv", "auv2"), ("machine", "m2"), ("mission", "/m y.yaml"), ("respawn", "true"),
+                       ("timeout", "20")]
+    with pytest.raises(FleetError, match="not valid"):
+        fleet_launch_xml("f", ["a"], {"bad name": 1})
+    with pytest.raises(FleetError, match="'colour': f has no such arg"):
+        fleet_launch_xml("f", ["a"], {"colour": 1}, declared=["auv", "mission"])
+
+
 def test_auv_args_must_name_vehicles():
     with pytest.raises(FleetError, match="auv_args: auv9 not a vehicle"):
-        Fleet("f", ["auv1"], {}, {"auv9": {"machine": "m"}})
+        fleet_launch_xml("f", ["auv1"], {}, {"auv9": {"machine": "m"}})
+    with pytest.raises(FleetError, match="auv_args.auv1 must be a mapping"):
+        fleet_launch_xml("f", ["auv1"], {}, {"auv1": "m"})
 
 
-def _wait_files(d, names):
-    deadline = time.monotonic() + 30
-    while time.monotonic() < deadline:
-        if all(os.path.exists(os.path.join(d, n + ".json")) for n in names):
-            return
-        time.sleep(0.02)
-    raise AssertionError("children did not start: %s" % os.listdir(d))
+def test_fleet_launch_writes_the_file_and_prints_the_vehicles(tmp_path):
+    out = io.StringIO()
+    code = fleet_main(["--mission", SMALL, "--auv-launch", os.path.join(LAUNCH, "auv.launch"), "--out",
+                       str(tmp_path / "l"), "--vehicles", "auv3,auv1", "--auv-args", "{auv3: {machine: pc3}}",
+                       "planner:=", "timeout:=0", "respawn:=true"], stdout=out)
+    assert code == 0 and out.getvalue() == "[auv1, auv3]\n"
+    root = ET.parse(str(tmp_path / "l" / "fleet.launch")).getroot()
+    got = [{a.get("name"): a.get("value") for a in i.findall("arg")} for i in root.findall("include")]
+    assert [g["auv"] for g in got] == ["auv1", "auv3"]
+    assert got[1]["machine"] == "pc3" and "machine" not in got[0]
+    assert all(g["planner"] == "kairos-fast" and g["mission"] == os.path.abspath(SMALL) for g in got)
 
 
-def test_fleet_starts_one_child_per_auv_and_stops_them(tmp_path, monkeypatch):
-    monkeypatch.setenv("FLEET_TEST_DIR", str(tmp_path))
-    fleet = Fleet("/l/auv.launch", ["auv1", "auv2"], {"mission": "/m.yaml"},
-                  {"auv2": {"machine": "m2"}}, command=[sys.executable, "-c", WAITER],
-                  log_dir=str(tmp_path / "logs"))
-    fleet.start()
-    try:
-        _wait_files(str(tmp_path), ["auv1", "auv2"])
-        assert sorted(fleet.running()) == ["auv1", "auv2"]
-        assert fleet.poll() == []
-    finally:
-        codes = fleet.stop(sigint_wait=10)
-    assert codes == {"auv1": 0, "auv2": 0}  # each stopped by SIGINT, not killed
-    args1 = json.load(open(tmp_path / "auv1.json"))
-    args2 = json.load(open(tmp_path / "auv2.json"))
-    assert args1 == ["/l/auv.launch", "auv:=auv1", "mission:=/m.yaml"]
-    assert args2 == ["/l/auv.launch", "auv:=auv2", "machine:=m2", "mission:=/m.yaml"]
-    assert sorted(os.listdir(tmp_path / "logs")) == ["auv1.log", "auv2.log"]
-    assert fleet.running() == []
+@pytest.mark.parametrize("argv,match", [
+    (["--vehicles", "auv9"], r"--vehicles: auv9 not a vehicle of .*small.yaml"),
+    (["--auv-args", "[1"], "--auv-args: not valid YAML"),
+    (["--auv-args", "[1]"], "--auv-args: a mapping"),
+    (["colour:=red"], "launch argument 'colour': .*auv.launch has no such arg"),
+])
+def test_fleet_launch_bad_input_is_exit_2_naming_it(tmp_path, argv, match):
+    err = io.StringIO()
+    code = fleet_main(["--mission", SMALL, "--auv-launch", os.path.join(LAUNCH, "auv.launch"), "--out",
+                       str(tmp_path)] + argv, stdout=io.StringIO(), stderr=err)
+    assert code == 2 and re.search(match, err.getvalue()), err.getvalue()
+    assert not (tmp_path / "fleet.launch").exists()
 
 
-def test_a_dead_child_is_restarted_a_bounded_number_of_times(tmp_path):
-    fleet = Fleet("f", ["auv1"], {}, command=[sys.executable, "-c", "import sys; sys.exit(3)"], max_restarts=2)
-    fleet.start()
-    events = []
-    deadline = time.monotonic() + 30
-    while not fleet.children[0].gave_up and time.monotonic() < deadline:
-        fleet.children[0].proc.wait()
-        events += fleet.poll()
-    assert fleet.children[0].gave_up
-    assert len(events) == 3
-    assert "restart 1 of 2" in events[0] and "restart 2 of 2" in events[1]
-    assert "not restarted again" in events[2]
-    fleet.stop()
+def test_fleet_launch_checks_the_whole_mission(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    with open(SMALL) as f:
+        bad.write_text(f.read().replace("    speed: 1.2", "    speed: fast"))
+    err = io.StringIO()
+    code = fleet_main(["--mission", str(bad), "--auv-launch", os.path.join(LAUNCH, "auv.launch"), "--out",
+                       str(tmp_path)], stdout=io.StringIO(), stderr=err)
+    assert code == 2 and re.search(r"bad.yaml:\d+: vehicles\[1\]\.speed: must be a number", err.getvalue()), \
+        err.getvalue()
 
-
-def test_stop_escalates_when_sigint_is_ignored(tmp_path):
-    ignore = "import signal, time; signal.signal(signal.SIGINT, signal.SIG_IGN); print('up', flush=True); time.sleep(60)"
-    fleet = Fleet("f", ["auv1"], {}, command=[sys.executable, "-u", "-c", ignore], log_dir=str(tmp_path))
-    fleet.start()
-    deadline = time.monotonic() + 30
-    while "up" not in open(tmp_path / "auv1.log").read() and time.monotonic() < deadline:
-        time.sleep(0.02)
-    codes = fleet.stop(sigint_wait=0.3, sigterm_wait=10)
-    assert codes["auv1"] is not None and codes["auv1"] < 0  # ended by a signal after SIGINT was ignored
-
-
-LAUNCH = os.path.join(ROOT, "launch")
 
 
 def _load_launch(path, argv):
@@ -161,19 +137,3 @@ def test_auv_launch_runs_on_a_named_machine():
     cfg.assign_machines()
     assert {(n.machine.name, n.machine.address, n.machine.env_loader) for n in cfg.nodes} == {
         ("vehicle1", "127.0.0.1", "/opt/dhrta/env.sh")}
-
-
-def test_fleet_launcher_parameters_are_checked(tmp_path):
-    from dhrta.system.fleet_launcher import FleetConfig
-    launch = tmp_path / "auv.launch"
-    launch.write_text("<launch/>")
-    ok = {"mission": "m.yaml", "launch_file": str(launch)}
-    cfg = FleetConfig.from_params(ok.get)
-    assert cfg.max_restarts == 3 and cfg.vehicles == [] and cfg.mission.endswith("/m.yaml")
-    assert FleetConfig.from_params({"/mission_file": "x.yaml", "launch_file": str(launch)}.get).mission.endswith("x.yaml")
-    for bad, word in (({"launch_file": str(launch)}, "~mission"), ({**ok, "launch_file": "/no/such"}, "~launch_file"),
-                      ({**ok, "max_restarts": "3"}, "~max_restarts"), ({**ok, "max_restarts": True}, "~max_restarts"),
-                      ({**ok, "args": ["a"]}, "~args"), ({**ok, "vehicles": "auv1"}, "~vehicles"),
-                      ({**ok, "log_dir": 3}, "~log_dir")):
-        with pytest.raises(FleetError, match=word):
-            FleetConfig.from_params(bad.get)

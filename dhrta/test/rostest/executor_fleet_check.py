@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """rostest (executor_fleet.test): mission.launch minus the coordinator brings up
-every AUV's stack under /<auv>/; parameters resolve inside the group; a per-AUV
-node that dies is respawned. Waits are bounded by wall time; no timing is asserted."""
+every AUV's stack under /<auv>/, all in the one launch tree (one
+/roslaunch/uris entry, every node a child of it); parameters resolve inside the
+group; a per-AUV node that dies is respawned. Waits are bounded by wall time; no timing is asserted."""
 import os
 import signal
 import time
@@ -82,6 +83,21 @@ class FleetUp(unittest.TestCase):
         # the executors subscribe to their own dispatcher
         for a in AUVS:
             self.wait_for("/%s/action_executor on its dispatcher's topic" % a, lambda: executor_subscribed(a))
+
+    def test_one_launch_tree_runs_every_node(self):
+        # one roslaunch (this test's) for the whole mission, every AUV included: one
+        # /roslaunch/uris entry, and every per-AUV node a child of that one process
+        uris = rospy.get_param("/roslaunch/uris")
+        self.assertEqual(len(uris), 1, uris)
+        code, _, launch_pid = xmlrpc.client.ServerProxy(list(uris.values())[0]).get_pid()
+        self.assertEqual(code, 1)
+        for a in AUVS:
+            for n in NODES:
+                pid = self.wait_for("the pid of /%s/%s" % (a, n), lambda: node_pid("/%s/%s" % (a, n)))
+                with open("/proc/%d/stat" % pid) as f:
+                    ppid = int(f.read().rsplit(")", 1)[1].split()[1])
+                self.assertEqual(ppid, launch_pid, "/%s/%s" % (a, n))
+        self.assertEqual(sorted(rospy.get_param("/mission_vehicles")), sorted(AUVS))
 
     def test_a_crashed_node_respawns(self):
         name = "/auv2/action_executor"

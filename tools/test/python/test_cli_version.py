@@ -10,7 +10,8 @@ import pytest
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 SCRIPTS = os.path.join(REPO, "dhrta", "scripts")
-PY_TOOLS = ["dhrta_plan", "run_mission", "make_problems", "plan_bench", "reproduce", "experiment_failures"]
+PY_TOOLS = ["dhrta_plan", "run_mission", "make_problems", "plan_bench", "reproduce", "experiment_failures",
+            "fleet_launch"]
 CPP_TOOLS = [("dhrta", "dhrta_allocate"), ("dhrta", "allocation_bench"), ("auv_sim", "navigation_bench")]
 
 

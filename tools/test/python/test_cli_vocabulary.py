@@ -14,6 +14,12 @@ sys.path.insert(0, os.path.join(REPO, "dhrta", "src"))
 from dhrta.util import cli  # noqa: E402
 
 
+def listed_codes(text):
+    """The exit statuses a --help lists (its closing ``exit status:`` section)."""
+    tail = text[text.index("exit status:"):]
+    return [int(m.group(1)) for m in re.finditer(r"^\s+(\d+)\s", tail, re.M)]
+
+
 def flat(text):
     """Help text as one line (argparse wraps it, also at hyphens)."""
     return " ".join(text.split()).replace("- ", "-")
@@ -33,9 +39,10 @@ def test_help_has_the_shared_vocabulary(helps, package, tool):
     code, text, err = helps[tool]
     assert code == 0, err
     # the exit statuses close the help, 0 and 2 (bad usage: argparse's own) among them
-    tail = text[text.index("exit status:"):]
-    codes = [int(m.group(1)) for m in re.finditer(r"^\s+(\d+)\s", tail, re.M)]
-    assert codes[0] == 0 and 2 in codes, tail
+    codes = listed_codes(text)
+    assert codes[0] == 0 and 2 in codes, text
+    # only statuses of the one table (dhrta.util.cli.EXIT_STATUSES)
+    assert set(codes) <= set(cli.EXIT_STATUSES), (tool, codes)
     assert "--version" in text and "--json" in text
     if "--out" in text:
         assert re.search(r"^\s+--out DIR\s+output folder", text, re.M), text
@@ -73,7 +80,7 @@ def test_exit_status_section_format():
 
 
 NODES = ["action_executor", "knowledge_base", "parsing_interface", "plan_dispatcher", "planner_interface",
-         "problem_interface", "mission_coordinator", "fleet_launcher"]
+         "problem_interface", "mission_coordinator"]
 
 # Runs each node script in one interpreter (the imports are shared: one start-up for all)
 # with --help, then --version; prints {node: [[code, stdout], [code, stdout]]}.
@@ -111,5 +118,6 @@ def test_nodes_answer_help_and_version_without_a_master():
         (hcode, help_text), (vcode, version_text) = got[node]
         assert hcode == 0 and vcode == 0, (node, got[node])
         assert help_text.startswith("usage: rosrun dhrta %s [-h] [--version]" % node), help_text
-        assert "exit status:\n  0 " in help_text and "\n  1 " in help_text
+        assert "exit status:\n  0 " in help_text and "\n  2   bad parameters" in help_text
+        assert set(listed_codes(help_text)) <= set(cli.EXIT_STATUSES), help_text
         assert version_text.split()[0] == node

@@ -1,37 +1,43 @@
-"""Fleet launcher: one ``launch/auv.launch`` per AUV of a mission file.
+"""The fleet's launch file: one ``auv.launch`` include per AUV of a mission.
 
-roslaunch XML has no loops, so ``mission.launch`` starts this node, which reads
-the mission's vehicle names and runs one child ``roslaunch --wait auv.launch
-auv:=NAME ...`` per AUV (argv lists, never a shell; each child in its own process
-group). A child that exits by itself is started again (at most ``max_restarts``
-times: the nodes inside already respawn, so this is for a dead roslaunch); when
-the launcher stops, every child gets SIGINT (roslaunch's clean shutdown), then
-SIGTERM and SIGKILL after bounded waits.
+roslaunch XML has no loops, so ``mission.launch`` runs ``fleet_launch`` while
+roslaunch reads it, before any node starts (a ``<param command="...">``, which
+roslaunch evaluates in document order), and includes the file it writes next:
 
-:class:`Fleet` is plain Python (no rospy): ``fleet_launcher_main`` is the thin ROS
-wrapper (parameters ``~mission`` (or ``/mission_file``), ``~launch_file``,
-``~args`` (dict: arg -> value for every AUV), ``~auv_args`` (dict: AUV -> dict
-merged over ``~args``, e.g. a ``machine`` per AUV), ``~vehicles`` (a subset,
-default all), ``~log_dir`` (each child's output to ``LOG_DIR/<auv>.log``; default:
-the launcher's own output), ``~max_restarts``).
+    rosrun dhrta fleet_launch --mission FILE --auv-launch AUV.launch --out DIR \\
+        [--vehicles a,b] [--auv-args YAML] [NAME:=VALUE ...]
+
+writes ``DIR/fleet.launch`` (atomically): one ``<include file="AUV.launch">`` per
+vehicle with ``auv:=NAME``, ``mission:=FILE``, the ``NAME:=VALUE`` arguments and
+that vehicle's ``--auv-args`` entry (e.g. ``{auv2: {machine: pc2,
+machine_address: 10.0.0.12}}``), and prints the vehicle names as a YAML list (the
+parameter's value, ``/mission_vehicles``).  So a whole mission is one launch tree:
+one roslaunch process, one process monitor (the nodes' respawn), one
+``/roslaunch/uris`` entry, one clean shutdown.  An empty ``planner`` or a
+``timeout`` <= 0 is taken from the mission's ``planning`` section.  The mission
+file is checked whole first (:func:`dhrta.mission.model.load_mission`): a bad field
+is exit status 2 with ``FILE:LINE: field: problem``, and roslaunch stops before any
+node starts.
+
+Everything but :func:`main` is plain Python (no rospy, no roslaunch).
 """
 from __future__ import annotations
 
+import argparse
 import os
-import signal
-import subprocess
 import sys
-import time
-from dataclasses import dataclass, field
-from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence
+import xml.etree.ElementTree as ET
+from typing import Any, Dict, List, Mapping, Optional, Sequence, TextIO
 
-from dhrta.util.process import stop_groups
+__all__ = ["FleetError", "vehicle_names", "mission_planning", "fleet_args", "launch_args", "fleet_launch_xml",
+           "write_fleet_launch", "main", "FLEET_FILE"]
 
-__all__ = ["FleetError", "FleetConfig", "vehicle_names", "mission_planning", "child_argv", "Fleet", "Child"]
+#: the file written into --out
+FLEET_FILE = "fleet.launch"
 
 
 class FleetError(ValueError):
-    """A bad mission file or launcher parameter; the message names it."""
+    """A bad mission file or argument; the message names it."""
 
 
 def _valid_name(name: Any) -> bool:
@@ -70,107 +76,71 @@ def _arg_value(v: Any) -> str:
     return str(v)
 
 
-def child_argv(command: Sequence[str], launch_file: str, auv: str, args: Mapping[str, Any]) -> List[str]:
-    """``command + [launch_file, auv:=AUV, k:=v ...]`` (args sorted; ``auv`` from the fleet)."""
-    argv = list(command) + [launch_file, "auv:=%s" % auv]
-    for k in sorted(args):
-        if k == "auv":
-            continue
-        if not isinstance(k, str) or not k or not all(c.isalnum() or c == "_" for c in k):
-            raise FleetError("launch argument name %r is not valid" % (k,))
-        argv.append("%s:=%s" % (k, _arg_value(args[k])))
-    return argv
+def fleet_args(mission: Mapping[str, Any], args: Mapping[str, Any]) -> Dict[str, Any]:
+    """Launch args for every AUV: ``args`` with an empty ``planner`` / a ``timeout`` <= 0
+    taken from the mission's ``planning`` section (or left to auv.launch's default)."""
+    out = dict(args)
+    plan = mission_planning(mission)
+    if not str(out.get("planner", "") or "").strip():
+        if "planner" in plan:
+            out["planner"] = plan["planner"]
+        else:
+            out.pop("planner", None)  # auv.launch's default
+    t = out.get("timeout", None)
+    try:
+        unset = t is None or str(t).strip() == "" or float(t) <= 0
+    except (TypeError, ValueError):
+        unset = False      # auv.launch's reader says what is wrong with it
+    if unset:
+        if "timeout" in plan:
+            out["timeout"] = plan["timeout"]
+        else:
+            out.pop("timeout", None)
+    return out
 
 
-@dataclass
-class Child:
-    auv: str
-    argv: List[str]
-    proc: Any = None
-    restarts: int = 0
-    log: Any = None
-    gave_up: bool = False
+def launch_args(path: str) -> List[str]:
+    """The ``<arg name=...>`` a launch file declares at its top level."""
+    try:
+        root = ET.parse(path).getroot()
+    except OSError as exc:
+        raise FleetError("cannot read the launch file %r: %s" % (path, exc.strerror)) from None
+    except ET.ParseError as exc:
+        raise FleetError("%s: not valid XML: %s" % (path, exc)) from None
+    return [a.get("name") for a in root.findall("arg") if a.get("name")]
 
 
-class Fleet:
-    """One child process per AUV; ``start``, then ``poll`` now and then, then ``stop``."""
-
-    def __init__(self, launch_file: str, vehicles: Sequence[str], args: Mapping[str, Any],
-                 auv_args: Optional[Mapping[str, Mapping[str, Any]]] = None,
-                 command: Sequence[str] = ("roslaunch", "--wait"), log_dir: str = "", max_restarts: int = 3,
-                 log: Callable[[str], None] = lambda s: None, popen=subprocess.Popen):
-        auv_args = dict(auv_args or {})
-        unknown = sorted(set(auv_args) - set(vehicles))
-        if unknown:
-            raise FleetError("auv_args: %s not a vehicle of the mission (vehicles: %s)"
-                             % (", ".join(unknown), ", ".join(vehicles)))
-        self.children = []
-        for auv in vehicles:
-            extra = auv_args.get(auv, {})
-            if not isinstance(extra, Mapping):
-                raise FleetError("auv_args.%s must be a mapping of launch arguments, got %r" % (auv, extra))
-            self.children.append(Child(auv, child_argv(command, launch_file, auv, {**args, **extra})))
-        self.log_dir = log_dir
-        self.max_restarts = max_restarts
-        self.log = log
-        self.popen = popen
-        self.stopping = False
-
-    def _spawn(self, c: Child) -> None:
-        out = None
-        if self.log_dir:
-            os.makedirs(self.log_dir, exist_ok=True)
-            if c.log is None:
-                c.log = open(os.path.join(self.log_dir, "%s.log" % c.auv), "ab")
-            out = c.log
-        c.proc = self.popen(c.argv, stdin=subprocess.DEVNULL, stdout=out, stderr=subprocess.STDOUT if out else None,
-                            start_new_session=True)
-        self.log("fleet: %s started (pid %d): %s" % (c.auv, c.proc.pid, " ".join(c.argv)))
-
-    def start(self) -> None:
-        for c in self.children:
-            self._spawn(c)
-
-    def poll(self) -> List[str]:
-        """Restart children that exited by themselves; returns a line per event."""
-        events = []
-        if self.stopping:
-            return events
-        for c in self.children:
-            if c.proc is None or c.gave_up:
-                continue
-            rc = c.proc.poll()
-            if rc is None:
-                continue
-            if c.restarts >= self.max_restarts:
-                c.gave_up = True
-                events.append("fleet: %s's roslaunch exited with %d; not restarted again (%d restarts)"
-                              % (c.auv, rc, c.restarts))
-                continue
-            c.restarts += 1
-            events.append("fleet: %s's roslaunch exited with %d; restart %d of %d"
-                          % (c.auv, rc, c.restarts, self.max_restarts))
-            self._spawn(c)
-        return events
-
-    def running(self) -> List[str]:
-        return [c.auv for c in self.children if c.proc is not None and c.proc.poll() is None]
-
-    def stop(self, sigint_wait: float = 8.0, sigterm_wait: float = 4.0) -> Dict[str, Optional[int]]:
-        """SIGINT to every child's process group, then SIGTERM, then SIGKILL, each
-        after a bounded wall-time wait (in all under roslaunch's 15 s SIGINT grace, so a
-        launcher that roslaunch stops never leaves its children behind); returns AUV -> exit status."""
-        self.stopping = True
-        auv = {id(c.proc): c.auv for c in self.children if c.proc is not None}
-        stop_groups([c.proc for c in self.children if c.proc is not None],
-                    ((signal.SIGINT, sigint_wait), (signal.SIGTERM, sigterm_wait), (signal.SIGKILL, 2.0)),
-                    lambda live, sig: self.log("fleet: %s still running after %s"
-                                               % (", ".join(auv[id(p)] for p in live), signal.Signals(sig).name)))
-        for c in self.children:
-            if c.log is not None:
-                c.log.close()
-                c.log = None
-        return {c.auv: (c.proc.poll() if c.proc is not None else None) for c in self.children}
+def fleet_launch_xml(auv_launch: str, vehicles: Sequence[str], args: Mapping[str, Any],
+                     auv_args: Optional[Mapping[str, Any]] = None, declared: Optional[Sequence[str]] = None,
+                     source: str = "") -> str:
+    """The fleet's launch file: one include of ``auv_launch`` per vehicle, ``auv:=NAME``
+    and ``args`` merged with that vehicle's ``auv_args`` entry.  ``declared``: the args
+    ``auv_launch`` takes (an undeclared one is a FleetError naming it, not roslaunch's
+    "unused args" later)."""
+    auv_args = dict(auv_args or {})
+    unknown = sorted(set(auv_args) - set(vehicles))
+    if unknown:
+        raise FleetError("auv_args: %s not a vehicle of the mission (vehicles: %s)"
+                         % (", ".join(unknown), ", ".join(vehicles)))
+    root = ET.Element("launch")
+    root.text = "\n  "
+    root.append(ET.Comment(" generated by fleet_launch%s: one %s per AUV; written again at every launch "
+                           % ((" from " + source) if source else "", os.path.basename(auv_launch))))
+    for auv in vehicles:
+        extra = auv_args.get(auv, {})
+        if not isinstance(extra, Mapping):
+            raise FleetError("auv_args.%s must be a mapping of launch arguments, got %r" % (auv, extra))
+        merged = {**args, **extra}
+        inc = ET.SubElement(root, "include", file=auv_launch)
+        for k in ["auv"] + sorted(k for k in merged if k != "auv"):
+            if not isinstance(k, str) or not k or not all(c.isalnum() or c == "_" for c in k):
+                raise FleetError("launch argument name %r is not valid" % (k,))
+            if declared is not None and k not in declared:
+                raise FleetError("launch argument %r: %s has no such arg (it takes %s)"
+                                 % (k, auv_launch, ", ".join(declared)))
+            ET.SubElement(inc, "arg", name=k, value=auv if k == "auv" else _arg_value(merged[k]))
+    ET.indent(root, "  ") if hasattr(ET, "indent") else None
+    return '<?xml version="1.0"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
 
 
 def load_yaml(path: str) -> Any:
@@ -184,93 +154,86 @@ def load_yaml(path: str) -> Any:
         raise FleetError("%s: not valid YAML: %s" % (path, exc)) from None
 
 
-def fleet_args(mission: Mapping[str, Any], args: Mapping[str, Any]) -> Dict[str, Any]:
-    """Launch args for every AUV: ``args`` with ``mission`` set, and an empty
-    ``planner`` / a ``timeout`` <= 0 taken from the mission's ``planning`` section."""
-    out = dict(args)
-    plan = mission_planning(mission)
-    if not str(out.get("planner", "") or "").strip():
-        if "planner" in plan:
-            out["planner"] = plan["planner"]
-        else:
-            out.pop("planner", None)  # auv.launch's default
-    t = out.get("timeout", None)
-    if t is None or (isinstance(t, (int, float)) and not isinstance(t, bool) and t <= 0) or str(t).strip() == "":
-        if "timeout" in plan:
-            out["timeout"] = plan["timeout"]
-        else:
-            out.pop("timeout", None)
-    return out
+def write_fleet_launch(mission: str, auv_launch: str, out: str, args: Mapping[str, Any],
+                       auv_args: Optional[Mapping[str, Any]] = None,
+                       vehicles: Sequence[str] = ()) -> List[str]:
+    """Write ``out/fleet.launch`` for the mission file ``mission``; returns the vehicles in it.
+    ``vehicles``: a subset of the mission's (default all)."""
+    from dhrta.mission.model import MissionError, load_mission
+    from dhrta.util.fsutil import atomic_write
+    mission = os.path.abspath(mission)
+    try:   # the whole file is checked here, so a bad field stops roslaunch before any node starts
+        load_mission(mission)
+    except MissionError as exc:
+        raise FleetError(str(exc)) from None
+    data = load_yaml(mission)
+    names = vehicle_names(data, mission)
+    if vehicles:
+        missing = [v for v in vehicles if v not in names]
+        if missing:
+            raise FleetError("--vehicles: %s not a vehicle of %s (vehicles: %s)"
+                             % (", ".join(missing), mission, ", ".join(names)))
+        names = [n for n in names if n in vehicles]
+    text = fleet_launch_xml(os.path.abspath(auv_launch), names, {**fleet_args(data, args), "mission": mission},
+                            auv_args, launch_args(auv_launch), mission)
+    try:
+        atomic_write(os.path.join(out, FLEET_FILE), text, sync=False)
+    except OSError as exc:
+        raise FleetError("--out %s: cannot write %s: %s" % (out, FLEET_FILE, exc.strerror)) from None
+    return names
 
 
-@dataclass
-class FleetConfig:
-    """The fleet_launcher node's parameters, read once and checked (a wrong type
-    is a FleetError naming the parameter)."""
-    mission: str
-    launch_file: str
-    vehicles: List[str] = field(default_factory=list)     # [] = every vehicle of the mission
-    args: Dict[str, Any] = field(default_factory=dict)
-    auv_args: Dict[str, Any] = field(default_factory=dict)
-    max_restarts: int = 3
-    log_dir: str = ""
-
-    @staticmethod
-    def from_params(get: Callable[[str, Any], Any]) -> "FleetConfig":
-        """``get(name, default)`` reads ``~name`` (``/mission_file`` for the mission when ``~mission`` is unset)."""
-        def typed(name, default, kind, what):
-            v = get(name, default)
-            if isinstance(v, bool) and kind is not bool or not isinstance(v, kind):
-                raise FleetError("parameter ~%s must be %s, got %r" % (name, what, v))
-            return v
-
-        mission = typed("mission", "", str, "a string") or typed("/mission_file", "", str, "a string")
-        if not mission:
-            raise FleetError("parameter ~mission (or /mission_file) is required")
-        launch_file = typed("launch_file", "", str, "a string")
-        if not os.path.isfile(launch_file):
-            raise FleetError("parameter ~launch_file: no such file %r" % (launch_file,))
-        vehicles = typed("vehicles", [], list, "a list of vehicle names")
-        if not all(isinstance(v, str) for v in vehicles):
-            raise FleetError("parameter ~vehicles must be a list of vehicle names, got %r" % (vehicles,))
-        max_restarts = typed("max_restarts", 3, int, "an integer >= 0")
-        if max_restarts < 0:
-            raise FleetError("parameter ~max_restarts must be an integer >= 0, got %r" % (max_restarts,))
-        return FleetConfig(os.path.abspath(os.path.expanduser(mission)), launch_file, list(vehicles),
-                           dict(typed("args", {}, dict, "a dict of launch arguments")),
-                           dict(typed("auv_args", {}, dict, "a dict: AUV -> its launch arguments")),
-                           max_restarts, typed("log_dir", "", str, "a string"))
+def _name_value(word: str) -> tuple:
+    if ":=" not in word:
+        raise argparse.ArgumentTypeError("%r is not NAME:=VALUE" % word)
+    k, v = word.split(":=", 1)
+    return k, v
 
 
-def fleet_launcher_main() -> None:
-    """The ``fleet_launcher`` node (thin ROS wrapper)."""
-    import rospy
+def build_parser() -> argparse.ArgumentParser:
     from dhrta.util import cli
-    cli.node_cli("fleet_launcher", "Starts and watches one stack per AUV of the mission (auv.launch), restarts a\n"
-                                   "crashed one, and stops them all at the end.")
-    rospy.init_node("fleet_launcher")
+    p = cli.make_parser("fleet_launch", (
+        "Write the fleet's launch file: one include of auv.launch per vehicle of a mission, so that\n"
+        "mission.launch is one launch tree for any number of vehicles (it runs this while roslaunch reads\n"
+        "it, then includes DIR/%s). Prints the vehicle names as a YAML list." % FLEET_FILE),
+        cli.exit_codes((cli.EXIT_OK, "written"),
+                       (cli.EXIT_BAD_INPUT, "bad usage or bad input: the mission file (FILE: vehicles[i].name), an "
+                                            "arg auv.launch\nlacks, --vehicles, --auv-args, an unwritable --out")),
+        json_help="print {vehicles, launch_file} as one JSON object instead of the YAML list")
+    p.add_argument("--mission", required=True, help="mission YAML file (its vehicles[].name)")
+    p.add_argument("--auv-launch", required=True, metavar="FILE", help="the per-AUV launch file (auv.launch)")
+    cli.add_out(p, contents=FLEET_FILE)
+    p.add_argument("--vehicles", default="", help="comma-separated subset of the mission's vehicles (default all)")
+    p.add_argument("--auv-args", default="", metavar="YAML",
+                   help="per-vehicle launch args over the common ones, e.g. '{auv2: {machine: pc2}}'")
+    p.add_argument("args", nargs="*", type=_name_value, metavar="NAME:=VALUE", help="an arg of every include")
+    return p
+
+
+def main(argv: Optional[Sequence[str]] = None, stdout: TextIO = sys.stdout, stderr: TextIO = sys.stderr) -> int:
+    from dhrta.util import cli
+    args = cli.parse(build_parser(), argv)
     try:
-        cfg = FleetConfig.from_params(lambda n, d: rospy.get_param(n if n.startswith("/") else "~" + n, d))
-        data = load_yaml(cfg.mission)
-        names = vehicle_names(data, cfg.mission)
-        if cfg.vehicles:
-            if not set(cfg.vehicles) <= set(names):
-                raise FleetError("parameter ~vehicles: %r is not a list of the mission's vehicles (%s)"
-                                 % (cfg.vehicles, ", ".join(names)))
-            names = [n for n in names if n in cfg.vehicles]
-        fleet = Fleet(cfg.launch_file, names, {**fleet_args(data, cfg.args), "mission": cfg.mission}, cfg.auv_args,
-                      log_dir=cfg.log_dir, max_restarts=cfg.max_restarts, log=rospy.loginfo)
+        auv_args: Any = {}
+        if args.auv_args.strip():
+            import yaml
+            try:
+                auv_args = yaml.safe_load(args.auv_args)
+            except yaml.YAMLError as exc:
+                raise FleetError("--auv-args: not valid YAML: %s" % exc) from None
+            if auv_args is None:
+                auv_args = {}
+            if not isinstance(auv_args, Mapping):
+                raise FleetError("--auv-args: a mapping AUV -> {arg: value} is required, got %r" % (auv_args,))
+        names = write_fleet_launch(args.mission, args.auv_launch, args.out, dict(args.args), auv_args,
+                                   [v for v in args.vehicles.split(",") if v.strip()])
     except FleetError as exc:
-        rospy.logfatal("fleet_launcher: %s", exc)
-        sys.stderr.write("fleet_launcher: %s\n" % exc)
-        sys.exit(1)
-    fleet.start()
-    rospy.loginfo("fleet_launcher: %d AUV stacks: %s", len(names), ", ".join(names))
-    try:
-        while not rospy.is_shutdown():
-            for e in fleet.poll():
-                rospy.logwarn(e)
-            time.sleep(0.5)  # wall time: the ROS clock may not run yet (use_sim_time)
-    finally:
-        codes = fleet.stop()
-        sys.stderr.write("fleet_launcher: stopped %s\n" % ", ".join("%s=%s" % kv for kv in codes.items()))
+        stderr.write("fleet_launch: %s\n" % exc)
+        return cli.EXIT_BAD_INPUT
+    if args.json:
+        import json
+        stdout.write(json.dumps({"vehicles": names, "launch_file": os.path.join(os.path.abspath(args.out),
+                                                                                 FLEET_FILE)}) + "\n")
+    else:
+        stdout.write("[%s]\n" % ", ".join(names))
+    return cli.EXIT_OK

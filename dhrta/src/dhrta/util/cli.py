@@ -17,10 +17,64 @@ from typing import Optional, Sequence, Tuple
 
 from dhrta.util import paths
 
-#: The statuses the tools share (a tool lists the ones it uses in its --help).
-EXIT_OK, EXIT_FAILED, EXIT_USAGE, EXIT_PARTIAL = 0, 1, 2, 3
-#: argparse's own status for bad usage is 2, the same as bad input.
+# The exit statuses of every dhrta tool and node, one table: a tool returns only
+# these, and lists the ones it uses at the end of its --help (:func:`exit_codes`).
+EXIT_OK = 0            #: success (a mission: every goal achieved)
+EXIT_FAILED = 1        #: the run failed: a mission with a goal not achieved, no report, a tool that failed
+EXIT_BAD_INPUT = 2     #: bad usage or bad input, refused before anything ran (argparse's own status)
+EXIT_PARTIAL = 3       #: a partial result: some of the work done and written, not all
+EXIT_TIMEOUT = 124     #: a wall-clock limit passed (as timeout(1))
+EXIT_INTERRUPTED = 130  #: stopped by SIGINT or SIGTERM (128 + SIGINT, as a shell reports Ctrl-C)
+EXIT_USAGE = EXIT_BAD_INPUT    # the older name
+
 USAGE_TEXT = "bad usage or bad input (the message names the file, line and field)"
+
+#: code -> its general meaning (a tool may say more about its case)
+EXIT_STATUSES = {
+    EXIT_OK: "success",
+    EXIT_FAILED: "failed: the run did not achieve what was asked (the message says why)",
+    EXIT_BAD_INPUT: USAGE_TEXT,
+    EXIT_PARTIAL: "partial: some of the work done and written, not all",
+    EXIT_TIMEOUT: "a wall-clock limit passed",
+    EXIT_INTERRUPTED: "interrupted (SIGINT or SIGTERM); children stopped",
+}
+
+
+def exit_codes(*entries) -> Tuple[Tuple[int, str], ...]:
+    """The ``(code, meaning)`` list of a tool's --help: each entry a code of
+    :data:`EXIT_STATUSES` (its general meaning) or ``(code, the tool's own words)``.
+    A code outside the table is a bug (AssertionError)."""
+    out = []
+    for e in entries:
+        code, text = e if isinstance(e, tuple) else (e, EXIT_STATUSES.get(e, ""))
+        assert code in EXIT_STATUSES, "exit status %r is not in dhrta.util.cli.EXIT_STATUSES" % (code,)
+        out.append((code, text))
+    return tuple(out)
+
+
+def interrupt_exits() -> None:
+    """SIGTERM exits like SIGINT (:data:`EXIT_INTERRUPTED`, through ``SystemExit``, so
+    atexit handlers and ``finally`` blocks run).  Call from the main thread."""
+    import signal
+
+    def on_term(signum, frame):
+        raise SystemExit(EXIT_INTERRUPTED)
+    signal.signal(signal.SIGTERM, on_term)
+
+
+def run_main(main, argv: Optional[Sequence[str]] = None) -> None:
+    """``sys.exit(main(argv))`` for a script: SIGTERM and Ctrl-C (KeyboardInterrupt) end
+    it with :data:`EXIT_INTERRUPTED` (a tool may install its own handlers in ``main``),
+    with a one-line message instead of a traceback."""
+    import threading
+    if threading.current_thread() is threading.main_thread():
+        interrupt_exits()
+    try:
+        code = main(argv) if argv is not None else main()
+    except KeyboardInterrupt:
+        sys.stderr.write("interrupted\n")
+        code = EXIT_INTERRUPTED
+    sys.exit(code)
 
 TIMEOUT_MEANING = ("planning budget: wall-clock seconds for planning one whole problem, every robot of it "
                    "(the same meaning in every dhrta tool)")
@@ -116,8 +170,9 @@ def parse(parser: argparse.ArgumentParser, argv: Optional[Sequence[str]] = None)
     return parser.parse_args(ros_free(argv))
 
 
-NODE_EXIT_CODES = ((EXIT_OK, "shut down (the launch ended, SIGINT)"),
-                   (EXIT_FAILED, "bad parameters or input files (the message names the parameter or file)"))
+NODE_EXIT_CODES = exit_codes((EXIT_OK, "shut down (the launch ended, SIGINT)"),
+                              (EXIT_BAD_INPUT, "bad parameters or input files (the message names the parameter "
+                                               "or file)"))
 
 
 def node_cli(prog: str, description: str, argv: Optional[Sequence[str]] = None,
