@@ -235,7 +235,7 @@ class RosplanStackTest(unittest.TestCase):
         proc = subprocess.run([exe[0], "__name:=bad_kb", "__ns:=/bad", "_domain_path:=" + BAD_DOMAIN],
                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=dict(os.environ),
                               timeout=60, universal_newlines=True)
-        self.assertEqual(proc.returncode, 1, proc.stdout)
+        self.assertEqual(proc.returncode, 2, proc.stdout)   # bad input
         self.assertIn("bad_domain.pddl:8:33: undefined predicate 'moved'", proc.stdout)
 
 

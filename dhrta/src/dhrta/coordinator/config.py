@@ -9,11 +9,13 @@ from dataclasses import dataclass
 from typing import Any, Callable
 
 from dhrta.mission.problem_gen import domain_path as default_domain_path
+from dhrta.util import cli
 
 __all__ = ["CoordinatorConfig", "CoordinatorConfigError", "EXIT_OK", "EXIT_INCOMPLETE", "EXIT_BAD_MISSION"]
 
-#: exit status of the node: every goal achieved / some goal not / the mission or a parameter is bad
-EXIT_OK, EXIT_INCOMPLETE, EXIT_BAD_MISSION = 0, 3, 2
+#: exit status of the node (dhrta.util.cli's table): every goal achieved / some goal not /
+#: the mission or a parameter is bad
+EXIT_OK, EXIT_INCOMPLETE, EXIT_BAD_MISSION = cli.EXIT_OK, cli.EXIT_FAILED, cli.EXIT_BAD_INPUT
 
 
 class CoordinatorConfigError(ValueError):

@@ -374,7 +374,11 @@ def launcher_pid() -> Optional[int]:
 def main(argv=None) -> None:
     import signal
 
-    cli.node_cli("mission_coordinator", "Allocates the goals, starts the AUVs' planning, tracks them, reports.")
+    cli.node_cli("mission_coordinator", "Allocates the goals, starts the AUVs' planning, tracks them, reports.",
+                 codes=cli.exit_codes((cli.EXIT_OK, "every goal was achieved (or shut down from outside)"),
+                                      (cli.EXIT_FAILED, "the mission ended with some goal not achieved"),
+                                      (cli.EXIT_BAD_INPUT, "bad parameters or mission file (the message names "
+                                                           "the parameter, or FILE:LINE: field)")))
     rospy.init_node("mission_coordinator")
     try:
         cfg = CoordinatorConfig.from_params(lambda n, d: rospy.get_param("~" + n, d))

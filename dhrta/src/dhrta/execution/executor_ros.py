@@ -460,7 +460,7 @@ def main() -> None:
     except MappingError as exc:
         rospy.logfatal("action_executor: %s", exc)
         sys.stderr.write("action_executor: %s\n" % exc)
-        sys.exit(1)
+        sys.exit(cli.EXIT_BAD_INPUT)
     node = ActionExecutorNode(cfg, table)
     node.start()
     rospy.loginfo("action executor of %s: dispatches on %s, %d waypoints, actions %s", cfg.robot,

@@ -174,6 +174,7 @@ def write_goal_sets(base_path: str, out_dir: str, sets: int, seed: int, min_goal
     mission name ``exp3_setKK``); returns the paths.  Each is checked with
     :func:`dhrta.mission.model.load_mission`."""
     from dhrta.mission.model import load_mission
+    load_mission(base_path)     # a bad field is named in the user's file, not in a set made from it
     with open(base_path, encoding="utf-8") as fh:
         base = yaml.safe_load(fh)
     os.makedirs(out_dir, exist_ok=True)
@@ -250,7 +251,7 @@ class SubprocessRunner:
                     p.wait(timeout=timeout_s + 30.0)
                 except subprocess.TimeoutExpired:
                     stop_groups([p], ((signal.SIGTERM, 30.0), (signal.SIGKILL, 10.0)))
-                    return 124, time.monotonic() - t0, "killed after %g s wall" % (timeout_s + 30.0)
+                    return cli.EXIT_TIMEOUT, time.monotonic() - t0, "killed after %g s wall" % (timeout_s + 30.0)
             finally:
                 with self.lock:
                     self.procs.discard(p)
@@ -313,7 +314,7 @@ class GraphRunner:
         why = ""
         for _ in range(self.STARTS):
             if self.stopped:
-                return 130, time.monotonic() - t0, "stopped"
+                return cli.EXIT_INTERRUPTED, time.monotonic() - t0, "stopped"
             try:
                 g = self._graph(speed_factor)
                 break
@@ -327,10 +328,10 @@ class GraphRunner:
             code, wall, msg = g.run(mission, out, timeout_s + (0.0 if g.missions else self.start_timeout))
         except (GraphError, OSError) as exc:
             self.local.graph = None
-            return (130 if self.stopped else -1), time.monotonic() - t0, "graph: %s" % exc
+            return (cli.EXIT_INTERRUPTED if self.stopped else -1), time.monotonic() - t0, "graph: %s" % exc
         if self.stopped and code != 0:
-            return 130, wall, "stopped"
-        if code == 124:
+            return cli.EXIT_INTERRUPTED, wall, "stopped"
+        if code == cli.EXIT_TIMEOUT:
             g.stop()     # a mission that hangs may have left the graph stuck: a fresh one next
             self.local.graph = None
         return code, wall, msg
@@ -377,7 +378,7 @@ def make_record(index: int, mode: str, run: int, failure_seed: int, goals_total:
         rec["failures_hit"] = kinds.get("action-failure", 0)        # hit a robot executing a plan
         rec["failures_ignored"] = kinds.get("action-failure-ignored", 0)   # robot idle / done / no plan
         rec["coordination_reported"] = report.get("coordination", "")
-    if exit_code == 124:
+    if exit_code == cli.EXIT_TIMEOUT:
         rec["status"], rec["reason"] = "timeout", message or "wall-clock timeout"
     elif report is None:
         rec["status"], rec["reason"] = "crashed", message or ("no report (exit %d)" % exit_code)
@@ -525,9 +526,11 @@ def build_parser() -> argparse.ArgumentParser:
         "DIR/missions/, DIR/runs.json, DIR/results.csv, DIR/figure7.png and prints a one-line JSON summary last. "
         "Missions run in lock-step fast mode, one per core at a time, each job on a ROS graph it keeps up; "
         "the paper did 150 runs."),
-        ((0, "every planned run was run and recorded (whatever its missions achieved)"),
-         (2, "bad usage or bad input (arguments, base mission, an --out made with other settings)"),
-         (130, "interrupted: the runs recorded so far are kept (--resume does the rest)")),
+        cli.exit_codes((cli.EXIT_OK, "every planned run was run and recorded (whatever its missions achieved)"),
+                       (cli.EXIT_BAD_INPUT, "bad usage or bad input (arguments, base mission, an --out made "
+                                            "with other settings)"),
+                       (cli.EXIT_INTERRUPTED, "interrupted: the runs recorded so far are kept (--resume does "
+                                              "the rest)")),
         json_help="stdout is only the JSON summary (the progress lines go to stderr); without it the "
                   "progress, then the JSON summary as the last line")
     cli.add_out(p, contents="missions/, runs/, runs.json, results.csv, figure7.png")
@@ -598,10 +601,10 @@ def main(argv: Optional[Sequence[str]] = None, runner: Optional[Runner] = None,
             or not 1 <= args.min_goals <= args.max_goals or args.run_timeout <= 0):
         stderr.write("experiment_failures: bad arguments (modes %s, probabilities in [0, 1], "
                      "0 <= window lo <= hi <= 1, counts >= 1)\n" % ",".join(MODES))
-        return 2
+        return cli.EXIT_BAD_INPUT
     if not args.base_mission:
         stderr.write("experiment_failures: no --base-mission and dhrta_pddl not found (source a setup.bash)\n")
-        return 2
+        return cli.EXIT_BAD_INPUT
     out = os.path.abspath(args.out)
     os.makedirs(out, exist_ok=True)
     if runner is None:
@@ -612,19 +615,19 @@ def main(argv: Optional[Sequence[str]] = None, runner: Optional[Runner] = None,
     old = load_runs(runs_path)
     if old is not None and not args.resume:
         stderr.write("experiment_failures: %s exists; --resume to keep its runs, or another --out\n" % runs_path)
-        return 2
+        return cli.EXIT_BAD_INPUT
     if old is not None:
         if {k: old.get("config", {}).get(k) for k in CONFIG_KEYS} != {k: config[k] for k in CONFIG_KEYS}:
             stderr.write("experiment_failures: --resume: %s was made with other settings %s\n"
                          % (runs_path, json.dumps(old.get("config"), sort_keys=True)))
-            return 2
+            return cli.EXIT_BAD_INPUT
         done = dict(old["runs"])
     try:
         set_paths = write_goal_sets(args.base_mission, os.path.join(out, "missions"), args.sets, args.seed,
                                     args.min_goals, args.max_goals)
     except (OSError, ValueError) as exc:
         stderr.write("experiment_failures: goal sets: %s\n" % exc)
-        return 2
+        return cli.EXIT_BAD_INPUT
     from dhrta.mission.model import load_mission
     totals = [len(load_mission(p).goals) for p in set_paths]
     todo = pending_runs(args.sets, args.runs, args.modes, done)
@@ -662,7 +665,7 @@ def main(argv: Optional[Sequence[str]] = None, runner: Optional[Runner] = None,
             code, wall, msg = runner(mpath, rdir, args.speed_factor, args.run_timeout)
         except Exception as exc:   # a runner bug is recorded like a crash, never dropped
             code, wall, msg = -1, 0.0, "runner error: %r" % (exc,)
-        if stopping.is_set() and code in (130, -signal.SIGTERM, -signal.SIGINT):
+        if stopping.is_set() and code in (cli.EXIT_INTERRUPTED, -signal.SIGTERM, -signal.SIGINT):
             return   # interrupted by us: not a result, --resume runs it again
         rec = make_record(i, mode, r, seed, totals[i], code, wall, msg, read_report(rdir))
         with lock:
@@ -719,4 +722,4 @@ def main(argv: Optional[Sequence[str]] = None, runner: Optional[Runner] = None,
     stdout.flush()
     report.write(json.dumps(summ, sort_keys=True) + "\n")
     report.flush()
-    return 130 if interrupted else 0
+    return cli.EXIT_INTERRUPTED if interrupted else cli.EXIT_OK

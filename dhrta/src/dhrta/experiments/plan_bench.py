@@ -49,7 +49,6 @@ import json
 import math
 import os
 import re
-import signal
 import sys
 import threading
 import tempfile
@@ -353,8 +352,11 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool,
     stderr = stderr or sys.stderr
     ap = cli.make_parser(
         "plan_bench", __doc__.split("\n\n")[0],
-        ((0, "every problem was run in both modes (whatever each run achieved: see the table)"),
-         (2, "bad usage or bad input (no domain.pddl or problems in DIR, --timeout <= 0, unwritable --out)")),
+        cli.exit_codes((cli.EXIT_OK, "every problem was run in both modes (whatever each run achieved: see the "
+                                     "table)"),
+                       (cli.EXIT_BAD_INPUT, "bad usage or bad input (no domain.pddl or problems in DIR, "
+                                            "--timeout <= 0, unwritable --out)"),
+                       (cli.EXIT_INTERRUPTED, "interrupted (SIGINT/SIGTERM); the running dhrta_plan is stopped")),
         "outputs (OUT):\n"
         "  results.json            the summary (per problem and mode, the ratios), as the JSON line\n"
         "  runs/<problem>/<mode>/  the dhrta_plan output of every run (+ .log/ its stdout, stderr)",
@@ -374,13 +376,13 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool,
     human = stderr if args.json else stdout   # --json: only the JSON line on stdout
     if not os.path.isfile(os.path.join(args.dir, "domain.pddl")):
         stderr.write("plan_bench: %s has no domain.pddl\n" % args.dir)
-        return 2
+        return cli.EXIT_BAD_INPUT
     if not find_problems(args.dir):
         stderr.write("plan_bench: %s has no pNN.pddl problems (nor instances/instance-N.pddl)\n" % args.dir)
-        return 2
+        return cli.EXIT_BAD_INPUT
     if not (args.timeout > 0):
         stderr.write("plan_bench: --timeout must be positive\n")
-        return 2
+        return cli.EXIT_BAD_INPUT
     if validator is _default_validator:
         _warn_if_val_missing(stderr, "plan_bench")
     results_path, work_dir = None, None
@@ -392,17 +394,17 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool,
         if not os.path.isdir(os.path.dirname(results_path)) or not os.access(os.path.dirname(results_path),
                                                                               os.W_OK):
             stderr.write("plan_bench: cannot write %s\n" % args.out)
-            return 2
+            return cli.EXIT_BAD_INPUT
     else:
         out = os.path.abspath(args.out) if args.out else tempfile.mkdtemp(prefix="plan_bench-")
         try:
             os.makedirs(os.path.join(out, "runs"), exist_ok=True)
         except OSError as exc:
             stderr.write("plan_bench: cannot write %s: %s\n" % (out, exc.strerror or exc))
-            return 2
+            return cli.EXIT_BAD_INPUT
         if not os.access(out, os.W_OK):
             stderr.write("plan_bench: cannot write %s\n" % out)
-            return 2
+            return cli.EXIT_BAD_INPUT
         results_path, work_dir = os.path.join(out, "results.json"), os.path.join(out, "runs")
 
     def log(line):
@@ -412,7 +414,7 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool,
     if threading.current_thread() is threading.main_thread():
         # SIGTERM becomes SystemExit, so the running dhrta_plan child (its own
         # session) is killed by run_child instead of being orphaned.
-        signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))
+        cli.interrupt_exits()
 
     result = run_bench(args.dir, args.planner, args.timeout, work_dir=work_dir, runner=runner,
                        validator=validator, problems=args.problems, log=log, central_planner=args.central_planner)

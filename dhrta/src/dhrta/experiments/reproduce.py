@@ -904,9 +904,10 @@ def build_parser() -> argparse.ArgumentParser:
     ap = cli.make_parser(
         "reproduce", "Regenerate Experiments 1 and 2 of Carreno et al. (ICAPS 2020): centralised temporal "
                      "planners against DHRTA+TP; PNGs (Figures 5, 6), CSVs and DIR/report.md.",
-        ((0, "the experiments asked for were run (whatever each run achieved: see the report)"),
-         (2, "bad usage or bad input (--timeout <= 0, --experiments, an unwritable --out, an unreadable\n"
-             "results.json for --report-only)")),
+        cli.exit_codes((cli.EXIT_OK, "the experiments asked for were run (whatever each run achieved: see the "
+                                     "report)"),
+                       (cli.EXIT_BAD_INPUT, "bad usage or bad input (--timeout <= 0, --experiments, an unwritable "
+                                            "--out, an unreadable\nresults.json for --report-only)")),
         EPILOG, json_help="print {out, report, status, solved} as one JSON object, the last line of stdout")
     cli.add_out(ap, contents="report.md, results.json, the figures and CSVs (see below)")
     ap.add_argument("--quick", action="store_true", help=QUICK_TEXT)
@@ -940,11 +941,11 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool, v
     timeout_s = args.timeout if args.timeout is not None else (QUICK_TIMEOUT_S if args.quick else FULL_TIMEOUT_S)
     if not timeout_s > 0:
         stderr.write("reproduce: --timeout must be > 0\n")
-        return 2
+        return cli.EXIT_BAD_INPUT
     exps = {e.strip() for e in args.experiments.split(",") if e.strip()}
     if not exps or not exps <= {"1", "2"}:
         stderr.write("reproduce: --experiments takes 1, 2 or 1,2\n")
-        return 2
+        return cli.EXIT_BAD_INPUT
     out = os.path.abspath(args.out)
     if validator is _default_validator and not args.report_only:
         _warn_if_val_missing(stderr, "reproduce")
@@ -954,14 +955,14 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool, v
         os.unlink(os.path.join(out, ".probe"))
     except OSError as exc:
         stderr.write("reproduce: cannot write %s: %s\n" % (out, exc))
-        return 2
+        return cli.EXIT_BAD_INPUT
     if args.report_only:
         try:
             with open(os.path.join(out, "results.json")) as fh:
                 results = json.load(fh)
         except (OSError, ValueError) as exc:
             stderr.write("reproduce: cannot read %s: %s\n" % (os.path.join(out, "results.json"), exc))
-            return 2
+            return cli.EXIT_BAD_INPUT
         write_outputs(results, out)
         if args.publish:
             publish(results, out, os.path.abspath(args.publish))
@@ -979,7 +980,7 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool, v
     results: dict = {}
     if args.rerun and not args.resume:
         stderr.write("reproduce: --rerun needs --resume\n")
-        return 2
+        return cli.EXIT_BAD_INPUT
     if args.resume and os.path.isfile(os.path.join(out, "results.json")):
         try:
             with open(os.path.join(out, "results.json")) as fh:

@@ -21,7 +21,6 @@ No ROS here: the script in ``scripts/`` only calls :func:`main`.
 """
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import statistics
@@ -30,7 +29,7 @@ import sys
 import time
 from typing import Dict, List, Optional, Sequence
 
-from dhrta.util.cli import add_version
+from dhrta.util import cli
 from dhrta.util.paths import package_parent
 
 PARTS = ("startup", "allocation", "planning", "validation", "total")
@@ -103,9 +102,10 @@ def find(problems: Sequence[str]) -> List[Dict]:
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
-    ap = argparse.ArgumentParser(prog="speed_bench", description=__doc__.split("\n\n")[0],
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    add_version(ap)
+    ap = cli.make_parser("speed_bench", __doc__.split("\n\n")[0],
+                         cli.exit_codes((cli.EXIT_OK, "the benchmark ran (timings are not checks)"),
+                                        (cli.EXIT_BAD_INPUT, "bad usage or bad input (the baseline folder, a "
+                                                             "problem file)")))
     ap.add_argument("--baseline", required=True, help="the dhrta/src folder of the baseline version")
     ap.add_argument("--problems", nargs="+", required=True, help="problem files (domain.pddl next to them)")
     ap.add_argument("--repeat", type=int, default=5, help="runs per version and problem (default 5)")
@@ -118,12 +118,12 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     base = os.path.abspath(a.baseline)
     if not os.path.isfile(os.path.join(base, "dhrta", "planning", "plan_tool.py")):
         print(f"speed_bench: error: {base} has no dhrta/planning/plan_tool.py", file=sys.stderr)
-        return 2
+        return cli.EXIT_BAD_INPUT
     try:
         probs = find(a.problems)
     except ValueError as exc:
         print(f"speed_bench: error: {exc}", file=sys.stderr)
-        return 2
+        return cli.EXIT_BAD_INPUT
     import tempfile
     work = a.work or tempfile.mkdtemp(prefix="speed_bench.")
     cur = package_parent()

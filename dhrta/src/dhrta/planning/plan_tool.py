@@ -77,7 +77,8 @@ import threading
 import time
 from typing import TYPE_CHECKING, Dict, List, Optional, Sequence, TextIO, Tuple
 
-from dhrta.util.cli import EXIT_FAILED, EXIT_OK, EXIT_PARTIAL, EXIT_USAGE, add_out, add_timeout, make_parser, parse
+from dhrta.util.cli import (EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, EXIT_PARTIAL, EXIT_USAGE, add_out, add_timeout,
+                            exit_codes, make_parser, parse)
 from dhrta.util.fsutil import atomic_write
 
 if TYPE_CHECKING:
@@ -89,7 +90,7 @@ if TYPE_CHECKING:
 # this module's names for the shared statuses
 EXIT_FAILURE, EXIT_BAD_INPUT = EXIT_FAILED, EXIT_USAGE
 
-EXIT_CODES = (
+EXIT_CODES = exit_codes(
     (EXIT_OK, "every robot with goals has a plan, each valid, and the merged plan is valid\n"
               "for the input problem; or the central fallback's plan is valid"),
     (EXIT_FAILURE, "a tool failed (dhrta_allocate not built, crashed or rejected its input)"),
@@ -100,6 +101,7 @@ EXIT_CODES = (
                    "planner crash: its stderr tail is in the summary) or its plan invalid, or the\n"
                    "merged plan invalid, or (centralised) no valid plan; everything that was\n"
                    "planned is still written"),
+    (EXIT_INTERRUPTED, "interrupted (SIGINT/SIGTERM); the planners were stopped"),
 )
 
 EPILOG = """\
@@ -1224,7 +1226,7 @@ def main(argv: Optional[Sequence[str]] = None, stdout: Optional[TextIO] = None,
     if threading.current_thread() is threading.main_thread():
         import signal
         # SIGTERM (a benchmark's deadline) exits through atexit: the planner workers go too
-        signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))
+        signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(EXIT_INTERRUPTED))
     run = Run(args, stdout, stderr, env)
     try:
         run.load()

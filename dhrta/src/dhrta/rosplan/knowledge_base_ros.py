@@ -351,7 +351,7 @@ def main() -> None:
         rospy.logfatal("knowledge_base: %s", exc)
         sys.stderr.write("knowledge_base: %s\n" % exc)
         sys.stderr.flush()
-        sys.exit(1)
+        sys.exit(cli.EXIT_BAD_INPUT)
     node = KnowledgeBaseNode(kb, cfg)
     node.run_tag = str(rospy.get_param("/run_id", ""))
     restored = False

@@ -103,7 +103,7 @@ def main() -> None:
     except (ConfigError, PddlError) as exc:
         rospy.logfatal("parsing_interface: %s", exc)
         sys.stderr.write("parsing_interface: %s\n" % exc)
-        sys.exit(1)
+        sys.exit(cli.EXIT_BAD_INPUT)
     node = ParsingInterfaceNode(cfg, domain)
     node.advertise()
     rospy.loginfo("parsing interface: planner output from %s", node.sub.resolved_name)

@@ -259,7 +259,7 @@ def main() -> None:
     except (ConfigError, PddlError) as exc:
         rospy.logfatal("plan_dispatcher: %s", exc)
         sys.stderr.write("plan_dispatcher: %s\n" % exc)
-        sys.exit(1)
+        sys.exit(cli.EXIT_BAD_INPUT)
     node = PlanDispatcherNode(cfg, domain)
     node.advertise()
     rospy.loginfo("plan dispatcher: plans from %s, speed factor %g", node.subs[0].resolved_name, cfg.speed_factor)

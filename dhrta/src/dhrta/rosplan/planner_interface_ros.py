@@ -106,7 +106,7 @@ def main() -> None:
     except ConfigError as exc:
         rospy.logfatal("planner_interface: %s", exc)
         sys.stderr.write("planner_interface: %s\n" % exc)
-        sys.exit(1)
+        sys.exit(cli.EXIT_BAD_INPUT)
     node = PlannerInterfaceNode(cfg, planner)
     node.advertise()
     rospy.loginfo("planner interface: %s, timeout %.1f s, files in %s", cfg.planner, cfg.timeout, cfg.data_path)

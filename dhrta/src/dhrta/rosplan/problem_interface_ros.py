@@ -84,7 +84,7 @@ def main() -> None:
     except ConfigError as exc:
         rospy.logfatal("problem_interface: %s", exc)
         sys.stderr.write("problem_interface: %s\n" % exc)
-        sys.exit(1)
+        sys.exit(cli.EXIT_BAD_INPUT)
     node = ProblemInterfaceNode(cfg)
     node.advertise()
     rospy.loginfo("problem interface: knowledge base %s, problem %s", node.kb.prefix, cfg.problem_path)

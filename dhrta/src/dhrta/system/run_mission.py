@@ -44,12 +44,15 @@ from dhrta.util import paths
 from dhrta.util import cli
 from dhrta.util.process import STOP_STEPS, stop_groups
 
-EXIT_OK, EXIT_INCOMPLETE, EXIT_BAD_INPUT, EXIT_TIMEOUT = 0, 1, 2, 124
-EXIT_CODES = ((EXIT_OK, "every goal was achieved"),
-              (EXIT_INCOMPLETE, "the mission ran but some goal was not achieved, or no report came"),
-              (EXIT_BAD_INPUT, "bad usage, a bad mission file (FILE:LINE: field), or an unusable --out"),
-              (EXIT_TIMEOUT, "the --run-timeout wall-clock limit passed before the report"),
-              (130, "interrupted (SIGINT/SIGTERM); every child was stopped"))
+# dhrta.util.cli's table, under this module's names
+EXIT_OK, EXIT_INCOMPLETE, EXIT_BAD_INPUT, EXIT_TIMEOUT, EXIT_INTERRUPTED = (
+    cli.EXIT_OK, cli.EXIT_FAILED, cli.EXIT_BAD_INPUT, cli.EXIT_TIMEOUT, cli.EXIT_INTERRUPTED)
+EXIT_CODES = cli.exit_codes(
+    (EXIT_OK, "every goal was achieved"),
+    (EXIT_INCOMPLETE, "the mission ran but some goal was not achieved, or no report came"),
+    (EXIT_BAD_INPUT, "bad usage, a bad mission file (FILE:LINE: field), or an unusable --out"),
+    (EXIT_TIMEOUT, "the --run-timeout wall-clock limit passed before the report"),
+    (EXIT_INTERRUPTED, "interrupted (SIGINT/SIGTERM); every child was stopped"))
 
 
 def free_port(host: str = "127.0.0.1") -> int:
@@ -319,7 +322,7 @@ def main(argv: Optional[Sequence[str]] = None, stdout: TextIO = sys.stdout, stde
         return code
     except KeyboardInterrupt as exc:
         stderr.write("run_mission: interrupted (%s), stopping\n" % (exc or "SIGINT"))
-        return 130
+        return EXIT_INTERRUPTED
     finally:
         children.stop_all()
         for s, h in old.items():
