@@ -48,11 +48,18 @@ def test_packages_and_files_come_from_the_install_space(install_space, tmp_path)
               "dhrta_pddl/examples/small.pddl", "dhrta/config/allocation.yaml", "dhrta/launch/allocation.launch"):
         assert os.path.isfile(os.path.join(share, f)), f
     # every file the launch tree loads resolves inside the install space
-    res = in_install(tmp_path, "roslaunch --files dhrta_bringup mission.launch mission:=m.yaml")
+    res = in_install(tmp_path, "roslaunch --files dhrta_bringup mission.launch data_dir:=data"
+                               " mission:=$(rospack find dhrta_pddl)/missions/small.yaml")
     assert res.returncode == 0, res.stdout
     files = res.stdout.split()
     assert os.path.join(share, "dhrta_bringup", "mission.launch") in files
+    assert os.path.join(share, "dhrta_bringup", "auv.launch") in files
     assert os.path.join(share, "dhrta", "launch", "allocation.launch") in files
+    # the fleet's launch file, written by the installed fleet_launch, includes the installed auv.launch
+    fleet = str(tmp_path / "data" / "launch" / "fleet.launch")
+    assert fleet in files
+    with open(fleet) as f:
+        assert f.read().count('<include file="%s/dhrta_bringup/auv.launch">' % share) == 3
     # the Python package is the installed one, run by the build's interpreter (the .venv with the planners)
     res = in_install(tmp_path, "python3 -c 'import dhrta.util.paths as p; print(p.__file__); print(p.domain_file())';"
                      " head -1 $(catkin_find --first-only dhrta dhrta_plan)")
@@ -90,3 +97,20 @@ def test_a_mission_from_the_install_space(install_space, tmp_path):
     with open(str(tmp_path / "run" / "launch.log")) as f:
         log = f.read()
     assert "mission over: stopping the launch" in log and "REQUIRED process" not in log
+
+
+def test_roslaunch_mission_launch_from_the_install_space(install_space, tmp_path):
+    """The README's ``roslaunch dhrta_bringup mission.launch mission:=...`` (roslaunch starts the
+    master itself, on a free port): the mission runs to its end and the launch ends by itself."""
+    import socket
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    res = in_install(tmp_path, "ROS_MASTER_URI=http://localhost:%d roslaunch dhrta_bringup mission.launch fast:=true"
+                               " data_dir:=$PWD/data mission:=$(rospack find dhrta_pddl)/missions/small.yaml" % port,
+                     timeout=260)
+    assert res.returncode == 0, res.stdout[-4000:]
+    assert "mission over: stopping the launch" in res.stdout and "REQUIRED process" not in res.stdout
+    with open(str(tmp_path / "data" / "report" / "report.json")) as f:
+        report = json.load(f)
+    assert report["complete"] is True and len(report["goals"]) == 8
