@@ -133,3 +133,21 @@ def test_a_missing_mission_file_is_2_and_named(tmp_path):
                    os.path.join(REPO, "launch", "auv.launch"), "--out", str(tmp_path))
     assert res.returncode == cli.EXIT_BAD_INPUT, res.stdout + res.stderr
     assert str(tmp_path / "none.yaml") in res.stderr and "Traceback" not in res.stderr, res.stderr
+
+
+def test_roslaunch_of_a_bad_mission_stops_before_any_node_naming_the_field(bad_mission, tmp_path):
+    """mission.launch runs fleet_launch while roslaunch reads it: a bad field ends the
+    launch there (no node started), with the field named."""
+    res = subprocess.run(["roslaunch", "--nodes", "dhrta_bringup", "mission.launch", "mission:=" + bad_mission,
+                          "data_dir:=%s" % tmp_path], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                         universal_newlines=True, timeout=120)
+    assert res.returncode != 0 and re.search(FIELD, res.stdout), res.stdout
+    assert "/auv1/knowledge_base" not in res.stdout
+    assert not (tmp_path / "launch" / "fleet.launch").exists()
+    ok = subprocess.run(["roslaunch", "--nodes", "dhrta_bringup", "mission.launch", "mission:=" + SMALL,
+                         "data_dir:=%s" % tmp_path], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                        universal_newlines=True, timeout=120)
+    assert ok.returncode == 0, ok.stdout
+    nodes = ok.stdout.split()
+    assert ["/%s/knowledge_base" % a for a in ("auv1", "auv2", "auv3")] == [n for n in nodes if "knowledge_base" in n]
+    assert "/mission_coordinator" in nodes and "/fleet_launcher" not in nodes

@@ -139,7 +139,7 @@ def fleet_launch_xml(auv_launch: str, vehicles: Sequence[str], args: Mapping[str
                 raise FleetError("launch argument %r: %s has no such arg (it takes %s)"
                                  % (k, auv_launch, ", ".join(declared)))
             ET.SubElement(inc, "arg", name=k, value=auv if k == "auv" else _arg_value(merged[k]))
-    ET.indent(root, "  ") if hasattr(ET, "indent") else None
+    ET.indent(root, "  ")
     return '<?xml version="1.0"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
 
 
