@@ -18,8 +18,12 @@
 /// first segment and kCurvedTolerance on curved (arc / Dubins-like) paths.
 /// Arrival: within acceptance_radius of the last point.  A hover-capable AUV (the
 /// vehicles of the paper, e.g. Nessie / Girona 500) can turn on the spot: when the
-/// last point lies behind the vehicle and within two turning radii, the controller
-/// stops surging and turns in place, so it never orbits the goal.
+/// last point lies behind the vehicle and within two turning radii, or when a path
+/// starts more than kStartTurnInPlace off the heading, the controller translates
+/// along the path at full speed (surge and sway, KinematicCommand::hover) while the
+/// heading turns towards it; so a leg takes its length over the speed whatever the
+/// heading it starts with, as the navigation costs of the plan count it (they are
+/// heading-free), and the vehicle never orbits the goal.
 
 #include <Eigen/Dense>
 
@@ -32,8 +36,10 @@ namespace auv_sim
 
 constexpr double kStraightTolerance = 0.5;  ///< m
 constexpr double kCurvedTolerance = 2.0;    ///< m
-/// A path starting more than this off the heading (rad): turn on the spot first.
+/// A path starting more than this off the heading (rad): translate along it while
+/// turning (hover) until the heading is within kAligned of it.
 constexpr double kStartTurnInPlace = 0.5;
+constexpr double kAligned = 0.05;
 
 /// Tuning of the path follower.
 struct FollowerConfig
@@ -82,6 +88,8 @@ private:
   double cross_track_ = 0.0;
   double vertical_error_ = 0.0;
   bool arrived_ = false;
+  bool started_ = false;   ///< update() has run on this path
+  bool aligning_ = false;  ///< translating along the start of the path while turning
 };
 
 }  // namespace auv_sim

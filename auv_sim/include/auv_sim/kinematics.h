@@ -75,12 +75,18 @@ struct KinematicCommand
   double yaw_rate = 0.0;  ///< desired r, rad/s
   double pitch = 0.0;     ///< desired theta, rad (positive = nose down)
   double heave = 0.0;     ///< desired w, m/s (vertical thrusters)
+  /// Hover-capable translation: (surge, sway) is the body's horizontal velocity, of
+  /// either sign, so the vehicle moves along a line while its heading turns freely.
+  bool hover = false;
+  double sway = 0.0;      ///< desired v, m/s (hover only)
 };
 
 /// The body velocity nu a command produces, with every limit applied (saturation):
 /// 0 <= u <= max_surge; heading rate |psi_dot| <= min(max_yaw_rate, u cos(theta) /
 /// turning_radius) (horizontal turning radius >= turning_radius) unless u = 0 (then
-/// <= max_yaw_rate: the vehicle may turn on the spot with thrusters);
+/// <= max_yaw_rate: the vehicle may turn on the spot with thrusters); with `hover`,
+/// |(u, v)| <= max_surge (either sign) and |psi_dot| <= max_yaw_rate (the course is
+/// the line the controller holds, not the heading, so no turning radius applies);
 /// |theta_cmd| <= max_pitch; w chosen so that |z_dot| <= max_depth_rate.  The
 /// Euler-angle rates (phi_dot = -roll_gain phi, theta_dot = pitch_gain (theta_cmd -
 /// theta), psi_dot) are mapped to body rates with T^-1, so a pitched, turning

@@ -38,6 +38,8 @@ void PathFollower::clear()
   cross_track_ = 0.0;
   vertical_error_ = 0.0;
   arrived_ = false;
+  started_ = false;
+  aligning_ = false;
 }
 
 double PathFollower::progress() const
@@ -133,15 +135,26 @@ KinematicCommand PathFollower::update(const Vector6& eta, const KinematicLimits&
   const double heading_error = wrapAngle(chi_d - psi);
   if (dist_goal < cfg_.slow_down_distance)
     surge *= std::max(0.2, dist_goal / cfg_.slow_down_distance);
-  // Goal behind and close: turn on the spot (hover-capable AUV) instead of orbiting.
-  if (last && std::abs(heading_error) > M_PI / 2.0 && dist_goal < 2.0 * lim.turning_radius)
-    surge = 0.0;
-  // Starting a path that lies behind: turn towards it on the spot first, as the
-  // navigation costs assume (a leg leaves heading along its bearing), instead of
-  // flying a loop of the turning radius that no plan counted.
-  if (segment_ == 0 && covered_ < 1e-3 && std::abs(heading_error) > kStartTurnInPlace)
-    surge = 0.0;
-  cmd.surge = surge;
+  // Starting a path well off the heading, or the goal behind and close: the
+  // hover-capable AUV moves along the desired course at its speed (surge and sway)
+  // while it turns, instead of flying a loop of the turning radius or stopping to
+  // turn on the spot, neither of which the heading-free navigation costs count.
+  if (!started_)
+  {
+    started_ = true;
+    aligning_ = std::abs(heading_error) > kStartTurnInPlace;
+  }
+  if (aligning_ && std::abs(heading_error) < kAligned)
+    aligning_ = false;
+  const bool behind = last && std::abs(heading_error) > M_PI / 2.0 && dist_goal < 2.0 * lim.turning_radius;
+  if ((aligning_ || behind) && !vertical)
+  {
+    cmd.hover = true;
+    cmd.surge = surge * std::cos(heading_error);
+    cmd.sway = surge * std::sin(heading_error);
+  }
+  else
+    cmd.surge = surge;
   cmd.yaw_rate = cfg_.yaw_gain * heading_error;
   return cmd;
 }

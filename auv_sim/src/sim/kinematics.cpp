@@ -85,10 +85,21 @@ KinematicLimits KinematicLimits::fromSpec(const VehicleSpec& v)
 
 Vector6 saturate(const KinematicCommand& cmd, const Vector6& eta, const KinematicLimits& lim)
 {
-  const double u = std::clamp(cmd.surge, 0.0, lim.max_surge);
+  double u = std::clamp(cmd.surge, 0.0, lim.max_surge), v = 0.0;
+  if (cmd.hover)
+  {
+    u = cmd.surge;
+    v = cmd.sway;
+    const double h = std::hypot(u, v);
+    if (h > lim.max_surge)
+    {
+      u *= lim.max_surge / h;
+      v *= lim.max_surge / h;
+    }
+  }
   const double phi = eta(3), theta = guardPitch(eta(4));
   double rmax = lim.max_yaw_rate;
-  if (u > 0.0)
+  if (u > 0.0 && !cmd.hover)
     rmax = std::min(rmax, u * std::cos(theta) / lim.turning_radius);
   const double psi_dot = std::clamp(cmd.yaw_rate, -rmax, rmax);
   const double theta_cmd = std::clamp(cmd.pitch, -lim.max_pitch, lim.max_pitch);
@@ -96,11 +107,11 @@ Vector6 saturate(const KinematicCommand& cmd, const Vector6& eta, const Kinemati
   const Eigen::Vector3d pqr = transformTInverse(phi, theta) * euler_rates;
 
   // World vertical rate z_dot = -u sin(theta) + v cos(theta) sin(phi) + w cos(theta) cos(phi)
-  // (third row of R); with v = 0 choose w so that |z_dot| <= max_depth_rate.  When the
+  // (third row of R); choose w so that |z_dot| <= max_depth_rate.  When the
   // pitch alone exceeds the limit, w cancels the excess.
   const double c = std::cos(theta) * std::cos(phi);
   const double D = lim.max_depth_rate;
-  const double zu = -u * std::sin(theta);
+  const double zu = -u * std::sin(theta) + v * std::cos(theta) * std::sin(phi);
   double w = cmd.heave;
   if (c > 1e-6)
   {
@@ -110,7 +121,7 @@ Vector6 saturate(const KinematicCommand& cmd, const Vector6& eta, const Kinemati
   else
     w = 0.0;
   Vector6 nu;
-  nu << u, 0.0, w, pqr(0), pqr(1), pqr(2);
+  nu << u, v, w, pqr(0), pqr(1), pqr(2);
   return nu;
 }
 

@@ -165,6 +165,23 @@ TEST(Controller, ReachesAPointBehindWithoutOrbiting)
   EXPECT_LT(r.report.elapsed, 120.0);  // sim seconds: it did not circle for ever
 }
 
+TEST(Controller, ALegBehindTakesItsLengthOverTheSpeed)
+{
+  // the leg starts 135 degrees off the heading: the vehicle moves along it at its
+  // speed while it turns (no stop to turn on the spot, no loop), so the leg takes
+  // its length over the speed, as the heading-free navigation costs say
+  Simulator sim(mission(0, 0, -10, 0), SimConfig());
+  const Eigen::Vector3d goal(-30, 30, -10);
+  const FollowRun r = follow(sim, {{0, 0, -10}, goal}, 1e9);
+  ASSERT_EQ(r.report.status, TaskStatus::Succeeded) << r.report.message;
+  const double planned = (goal - Eigen::Vector3d(0, 0, -10)).norm() / 1.5;
+  EXPECT_LE(r.report.elapsed, planned + 0.1);
+  EXPECT_GE(r.report.elapsed, planned - 2.0 / 1.5 - 0.1);  // arrival within acceptance_radius (2 m)
+  // it ends facing along the leg
+  EXPECT_NEAR(wrapAngle(sim.vehicle(0).eta(5) - 3.0 * M_PI / 4.0), 0.0, 0.06);
+  EXPECT_LE(r.max_cross, kStraightTolerance);
+}
+
 TEST(Controller, ReportsProgressAndRejectsBadPaths)
 {
   Simulator sim(mission(0, 0, -10, 0), SimConfig());

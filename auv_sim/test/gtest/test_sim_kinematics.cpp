@@ -191,6 +191,17 @@ TEST(Kinematics, NeverAboveTheSurfaceAndYawRateAtRest)
   const Vector6 n = saturate(spin, e, lim);
   EXPECT_DOUBLE_EQ(n(0), 0.0);
   EXPECT_NEAR(etaDot(e, n)(5), -lim.max_yaw_rate, 1e-12);  // heading rate psi_dot
+  // hover: surge and sway of either sign, |(u, v)| <= max_surge, heading rate up to
+  // max_yaw_rate whatever the surge (no turning radius: the course is held by sway)
+  KinematicCommand crab;
+  crab.hover = true;
+  crab.surge = -3.0;
+  crab.sway = 4.0;
+  crab.yaw_rate = 9.0;
+  const Vector6 c = saturate(crab, e, lim);
+  EXPECT_NEAR(c(0), -0.6 * lim.max_surge, 1e-12);
+  EXPECT_NEAR(c(1), 0.8 * lim.max_surge, 1e-12);
+  EXPECT_NEAR(etaDot(e, c)(5), lim.max_yaw_rate, 1e-12);
 }
 
 TEST(Kinematics, Rk4StraightLineIsExact)
