@@ -166,10 +166,15 @@ class ActionExecutorNode:
 
     def settle(self) -> None:
         """Tell the simulator this executor has reacted to all it got, when it has:
-        nothing queued and the current job (if any) waits on a running simulator goal."""
+        nothing queued and the current job (if any) waits on a running simulator goal.
+        ``queued`` (not the queue): the worker takes a job off the queue before it makes
+        it current, and in between the queue is empty and nothing is current; settling
+        then let the clock run on (tens of mission seconds in fast mode) before the
+        job's goal reached the simulator. ``queued`` loses the job under the lock that
+        makes it current."""
         with self.lock:
             job = self.current
-            if self.jobs.empty() and (job is None or (job.running and not job.stop.is_set())):
+            if not self.queued and (job is None or (job.running and not job.stop.is_set())):
                 self.ls.settle(stamp=rospy.get_time())
 
     def on_dispatch(self, msg: ActionDispatch) -> None:
