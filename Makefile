@@ -38,6 +38,10 @@ build: setup
 	@touch $(BUILD_DIR)/CATKIN_IGNORE
 	catkin_make $(CATKIN_ARGS)
 	@touch $(DEVEL_DIR)/CATKIN_IGNORE
+	@# bytecode of the generated messages and the dhrta package, written once here: with
+	@# PYTHONDONTWRITEBYTECODE set, each of a mission's ~35 Python processes compiled them
+	@# again at import (half of a node's start-up CPU)
+	$(VENV_PY) -m compileall -q -j 0 $(DEVEL_DIR)/lib dhrta/src tools > /dev/null
 
 # The installed scripts run $(VENV_PY) (the planners are pip packages in .venv).
 install: setup
@@ -45,6 +49,7 @@ install: setup
 	@touch $(BUILD_DIR)/CATKIN_IGNORE $(INSTALL_DIR)/CATKIN_IGNORE
 	catkin_make $(CATKIN_ARGS) install
 	@touch $(DEVEL_DIR)/CATKIN_IGNORE
+	$(VENV_PY) -m compileall -q -j 0 $(INSTALL_DIR)/lib > /dev/null
 
 test: build
 	BUILD_DIR=$(BUILD_DIR) DEVEL_DIR=$(DEVEL_DIR) bash tools/run_tests.sh

@@ -282,8 +282,9 @@ class _FakeGraph:
     def stop(self):
         self.up = False
 
-    def run(self, mission, out, timeout, wait_timeout=300.0):
+    def run(self, mission, out, timeout, wait_timeout=300.0, plots=True):
         self.missions += 1
+        self.plots = plots
         return (124 if "hang" in mission else 0), 1.0, ""
 
 
@@ -295,6 +296,7 @@ def test_graph_runner_retries_a_slow_start_keeps_the_graph_and_replaces_a_stuck_
     assert r("m1.yaml", str(tmp_path / "a"), 0.0, 10.0)[0] == 0      # third start came up
     assert r("m2.yaml", str(tmp_path / "b"), 0.0, 10.0)[0] == 0      # on the same graph
     assert len(_FakeGraph.made) == 3 and _FakeGraph.made[-1].missions == 2
+    assert _FakeGraph.made[-1].plots is False                        # the record only, no figures
     assert r("hang.yaml", str(tmp_path / "c"), 0.0, 10.0)[0] == 124
     assert not _FakeGraph.made[-1].up                                 # stopped: it may be stuck
     assert r("m3.yaml", str(tmp_path / "d"), 0.0, 10.0)[0] == 0 and len(_FakeGraph.made) == 4

@@ -37,9 +37,12 @@ def test_two_missions_on_one_graph(tmp_path):
         reps = []
         for k, mission in enumerate((SMALL, SMALL, central, central)):
             out = str(tmp_path / ("m%d" % k))
-            code, _wall, msg = g.run(mission, out, 240.0)
+            # the second and fourth without figures, as Experiment 3 runs them
+            code, _wall, msg = g.run(mission, out, 240.0, plots=k % 2 == 0)
             assert code == 0, (k, msg, open(os.path.join(out, "coordinator.log")).read()[-3000:])
             reps.append(_report(out))
+            pngs = [f for f in os.listdir(os.path.join(out, "report")) if f.endswith(".png")]
+            assert len(pngs) == (3 if k % 2 == 0 else 0), (k, pngs)
         assert g.alive() and g.missions == 4
     finally:
         g.stop()

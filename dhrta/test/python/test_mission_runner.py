@@ -33,11 +33,12 @@ def test_loopback_environment_and_launch_args():
     assert env["ROS_MASTER_URI"] == "http://localhost:12345"
     assert env["ROS_IP"] == "127.0.0.1" and env["ROS_HOSTNAME"] == "localhost"
     argv = rm.launch_argv("/r/launch/mission.launch", "/m.yaml", "/out", 400.0, True, "kairos-fast")
-    assert argv[:3] == ["roslaunch", "/r/launch/mission.launch", "mission:=/m.yaml"]
+    assert argv[:4] == ["roslaunch", "--skip-log-check", "/r/launch/mission.launch", "mission:=/m.yaml"]
     assert {"headless:=true", "speed_factor:=400", "fast:=true", "data_dir:=/out/data",
             "report_dir:=/out/report", "planner:=kairos-fast"} <= set(argv)
     p = rm.free_port()
     assert 0 < p < 65536
+    assert rm.master_argv(p) == ["rosmaster", "--core", "-p", str(p)]
 
 
 def test_children_stopped_with_their_process_group(tmp_path):

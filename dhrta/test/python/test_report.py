@@ -201,3 +201,14 @@ def test_json_last_normally_first_when_stopped(tmp_path, monkeypatch):
         assert (out / "report.json").is_file() == kept
         if kept:
             assert set(REPORT_KEYS) <= set(json.load(open(out / "report.json")))
+
+
+def test_report_without_plots_is_the_json_alone(tmp_path):
+    # an experiment's missions (thousands) need the record, not the figures
+    out = tmp_path / "report"
+    paths = write_report(synthetic(), str(out), plots=False)
+    assert sorted(os.listdir(out)) == ["report.json"]
+    assert paths == {"report": str(out / "report.json")}
+    rep = json.load(open(paths["report"]))
+    assert set(REPORT_KEYS) <= set(rep) and rep["plots"] == {}
+    assert set(rep["execution_timing"]) == set(rep["robots"])

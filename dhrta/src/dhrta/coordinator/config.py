@@ -40,6 +40,8 @@ class CoordinatorConfig:
     #: a new mission on a graph that ran one before: stop what the stacks still dispatch and
     #: put the simulated world back to its start (/sim/reset) before anything else
     reset_world: bool = False
+    #: draw the report's figures (False: report.json only)
+    plots: bool = True
 
     def ns(self, robot: str) -> str:
         """The namespace of ``robot``'s stack (``/auv1``)."""
@@ -80,7 +82,7 @@ class CoordinatorConfig:
         if isinstance(ra, bool) or not isinstance(ra, int) or ra < 0:
             raise CoordinatorConfigError("parameter ~replan_attempts must be an integer >= 0, got %r" % (ra,))
         return CoordinatorConfig(resume=flag("resume", True), fresh=flag("fresh", False),
-                                 reset_world=flag("reset_world", False), mission=os.path.abspath(os.path.expanduser(mission)),
+                                 reset_world=flag("reset_world", False), plots=flag("plots", True), mission=os.path.abspath(os.path.expanduser(mission)),
                                  data_dir=data, report_dir=report, planner=s("planner"), timeout=num("timeout", 0.0),
                                  domain_path=s("domain_path") or s("domain") or default_domain_path(),
                                  robot_namespace=ns,

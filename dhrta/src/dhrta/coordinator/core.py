@@ -172,7 +172,7 @@ class Coordinator:
         tr.timing["total_wall_s"] = round(time.monotonic() - self.wall0, 3)
         tr.timing["execution_sim_s"] = tr.finished_at
         data = tr.report_data()
-        paths = write_report(data, self.cfg.report_dir, plots_first=not interrupted)
+        paths = write_report(data, self.cfg.report_dir, plots_first=not interrupted, plots=self.cfg.plots)
         for line in summary_lines(data):
             self.emit("[mission] " + line)
         self.emit("[mission] report: %s" % paths["report"])

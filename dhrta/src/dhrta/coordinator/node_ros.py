@@ -32,7 +32,8 @@ pair that needs it, default 0.25; 0 = the navigation node's default),
 /clock, the simulator's speed factor on wall time; mission.launch passes its
 clock_factor), ``~replan_attempts`` (3), ``~resume`` (true), ``~reset_world`` (false:
 true starts the mission on a graph that ran another before: every AUV's dispatch is
-cancelled and the simulator reset to the world's start first), ``~exit_when_done``
+cancelled and the simulator reset to the world's start first), ``~plots`` (true;
+false writes report.json without the figures), ``~exit_when_done``
 (true: the node exits after the report, status 0 when every goal was achieved,
 3 otherwise; mission.launch marks it required, so the launch ends with the mission).
 A master that stops answering (3 checks, 1 s apart) ends the mission as a stop

@@ -339,10 +339,12 @@ def plot_energy(data: dict, path: str) -> None:
     plt.close(fig)
 
 
-def write_report(data: dict, report_dir: str, plots_first: bool = True) -> Dict[str, str]:
+def write_report(data: dict, report_dir: str, plots_first: bool = True, plots: bool = True) -> Dict[str, str]:
     """Write ``report.json`` (atomically) and the three PNGs into ``report_dir``.
     Returns ``{"report": path, "<plot>": path, ...}``.  Raises KeyError when
-    ``data`` lacks one of :data:`REPORT_KEYS`.
+    ``data`` lacks one of :data:`REPORT_KEYS`. ``plots`` False: the JSON alone
+    (``"plots": {}``; an experiment of thousands of missions reads only the JSON,
+    and drawing is about a CPU second per mission).
 
     ``plots_first``: the JSON last, so its presence means the whole report is there
     (a runner waits for it). False (a stopped mission, whose stop may not wait for
@@ -351,13 +353,15 @@ def write_report(data: dict, report_dir: str, plots_first: bool = True) -> Dict[
     if missing:
         raise KeyError("report data lacks %s" % ", ".join(missing))
     os.makedirs(report_dir, exist_ok=True)
-    paths = {p: os.path.join(report_dir, p) for p in PLOTS}
+    paths = {p: os.path.join(report_dir, p) for p in PLOTS} if plots else {}
     out = dict(data)
     out["plots"] = {k: os.path.abspath(v) for k, v in paths.items()}
     out["execution_timing"] = execution_timing(data)
     rp = os.path.join(report_dir, "report.json")
-    if not plots_first:
+    if not plots_first or not plots:
         atomic_write_json(rp, out)
+    if not plots:
+        return {"report": rp}
     plot_allocation_map(data, paths["allocation_map.png"])
     plot_gantt(data, paths["gantt.png"])
     plot_energy(data, paths["energy.png"])

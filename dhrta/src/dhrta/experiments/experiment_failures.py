@@ -324,7 +324,9 @@ class GraphRunner:
             return -1, time.monotonic() - t0, "graph: %s (%d starts)" % (why, self.STARTS)
         try:
             # a graph's first mission waits for its stacks to come up whole
-            code, wall, msg = g.run(mission, out, timeout_s + (0.0 if g.missions else self.start_timeout))
+            # report.json is all a run needs: no figures (a CPU second per mission)
+            code, wall, msg = g.run(mission, out, timeout_s + (0.0 if g.missions else self.start_timeout),
+                                    plots=False)
         except (GraphError, OSError) as exc:
             self.local.graph = None
             return (130 if self.stopped else -1), time.monotonic() - t0, "graph: %s" % exc

@@ -1,6 +1,6 @@
 """One ROS graph kept up for many missions in the same world (no rospy).
 
-``run_mission`` starts a roscore and the whole graph (simulator, navigation,
+``run_mission`` starts a ROS master and the whole graph (simulator, navigation,
 allocation, one stack per AUV, the coordinator) for one mission: on this machine
 that start is most of a short mission's wall time. :class:`MissionGraph` starts
 the graph once, without a coordinator, and runs each mission with a coordinator
@@ -16,13 +16,14 @@ from __future__ import annotations
 
 import os
 import subprocess
+import sys
 import time
 import xmlrpc.client
 from typing import Optional, Tuple
 
 from dhrta.coordinator.config import EXIT_BAD_MISSION, EXIT_INCOMPLETE, EXIT_OK
-from dhrta.system.run_mission import (EXIT_BAD_INPUT, EXIT_TIMEOUT, Children, free_port, launch_argv, ros_env,
-                                      wait_for_master)
+from dhrta.system.run_mission import (EXIT_BAD_INPUT, EXIT_TIMEOUT, Children, free_port, launch_argv,
+                                      master_argv, ros_env, wait_for_master)
 from dhrta.util import paths
 from dhrta.util.process import STOP_STEPS, stop_groups
 
@@ -53,16 +54,16 @@ class MissionGraph:
 
     # -- the graph -----------------------------------------------------------------------
     def start(self, timeout: float) -> None:
-        """roscore on a free loopback port, then mission.launch without a coordinator."""
+        """A ROS master on a free loopback port, then mission.launch without a coordinator."""
         os.makedirs(self.out, exist_ok=True)
         deadline = time.monotonic() + timeout
         self.env = ros_env(free_port())
-        core_log = open(os.path.join(self.out, "roscore.log"), "wb")
-        core = self.children.start(["roscore", "-p", self.env["ROS_MASTER_URI"].rsplit(":", 1)[1]], self.env,
+        core_log = open(os.path.join(self.out, "master.log"), "wb")
+        core = self.children.start(master_argv(int(self.env["ROS_MASTER_URI"].rsplit(":", 1)[1])), self.env,
                                    core_log)
         if not wait_for_master(self.env["ROS_MASTER_URI"], deadline, core):
             self.stop()
-            raise GraphError("roscore did not come up (see %s)" % core_log.name)
+            raise GraphError("the ROS master did not come up (see %s)" % core_log.name)
         argv = launch_argv(paths.launch_file("mission.launch"), self.world, self.out, self.speed, self.fast,
                            self.planner) + ["coordinator:=false"]
         if self.stopped:
@@ -97,21 +98,26 @@ class MissionGraph:
         self.env = None
 
     # -- one mission ---------------------------------------------------------------------
-    def run(self, mission: str, out: str, timeout: float, wait_timeout: float = 300.0) -> Tuple[int, float, str]:
+    def run(self, mission: str, out: str, timeout: float, wait_timeout: float = 300.0,
+            plots: bool = True) -> Tuple[int, float, str]:
         """Run ``mission`` with a new coordinator writing to ``out`` (``out/data``,
         ``out/report``); (exit status as run_mission's, wall s, last line of its
         stderr). 124: the wall-clock ``timeout`` passed (the coordinator is killed;
         the graph is kept, the next coordinator resets it). ``wait_timeout``: the
         coordinator's wait for the stacks (wall s; a fresh graph on a loaded machine
-        takes minutes to come up whole)."""
+        takes minutes to come up whole). ``plots`` False: report.json without figures.
+
+        The coordinator runs on this interpreter, not through ``rosrun`` (a shell
+        and a catkin_find process per mission, for a path this process knows)."""
         if not self.alive():
             raise GraphError("the graph is not running")
         os.makedirs(out, exist_ok=True)
         data = os.path.join(out, "data")
-        argv = ["rosrun", "dhrta", "mission_coordinator", "__name:=mission_coordinator",
+        argv = [sys.executable, "-c", "from dhrta.coordinator.node_ros import main; main()",
+                "__name:=mission_coordinator",
                 "_mission:=%s" % os.path.abspath(mission), "_data_dir:=%s" % data,
                 "_report_dir:=%s" % os.path.join(out, "report"), "_fresh:=true", "_reset_world:=true",
-                "_speed_factor:=1.0", "_wait_timeout:=%g" % wait_timeout]
+                "_speed_factor:=1.0", "_wait_timeout:=%g" % wait_timeout, "_plots:=%s" % str(bool(plots)).lower()]
         if self.planner:
             argv.append("_planner:=%s" % self.planner)
         t0 = time.monotonic()

@@ -9,8 +9,10 @@ Both give the same mission (auv_sim's lock-step handshake): the makespans do not
 depend on the speed.
 
 1. validates the mission file (a bad field: exit 2 before anything starts);
-2. starts its own ``roscore`` on a free loopback port (ROS_IP=127.0.0.1,
-   ROS_HOSTNAME=localhost), so it never touches another master;
+2. starts its own ROS master (``rosmaster --core``: roscore's master without
+   the roslaunch around it, which costs seconds of start-up here) on a free
+   loopback port (ROS_IP=127.0.0.1, ROS_HOSTNAME=localhost), so it never touches
+   another master;
 3. runs ``roslaunch $(find dhrta_bringup)/mission.launch mission:=FILE headless:=true ...``
    (simulator, navigation, allocation, one stack per AUV, the mission coordinator,
    which ends the launch when the mission is over), echoing the coordinator's
@@ -22,7 +24,7 @@ depend on the speed.
 Exit status: 0 only when every goal was achieved; 1 when the mission ran but
 some goal was not achieved (or no report came, or the ROS master died: said on
 stderr within a fraction of a second); 2 for a bad mission file or
-arguments; 124 on the wall-clock timeout.  Every child (roscore, roslaunch) runs
+arguments; 124 on the wall-clock timeout.  Every child (rosmaster, roslaunch) runs
 in its own process group and is stopped (SIGINT, then SIGTERM, then SIGKILL) on
 every exit path, including SIGINT/SIGTERM of the runner.
 """
@@ -72,7 +74,8 @@ def ros_env(port: int, base: Optional[dict] = None) -> dict:
 
 def launch_argv(launch_file: str, mission: str, out: str, speed_factor: float, fast: bool,
                 planner: str = "", fresh: bool = False) -> List[str]:
-    argv = ["roslaunch", launch_file, "mission:=%s" % mission, "headless:=true",
+    # --skip-log-check: roslaunch would measure the whole ~/.ros/log (du) first
+    argv = ["roslaunch", "--skip-log-check", launch_file, "mission:=%s" % mission, "headless:=true",
             "speed_factor:=%g" % speed_factor, "fast:=%s" % ("true" if fast else "false"),
             "data_dir:=%s" % os.path.join(out, "data"), "report_dir:=%s" % os.path.join(out, "report")]
     if planner:
@@ -95,10 +98,16 @@ class Children:
         return p
 
     def stop_all(self) -> None:
-        """Newest first (roslaunch before its roscore): SIGINT, SIGTERM, SIGKILL to each group."""
+        """Newest first (roslaunch before its master): SIGINT, SIGTERM, SIGKILL to each group."""
         for p in reversed(self.procs):
             stop_groups([p], STOP_STEPS)
         self.procs.clear()
+
+
+def master_argv(port: int) -> List[str]:
+    """The ROS master alone (what ``roscore`` starts, without its roslaunch, the
+    /rosout aggregator and the version parameters, none of which the mission uses)."""
+    return ["rosmaster", "--core", "-p", str(port)]
 
 
 def wait_for_master(uri: str, deadline: float, proc: subprocess.Popen) -> bool:
@@ -111,7 +120,7 @@ def wait_for_master(uri: str, deadline: float, proc: subprocess.Popen) -> bool:
                 return True
         except (OSError, xmlrpc.client.Error):
             pass
-        time.sleep(0.2)
+        time.sleep(0.05)
     return False
 
 
@@ -130,7 +139,7 @@ def port_open(port: int, host: str = "127.0.0.1", timeout: float = 1.0) -> bool:
 def watch(launch: subprocess.Popen, core: subprocess.Popen, deadline: float, report_is_new,
           master_alive=lambda: True, poll: float = 0.1, master_every: float = 1.0) -> str:
     """Wait until the run is over: this run's report is written (REPORT), the launch
-    ended without one (LAUNCH_ENDED), the master died (MASTER_DIED: its roscore
+    ended without one (LAUNCH_ENDED), the master died (MASTER_DIED: its process
     ended, or ``master_alive()`` said no twice in a row, ``master_every`` s apart;
     no node can go on without it) or the wall-clock ``deadline`` passed (TIMEOUT)."""
     next_check, misses = time.monotonic() + master_every, 0
@@ -152,7 +161,9 @@ def watch(launch: subprocess.Popen, core: subprocess.Popen, deadline: float, rep
         time.sleep(poll)
 
 
-def _pump(stream, log: TextIO, echo: TextIO) -> None:
+def _pump(stream, log: TextIO, echo: TextIO, last: Optional[threading.Event] = None) -> None:
+    """Copy the launch's output to ``log``, echo the coordinator's lines; ``last`` is
+    set once its last line ("[mission] report: ...") went by."""
     for raw in iter(stream.readline, b""):
         line = raw.decode("utf-8", "replace")
         log.write(line)
@@ -160,6 +171,10 @@ def _pump(stream, log: TextIO, echo: TextIO) -> None:
         if line.startswith("[mission]") or "mission_coordinator:" in line:
             echo.write(line)
             echo.flush()
+            if last is not None and line.startswith("[mission] report:"):
+                last.set()
+    if last is not None:
+        last.set()
 
 
 def _json_line(stdout: TextIO, mission: str, complete: bool, code: int, out: str, report: Optional[str],
@@ -173,10 +188,10 @@ def _json_line(stdout: TextIO, mission: str, complete: bool, code: int, out: str
 
 def build_parser() -> argparse.ArgumentParser:
     p = cli.make_parser("run_mission", (
-        "Run a mission headless (own roscore on a free loopback port, dhrta_bringup mission.launch), "
+        "Run a mission headless (own ROS master on a free loopback port, dhrta_bringup mission.launch), "
         "print the summary and the report's path; exit 0 only when every goal was achieved."), EXIT_CODES,
         "outputs (DIR): report/report.json (+ report.md and the figures), data/goal_status.json,\n"
-        "launch.log, roscore.log",
+        "launch.log, master.log",
         json_help="print {mission, complete, exit_status, out, report, wall_s, totals} as one JSON object, "
                   "the last line of stdout")
     p.add_argument("--mission", required=True, help="mission YAML file")
@@ -260,17 +275,18 @@ def main(argv: Optional[Sequence[str]] = None, stdout: TextIO = sys.stdout, stde
                         "fast (lock-step)" if fast else "speed factor %g" % speed, out))
         stdout.flush()
         deadline = time.monotonic() + args.run_timeout
-        core_log = open(os.path.join(out, "roscore.log"), "wb")
-        core = children.start(["roscore", "-p", str(port)], env, core_log)
+        core_log = open(os.path.join(out, "master.log"), "wb")
+        core = children.start(master_argv(port), env, core_log)
         # bounded by the run's own deadline only: on a loaded machine roscore's imports
         # alone can take tens of seconds, and a roscore that died is seen at once
         if not wait_for_master(env["ROS_MASTER_URI"], deadline, core):
-            stderr.write("run_mission: roscore did not come up (see %s)\n" % core_log.name)
+            stderr.write("run_mission: the ROS master did not come up (see %s)\n" % core_log.name)
             return EXIT_INCOMPLETE
         log = open(os.path.join(out, "launch.log"), "w", encoding="utf-8")
         launch = children.start(launch_argv(launch_file, mission_path, out, speed, fast,
                                             args.planner, args.fresh), env, subprocess.PIPE)
-        pump = threading.Thread(target=_pump, args=(launch.stdout, log, stdout), daemon=True)
+        last_line = threading.Event()
+        pump = threading.Thread(target=_pump, args=(launch.stdout, log, stdout, last_line), daemon=True)
         pump.start()
         def report_is_new() -> bool:
             return os.path.isfile(report) and (old_report is None or os.stat(report).st_mtime_ns != old_report)
@@ -287,7 +303,7 @@ def main(argv: Optional[Sequence[str]] = None, stdout: TextIO = sys.stdout, stde
         if outcome == MASTER_DIED:
             # the nodes cannot go on without it: stop them (the coordinator records
             # what it has on the way out) and say so
-            stderr.write("run_mission: the ROS master (roscore -p %d, pid %d) %s after %.1f s; "
+            stderr.write("run_mission: the ROS master (rosmaster -p %d, pid %d) %s after %.1f s; "
                          "stopping the mission (see %s and %s); the goals' state is kept in %s: "
                          "run again with the same --out to continue\n"
                          % (port, core.pid, "exited with status %s" % core.returncode
@@ -307,7 +323,7 @@ def main(argv: Optional[Sequence[str]] = None, stdout: TextIO = sys.stdout, stde
         with open(report, encoding="utf-8") as f:
             data = json.load(f)
         from dhrta.coordinator.report import summary_lines
-        pump.join(timeout=1.0)   # the coordinator's last lines
+        last_line.wait(timeout=1.0)   # the coordinator's last lines
         stdout.write("\n".join(summary_lines(data)) + "\n")
         stdout.write("wall time of the run, start to report: %.1f s\n" % (time.monotonic() - t_start))
         stdout.write("report: %s\n" % report)
