@@ -97,6 +97,7 @@ class ActionExecutorNode:
         self.jobs: "queue.Queue[Optional[Job]]" = queue.Queue()
         self.current: Optional[Job] = None
         self.queued = {}
+        self.plan_proxy = None   # persistent /navigation/plan_path connection, made on first use
         self.pose: Optional[Odometry] = None
         self.pose_event = threading.Event()
         self.ls = None
@@ -352,9 +353,8 @@ class ActionExecutorNode:
             goal.orientation.z, goal.orientation.w = math.sin(yaw / 2.0), math.cos(yaw / 2.0)
             start.orientation = goal.orientation
         try:
-            rospy.wait_for_service(self.cfg.plan_path_service, timeout=self.cfg.server_timeout)  # wall time
-            res = rospy.ServiceProxy(self.cfg.plan_path_service, PlanPath)(PlanPathRequest(
-                vehicle=self.cfg.robot, start=start, goal=goal, time_budget=self.cfg.plan_time_budget))
+            res = self.plan_path(PlanPathRequest(vehicle=self.cfg.robot, start=start, goal=goal,
+                                                 time_budget=self.cfg.plan_time_budget))
         except rospy.ROSException as exc:
             return False, "navigation service %s unavailable: %s" % (self.cfg.plan_path_service, exc)
         except rospy.ServiceException as exc:
@@ -366,6 +366,25 @@ class ActionExecutorNode:
         expected = max(planned, res.duration if res.duration > 0 else 0.0)
         return self.drive(job, self.follow, self.cfg.follow_path_action,
                           FollowPathGoal(path=res.path, acceptance_radius=acceptance), expected)
+
+    def plan_path(self, req):
+        """One plan_path call on a kept connection (a call on a new one costs two
+        master look-ups and a connection, while the lock-step clock waits). A
+        failure on a kept connection (the navigation node restarted) is retried
+        once on a new one: planning a path changes nothing, so a retry is safe."""
+        for attempt in (0, 1):
+            fresh = self.plan_proxy is None
+            if fresh:
+                rospy.wait_for_service(self.cfg.plan_path_service, timeout=self.cfg.server_timeout)  # wall time
+                self.plan_proxy = rospy.ServiceProxy(self.cfg.plan_path_service, PlanPath, persistent=True)
+            try:
+                return self.plan_proxy(req)
+            except (rospy.ServiceException, rospy.ROSException):
+                self.plan_proxy.close()
+                self.plan_proxy = None
+                if fresh or attempt:
+                    raise
+        raise AssertionError("unreachable")
 
     @staticmethod
     def server_connected(client) -> bool:
