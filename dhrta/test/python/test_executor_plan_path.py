@@ -1,7 +1,8 @@
-"""The action executor's plan_path client (dhrta.execution.executor_ros): one kept
+"""ROS side of the executors: the plan_path client (dhrta.execution.executor_ros): one kept
 connection for all its navigations, a new one once after a broken one (the
-navigation node restarted), and the error passed on when the new one fails too.
-rospy's service functions are replaced by fakes: no master."""
+navigation node restarted), and the error passed on when the new one fails too;
+and the wait for the simulator's clock before a dispatch is run. rospy's service
+and time functions are replaced by fakes: no master."""
 import types
 
 import pytest
@@ -67,3 +68,19 @@ def test_a_new_connection_that_fails_is_an_error(node):
     with pytest.raises(rospy.ServiceException):
         node.plan_path(2)
     assert len(FakeProxy.made) == 3 and node.plan_proxy is None
+
+
+def test_wait_for_clock_until_the_latched_clock_came(monkeypatch):
+    # a dispatch can come before the node's /clock subscription got the latched
+    # clock: ROS time is 0 until then, and plan times must not count from 0
+    from dhrta.util import lockstep_ros
+    times = [0.0, 0.0, 0.0, 5123.25]
+    monkeypatch.setattr(lockstep_ros, "sim_time", lambda: True)
+    monkeypatch.setattr(lockstep_ros.rospy, "get_rostime",
+                        lambda: rospy.Time.from_sec(times.pop(0) if len(times) > 1 else times[0]))
+    assert lockstep_ros.wait_for_clock(5.0)
+    assert times == [5123.25]
+    times[:] = [0.0]
+    assert not lockstep_ros.wait_for_clock(0.05)          # bounded: never came
+    monkeypatch.setattr(lockstep_ros, "sim_time", lambda: False)
+    assert lockstep_ros.wait_for_clock(0.0)               # wall time: nothing to wait for

@@ -274,6 +274,7 @@ class ActionExecutorNode:
         if job.stop.is_set():
             self.fail(job, job.stop_reason)
             return
+        lockstep_ros.wait_for_clock()   # its times (feedback, deadlines) are the simulator's
         m = job.msg
         try:
             req = self.table.request(m.name, [(kv.key, kv.value) for kv in m.parameters], m.duration)

@@ -191,6 +191,8 @@ class PlanDispatcherNode:
                 self.ls.settle(sending=self.ch["response"])
                 return DispatchServiceResponse(success=False, goal_achieved=False, message=why)
             plan, self.fresh = self.plan, False
+        if not lockstep_ros.wait_for_clock():
+            rospy.logwarn("no /clock within 10 s: dispatching on ROS time %.3f", rospy.get_time())
         self.wait_for_executor()
         with self.lock:
             if self.core is not None and self.core.running():

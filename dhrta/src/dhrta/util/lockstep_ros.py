@@ -86,3 +86,19 @@ def wait_until(t: float, stop: Optional[threading.Event] = None, watch: Optional
         return False
     finally:
         w.funcs.remove(on)
+
+
+def wait_for_clock(timeout: float = 10.0) -> bool:
+    """On sim time, wait (at most ``timeout`` wall s) until this node has the
+    simulator's time: a request can come in before the node's /clock subscription
+    has connected and got the latched clock, and until then ROS time is 0 (a plan
+    started then counted its times from 0 while the simulator's clock was at tens of
+    thousands of seconds). True when the time is known (or on wall time)."""
+    if not sim_time():
+        return True
+    deadline = time.monotonic() + timeout
+    while rospy.get_rostime().is_zero():
+        if rospy.is_shutdown() or time.monotonic() >= deadline:
+            return False
+        time.sleep(0.005)
+    return True
