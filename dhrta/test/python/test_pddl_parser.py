@@ -310,3 +310,38 @@ def test_errors_keep_their_position_through_pickling():
     assert str(e) == "unsupported: :constraints (PDDL 3) at p.pddl:75:3" and (e.line, e.col) == (75, 3)
     e = pickle.loads(pickle.dumps(PddlError("bad", "d.pddl", 2, 4)))
     assert str(e) == "d.pddl:2:4: bad" and e.message == "bad"
+
+
+def _large_problem(extra: str = "") -> str:
+    """A problem of our domain longer than the plain-read threshold (distances
+    padded in, a glued hyphen and mixed case kept), ``extra`` added to :init."""
+    from dhrta.pddl.parser import PLAIN_READ_CHARS
+    wps = ["wp%d" % i for i in range(60)]
+    dists = "\n".join("    (= (DISTANCE %s %s) %d.5) ; padding" % (a, b, i + j)
+                      for i, a in enumerate(wps) for j, b in enumerate(wps) if a != b)
+    text = ("(define (problem Big) (:domain dhrta_auv)\n"
+            "  (:objects %s -waypoint auv1 - auv)\n"
+            "  (:init (at auv1 wp0)\n%s\n%s\n  )\n"
+            "  (:goal (and (at auv1 wp3))))\n") % (" ".join(wps), extra, dists)
+    assert len(text) > PLAIN_READ_CHARS
+    return text
+
+
+def test_large_problems_read_without_positions_give_the_same_problem():
+    from dhrta.pddl import parser
+    d = read_domain(OUR_DOMAIN)
+    text = _large_problem()
+    fast = parse_problem(text, "big.pddl", d)
+    slow = parser._parse_problem(text, "big.pddl", d)
+    assert fast == slow
+    assert fast.objects["wp7"] == "waypoint"
+    assert fast.fluents()[("distance", "wp1", "wp2")] == 3.5
+
+
+def test_large_problems_still_name_the_line_and_column_of_an_error():
+    d = read_domain(OUR_DOMAIN)
+    text = _large_problem("    (at auv1 nowhere)")
+    with pytest.raises(PddlError) as exc:
+        parse_problem(text, "big.pddl", d)
+    assert exc.value.line == 4 and exc.value.col == 14
+    assert "nowhere" in str(exc.value)

@@ -206,22 +206,36 @@ class Problem:
     metric: Optional[Tree] = None
 
     # -- views of :init -------------------------------------------------------
+    def _views(self):
+        """``(facts, fluents, tils)`` of :init, computed once per :init tuple (a
+        problem of 100k distances is read by several analyses; each view is a
+        copy, so a caller may change what it gets)."""
+        cache = self.__dict__.get("_init_views")
+        if cache is None or cache[0] is not self.init:
+            facts, fluents, tils = [], {}, []
+            for e in self.init:
+                if _is_fluent_init(e):
+                    head = e[1] if isinstance(e[1], tuple) else (e[1],)
+                    fluents[tuple(head)] = float(e[2])
+                elif _is_til(e):
+                    tils.append((float(e[1]), e[2]))
+                else:
+                    facts.append(e)
+            cache = (self.init, facts, fluents, tils)
+            self.__dict__["_init_views"] = cache
+        return cache[1:]
+
     def facts(self) -> List[Tuple[str, ...]]:
         """Ground atoms true in the initial state."""
-        return [e for e in self.init if not _is_fluent_init(e) and not _is_til(e)]
+        return list(self._views()[0])
 
     def fluents(self) -> Dict[Tuple[str, ...], float]:
         """``{(f, args...): value}`` of the ``(= (f ..) v)`` entries."""
-        out = {}
-        for e in self.init:
-            if _is_fluent_init(e):
-                head = e[1] if isinstance(e[1], tuple) else (e[1],)
-                out[tuple(head)] = float(e[2])
-        return out
+        return dict(self._views()[1])
 
     def tils(self) -> List[Tuple[float, Tree]]:
         """Timed initial literals ``[(time, literal)]``."""
-        return [(float(e[1]), e[2]) for e in self.init if _is_til(e)]
+        return list(self._views()[2])
 
     def goal_literals(self) -> List[Tree]:
         """The top-level conjuncts of the goal."""

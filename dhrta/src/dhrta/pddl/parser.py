@@ -12,7 +12,8 @@ from typing import Dict, List, Optional, Set, Tuple
 
 from dhrta.pddl.model import (ASSIGN_OPS, COMPARATORS, TIME_SPECS, Action, Domain, Function,
                     Predicate, Problem, either_type, is_number, is_var, type_alternatives)
-from dhrta.pddl.sexpr import PddlError, PddlUnsupported, SExpr, SList, Sym, parse_sexprs, to_text, to_tree
+from dhrta.pddl.sexpr import (PddlError, PddlUnsupported, SExpr, SList, Sym, parse_sexprs, parse_sexprs_plain,
+                              to_text, to_tree)
 
 #: PDDL 3 goal operators: preferences and the modal operators of :constraints
 PDDL3_OPERATORS = ("preference", "always", "sometime", "within", "at-most-once", "sometime-after",
@@ -76,8 +77,14 @@ def _read_file(path: str) -> str:
         return data.decode("latin-1")
 
 
-def _top(text: str, source: str, kind: str) -> Tuple[SList, Sym]:
-    exprs = parse_sexprs(text, source)
+def _top(text: str, source: str, kind: str, plain: bool = False) -> Tuple[SList, Sym]:
+    if plain:
+        try:
+            exprs = parse_sexprs_plain(text)
+        except ValueError:
+            raise PddlError("not readable without positions", source) from None
+    else:
+        exprs = parse_sexprs(text, source)
     if not exprs:
         raise PddlError(f"empty file: no (define ({kind} ...)) found", source, 1, 1)
     if len(exprs) > 1:
@@ -103,7 +110,7 @@ def _type_of(t: SExpr, source: str) -> Sym:
         for a in alts:
             if isinstance(a, list) or is_var(a) or a == "-":
                 raise _err(f"expected a type name in (either ...), found {to_text(a)}", a, source)
-        return Sym(either_type(alts), t.line, t.col)
+        return Sym(either_type(alts), getattr(t, "line", 0), getattr(t, "col", 0))
     if is_var(t) or t == "-":
         raise _err(f"expected a type name after '-', found {t!r}", t, source)
     return t
@@ -526,9 +533,24 @@ def _refuse_pddl3(e, source: str) -> None:
             todo.extend(x)
 
 
+#: problems longer than this are read without source positions first (3-4 times
+#: faster: a 4 MB problem of 100k distances); only when that finds an error is the
+#: text read again with positions, so every message still names FILE:LINE:COL
+PLAIN_READ_CHARS = 1 << 16
+
+
 def parse_problem(text: str, source: str = "<problem>", domain: Optional[Domain] = None) -> Problem:
     """Read a problem; with ``domain`` also check :init and :goal against it."""
-    d, name = _top(text, source, "problem")
+    if len(text) > PLAIN_READ_CHARS:
+        try:
+            return _parse_problem(text, source, domain, plain=True)
+        except PddlError:
+            pass  # read again with positions: the same error, with its line and column
+    return _parse_problem(text, source, domain)
+
+
+def _parse_problem(text: str, source: str, domain: Optional[Domain], plain: bool = False) -> Problem:
+    d, name = _top(text, source, "problem", plain)
     prob = Problem(name=str(name), domain_name="")
     init_raw = goal_raw = metric_raw = None
     seen_domain = False

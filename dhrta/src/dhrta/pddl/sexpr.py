@@ -121,6 +121,51 @@ def parse_sexprs(text: str, source: str = "<string>") -> List[SExpr]:
     return top
 
 
+_COMMENT = re.compile(r";[^\n]*")
+_PLAIN_TOKEN = re.compile(r"[()]|[^\s()]+")
+_GLUED_HYPHEN = re.compile(r"(?:^|[\s()])-[^\s().0-9]")
+
+
+def parse_sexprs_plain(text: str) -> List:
+    """:func:`parse_sexprs` without source positions: plain lists of plain
+    (lower-cased) strings, faster on large problems.  Raises ``ValueError``
+    where :func:`parse_sexprs` would raise a :class:`PddlError`; the caller then
+    reads the text again with positions for the message."""
+    text = _COMMENT.sub("", text) if ";" in text else text
+    if text.isascii():  # ASCII lower-casing is per character: the whole text at once
+        toks = _PLAIN_TOKEN.findall(text.lower())
+    else:
+        toks = [t.lower() for t in _PLAIN_TOKEN.findall(text)]
+    if _GLUED_HYPHEN.search(text):
+        split = []
+        for t in toks:
+            while len(t) > 1 and t[0] == "-" and not (t[1].isdigit() or t[1] == "."):
+                split.append("-")
+                t = t[1:]
+            split.append(t)
+        toks = split
+    top: List = []
+    cur = top
+    stack: List[List] = []
+    for t in toks:
+        if t == "(":
+            if len(stack) >= MAX_DEPTH:
+                raise ValueError("nested too deep")
+            new: List = []
+            cur.append(new)
+            stack.append(cur)
+            cur = new
+        elif t == ")":
+            if not stack:
+                raise ValueError("unbalanced ')'")
+            cur = stack.pop()
+        else:
+            cur.append(t)
+    if stack:
+        raise ValueError("unclosed '('")
+    return top
+
+
 def to_text(e) -> str:
     """PDDL text of an s-expression or a tree (for messages)."""
     if isinstance(e, (list, tuple)):

@@ -15,7 +15,6 @@ windows of the world) passes through unchanged.
 from __future__ import annotations
 
 import functools
-import threading
 from dataclasses import dataclass, field
 from typing import Dict, Iterable, List, Optional, Sequence, Set, Tuple
 
@@ -43,42 +42,34 @@ def _syms(entry) -> frozenset:
     return frozenset(out)
 
 
-_INIT_SYMS: Dict[int, Tuple[tuple, List[frozenset]]] = {}  # id(init) -> (init, its entries' symbols)
-_INIT_SYMS_LOCK = threading.Lock()  # robots are split in several threads
-
-
-def _init_syms(init: tuple) -> List[frozenset]:
-    """:func:`_syms` of every entry of an :init, kept for the last few inits (the
-    whole problem's, and each robot's while it is pruned): no entry is hashed again."""
-    with _INIT_SYMS_LOCK:
-        got = _INIT_SYMS.get(id(init))
-    if got is not None and got[0] is init:
+def _entry_syms(problem: Problem) -> List[frozenset]:
+    """:func:`_syms` of every :init entry of ``problem``, computed once per :init
+    and kept on the problem itself (the whole problem's index outlives every robot
+    problem and batch made from it, so no entry is hashed again)."""
+    got = problem.__dict__.get("_entry_syms")
+    if got is not None and got[0] is problem.init:
         return got[1]
-    syms = [_syms(e) for e in init]
-    _remember(init, syms)
+    syms = [_syms(e) for e in problem.init]
+    problem.__dict__["_entry_syms"] = (problem.init, syms)
     return syms
 
 
-def _remember(init: tuple, syms: List[frozenset]) -> None:
-    with _INIT_SYMS_LOCK:
-        while len(_INIT_SYMS) >= 8:
-            _INIT_SYMS.pop(next(iter(_INIT_SYMS)))
-        _INIT_SYMS[id(init)] = (init, syms)
+def _without(problem: Problem, drop: Set[str]) -> Tuple[tuple, List[frozenset]]:
+    """The entries of ``problem``'s :init that mention nothing of ``drop``, and their symbols."""
+    kept = [(e, s) for e, s in zip(problem.init, _entry_syms(problem)) if s.isdisjoint(drop)]
+    return tuple(e for e, _ in kept), [s for _, s in kept]
 
 
-def _without(init: tuple, drop: Set[str]) -> tuple:
-    """The entries of ``init`` that mention nothing of ``drop``."""
-    kept = [(e, s) for e, s in zip(init, _init_syms(init)) if s.isdisjoint(drop)]
-    out = tuple(e for e, _ in kept)
-    _remember(out, [s for _, s in kept])
-    return out
+def _with_syms(problem: Problem, syms: List[frozenset]) -> Problem:
+    problem.__dict__["_entry_syms"] = (problem.init, syms)
+    return problem
 
 
 def owners(problem: Problem, robots: Iterable[str]) -> Dict[str, str]:
     """``{object: robot}`` for objects that only occur in :init entries with that robot."""
     robots = set(robots)
     mentions: Dict[str, List[Set[str]]] = {}
-    for e, syms in zip(problem.init, _init_syms(problem.init)):
+    for e, syms in zip(problem.init, _entry_syms(problem)):
         rs = syms & robots
         for s in syms:
             if s in problem.objects and s not in robots:
@@ -103,7 +94,7 @@ def robot_problem(domain: Domain, problem: Problem, robot: str, robots: Sequence
     pruned = {r for r in robots if r != robot}
     pruned |= {o for o, r in own.items() if r != robot and o not in keep_goal_syms}
     objects = {o: t for o, t in problem.objects.items() if o not in pruned}
-    init = _without(problem.init, pruned)
+    init, syms = _without(problem, pruned)
     metric = problem.metric
     if metric is not None and set(symbols_in(metric)) & pruned:
         metric = None
@@ -114,8 +105,8 @@ def robot_problem(domain: Domain, problem: Problem, robot: str, robots: Sequence
                 raise ValueError(f"goal ({' '.join(g)}) of {robot!r} mentions {s!r}, "
                                  "which is not an object of its problem")
     goal = ("and",) + tuple(tuple(g) for g in goals)
-    return Problem(name=pname, domain_name=problem.domain_name, requirements=problem.requirements,
-                   objects=objects, init=init, goal=goal, metric=metric)
+    return _with_syms(Problem(name=pname, domain_name=problem.domain_name, requirements=problem.requirements,
+                              objects=objects, init=init, goal=goal, metric=metric), syms)
 
 
 def undoable_goals(domain: Domain, problem: Problem, goals: Sequence[Tuple[str, ...]]) -> List[Tuple[str, ...]]:
@@ -271,8 +262,10 @@ def prune_locations(domain: Domain, problem: Problem, robot: str, info: Optional
 def without_locations(problem: Problem, drop: Set[str]) -> Problem:
     """``problem`` without the objects ``drop`` and every :init entry naming one."""
     objects = {o: t for o, t in problem.objects.items() if o not in drop}
-    return Problem(name=problem.name, domain_name=problem.domain_name, requirements=problem.requirements,
-                   objects=objects, init=_without(problem.init, drop), goal=problem.goal, metric=problem.metric)
+    init, syms = _without(problem, drop)
+    return _with_syms(Problem(name=problem.name, domain_name=problem.domain_name,
+                              requirements=problem.requirements, objects=objects, init=init,
+                              goal=problem.goal, metric=problem.metric), syms)
 
 
 def dropped_locations(domain: Domain, problem: Problem, robot: str, info: Optional[LocationPruning]) -> Set[str]:
@@ -296,11 +289,10 @@ def dropped_locations(domain: Domain, problem: Problem, robot: str, info: Option
     keep = locs & goal_syms
     anchors = goal_syms | {robot}
     support: Dict[str, Set[str]] = {}
-    for f in problem.init:
+    for f, syms in zip(problem.init, _entry_syms(problem)):
         if not isinstance(f, tuple) or not f or f[0] == "=" or (
                 f[0] == "at" and len(f) == 3 and isinstance(f[2], tuple)):
             continue  # facts only: function values and timed literals do not anchor
-        syms = _syms(f)
         if not syms.isdisjoint(anchors):
             keep |= syms & locs
         elif f[0] in info.support_predicates:
