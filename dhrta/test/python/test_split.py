@@ -124,3 +124,47 @@ def test_pruning_keeps_every_place_of_a_support_fact_about_something_else():
         targets = {f[2] for f in rp.facts() if f[0] == "calibration_target" and f[1] in mine}
         kept = set(prune_locations(d, rp, sat_name, info).objects_of_type(d, "direction"))
         assert targets and targets <= kept, sat_name
+
+
+def test_pruned_robot_problem_is_robot_problem_then_pruned():
+    from dhrta.planning.split import pruned_robot_problem
+    for name in ("small", "time_window"):
+        d, p = _load(name)
+        caps = infer_capabilities(d, p)
+        own = owners(p, caps.robots)
+        for r in caps.robots:
+            goals = [g.literal for g in caps.goals if r in g.robots][:3]
+            want = prune_locations(d, robot_problem(d, p, r, caps.robots, goals, own=own), r,
+                                   location_pruning(d, caps))
+            got = pruned_robot_problem(d, p, r, caps.robots, goals, location_pruning(d, caps), own=own)
+            assert got == want
+            assert got.objects_of_type(d, "waypoint") != p.objects_of_type(d, "waypoint")
+
+
+def test_plan_problem_keeps_the_values_the_plan_reads_and_the_same_verdict(tmp_path):
+    """A plan is judged alike against the problem without the function values no
+    step of it reads; a plan that reads a value left out of a smaller plan's problem
+    is rejected there, so nothing is left out that a step needs."""
+    from dhrta.planning import format_plan, make_planner, validate_plan
+    from dhrta.planning.split import plan_problem
+    d, p = _load("small")
+    planner = make_planner("kairos-fast")
+    res = planner.solve(DOMAIN, os.path.join(ROOT, "pddl", "examples", "small.pddl"), str(tmp_path / "plan"), 30)
+    assert res.solved
+    small = plan_problem(d, p, res.actions)
+    dists = {k for k in p.fluents() if k[0] == "distance"}
+    kept = {k for k in small.fluents() if k[0] == "distance"}
+    legs = {("distance", a.args[1], a.args[2]) for a in res.actions if a.name == "navigation"}
+    assert legs <= kept < dists                      # every leg travelled, not every distance
+    assert small.facts() == p.facts() and small.tils() == p.tils()
+    assert all(p.fluents()[k] == v for k, v in small.fluents().items())
+    path = tmp_path / "small.pddl"
+    path.write_text(write_problem(small))
+    plan_file = tmp_path / "plan.txt"
+    plan_file.write_text(format_plan(res.actions))
+    assert validate_plan(DOMAIN, str(path), str(plan_file)).valid
+    # the first leg only: its problem lacks the distances of the other legs
+    first = [a for a in res.actions if a.name == "navigation"][:1]
+    short = tmp_path / "short.pddl"
+    short.write_text(write_problem(plan_problem(d, p, first)))
+    assert not validate_plan(DOMAIN, str(short), str(plan_file)).kairos.valid

@@ -300,6 +300,23 @@ class Run:
             # no robots to allocate to: the problem is planned centrally
             self.caps_error = str(exc)
 
+    def validate(self, plan_file: str, actions):
+        """Both validators on a plan of the whole problem.  On a problem of many
+        function values kairos checks the same problem without the values no step
+        of the plan can read (:func:`dhrta.planning.split.plan_problem`; the same
+        verdict: kairos copies every value at every happening, 11 s of CPU for 800
+        steps on 100k distances); VAL always reads the problem as it is."""
+        from dhrta.planning import validate_plan
+        kproblem = None
+        if len(self.problem.init) > PLAN_PROBLEM_ENTRIES:
+            from dhrta.pddl import write_problem
+            from dhrta.planning.split import plan_problem
+            small = plan_problem(self.domain, self.problem, actions)
+            if small is not self.problem:
+                kproblem = os.path.join(self.out, "validation_problem.pddl")
+                atomic_write(kproblem, write_problem(small), sync=False)
+        return validate_plan(self.domain_path, self.problem_path, plan_file, kairos_problem=kproblem)
+
     def write_summary(self) -> None:
         atomic_write(os.path.join(self.out, "summary.json"), json.dumps(self.summary, indent=2) + "\n")
 
@@ -316,7 +333,7 @@ class Run:
         if res.solved:
             from dhrta.planning import format_plan
             atomic_write(os.path.join(self.out, "plan.txt"), format_plan(res.actions))
-            v = validate_plan(self.domain_path, self.problem_path, os.path.join(self.out, "plan.txt"))
+            v = self.validate(os.path.join(self.out, "plan.txt"), res.actions)
             valid, vmsg, verdicts = v.valid, v.message, v.to_json()
         else:
             self.log(f"centralised planning {res.status}: {res.message}")
@@ -473,6 +490,8 @@ class Run:
             for gname in (ra.goals if ra else []):
                 lst.extend(groups.get(gname, [gname]))
             robot_goals[r] = lst
+        # the allocation's estimate of each robot's makespan, for its own goals
+        self.estimates = {r: ra.makespan for r, ra in alloc.robots.items() if ra.goals and ra.makespan > 0}
         alloc_yaml = {
             "mode": "dhrta", "domain": self.domain_path, "problem": self.problem_path,
             "robot_type": caps.robot_type, "positions": pos_source,
@@ -543,6 +562,8 @@ class Run:
         for r in caps.robots:
             entry = {"goals": [_lit(caps.goal(g).literal) for g in robot_goals[r]],
                      "makespan": 0.0, "plan_time": 0.0, "status": "idle", "valid": True}
+            if r in self.estimates:
+                entry["estimate"] = round(self.estimates[r], 6)
             res = results.get(r)
             if res is not None:
                 entry.update(status=res.status, plan_time=round(res.time_s, 6), planner=res.planner)
@@ -605,13 +626,13 @@ class Run:
         from dhrta.planning import PlanJob
         from dhrta.pddl import write_problem
         from dhrta.pddl.model import check_name
-        from dhrta.planning.split import prune_locations, robot_problem
+        from dhrta.planning.split import pruned_robot_problem
         t = time.monotonic()
         check_name(r, "robot")
         rdir = os.path.join(self.out, tag)
         os.makedirs(rdir, exist_ok=True)
-        rp = robot_problem(self.domain, self.problem, r, self.caps.robots, goals, own=self.owners)
-        rp = prune_locations(self.domain, rp, r, self.pruning)
+        rp = pruned_robot_problem(self.domain, self.problem, r, self.caps.robots, goals, self.pruning,
+                                  own=self.owners)
         path = os.path.join(rdir, "problem.pddl")
         atomic_write(path, write_problem(rp), sync=False)
         self.profile[r]["pddl_write_s"] += time.monotonic() - t
@@ -682,7 +703,7 @@ class Run:
         merged_file = os.path.join(self.out, "plan.txt")
         atomic_write(merged_file, format_plan(merged))
         t = time.monotonic()
-        v = validate_plan(self.domain_path, self.problem_path, merged_file)
+        v = self.validate(merged_file, merged)
         self.validation_s += time.monotonic() - t
         self.checks = {}
         return merged, v
@@ -748,7 +769,7 @@ class Run:
         if not shifted:
             return merged, v
         t0 = time.monotonic()
-        v2 = validate_plan(self.domain_path, self.problem_path, merged_file)
+        v2 = self.validate(merged_file, merge_plans(acts))
         self.validation_s += time.monotonic() - t0
         if not v2.valid:
             atomic_write(merged_file, format_plan(merged), sync=False)  # keep what was there
@@ -862,7 +883,7 @@ class Run:
         if res.solved:
             plan_file = os.path.join(work, "plan.txt")
             tv = time.monotonic()
-            v = validate_plan(self.domain_path, self.problem_path, plan_file)
+            v = self.validate(plan_file, res.actions)
             self.validation_s += time.monotonic() - tv
             out.update(valid=v.valid, validation=v.to_json(), validation_message=v.message, _check=v)
             if v.valid:
@@ -884,6 +905,9 @@ class Run:
                   file=self.stderr)
 
 
+#: :init entries above which kairos validates against the problem without the
+#: function values the plan cannot read (see Run.validate)
+PLAN_PROBLEM_ENTRIES = 20000
 #: shares of the budget: the per-robot phase ends at PHASE_ROBOTS, reallocation at
 #: PHASE_REALLOC; the central fallback then gets a whole budget of its own
 PHASE_ROBOTS, PHASE_REALLOC = 0.3, 0.4

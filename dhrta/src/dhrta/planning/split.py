@@ -109,6 +109,41 @@ def robot_problem(domain: Domain, problem: Problem, robot: str, robots: Sequence
                               objects=objects, init=init, goal=goal, metric=metric), syms)
 
 
+def pruned_robot_problem(domain: Domain, problem: Problem, robot: str, robots: Sequence[str],
+                         goals: Sequence[Tuple[str, ...]], info: Optional[LocationPruning],
+                         own: Optional[Dict[str, str]] = None, name: Optional[str] = None) -> Problem:
+    """``prune_locations(robot_problem(...))`` in one pass over the whole problem's
+    :init: the locations to drop are found on the robot's facts alone (the function
+    values, most of a large problem, never anchor a location), then every entry is
+    kept or dropped once.  The same problem, about three times less work on a
+    problem of 100k distances."""
+    full = robot_problem(domain, Problem(name=problem.name, domain_name=problem.domain_name,
+                                         requirements=problem.requirements, objects=problem.objects,
+                                         init=(), goal=problem.goal, metric=problem.metric),
+                         robot, robots, goals, name=name, own=owners(problem, robots) if own is None else own)
+    pruned = set(problem.objects) - set(full.objects)
+    syms = _entry_syms(problem)
+    if info is not None:
+        if info.distance_function and info.known is None:
+            info.known = {(k[1], k[2]): v for k, v in problem.fluents().items()
+                          if k[0] == info.distance_function and len(k) == 3}
+        facts = [(e, sy) for e, sy in zip(problem.init, syms)
+                 if not (isinstance(e, tuple) and e and (e[0] == "=" or (
+                     e[0] == "at" and len(e) == 3 and isinstance(e[2], tuple)))) and sy.isdisjoint(pruned)]
+        view = _with_syms(Problem(name=full.name, domain_name=full.domain_name, objects=full.objects,
+                                  init=tuple(e for e, _ in facts), goal=full.goal), [sy for _, sy in facts])
+        drop = dropped_locations(domain, view, robot, info)
+        pruned |= drop
+    kept = [(e, sy) for e, sy in zip(problem.init, syms) if sy.isdisjoint(pruned)]
+    metric = problem.metric
+    if metric is not None and set(symbols_in(metric)) & pruned:
+        metric = None
+    return _with_syms(Problem(name=full.name, domain_name=full.domain_name, requirements=full.requirements,
+                              objects={o: t for o, t in full.objects.items() if o not in pruned},
+                              init=tuple(e for e, _ in kept), goal=full.goal, metric=metric),
+                      [sy for _, sy in kept])
+
+
 def undoable_goals(domain: Domain, problem: Problem, goals: Sequence[Tuple[str, ...]]) -> List[Tuple[str, ...]]:
     """The ``goals`` that something can make false again once they hold: an atom
     whose predicate an action or a timed initial literal deletes, and every goal
@@ -324,3 +359,65 @@ def dropped_locations(domain: Domain, problem: Problem, robot: str, info: Option
                 if a != b and dist(a, b) is None:
                     return set()
     return drop
+
+
+def _function_terms(t, functions, out: List[tuple]) -> None:
+    """The function terms ``(f a b ..)`` in the tree ``t``."""
+    if type(t) is not tuple or not t:
+        return
+    if isinstance(t[0], str) and t[0] in functions:
+        out.append(t)
+    for x in t[1:] if isinstance(t[0], str) else t:
+        _function_terms(x, functions, out)
+
+
+def plan_problem(domain: Domain, problem: Problem, actions) -> Problem:
+    """``problem`` with only the function values that executing ``actions`` can read
+    or change (and those of the goal and the metric): the ground instances of the
+    function terms of each step's action (its parameters bound to the step's
+    arguments).  A function that a term with any other variable mentions (under a
+    quantifier), or one a timed literal sets, keeps every value.  The plan's
+    validity is the same against it (no step sees the values left out); a
+    validator that copies the numeric state at every happening is then as fast on
+    a problem of 100k distances as on a small one."""
+    from dhrta.pddl.model import is_var
+    functions = domain.functions
+    keep_all: Set[str] = {f for f, fn in functions.items() if not getattr(fn, "params", ())}
+    schema: Dict[str, List[tuple]] = {}
+    for a in domain.actions:
+        terms: List[tuple] = []
+        for part in (a.duration, a.condition, a.effect):
+            _function_terms(part, functions, terms)
+        params = set(a.param_names)
+        for t in terms:
+            if any(is_var(x) and x not in params for x in t[1:]) or any(type(x) is tuple for x in t[1:]):
+                keep_all.add(t[0])
+        schema[a.name] = terms
+    used: Set[tuple] = set()
+    for part in (problem.goal, problem.metric):
+        terms = []
+        _function_terms(part, functions, terms)
+        for t in terms:
+            if any(is_var(x) or type(x) is tuple for x in t[1:]):
+                keep_all.add(t[0])
+            used.add(t)
+    for _, lit in problem.tils():
+        if isinstance(lit, tuple) and lit and lit[0] == "=" and isinstance(lit[1], tuple):
+            keep_all.add(lit[1][0])
+    for step in actions:
+        a = domain.action(step.name)
+        if a is None:
+            return problem  # the validators say what is wrong with it
+        b = dict(zip(a.param_names, step.args))
+        for t in schema[a.name]:
+            used.add((t[0],) + tuple(b.get(x, x) for x in t[1:]))
+    init = []
+    for e in problem.init:
+        if (isinstance(e, tuple) and len(e) == 3 and e[0] == "=" and isinstance(e[1], tuple)
+                and e[1] and e[1][0] not in keep_all and e[1] not in used):
+            continue
+        init.append(e)
+    if len(init) == len(problem.init):
+        return problem
+    return Problem(name=problem.name, domain_name=problem.domain_name, requirements=problem.requirements,
+                   objects=dict(problem.objects), init=tuple(init), goal=problem.goal, metric=problem.metric)

@@ -196,11 +196,22 @@ def validate_with_kairos(domain: str, problem: str, plan_file: str, timeout_s: f
     return Verdict(False, "kairos validate failed (exit %s): %s" % (res.returncode, text))
 
 
-def validate_plan(domain: str, problem: str, plan_file: str, timeout_s: float = 60.0) -> ValidationResult:
+def validate_plan(domain: str, problem: str, plan_file: str, timeout_s: float = 60.0,
+                  kairos_problem: Optional[str] = None) -> ValidationResult:
     """Check ``plan_file`` against ``domain``/``problem`` with VAL and with ``kairos validate``
-    (``timeout_s`` each). ``valid`` only when both accept; ``message`` says who rejected what."""
+    (``timeout_s`` each, both at once). ``valid`` only when both accept; ``message`` says who
+    rejected what.  ``kairos_problem``: the problem kairos checks instead (the same
+    problem without function values the plan cannot read, see
+    :func:`dhrta.planning.split.plan_problem`: kairos copies every value at every
+    happening)."""
+    import threading
+    got = {}
+    t = threading.Thread(target=lambda: got.setdefault(
+        "kairos", validate_with_kairos(domain, kairos_problem or problem, plan_file, timeout_s)))
+    t.start()
     val = validate_with_val(domain, problem, plan_file, timeout_s)
-    kai = validate_with_kairos(domain, problem, plan_file, timeout_s)
+    t.join()
+    kai = got.get("kairos") or Verdict(False, "kairos validate did not run")
     if val.valid and kai.valid:
         message = "VAL: %s; kairos: %s" % (val.message, kai.message.splitlines()[-1] if kai.message else "valid")
     else:
