@@ -134,9 +134,10 @@ def infer_energy(domain: Domain, problem: Problem, caps: Capabilities,
                 if refill is None:
                     continue
                 robots = {}
+                if distances:  # the longest leg, the same for every robot
+                    (wa, wb), dist = max(distances.items(), key=lambda kv: kv[1])
                 for r in caps.robots:
                     if distances:
-                        (wa, wb), dist = max(distances.items(), key=lambda kv: kv[1])
                         used = an.number(expr, {rp: r, from_v: wa, to_v: wb}) if dist > 0 else None
                         per = None if used is None else used / dist
                     else:

@@ -26,6 +26,7 @@ cost matrix by classical MDS (:func:`dhrta.alloc.positions.classical_mds`).
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence, Tuple
 
@@ -508,6 +509,7 @@ def infer_travel(domain: Domain, problem: Problem, analyzer, robots: Sequence[st
     edges: Dict[str, Dict[Tuple[str, str], Tuple[float, str]]] = {}
     time: Dict[str, Matrix] = {}
     groups: Dict[Tuple[int, ...], str] = {}  # identities of a robot's edge sets -> first robot with them
+    scalable: List[Tuple[str, tuple]] = []  # robots whose shortest paths were computed, with their edges
     for r in robots:
         gk = tuple(id(f) for _, f in per_robot[r])
         first = groups.get(gk)
@@ -521,6 +523,14 @@ def infer_travel(domain: Domain, problem: Problem, analyzer, robots: Sequence[st
                 if k not in er or d < er[k][0]:
                     er[k] = (d, name)
         edges[r] = er
+        scaled = _scaled(er, scalable)
+        if scaled is not None:
+            # the same edges as an earlier robot's, every duration times one factor
+            # (a speed of its own): its shortest paths are theirs times that factor
+            first, c = scaled
+            time[r] = [[None if v is None else v * c for v in row] for row in time[first]]
+            continue
+        scalable.append((r, _edge_lists(er)))
         D = [[math.inf] * n for _ in range(n)]
         for i in range(n):
             D[i][i] = 0.0
@@ -530,6 +540,37 @@ def infer_travel(domain: Domain, problem: Problem, analyzer, robots: Sequence[st
         time[r] = shortest_paths(D)
     return TravelModel(locations=list(locs), time=time, movers=[m.action for m in movers],
                        edges=edges, notes=notes)
+
+
+def _scaled(er: Dict[Tuple[str, str], Tuple[float, str]], earlier: List[Tuple[str, tuple]]):
+    """``(robot, factor)`` of an earlier robot whose edges are these, each by the same
+    mover, every duration ``factor`` times as long; None when there is none.
+    ``earlier``: ``(robot, (edge keys, durations, movers))`` as :func:`_edge_lists` gives."""
+    if not er:
+        return None
+    keys = durs = names = None
+    for r0, (k0, d0, n0) in earlier:
+        if len(k0) != len(er):
+            continue
+        if keys is None:
+            keys, durs, names = _edge_lists(er)
+        if keys != k0 or names != n0 or d0[0] <= 0 or durs[0] <= 0:
+            continue
+        c = durs[0] / d0[0]
+        if len(durs) > 4096 and "numpy" in sys.modules:  # large grids imported it already
+            import numpy as np
+            a, b = np.asarray(durs), np.asarray(d0) * c
+            ok = bool(np.all(np.abs(a - b) <= 1e-9 * np.maximum(1.0, a)))
+        else:
+            ok = all(abs(x * c - y) <= 1e-9 * max(1.0, y) for x, y in zip(d0, durs))
+        if ok:
+            return r0, c
+    return None
+
+
+def _edge_lists(er: Dict[Tuple[str, str], Tuple[float, str]]) -> tuple:
+    """``(keys, durations, movers)`` of an edge table, in its order."""
+    return list(er), [d for d, _ in er.values()], [n for _, n in er.values()]
 
 
 def edge_consumption(domain: Domain, analyzer, model: TravelModel, robot: str,

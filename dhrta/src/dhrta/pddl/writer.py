@@ -19,9 +19,16 @@ def sexpr(t) -> str:
     return str(t)
 
 
+def _flat_text(t) -> str:
+    """:func:`sexpr` of a tree of at most two levels without recursion (an :init entry)."""
+    return "(" + " ".join(x if type(x) is str else
+                          ("(" + " ".join(x) + ")" if all(type(y) is str for y in x) else sexpr(x))
+                          for x in t) + ")"
+
+
 def pretty(t, indent: int = 0) -> str:
     """Indented text of a tree: one line when it fits, else children on lines."""
-    flat = sexpr(t)
+    flat = _flat_text(t) if type(t) is tuple else str(t)
     if not isinstance(t, tuple) or len(flat) + indent <= _WIDTH or len(t) < 2:
         return flat
     pad = " " * (indent + 2)
@@ -120,8 +127,9 @@ def _check_symbols(tree, what: str) -> None:
         check_name(sym, what)
 
 
-def write_problem(prob: Problem) -> str:
-    """Text of a problem (object names checked to be PDDL identifiers)."""
+def write_problem(prob: Problem, check: bool = True) -> str:
+    """Text of a problem (object names checked to be PDDL identifiers; ``check=False``
+    for a problem made of one whose names were checked: the per-robot batches)."""
     check_name(prob.name, "problem name")
     check_name(prob.domain_name, "domain name")
     lines = [f"(define (problem {prob.name})", f"  (:domain {prob.domain_name})"]
@@ -130,8 +138,9 @@ def write_problem(prob: Problem) -> str:
     lines.append("  (:objects")
     by_type: Dict[str, List[str]] = {}
     for o, t in prob.objects.items():
-        check_name(o, "object")
-        _check_type(t)
+        if check:
+            check_name(o, "object")
+            _check_type(t)
         by_type.setdefault(t, []).append(o)
     for t, objs in by_type.items():
         # objects in declaration order per type; keeps lines readable
@@ -143,8 +152,9 @@ def write_problem(prob: Problem) -> str:
             line += " " + o
         lines.append(line + f" - {t}")
     lines.append("  )")
-    _check_symbols(prob.init, "name in :init")
-    _check_symbols(prob.goal, "name in :goal")
+    if check:
+        _check_symbols(prob.init, "name in :init")
+        _check_symbols(prob.goal, "name in :goal")
     lines.append("  (:init")
     for e in prob.init:
         lines.append("    " + pretty(e, 4))

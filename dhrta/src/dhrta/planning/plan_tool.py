@@ -1053,12 +1053,22 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
     merged_retry = False
     name = getattr(planner, "name", "?")
 
+    # the end state of every prefix of the plan that was kept: (actions, offset) -> (facts, fluents),
+    # each from the one before (the batches before it have ended by its offset)
+    states: Dict[Tuple[int, float], Tuple[set, dict]] = {(0, 0.0): (set(rproblem.facts()), rproblem.fluents())}
+
+    def state_at(acts, off):
+        key = (len(acts), off)
+        if key not in states:
+            prev = max(k for k in states if k[0] <= len(acts) and k[1] <= off)
+            states[key] = simulate(domain, rproblem, acts[prev[0]:], until=off, state=states[prev], since=prev[1])
+        return states[key]
+
     def step(goal_list, acts, off, tag):
         nonlocal calls
         calls += 1
         t = time.monotonic()
-        facts, fluents = simulate(domain, rproblem, acts, until=off) if acts else (
-            set(rproblem.facts()), rproblem.fluents())
+        facts, fluents = state_at(acts, off)
         facts = sorted(facts)
         # which locations the batch needs is read off its facts and goals; the
         # function values of the others (most of the distances) are never written
@@ -1072,7 +1082,7 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
         sdir = os.path.join(seq_dir, tag)
         os.makedirs(sdir, exist_ok=True)
         path = os.path.join(sdir, "problem.pddl")
-        atomic_write(path, write_problem(p), sync=False)
+        atomic_write(path, write_problem(p, check=False), sync=False)  # names checked in the robot's problem
         if profile is not None:
             profile["sequencing_s"] += t1 - t
             profile["pddl_write_s"] += time.monotonic() - t1
@@ -1096,6 +1106,8 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
         if history and not merged_retry:
             # retry the previous batch and this one together from the earlier state
             actions, offset = history.pop()
+            for k in [k for k in states if k[0] > len(actions)]:
+                del states[k]  # of the batch given up
             i -= 1
             chunks[i] = chunks[i] + chunks[i + 1]
             del chunks[i + 1]

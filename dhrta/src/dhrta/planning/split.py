@@ -182,18 +182,24 @@ def with_init_state(problem: Problem, facts: Iterable[Tuple[str, ...]],
                    objects=dict(problem.objects), init=tuple(init), goal=goal, metric=problem.metric)
 
 
-def simulate(domain: Domain, problem: Problem, actions, until: Optional[float] = None):
+def simulate(domain: Domain, problem: Problem, actions, until: Optional[float] = None,
+             state: Optional[Tuple[set, dict]] = None, since: float = 0.0):
     """The state after executing ``actions`` (objects with ``start``, ``name``,
     ``args``, ``duration``, such as TimedAction) from ``problem``'s initial state,
     with the timed initial literals up to ``until`` (default: the plan's end).
+    With ``state`` (``(facts, fluents)`` at time ``since``, every earlier action
+    done): from that state instead, the timed literals after ``since`` only.
 
     Returns ``(facts, fluents)``.  Effects: add/delete, assign/increase/decrease/
     scale-up/scale-down (``?duration`` allowed), ``forall`` and ``when`` (the
     condition evaluated on the current state).  No check of preconditions: the
     plans come from a planner and are validated independently.
     """
-    facts = set(tuple(f) for f in problem.facts())
-    fluents = dict(problem.fluents())
+    if state is not None:
+        facts, fluents = set(state[0]), dict(state[1])
+    else:
+        facts = set(tuple(f) for f in problem.facts())
+        fluents = dict(problem.fluents())
     events = []  # (time, order, index, kind, payload: the plan action or the TIL)
     for i, a in enumerate(actions):
         act = domain.action(a.name)
@@ -207,7 +213,7 @@ def simulate(domain: Domain, problem: Problem, actions, until: Optional[float] =
     end = max([e[0] for e in events], default=0.0)
     horizon = end if until is None else until
     for t, lit in problem.tils():
-        if t <= horizon + 1e-9:
+        if t <= horizon + 1e-9 and (state is None or t > since + 1e-9):
             events.append((t, -1, -1, "til", lit))
     events.sort(key=lambda e: (e[0], e[1], e[2]))
 
