@@ -259,11 +259,27 @@ class _Grid:
         good = possible & np.isfinite(dur) & (dur >= 0)
         locs = self.locs
         complete = all((locs[rows[i]], locs[cols[j]]) in found for i, j in zip(*np.nonzero(possible & ~good)))
-        for i, j in zip(*np.nonzero(good)):
-            k = (locs[rows[i]], locs[cols[j]])
-            if k not in found:
-                found[k] = float(dur[i, j])
+        ii, jj = np.nonzero(good)
+        pairs = self._pairs(rows, cols)
+        keys = [pairs[f] for f in (ii * len(cols) + jj).tolist()]
+        vals = dur[ii, jj].tolist()
+        if not found:
+            found.update(zip(keys, vals))  # the first solution's edges: all of them, at C speed
+        else:
+            for k, v in zip(keys, vals):
+                if k not in found:
+                    found[k] = v
         return complete
+
+    def _pairs(self, rows, cols) -> List[Tuple[str, str]]:
+        """``(from, to)`` names of every cell of the grid, row by row (made once per grid)."""
+        key = (tuple(rows), tuple(cols))
+        got = getattr(self, "_pair_cache", None)
+        if got is None or got[0] != key:
+            locs = self.locs
+            got = (key, [(locs[i], locs[j]) for i in rows for j in cols])
+            self._pair_cache = got
+        return got[1]
 
     def _per_pair(self, cond, a, s, robot, found) -> bool:
         mv, an, complete = self.mv, self.an, True
@@ -519,6 +535,9 @@ def infer_travel(domain: Domain, problem: Problem, analyzer, robots: Sequence[st
         groups[gk] = r
         er: Dict[Tuple[str, str], Tuple[float, str]] = {}
         for name, found in per_robot[r]:  # the fastest mover per edge
+            if not er:
+                er = {k: (d, name) for k, d in found.items()}
+                continue
             for k, d in found.items():
                 if k not in er or d < er[k][0]:
                     er[k] = (d, name)

@@ -2,8 +2,9 @@
 through its Python API, so a planner call costs neither a process start nor an
 import (no ROS inside).
 
-A worker is ``python -m dhrta.planning.workers`` in its own session (it leads
-its own process group). It reads one JSON request per line on stdin::
+A worker is this file run as a script (``python .../workers.py``: the
+package's other modules are not imported, only kairos) in its own session (it
+leads its own process group). It reads one JSON request per line on stdin::
 
     {"domain": PATH, "problem": PATH, "search": NAME|null, "timeout": S, "seed": N|null}
 
@@ -49,7 +50,9 @@ def available() -> bool:
         return False
 
 
-WORKER_ARGV = (sys.executable, "-m", "dhrta.planning.workers")
+# the file itself, not ``-m dhrta.planning.workers``: that would import the package
+# (its planners, validators, ...) in every worker first; the worker needs kairos only
+WORKER_ARGV = (sys.executable, os.path.abspath(__file__))
 
 
 class _Worker:
