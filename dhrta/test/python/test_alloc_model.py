@@ -264,3 +264,26 @@ def test_transport_goals_are_trips_and_one_trip_serves_every_goal_that_shares_it
         assert t["distance"][ix[n]][k] == pytest.approx(dist[ix[n]][ix["city2"]])
         assert t["distance"][k][ix[n]] == pytest.approx(dist[ix["city1"]][ix[n]])
     assert mission["waypoints"][trip["waypoint"]] == mission["waypoints"]["city1"]
+
+
+@pytest.mark.parametrize("small_graph", [48, 0])
+def test_a_robot_whose_travel_is_another_times_a_factor_gets_the_same_shortest_paths(monkeypatch, small_graph):
+    """Robot d has b's edges at twice the speed: its matrix is b's halved (no
+    Floyd-Warshall of its own), equal to the one computed from its own edges."""
+    from dhrta.alloc import positions, travel
+    from dhrta.alloc.capabilities import Analyzer
+    monkeypatch.setattr(travel, "SMALL_GRAPH", small_graph)
+    monkeypatch.setattr(positions, "SMALL_GRAPH", small_graph)
+    d = parse_domain(GRID_DOMAIN)
+    text = (GRID_PROBLEM.replace("a b c - bot", "a b c d - bot").replace("(at c p1)", "(at c p1) (at d p1)")
+            .replace("(= (speed c) 1)", "(= (speed c) 1) (= (speed d) 4) (= (range d) 10) (= (energy d) 50)"))
+    p = parse_problem(text, d)
+    caps = infer_capabilities(d, p)
+    an = Analyzer(d, p, caps.robot_type)
+    shared = travel.infer_travel(d, p, an, caps.robots, "place", "at")
+    monkeypatch.setattr(travel, "_scaled", lambda er, earlier: None)
+    own = travel.infer_travel(d, p, an, caps.robots, "place", "at")
+    assert shared.time == own.time and shared.edges == own.edges
+    assert shared.cost("d", "p1", "p3") == 1.75     # via p2: (4 + 3) / 4
+    assert shared.cost("d", "p1", "p4") is None     # occupied, as for b
+    assert shared.cost("c", "p3", "p2") == 3.0      # c's edges differ (range): its own paths
