@@ -133,7 +133,9 @@ struct AllocationConfig
   /// earliest).  0 = auto: 10 when G*k <= 2e4, 3 when <= 2e5, else 1.
   int kmeans_restarts = 0;
   bool improve = true;             ///< run the improvement phase after GA
-  double improve_time_budget_s = 0.5;   ///< wall-clock safety net of the improvement phase (the one default)
+  /// CPU-time safety net of the improvement phase (the one default); the wall clock
+  /// stops it at 4x that plus 5 s
+  double improve_time_budget_s = 0.5;
   /// Cap on accepted improvement moves: the phase stops at a local optimum or
   /// after this many moves, so (budget permitting) the result does not depend
   /// on machine speed.  The time budget is only a safety net.

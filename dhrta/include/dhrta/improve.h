@@ -22,7 +22,7 @@ struct ImprovementStats
   int kicks = 0;                 ///< iterated-local-search perturbations tried
   int kicks_improved = 0;        ///< ... that led to a better allocation
   bool local_optimum = false;    ///< stopped because no move improves
-  bool budget_exhausted = false; ///< stopped by the wall-clock budget
+  bool budget_exhausted = false; ///< stopped by the time budget (CPU time, or its wall-clock limit)
   double seconds = 0.0;          ///< wall-clock time spent
 };
 

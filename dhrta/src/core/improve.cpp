@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <numeric>
 #include <random>
 
@@ -25,8 +26,12 @@ constexpr std::size_t kMaxSegment = 3;                   // goals moved together
 // Work cap of the iterated local search, in candidates tried plus goals of
 // exact route evaluations (about 0.06 s on an idle core for a 90-goal,
 // 5-robot low-energy problem): bounds its time deterministically, so the
-// wall-clock budget stays a safety net.
+// time budget stays a safety net.
 constexpr unsigned long kMaxKickWork = 2000000UL;
+// The budget is CPU time; the wall clock stops the phase at this many times the
+// budget plus this many seconds (a process the machine starves of CPU still ends).
+constexpr double kWallFactor = 4.0;
+constexpr double kWallExtraS = 5.0;
 
 class Improver
 {
@@ -39,9 +44,11 @@ public:
     , cap_(mission)
     , routes_(std::move(routes))
     , mk_(routes_.size())
+    , cpu0_(std::clock())
+    , cpu_budget_(config.improve_time_budget_s * CLOCKS_PER_SEC)
     , deadline_(std::chrono::steady_clock::now() +
                 std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                    std::chrono::duration<double>(config.improve_time_budget_s)))
+                    std::chrono::duration<double>(kWallFactor * config.improve_time_budget_s + kWallExtraS)))
   {
     const std::size_t ng = mission_.goals.size(), entries = routes_.size() * (ng + 1) * ng;
     if (entries <= kMaxCache)
@@ -289,11 +296,14 @@ private:
     return rb.energy.enabled() || (rb.data.enabled() && !mission_.surface_points.empty());
   }
 
-  /// Time check every 256 candidate evaluations: the budget is a safety net.
+  /// Time check every 256 candidate evaluations: the budget is a safety net, counted
+  /// in this process's CPU time (a loaded machine gives the search the same work,
+  /// so the same allocation, only later), with a wall-clock limit behind it.
   bool tick()
   {
     ++work_;
-    if ((++evaluations_ & 255u) == 0 && std::chrono::steady_clock::now() >= deadline_)
+    if ((++evaluations_ & 255u) == 0 &&
+        (double(std::clock() - cpu0_) >= cpu_budget_ || std::chrono::steady_clock::now() >= deadline_))
       out_of_time_ = true;
     return !out_of_time_;
   }
@@ -658,6 +668,8 @@ private:
   int cur_inf_ = 0;
   bool energy_ = false, exact_only_ = false;
   std::vector<double> scratch_;
+  std::clock_t cpu0_;
+  double cpu_budget_;  ///< in clock() ticks
   std::chrono::steady_clock::time_point deadline_;
   unsigned long evaluations_ = 0;
   mutable unsigned long work_ = 0;  ///< candidates tried + goals of exact route evaluations

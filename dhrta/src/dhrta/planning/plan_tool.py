@@ -177,9 +177,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=None, help="allocation (k-means) seed (default: the core's)")
     p.add_argument("--no-improve", action="store_true", help="skip the allocation improvement phase")
     p.add_argument("--improve-budget", type=float, default=1.0,
-                   help="wall-clock safety net of the allocation improvement, s (default 1; the "
-                        "phase normally stops earlier at a local optimum or its move cap, so the "
-                        "result does not depend on machine load)")
+                   help="safety net of the allocation improvement, s of its CPU time (default 1; "
+                        "the phase normally stops earlier at a local optimum or its move cap; CPU "
+                        "time, so that a loaded machine gives the same allocation, later)")
     p.add_argument("--no-energy", action="store_true",
                    help="do not give the allocation the battery model read from the domain")
     p.add_argument("--no-data", action="store_true",
@@ -1283,5 +1283,24 @@ def main(argv: Optional[Sequence[str]] = None, stdout: Optional[TextIO] = None,
     return code
 
 
+def run_and_exit(argv: Optional[Sequence[str]] = None) -> None:
+    """:func:`main` as a program: its exit handlers run (the planner workers are
+    killed), the output is flushed, and the process ends without tearing the
+    interpreter down (collecting every object of the run took 0.3-0.5 s of a
+    Satellite instance's 2 s at load 20; the centralised mode has far fewer)."""
+    import atexit
+    try:
+        code = main(argv)
+    except SystemExit as exc:  # --help, bad usage, SIGTERM
+        code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
+    atexit._run_exitfuncs()
+    for f in (sys.stdout, sys.stderr):
+        try:
+            f.flush()
+        except (OSError, ValueError):
+            pass
+    os._exit(code)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    run_and_exit()
