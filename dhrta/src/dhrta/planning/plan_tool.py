@@ -110,6 +110,9 @@ outputs (DIR):
   plan.txt                the merged plan, IPC format "t: (action args) [d]" (or the
                           central fallback's plan when that was needed)
   centralised/            the central fallback's work (dhrta mode, when used)
+  validation_problem.pddl (problems of over 20000 :init entries) the problem kairos validates
+                          the plan against: the input without the function values no step,
+                          the goal or the metric can read (VAL reads the input itself)
   summary.json            mode, planner, solved (every goal is in a plan that was found and
                           passed its checks), valid, makespan, goals, goals_planned, unallocated,
                           not_decomposable {goals, reasons, details}, reallocated,
