@@ -544,8 +544,8 @@ def parse_problem(text: str, source: str = "<problem>", domain: Optional[Domain]
     if len(text) > PLAIN_READ_CHARS:
         try:
             return _parse_problem(text, source, domain, plain=True)
-        except PddlError:
-            pass  # read again with positions: the same error, with its line and column
+        except Exception:  # noqa: BLE001 -- read again with positions: the same error, with its line and column
+            pass
     return _parse_problem(text, source, domain)
 
 

@@ -320,4 +320,6 @@ def _serve() -> None:
 
 
 if __name__ == "__main__":
+    if sys.path and os.path.abspath(sys.path[0]) == os.path.dirname(os.path.abspath(__file__)):
+        del sys.path[0]  # run as a script: this folder's modules must not shadow kairos' imports
     _serve()
