@@ -522,3 +522,23 @@ def test_batches_repeat_only_the_goals_something_can_undo():
     sgoals = [tuple(g) for g in sp.goal_literals()]
     kept = undoable_goals(sd, sp, sgoals)
     assert [g[0] for g in kept] == ["pointing"] and all(g[0] in ("pointing", "have_image") for g in sgoals)
+
+
+@needs_allocator
+def test_the_program_keeps_its_exit_status_and_output_when_it_ends_without_teardown(tmp_path):
+    """``python -m dhrta.planning.plan_tool`` ends with os._exit after its exit
+    handlers: the status, the flushed JSON line and the summary file stay."""
+    import subprocess
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    tool = [sys.executable, "-m", "dhrta.planning.plan_tool"]
+    bad = subprocess.run(tool + ["--domain", DOMAIN], capture_output=True, text=True, env=env, timeout=60)
+    assert bad.returncode == 2 and "--problem" in bad.stderr
+    out = tmp_path / "o"
+    ok = subprocess.run(tool + ["--domain", DOMAIN, "--problem", os.path.join(EX, "small.pddl"),
+                                "--waypoints", os.path.join(EX, "small_waypoints.csv"), "--out", str(out),
+                                "--planner", "kairos-fast", "--json"],
+                        capture_output=True, text=True, env=env, timeout=120)
+    assert ok.returncode == 0, ok.stderr
+    summary = json.loads(ok.stdout.strip().splitlines()[-1])
+    assert summary["valid"] and summary["exit_status"] == 0
+    assert json.loads((out / "summary.json").read_text())["makespan"] == summary["makespan"]
