@@ -112,6 +112,9 @@ outputs (DIR):
   plan.txt                the merged plan, IPC format "t: (action args) [d]" (or the
                           central fallback's plan when that was needed)
   centralised/            the central fallback's work (dhrta mode, when used)
+  validation_problem.pddl (problems of over 20000 :init entries) the problem kairos validates
+                          the plan against: the input without the function values no step,
+                          the goal or the metric can read (VAL reads the input itself)
   summary.json            mode, planner, solved (every goal is in a plan that was found and
                           passed its checks), valid, makespan, goals, goals_planned, unallocated,
                           not_decomposable {goals, reasons, details}, reallocated,
@@ -183,9 +186,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=None, help="allocation (k-means) seed (default: the core's)")
     p.add_argument("--no-improve", action="store_true", help="skip the allocation improvement phase")
     p.add_argument("--improve-budget", type=float, default=1.0,
-                   help="wall-clock safety net of the allocation improvement, s (default 1; the "
-                        "phase normally stops earlier at a local optimum or its move cap, so the "
-                        "result does not depend on machine load)")
+                   help="safety net of the allocation improvement, s of its CPU time (default 1; "
+                        "the phase normally stops earlier at a local optimum or its move cap; CPU "
+                        "time, so that a loaded machine gives the same allocation, later)")
     p.add_argument("--no-energy", action="store_true",
                    help="do not give the allocation the battery model read from the domain")
     p.add_argument("--no-data", action="store_true",
@@ -306,6 +309,23 @@ class Run:
             # no robots to allocate to: the problem is planned centrally
             self.caps_error = str(exc)
 
+    def validate(self, plan_file: str, actions):
+        """Both validators on a plan of the whole problem.  On a problem of many
+        function values kairos checks the same problem without the values no step
+        of the plan can read (:func:`dhrta.planning.split.plan_problem`; the same
+        verdict: kairos copies every value at every happening, 11 s of CPU for 800
+        steps on 100k distances); VAL always reads the problem as it is."""
+        from dhrta.planning import validate_plan
+        kproblem = None
+        if len(self.problem.init) > PLAN_PROBLEM_ENTRIES:
+            from dhrta.pddl import write_problem
+            from dhrta.planning.split import plan_problem
+            small = plan_problem(self.domain, self.problem, actions)
+            if small is not self.problem:
+                kproblem = os.path.join(self.out, "validation_problem.pddl")
+                atomic_write(kproblem, write_problem(small), sync=False)
+        return validate_plan(self.domain_path, self.problem_path, plan_file, kairos_problem=kproblem)
+
     def write_summary(self) -> None:
         atomic_write(os.path.join(self.out, "summary.json"), json.dumps(self.summary, indent=2) + "\n")
 
@@ -322,7 +342,7 @@ class Run:
         if res.solved:
             from dhrta.planning import format_plan
             atomic_write(os.path.join(self.out, "plan.txt"), format_plan(res.actions))
-            v = validate_plan(self.domain_path, self.problem_path, os.path.join(self.out, "plan.txt"))
+            v = self.validate(os.path.join(self.out, "plan.txt"), res.actions)
             valid, vmsg, verdicts = v.valid, v.message, v.to_json()
         else:
             self.log(f"centralised planning {res.status}: {res.message}")
@@ -484,6 +504,8 @@ class Run:
             for gname in (ra.goals if ra else []):
                 lst.extend(groups.get(gname, [gname]))
             robot_goals[r] = lst
+        # the allocation's estimate of each robot's makespan, for its own goals
+        self.estimates = {r: ra.makespan for r, ra in alloc.robots.items() if ra.goals and ra.makespan > 0}
         alloc_yaml = {
             "mode": "dhrta", "domain": self.domain_path, "problem": self.problem_path,
             "robot_type": caps.robot_type, "positions": pos_source,
@@ -554,6 +576,8 @@ class Run:
         for r in caps.robots:
             entry = {"goals": [_lit(caps.goal(g).literal) for g in robot_goals[r]],
                      "makespan": 0.0, "plan_time": 0.0, "status": "idle", "valid": True}
+            if r in self.estimates:
+                entry["estimate"] = round(self.estimates[r], 6)
             res = results.get(r)
             if res is not None:
                 entry.update(status=res.status, plan_time=round(res.time_s, 6), planner=res.planner)
@@ -616,13 +640,13 @@ class Run:
         from dhrta.planning import PlanJob
         from dhrta.pddl import write_problem
         from dhrta.pddl.model import check_name
-        from dhrta.planning.split import prune_locations, robot_problem
+        from dhrta.planning.split import pruned_robot_problem
         t = time.monotonic()
         check_name(r, "robot")
         rdir = os.path.join(self.out, tag)
         os.makedirs(rdir, exist_ok=True)
-        rp = robot_problem(self.domain, self.problem, r, self.caps.robots, goals, own=self.owners)
-        rp = prune_locations(self.domain, rp, r, self.pruning)
+        rp = pruned_robot_problem(self.domain, self.problem, r, self.caps.robots, goals, self.pruning,
+                                  own=self.owners)
         path = os.path.join(rdir, "problem.pddl")
         atomic_write(path, write_problem(rp), sync=False)
         self.profile[r]["pddl_write_s"] += time.monotonic() - t
@@ -693,7 +717,7 @@ class Run:
         merged_file = os.path.join(self.out, "plan.txt")
         atomic_write(merged_file, format_plan(merged))
         t = time.monotonic()
-        v = validate_plan(self.domain_path, self.problem_path, merged_file)
+        v = self.validate(merged_file, merged)
         self.validation_s += time.monotonic() - t
         self.checks = {}
         return merged, v
@@ -759,7 +783,7 @@ class Run:
         if not shifted:
             return merged, v
         t0 = time.monotonic()
-        v2 = validate_plan(self.domain_path, self.problem_path, merged_file)
+        v2 = self.validate(merged_file, merge_plans(acts))
         self.validation_s += time.monotonic() - t0
         if not v2.valid:
             atomic_write(merged_file, format_plan(merged), sync=False)  # keep what was there
@@ -873,7 +897,7 @@ class Run:
         if res.solved:
             plan_file = os.path.join(work, "plan.txt")
             tv = time.monotonic()
-            v = validate_plan(self.domain_path, self.problem_path, plan_file)
+            v = self.validate(plan_file, res.actions)
             self.validation_s += time.monotonic() - tv
             out.update(valid=v.valid, validation=v.to_json(), validation_message=v.message, _check=v)
             if v.valid:
@@ -895,6 +919,9 @@ class Run:
                   file=self.stderr)
 
 
+#: :init entries above which kairos validates against the problem without the
+#: function values the plan cannot read (see Run.validate)
+PLAN_PROBLEM_ENTRIES = 20000
 #: shares of the budget: the per-robot phase ends at PHASE_ROBOTS, reallocation at
 #: PHASE_REALLOC; the central fallback then gets a whole budget of its own
 PHASE_ROBOTS, PHASE_REALLOC = 0.3, 0.4
@@ -1040,12 +1067,22 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
     merged_retry = False
     name = getattr(planner, "name", "?")
 
+    # the end state of every prefix of the plan that was kept: (actions, offset) -> (facts, fluents),
+    # each from the one before (the batches before it have ended by its offset)
+    states: Dict[Tuple[int, float], Tuple[set, dict]] = {(0, 0.0): (set(rproblem.facts()), rproblem.fluents())}
+
+    def state_at(acts, off):
+        key = (len(acts), off)
+        if key not in states:
+            prev = max(k for k in states if k[0] <= len(acts) and k[1] <= off)
+            states[key] = simulate(domain, rproblem, acts[prev[0]:], until=off, state=states[prev], since=prev[1])
+        return states[key]
+
     def step(goal_list, acts, off, tag):
         nonlocal calls
         calls += 1
         t = time.monotonic()
-        facts, fluents = simulate(domain, rproblem, acts, until=off) if acts else (
-            set(rproblem.facts()), rproblem.fluents())
+        facts, fluents = state_at(acts, off)
         facts = sorted(facts)
         # which locations the batch needs is read off its facts and goals; the
         # function values of the others (most of the distances) are never written
@@ -1059,7 +1096,7 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
         sdir = os.path.join(seq_dir, tag)
         os.makedirs(sdir, exist_ok=True)
         path = os.path.join(sdir, "problem.pddl")
-        atomic_write(path, write_problem(p), sync=False)
+        atomic_write(path, write_problem(p, check=False), sync=False)  # names checked in the robot's problem
         if profile is not None:
             profile["sequencing_s"] += t1 - t
             profile["pddl_write_s"] += time.monotonic() - t1
@@ -1083,6 +1120,8 @@ def plan_sequenced(job, rproblem: Problem, domain: Domain, planner, timeout_s: f
         if history and not merged_retry:
             # retry the previous batch and this one together from the earlier state
             actions, offset = history.pop()
+            for k in [k for k in states if k[0] > len(actions)]:
+                del states[k]  # of the batch given up
             i -= 1
             chunks[i] = chunks[i] + chunks[i + 1]
             del chunks[i + 1]
@@ -1259,4 +1298,5 @@ def main(argv: Optional[Sequence[str]] = None, stdout: Optional[TextIO] = None,
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    from dhrta.util.cli import run_main
+    run_main(main, fast_exit=True)

@@ -15,7 +15,6 @@ windows of the world) passes through unchanged.
 from __future__ import annotations
 
 import functools
-import threading
 from dataclasses import dataclass, field
 from typing import Dict, Iterable, List, Optional, Sequence, Set, Tuple
 
@@ -43,42 +42,34 @@ def _syms(entry) -> frozenset:
     return frozenset(out)
 
 
-_INIT_SYMS: Dict[int, Tuple[tuple, List[frozenset]]] = {}  # id(init) -> (init, its entries' symbols)
-_INIT_SYMS_LOCK = threading.Lock()  # robots are split in several threads
-
-
-def _init_syms(init: tuple) -> List[frozenset]:
-    """:func:`_syms` of every entry of an :init, kept for the last few inits (the
-    whole problem's, and each robot's while it is pruned): no entry is hashed again."""
-    with _INIT_SYMS_LOCK:
-        got = _INIT_SYMS.get(id(init))
-    if got is not None and got[0] is init:
+def _entry_syms(problem: Problem) -> List[frozenset]:
+    """:func:`_syms` of every :init entry of ``problem``, computed once per :init
+    and kept on the problem itself (the whole problem's index outlives every robot
+    problem and batch made from it, so no entry is hashed again)."""
+    got = problem.__dict__.get("_entry_syms")
+    if got is not None and got[0] is problem.init:
         return got[1]
-    syms = [_syms(e) for e in init]
-    _remember(init, syms)
+    syms = [_syms(e) for e in problem.init]
+    problem.__dict__["_entry_syms"] = (problem.init, syms)
     return syms
 
 
-def _remember(init: tuple, syms: List[frozenset]) -> None:
-    with _INIT_SYMS_LOCK:
-        while len(_INIT_SYMS) >= 8:
-            _INIT_SYMS.pop(next(iter(_INIT_SYMS)))
-        _INIT_SYMS[id(init)] = (init, syms)
+def _without(problem: Problem, drop: Set[str]) -> Tuple[tuple, List[frozenset]]:
+    """The entries of ``problem``'s :init that mention nothing of ``drop``, and their symbols."""
+    kept = [(e, s) for e, s in zip(problem.init, _entry_syms(problem)) if s.isdisjoint(drop)]
+    return tuple(e for e, _ in kept), [s for _, s in kept]
 
 
-def _without(init: tuple, drop: Set[str]) -> tuple:
-    """The entries of ``init`` that mention nothing of ``drop``."""
-    kept = [(e, s) for e, s in zip(init, _init_syms(init)) if s.isdisjoint(drop)]
-    out = tuple(e for e, _ in kept)
-    _remember(out, [s for _, s in kept])
-    return out
+def _with_syms(problem: Problem, syms: List[frozenset]) -> Problem:
+    problem.__dict__["_entry_syms"] = (problem.init, syms)
+    return problem
 
 
 def owners(problem: Problem, robots: Iterable[str]) -> Dict[str, str]:
     """``{object: robot}`` for objects that only occur in :init entries with that robot."""
     robots = set(robots)
     mentions: Dict[str, List[Set[str]]] = {}
-    for e, syms in zip(problem.init, _init_syms(problem.init)):
+    for e, syms in zip(problem.init, _entry_syms(problem)):
         rs = syms & robots
         for s in syms:
             if s in problem.objects and s not in robots:
@@ -103,7 +94,7 @@ def robot_problem(domain: Domain, problem: Problem, robot: str, robots: Sequence
     pruned = {r for r in robots if r != robot}
     pruned |= {o for o, r in own.items() if r != robot and o not in keep_goal_syms}
     objects = {o: t for o, t in problem.objects.items() if o not in pruned}
-    init = _without(problem.init, pruned)
+    init, syms = _without(problem, pruned)
     metric = problem.metric
     if metric is not None and set(symbols_in(metric)) & pruned:
         metric = None
@@ -114,8 +105,43 @@ def robot_problem(domain: Domain, problem: Problem, robot: str, robots: Sequence
                 raise ValueError(f"goal ({' '.join(g)}) of {robot!r} mentions {s!r}, "
                                  "which is not an object of its problem")
     goal = ("and",) + tuple(tuple(g) for g in goals)
-    return Problem(name=pname, domain_name=problem.domain_name, requirements=problem.requirements,
-                   objects=objects, init=init, goal=goal, metric=metric)
+    return _with_syms(Problem(name=pname, domain_name=problem.domain_name, requirements=problem.requirements,
+                              objects=objects, init=init, goal=goal, metric=metric), syms)
+
+
+def pruned_robot_problem(domain: Domain, problem: Problem, robot: str, robots: Sequence[str],
+                         goals: Sequence[Tuple[str, ...]], info: Optional[LocationPruning],
+                         own: Optional[Dict[str, str]] = None, name: Optional[str] = None) -> Problem:
+    """``prune_locations(robot_problem(...))`` in one pass over the whole problem's
+    :init: the locations to drop are found on the robot's facts alone (the function
+    values, most of a large problem, never anchor a location), then every entry is
+    kept or dropped once.  The same problem, about three times less work on a
+    problem of 100k distances."""
+    full = robot_problem(domain, Problem(name=problem.name, domain_name=problem.domain_name,
+                                         requirements=problem.requirements, objects=problem.objects,
+                                         init=(), goal=problem.goal, metric=problem.metric),
+                         robot, robots, goals, name=name, own=owners(problem, robots) if own is None else own)
+    pruned = set(problem.objects) - set(full.objects)
+    syms = _entry_syms(problem)
+    if info is not None:
+        if info.distance_function and info.known is None:
+            info.known = {(k[1], k[2]): v for k, v in problem.fluents().items()
+                          if k[0] == info.distance_function and len(k) == 3}
+        facts = [(e, sy) for e, sy in zip(problem.init, syms)
+                 if not (isinstance(e, tuple) and e and (e[0] == "=" or (
+                     e[0] == "at" and len(e) == 3 and isinstance(e[2], tuple)))) and sy.isdisjoint(pruned)]
+        view = _with_syms(Problem(name=full.name, domain_name=full.domain_name, objects=full.objects,
+                                  init=tuple(e for e, _ in facts), goal=full.goal), [sy for _, sy in facts])
+        drop = dropped_locations(domain, view, robot, info)
+        pruned |= drop
+    kept = [(e, sy) for e, sy in zip(problem.init, syms) if sy.isdisjoint(pruned)]
+    metric = problem.metric
+    if metric is not None and set(symbols_in(metric)) & pruned:
+        metric = None
+    return _with_syms(Problem(name=full.name, domain_name=full.domain_name, requirements=full.requirements,
+                              objects={o: t for o, t in full.objects.items() if o not in pruned},
+                              init=tuple(e for e, _ in kept), goal=full.goal, metric=metric),
+                      [sy for _, sy in kept])
 
 
 def undoable_goals(domain: Domain, problem: Problem, goals: Sequence[Tuple[str, ...]]) -> List[Tuple[str, ...]]:
@@ -156,18 +182,24 @@ def with_init_state(problem: Problem, facts: Iterable[Tuple[str, ...]],
                    objects=dict(problem.objects), init=tuple(init), goal=goal, metric=problem.metric)
 
 
-def simulate(domain: Domain, problem: Problem, actions, until: Optional[float] = None):
+def simulate(domain: Domain, problem: Problem, actions, until: Optional[float] = None,
+             state: Optional[Tuple[set, dict]] = None, since: float = 0.0):
     """The state after executing ``actions`` (objects with ``start``, ``name``,
     ``args``, ``duration``, such as TimedAction) from ``problem``'s initial state,
     with the timed initial literals up to ``until`` (default: the plan's end).
+    With ``state`` (``(facts, fluents)`` at time ``since``, every earlier action
+    done): from that state instead, the timed literals after ``since`` only.
 
     Returns ``(facts, fluents)``.  Effects: add/delete, assign/increase/decrease/
     scale-up/scale-down (``?duration`` allowed), ``forall`` and ``when`` (the
     condition evaluated on the current state).  No check of preconditions: the
     plans come from a planner and are validated independently.
     """
-    facts = set(tuple(f) for f in problem.facts())
-    fluents = dict(problem.fluents())
+    if state is not None:
+        facts, fluents = set(state[0]), dict(state[1])
+    else:
+        facts = set(tuple(f) for f in problem.facts())
+        fluents = dict(problem.fluents())
     events = []  # (time, order, index, kind, payload: the plan action or the TIL)
     for i, a in enumerate(actions):
         act = domain.action(a.name)
@@ -181,7 +213,7 @@ def simulate(domain: Domain, problem: Problem, actions, until: Optional[float] =
     end = max([e[0] for e in events], default=0.0)
     horizon = end if until is None else until
     for t, lit in problem.tils():
-        if t <= horizon + 1e-9:
+        if t <= horizon + 1e-9 and (state is None or t > since + 1e-9):
             events.append((t, -1, -1, "til", lit))
     events.sort(key=lambda e: (e[0], e[1], e[2]))
 
@@ -271,8 +303,10 @@ def prune_locations(domain: Domain, problem: Problem, robot: str, info: Optional
 def without_locations(problem: Problem, drop: Set[str]) -> Problem:
     """``problem`` without the objects ``drop`` and every :init entry naming one."""
     objects = {o: t for o, t in problem.objects.items() if o not in drop}
-    return Problem(name=problem.name, domain_name=problem.domain_name, requirements=problem.requirements,
-                   objects=objects, init=_without(problem.init, drop), goal=problem.goal, metric=problem.metric)
+    init, syms = _without(problem, drop)
+    return _with_syms(Problem(name=problem.name, domain_name=problem.domain_name,
+                              requirements=problem.requirements, objects=objects, init=init,
+                              goal=problem.goal, metric=problem.metric), syms)
 
 
 def dropped_locations(domain: Domain, problem: Problem, robot: str, info: Optional[LocationPruning]) -> Set[str]:
@@ -296,11 +330,10 @@ def dropped_locations(domain: Domain, problem: Problem, robot: str, info: Option
     keep = locs & goal_syms
     anchors = goal_syms | {robot}
     support: Dict[str, Set[str]] = {}
-    for f in problem.init:
+    for f, syms in zip(problem.init, _entry_syms(problem)):
         if not isinstance(f, tuple) or not f or f[0] == "=" or (
                 f[0] == "at" and len(f) == 3 and isinstance(f[2], tuple)):
             continue  # facts only: function values and timed literals do not anchor
-        syms = _syms(f)
         if not syms.isdisjoint(anchors):
             keep |= syms & locs
         elif f[0] in info.support_predicates:
@@ -332,3 +365,65 @@ def dropped_locations(domain: Domain, problem: Problem, robot: str, info: Option
                 if a != b and dist(a, b) is None:
                     return set()
     return drop
+
+
+def _function_terms(t, functions, out: List[tuple]) -> None:
+    """The function terms ``(f a b ..)`` in the tree ``t``."""
+    if type(t) is not tuple or not t:
+        return
+    if isinstance(t[0], str) and t[0] in functions:
+        out.append(t)
+    for x in t[1:] if isinstance(t[0], str) else t:
+        _function_terms(x, functions, out)
+
+
+def plan_problem(domain: Domain, problem: Problem, actions) -> Problem:
+    """``problem`` with only the function values that executing ``actions`` can read
+    or change (and those of the goal and the metric): the ground instances of the
+    function terms of each step's action (its parameters bound to the step's
+    arguments).  A function that a term with any other variable mentions (under a
+    quantifier), or one a timed literal sets, keeps every value.  The plan's
+    validity is the same against it (no step sees the values left out); a
+    validator that copies the numeric state at every happening is then as fast on
+    a problem of 100k distances as on a small one."""
+    from dhrta.pddl.model import is_var
+    functions = domain.functions
+    keep_all: Set[str] = {f for f, fn in functions.items() if not getattr(fn, "params", ())}
+    schema: Dict[str, List[tuple]] = {}
+    for a in domain.actions:
+        terms: List[tuple] = []
+        for part in (a.duration, a.condition, a.effect):
+            _function_terms(part, functions, terms)
+        params = set(a.param_names)
+        for t in terms:
+            if any(is_var(x) and x not in params for x in t[1:]) or any(type(x) is tuple for x in t[1:]):
+                keep_all.add(t[0])
+        schema[a.name] = terms
+    used: Set[tuple] = set()
+    for part in (problem.goal, problem.metric):
+        terms = []
+        _function_terms(part, functions, terms)
+        for t in terms:
+            if any(is_var(x) or type(x) is tuple for x in t[1:]):
+                keep_all.add(t[0])
+            used.add(t)
+    for _, lit in problem.tils():
+        if isinstance(lit, tuple) and lit and lit[0] == "=" and isinstance(lit[1], tuple):
+            keep_all.add(lit[1][0])
+    for step in actions:
+        a = domain.action(step.name)
+        if a is None:
+            return problem  # the validators say what is wrong with it
+        b = dict(zip(a.param_names, step.args))
+        for t in schema[a.name]:
+            used.add((t[0],) + tuple(b.get(x, x) for x in t[1:]))
+    init = []
+    for e in problem.init:
+        if (isinstance(e, tuple) and len(e) == 3 and e[0] == "=" and isinstance(e[1], tuple)
+                and e[1] and e[1][0] not in keep_all and e[1] not in used):
+            continue
+        init.append(e)
+    if len(init) == len(problem.init):
+        return problem
+    return Problem(name=problem.name, domain_name=problem.domain_name, requirements=problem.requirements,
+                   objects=dict(problem.objects), init=tuple(init), goal=problem.goal, metric=problem.metric)

@@ -62,10 +62,14 @@ def interrupt_exits() -> None:
     signal.signal(signal.SIGTERM, on_term)
 
 
-def run_main(main, argv: Optional[Sequence[str]] = None) -> None:
+def run_main(main, argv: Optional[Sequence[str]] = None, fast_exit: bool = False) -> None:
     """``sys.exit(main(argv))`` for a script: SIGTERM and Ctrl-C (KeyboardInterrupt) end
     it with :data:`EXIT_INTERRUPTED` (a tool may install its own handlers in ``main``),
-    with a one-line message instead of a traceback."""
+    with a one-line message instead of a traceback.
+
+    ``fast_exit``: after the exit handlers have run and the output is flushed, the
+    process ends without tearing the interpreter down (for a tool that leaves many
+    objects behind: collecting them took 0.3-0.5 s of a 2 s planning run at load 20)."""
     import threading
     if threading.current_thread() is threading.main_thread():
         interrupt_exits()
@@ -74,7 +78,20 @@ def run_main(main, argv: Optional[Sequence[str]] = None) -> None:
     except KeyboardInterrupt:
         sys.stderr.write("interrupted\n")
         code = EXIT_INTERRUPTED
-    sys.exit(code)
+    except SystemExit as exc:  # --help, bad usage, a signal handler
+        if not fast_exit:
+            raise
+        code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
+    if not fast_exit:
+        sys.exit(code)
+    import atexit
+    atexit._run_exitfuncs()
+    for f in (sys.stdout, sys.stderr):
+        try:
+            f.flush()
+        except (OSError, ValueError):
+            pass
+    os._exit(code if isinstance(code, int) else 1)
 
 TIMEOUT_MEANING = ("planning budget: wall-clock seconds for planning one whole problem, every robot of it "
                    "(the same meaning in every dhrta tool)")
