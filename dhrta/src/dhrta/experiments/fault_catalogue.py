@@ -250,17 +250,23 @@ def _twice(rep: Optional[dict]) -> List[str]:
 SMALL_GOALS = ["g%d" % i for i in range(1, 9)]
 
 
+def _refused(name: str, what: str, r, pattern: str, d: str) -> CaseResult:
+    """The verdict on a run that should have been refused: exit 2 with a message that
+    names the item (``pattern``), no traceback, no hang, nothing left running."""
+    msg = _first_error(r.stderr + r.stdout, pattern, d)
+    clear = r.rc == 2 and bool(msg) and "Traceback" not in r.stderr
+    return CaseResult(name, what, clear, msg or (r.stderr.strip().splitlines() or [""])[0], r.hang,
+                      [], ["%d %s" % p for p in r.leaks], [r.rc], r.wall_s,
+                      clear and not r.hang and not r.leaks)
+
+
 def refusal(name: str, what: str, edit: Tuple[str, str], pattern: str) -> Callable[[Context], CaseResult]:
     """A bad mission file: refused at load, exit 2, the message names the item (``pattern``)."""
     def case(ctx: Context) -> CaseResult:
         d = ctx.case_dir(name)
         mission = ctx.write(d, "mission.yaml", ctx.small_text(*edit))
         r = Runner(ctx.run_mission(mission, d, "--fast"), d).finish(120.0)
-        msg = _first_error(r.stderr + r.stdout, pattern, d)
-        clear = r.rc == 2 and bool(msg) and "Traceback" not in r.stderr
-        return CaseResult(name, what, clear, msg or (r.stderr.strip().splitlines() or [""])[0], r.hang,
-                          [], ["%d %s" % p for p in r.leaks], [r.rc], r.wall_s,
-                          clear and not r.hang and not r.leaks)
+        return _refused(name, what, r, pattern, d)
     return case
 
 
@@ -275,11 +281,7 @@ def pddl_refusal(name: str, what: str, edit: Tuple[str, str], pattern: str) -> C
         problem = ctx.write(d, "problem.pddl", text.replace(edit[0], edit[1], 1))
         r = Runner(["rosrun", "dhrta", "dhrta_plan", "--domain", ctx.domain, "--problem", problem,
                     "--out", os.path.join(d, "plan"), "--timeout", "30"], d).finish(120.0)
-        msg = _first_error(r.stderr + r.stdout, pattern, d)
-        clear = r.rc == 2 and bool(msg) and "Traceback" not in r.stderr
-        return CaseResult(name, what, clear, msg or (r.stderr.strip().splitlines() or [""])[0], r.hang,
-                          [], ["%d %s" % p for p in r.leaks], [r.rc], r.wall_s,
-                          clear and not r.hang and not r.leaks)
+        return _refused(name, what, r, pattern, d)
     return case
 
 
