@@ -3,6 +3,8 @@ state as a MissionStatus (per goal, per robot plan progress) and as diagnostics 
 AUV, republished on every change of the tracker."""
 import os
 
+import pytest
+
 from diagnostic_msgs.msg import DiagnosticStatus
 
 from dhrta.coordinator.status_ros import diagnostics_msg, mission_status_msg
@@ -64,3 +66,25 @@ def test_status_follows_the_tracker():
     assert d["dhrta/auv3"].level == DiagnosticStatus.ERROR and d["dhrta/auv1"].level == DiagnosticStatus.OK
     values = {kv.key: kv.value for kv in d["dhrta/auv1"].values}
     assert values["planner"] == "planned" and values["plan_id"] == "1" and values["battery"] == "unknown"
+
+
+def test_a_closed_topic_ends_the_publishing_quietly(monkeypatch):
+    # the node is going down: the publisher was closed between the shutdown check and
+    # the publish; that is the end of the status, not a traceback in the log
+    import rospy
+    from dhrta.coordinator import status_ros
+
+    class Impl:
+        closed = True
+
+    class Pub:
+        impl = Impl()
+
+        def publish(self, msg):
+            raise rospy.ROSException("publish() to a closed topic")
+
+    assert status_ros._send(Pub(), object()) is False
+    Impl.closed = False  # a live topic that fails is still an error
+    monkeypatch.setattr(rospy, "is_shutdown", lambda: False)
+    with pytest.raises(rospy.ROSException):
+        status_ros._send(Pub(), object())

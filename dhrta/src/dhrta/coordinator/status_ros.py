@@ -103,13 +103,25 @@ class StatusPublisher:
     def _tick(self) -> None:
         while not rospy.is_shutdown():
             time.sleep(self.period)
-            if not rospy.is_shutdown():
-                self.diag.publish(diagnostics_msg(self.tr, rospy.Time.now()))
+            if rospy.is_shutdown() or not _send(self.diag, diagnostics_msg(self.tr, rospy.Time.now())):
+                return
 
     def publish(self) -> None:
         if rospy.is_shutdown():
             return
         with self.tr.lock:   # the tracker's (re-entrant) lock: one order of locks everywhere
             now = rospy.Time.now()
-            self.status.publish(mission_status_msg(self.tr, now))
-            self.diag.publish(diagnostics_msg(self.tr, now))
+            if _send(self.status, mission_status_msg(self.tr, now)):
+                _send(self.diag, diagnostics_msg(self.tr, now))
+
+
+def _send(pub, msg) -> bool:
+    """Publish; False once the node is shutting down and the topic has been closed
+    (between the shutdown check and the publish: nothing to tell anyone then)."""
+    try:
+        pub.publish(msg)
+        return True
+    except rospy.ROSException:
+        if rospy.is_shutdown() or getattr(pub.impl, "closed", True):
+            return False
+        raise
