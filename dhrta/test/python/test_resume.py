@@ -35,6 +35,12 @@ def _mission_copy(tmp_path, edit=None):
     return path, dataclasses.replace(m, failures=dataclasses.replace(m.failures, actions=[]))
 
 
+def _world(tmp_path):
+    """The small mission (a copy), the domain and an empty data folder of a test."""
+    path, m = _mission_copy(tmp_path)
+    return path, m, read_domain(DOMAIN), tmp_path / "data"
+
+
 def _cfg(path, data, **kw):
     params = {"mission": path, "data_dir": str(data), "domain_path": DOMAIN}
     params.update(kw)
@@ -69,9 +75,7 @@ class StoppedFleet(FakeFleet):
 
 
 def test_a_finished_mission_is_recorded_finished_and_not_rerun_silently(tmp_path):
-    path, m = _mission_copy(tmp_path)
-    d = read_domain(DOMAIN)
-    data = tmp_path / "data"
+    path, m, d, data = _world(tmp_path)
     core = coordinator_for(_cfg(path, data), m, d, FakeFleet(m, d), emit=lambda line: None)
     assert core.run() == EXIT_OK
     st = _status(data)
@@ -101,9 +105,7 @@ ALLOCATION_GOALS = [g for gs in ALLOCATION.values() for g in gs]
 
 
 def test_a_goal_changed_in_the_mission_file_is_not_counted_from_the_old_run(tmp_path):
-    path, m = _mission_copy(tmp_path)
-    d = read_domain(DOMAIN)
-    data = tmp_path / "data"
+    path, m, d, data = _world(tmp_path)
     fleet = StoppedFleet(m, d)
     coordinator_for(_cfg(path, data), m, d, fleet, emit=lambda line: None).run()
     assert _status(data)["finished"] is False
@@ -114,9 +116,7 @@ def test_a_goal_changed_in_the_mission_file_is_not_counted_from_the_old_run(tmp_
 
 
 def test_goals_interrupted_by_a_stop_stay_open_and_are_retried(tmp_path):
-    path, m = _mission_copy(tmp_path)
-    d = read_domain(DOMAIN)
-    data = tmp_path / "data"
+    path, m, d, data = _world(tmp_path)
     fleet = StoppedFleet(m, d)
     lines = []
     first = coordinator_for(_cfg(path, data), m, d, fleet, emit=lines.append)
@@ -139,9 +139,7 @@ def test_goals_interrupted_by_a_stop_stay_open_and_are_retried(tmp_path):
 
 
 def test_the_report_accumulates_across_restarts(tmp_path):
-    path, m = _mission_copy(tmp_path)
-    d = read_domain(DOMAIN)
-    data = tmp_path / "data"
+    path, m, d, data = _world(tmp_path)
     fleet = StoppedFleet(m, d)
     first = coordinator_for(_cfg(path, data), m, d, fleet, emit=lambda line: None)
     # auv1 executed an action the coordinator saw before the stop; the mission clock ran to 50 s
@@ -164,9 +162,7 @@ def test_the_report_accumulates_across_restarts(tmp_path):
 
 
 def test_a_fresh_stack_is_given_the_state_before_the_open_goals(tmp_path):
-    path, m = _mission_copy(tmp_path)
-    d = read_domain(DOMAIN)
-    data = tmp_path / "data"
+    path, m, d, data = _world(tmp_path)
     fleet = StoppedFleet(m, d)
     assert coordinator_for(_cfg(path, data), m, d, fleet, emit=lambda line: None).run() == EXIT_INCOMPLETE
     # everything restarted: the new stacks' knowledge bases are empty
@@ -194,9 +190,7 @@ class GoingDownFleet(FakeFleet):
 
 
 def test_a_stop_while_loading_leaves_the_goals_open_not_unachievable(tmp_path):
-    path, m = _mission_copy(tmp_path)
-    d = read_domain(DOMAIN)
-    data = tmp_path / "data"
+    path, m, d, data = _world(tmp_path)
     core = coordinator_for(_cfg(path, data), m, d, GoingDownFleet(m, d), emit=lambda line: None)
     assert core.run() == EXIT_INCOMPLETE
     st = _status(data)
