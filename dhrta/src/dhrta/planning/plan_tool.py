@@ -137,10 +137,6 @@ class NotDecomposable(Exception):
     """The goals cannot be allocated to robots: the whole problem is planned centrally."""
 
 
-class AllocationFailed(Exception):
-    """The allocator ran and gave no allocation: the whole problem is planned centrally."""
-
-
 def _process_age() -> float:
     """Seconds since this process started (interpreter start-up and imports), 0 if unknown."""
     try:
@@ -407,17 +403,18 @@ class Run:
 
     def dhrta(self) -> int:
         """Allocate and plan per robot; where that is impossible, plan centrally."""
+        from dhrta.alloc.allocator import AllocationError
         try:
             if self.caps is None:
                 raise NotDecomposable(self.caps_error)
             self.warm_workers()
             return self.dhrta_decomposed()
         except NotDecomposable as exc:
-            return self.not_decomposable(str(exc))
-        except AllocationFailed as exc:
+            return self.plan_centrally(str(exc))
+        except AllocationError as exc:
             # the goals are still there to be planned: whatever went wrong in the
             # allocation, the problem is planned as the centralised mode would
-            return self.not_decomposable(f"allocation failed, planned centrally: {exc}", decomposable=True)
+            return self.plan_centrally(f"allocation failed, planned centrally: {exc}", not_decomposable=False)
 
     def warm_workers(self) -> None:
         """Start the planner workers now: they import kairos while the goals are allocated."""
@@ -425,22 +422,22 @@ class Run:
         if _uses_workers(self.planner) and workers.available():
             workers.shared_pool().warm(min(len(self.caps.robots), os.cpu_count() or 1))
 
-    def not_decomposable(self, reason: str, decomposable: bool = False) -> int:
-        """The whole problem centrally with the whole budget; reported as not decomposable
-        (or, with ``decomposable``, as planned centrally because the allocation failed)."""
-        self.log(f"{'warning' if decomposable else 'not decomposable'}: {reason}")
+    def plan_centrally(self, reason: str, not_decomposable: bool = True) -> int:
+        """The whole problem centrally with the whole budget, reported as not decomposable
+        (or, without ``not_decomposable``, as planned centrally for ``reason``)."""
+        self.log(f"{'not decomposable' if not_decomposable else 'warning'}: {reason}")
         self.planner = self.fallback_planner
         code = self.centralised()
-        n = 0 if decomposable else (self.summary.get("goals") or 0)
+        n = (self.summary.get("goals") or 0) if not_decomposable else 0
         self.summary.update(mode="dhrta", strategy=self.args.strategy,
-                            not_decomposable={"goals": n, "reasons": [] if decomposable else [reason]},
+                            not_decomposable={"goals": n, "reasons": [reason] if not_decomposable else []},
                             fallback={"used": True, "reason": reason, "status": self.summary.get("status"),
                                       "valid": self.summary.get("valid"), "makespan": self.summary.get("makespan")})
         self.write_summary()
         return code
 
     def dhrta_decomposed(self) -> int:
-        from dhrta.alloc.allocator import AllocationError, build_mission, find_allocator, run_allocator
+        from dhrta.alloc.allocator import build_mission, find_allocator, run_allocator
         from dhrta.alloc.capabilities import robot_speeds
         from dhrta.alloc.model import infer_model
         from dhrta.alloc.positions import distance_function
@@ -484,10 +481,7 @@ class Run:
         if binary is None:
             raise ToolError("dhrta_allocate is not built: run `make build` (or set DHRTA_ALLOCATE, "
                             "or source a devel space)")
-        try:
-            alloc = run_allocator(mission, binary, workdir=self.out)
-        except AllocationError as exc:
-            raise AllocationFailed(str(exc)) from exc
+        alloc = run_allocator(mission, binary, workdir=self.out)  # AllocationError: planned centrally
         allocation_s = time.monotonic() - t_alloc
         unallocated = [dict(u, literal=_lit(caps.goal(u["goal"]).literal)) for u in skipped]
         for u in alloc.unallocated:
