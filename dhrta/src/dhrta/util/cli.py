@@ -81,9 +81,10 @@ def run_main(main, argv: Optional[Sequence[str]] = None, fast_exit: bool = False
     except SystemExit as exc:  # --help, bad usage, a signal handler
         if not fast_exit:
             raise
-        code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
+        code = exc.code
     if not fast_exit:
         sys.exit(code)
+    code = code if isinstance(code, int) else (0 if code is None else 1)  # as sys.exit reads it
     import atexit
     atexit._run_exitfuncs()
     for f in (sys.stdout, sys.stderr):
@@ -91,7 +92,8 @@ def run_main(main, argv: Optional[Sequence[str]] = None, fast_exit: bool = False
             f.flush()
         except (OSError, ValueError):
             pass
-    os._exit(code if isinstance(code, int) else 1)
+    os._exit(code)
+
 
 TIMEOUT_MEANING = ("planning budget: wall-clock seconds for planning one whole problem, every robot of it "
                    "(the same meaning in every dhrta tool)")
