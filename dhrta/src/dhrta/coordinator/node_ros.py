@@ -63,9 +63,23 @@ from dhrta.pddl.parser import read_domain
 from dhrta.pddl.sexpr import PddlError
 from dhrta.rosplan.kb_client_ros import KnowledgeBaseClient
 from dhrta.util import cli
+from dhrta.util.node_init_ros import init_node
 
 #: how long (wall s) to wait for a vehicle's status when asking whether it is lost
 STATUS_WAIT_S = 3.0
+#: wall s between a subscriber's connection to a plan publisher and the first plan sent on it
+HANDSHAKE_S = 0.2
+
+
+class _ConnectionClock(rospy.SubscribeListener):
+    """When a publisher's latest subscriber connected (monotonic s; 0 before any)."""
+
+    def __init__(self):
+        super().__init__()
+        self.connected_at = time.monotonic()
+
+    def peer_subscribe(self, topic_name, topic_publish, peer_publish):
+        self.connected_at = time.monotonic()
 
 
 class RosStackClient(StackClient):
@@ -159,17 +173,28 @@ class RosStackClient(StackClient):
             plan_file = os.path.join(data, "plan.txt")
         return problem, plan_file
 
+    def plan_publisher(self, robot: str):
+        """The publisher of plans to ``robot``'s dispatcher (made once). Made before the
+        plans are, its connection is up by the time one is sent."""
+        if robot not in self.plan_pubs:
+            from dhrta_msgs.msg import CompletePlan
+            listener = _ConnectionClock()
+            pub = rospy.Publisher(self.cfg.ns(robot) + "/parsing_interface/complete_plan", CompletePlan,
+                                  queue_size=1, subscriber_listener=listener)
+            self.plan_pubs[robot] = (pub, listener)
+        return self.plan_pubs[robot]
+
     def send_plan(self, robot: str, dispatches) -> None:
         from dhrta_msgs.msg import CompletePlan
         from dhrta.rosplan.convert_ros import dispatch_to_msg
-        if robot not in self.plan_pubs:
-            self.plan_pubs[robot] = rospy.Publisher(self.cfg.ns(robot) + "/parsing_interface/complete_plan",
-                                                    CompletePlan, queue_size=1)
-        pub = self.plan_pubs[robot]
+        pub, listener = self.plan_publisher(robot)
         end = time.monotonic() + self.cfg.wait_timeout
         while pub.get_num_connections() < 1 and time.monotonic() < end and not rospy.is_shutdown():
             time.sleep(0.05)
-        time.sleep(0.2)    # the connection's handshake
+        # a connection's handshake: HANDSHAKE_S after the dispatcher connected, not after every send
+        settle = listener.connected_at + HANDSHAKE_S - time.monotonic()
+        if settle > 0:
+            time.sleep(settle)
         try:
             pub.publish(CompletePlan(plan=[dispatch_to_msg(x) for x in dispatches]))
         except rospy.ROSException as exc:
@@ -291,6 +316,9 @@ class MissionCoordinatorNode:
                 return EXIT_INCOMPLETE
         self.subscribe()
         self.advertise()
+        if self.core.mission.coordination == "centralised":
+            for v in self.core.mission.vehicles:     # the plans go out on these
+                self.core.client.plan_publisher(v.name)
         stop = threading.Event()
         threading.Thread(target=watch_master, args=(master_answers, self.master_lost, stop),
                          name="master-watch", daemon=True).start()
@@ -380,7 +408,7 @@ def main(argv=None) -> None:
                                       (cli.EXIT_FAILED, "the mission ended with some goal not achieved"),
                                       (cli.EXIT_BAD_INPUT, "bad parameters or mission file (the message names "
                                                            "the parameter, or FILE:LINE: field)")))
-    rospy.init_node("mission_coordinator")
+    init_node("mission_coordinator")
     try:
         cfg = CoordinatorConfig.from_params(lambda n, d: rospy.get_param("~" + n, d))
         mission = load_mission(cfg.mission)

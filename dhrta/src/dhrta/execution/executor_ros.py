@@ -56,6 +56,7 @@ from dhrta.execution.executor import (ActionTable, DispatchLedger, ExecutorConfi
                        yaw_of_quaternion)
 from dhrta.util import lockstep_ros
 from dhrta.util import cli
+from dhrta.util.node_init_ros import init_node
 
 POLL = 0.02  # wall s (only waiting for a server at start-up)
 ORIGIN_SNAP = 5.0  # m: plan from the plan's waypoint when the vehicle is this close to it
@@ -477,7 +478,7 @@ class ActionExecutorNode:
 
 def main() -> None:
     cli.node_cli("action_executor", "One AUV's action executor: runs the dispatched actions on the simulator.")
-    rospy.init_node("action_executor")
+    init_node("action_executor")
     try:
         cfg = ExecutorConfig.from_params(lambda n, d: rospy.get_param("~" + n, d), rospy.get_namespace(),
                                          rospy.get_param)

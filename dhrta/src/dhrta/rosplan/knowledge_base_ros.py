@@ -48,6 +48,7 @@ from dhrta.rosplan.convert_ros import key_values, knowledge_to_msg, msg_to_knowl
 from dhrta.pddl.model import ASSIGN_OPS, TIME_SPECS, conjuncts, is_number
 from dhrta.rosplan.kb import EXPRESSION, FACT, FUNCTION, INSTANCE, KnowledgeBase, KnowledgeError, Update
 from dhrta.util import cli
+from dhrta.util.node_init_ros import init_node
 
 #: DomainAssignment.assign_type of a PDDL numeric effect
 _ASSIGN_TYPES = {"assign": DomainAssignment.ASSIGN, "increase": DomainAssignment.INCREASE,
@@ -343,7 +344,7 @@ def _get(name, default):
 
 def main() -> None:
     cli.node_cli("knowledge_base", "One AUV's ROSPlan-style knowledge base (ROSPlan's services and topics).")
-    rospy.init_node("knowledge_base")
+    init_node("knowledge_base")
     try:
         cfg = KnowledgeBaseConfig.from_params(_get, rospy.get_namespace())
         kb = KnowledgeBase.from_files(cfg.domain_path, cfg.problem_path)

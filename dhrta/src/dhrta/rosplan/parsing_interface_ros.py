@@ -29,6 +29,7 @@ from dhrta.rosplan.config import ConfigError, ParsingInterfaceConfig, _inside
 from dhrta.rosplan.convert_ros import dispatch_to_msg
 from dhrta.rosplan.plan_parser import PlanError, parse_dispatches
 from dhrta.util import cli
+from dhrta.util.node_init_ros import init_node
 
 
 class ParsingInterfaceNode:
@@ -96,7 +97,7 @@ class ParsingInterfaceNode:
 
 def main() -> None:
     cli.node_cli("parsing_interface", "One AUV's ROSPlan-style parsing interface: the plan as a CompletePlan.")
-    rospy.init_node("parsing_interface")
+    init_node("parsing_interface")
     try:
         cfg = ParsingInterfaceConfig.from_params(lambda n, d: rospy.get_param("~" + n, d), rospy.get_namespace())
         domain = read_domain(cfg.domain_path)

@@ -43,6 +43,7 @@ from dhrta.rosplan.kb_client_ros import KnowledgeBaseClient, KnowledgeBaseUnavai
 from dhrta.rosplan.plan_parser import Dispatch
 from dhrta.util import lockstep_ros
 from dhrta.util import cli
+from dhrta.util.node_init_ros import init_node
 
 
 def robot_selector(domain, robot_type: str):
@@ -252,7 +253,7 @@ class PlanDispatcherNode:
 
 def main() -> None:
     cli.node_cli("plan_dispatcher", "One AUV's ROSPlan-style plan dispatcher: the actions in time order.")
-    rospy.init_node("plan_dispatcher")
+    init_node("plan_dispatcher")
     try:
         cfg = DispatcherConfig.from_params(lambda n, d: rospy.get_param("~" + n, d), rospy.get_namespace())
         domain = read_domain(cfg.domain_path)

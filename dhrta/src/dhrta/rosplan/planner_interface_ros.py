@@ -26,6 +26,7 @@ from std_srvs.srv import Empty, EmptyResponse
 from dhrta.planning import format_plan, make_planner
 from dhrta.rosplan.config import ConfigError, PlannerInterfaceConfig, _inside
 from dhrta.util import cli
+from dhrta.util.node_init_ros import init_node
 
 
 def planner_from_command(command: str, seed):
@@ -96,7 +97,7 @@ class PlannerInterfaceNode:
 
 def main() -> None:
     cli.node_cli("planner_interface", "One AUV's ROSPlan-style planner interface: plans within a time budget.")
-    rospy.init_node("planner_interface")
+    init_node("planner_interface")
     try:
         cfg = PlannerInterfaceConfig.from_params(lambda n, d: rospy.get_param("~" + n, d), rospy.get_namespace())
         try:

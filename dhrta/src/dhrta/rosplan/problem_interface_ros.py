@@ -23,6 +23,7 @@ from dhrta.rosplan.config import ConfigError, ProblemInterfaceConfig, _inside
 from dhrta.rosplan.kb_client_ros import KnowledgeBaseClient, KnowledgeBaseUnavailable
 from dhrta.rosplan.problem_interface import ProblemError, build_problem, state_from_items, write_problem_file
 from dhrta.util import cli
+from dhrta.util.node_init_ros import init_node
 
 
 class ProblemInterfaceNode:
@@ -78,7 +79,7 @@ class ProblemInterfaceNode:
 
 def main() -> None:
     cli.node_cli("problem_interface", "One AUV's ROSPlan-style problem interface: the KB as a PDDL problem.")
-    rospy.init_node("problem_interface")
+    init_node("problem_interface")
     try:
         cfg = ProblemInterfaceConfig.from_params(lambda n, d: rospy.get_param("~" + n, d), rospy.get_namespace())
     except ConfigError as exc:
