@@ -9,7 +9,7 @@ import sys
 import time
 
 from dhrta.system import run_mission as rm
-from dhrta.util.process import stop_groups
+from dhrta.util.process import run_logged, stop_groups
 from support import pid_alive
 ROOT = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 BAD = os.path.join(ROOT, "pddl", "missions", "bad", "bad_goal_waypoint.yaml")
@@ -88,3 +88,33 @@ def test_watch_notices_a_dead_master_the_report_and_the_deadline(tmp_path):
         assert rm.watch(ended, core2, time.monotonic() + 60.0, never, poll=0.01) == rm.LAUNCH_ENDED
     finally:
         kids.stop_all()
+
+
+def test_run_logged_to_its_end(tmp_path):
+    seen = []
+    code, wall, last = run_logged([sys.executable, "-c", "import sys; print('out'); "
+                                   "sys.stderr.write('first\\nlast words\\n\\n'); sys.exit(3)"],
+                                  str(tmp_path / "log"), str(tmp_path / "err"), 60.0,
+                                  started=lambda p: seen.append(("started", p.pid)),
+                                  ended=lambda p: seen.append(("ended", p.pid)))
+    assert (code, last) == (3, "last words")
+    assert wall >= 0 and [s for s, _ in seen] == ["started", "ended"] and seen[0][1] == seen[1][1]
+    assert (tmp_path / "log").read_text() == "out\n"
+    code, _, last = run_logged([sys.executable, "-c", "pass"], str(tmp_path / "log2"), str(tmp_path / "err2"), 60.0)
+    assert (code, last) == (0, "") and not (tmp_path / "err2").exists()   # an empty stderr is not kept
+
+
+def test_run_logged_stops_the_group_at_its_limit(tmp_path):
+    # the child starts a grandchild in its group and hangs: both go at the limit
+    pidfile = tmp_path / "pid"
+    code = ("import subprocess, sys, time; c = subprocess.Popen([sys.executable, '-c', 'import time; "
+            "time.sleep(600)']); open(%r, 'w').write('%%d\\n' %% c.pid); time.sleep(600)" % str(pidfile))
+    ended = []
+    res = run_logged([sys.executable, "-c", code], str(tmp_path / "log"), str(tmp_path / "err"), 8.0,
+                     ((signal.SIGTERM, 5.0), (signal.SIGKILL, 5.0)), ended=ended.append)
+    assert res[0] is None and len(ended) == 1
+    grandchild = int(pidfile.read_text())
+    end = time.monotonic() + 10
+    while pid_alive(grandchild) and time.monotonic() < end:
+        time.sleep(0.05)
+    assert not pid_alive(grandchild)

@@ -60,7 +60,6 @@ import os
 import random
 import signal
 import statistics
-import subprocess
 import sys
 import threading
 import time
@@ -72,7 +71,7 @@ import yaml
 from dhrta.util.fsutil import atomic_write
 from dhrta.util import paths
 from dhrta.util import cli
-from dhrta.util.process import stop_groups
+from dhrta.util.process import run_logged, stop_groups
 
 MODES = ("decentralised", "centralised")
 
@@ -240,26 +239,18 @@ class SubprocessRunner:
         argv = [sys.executable, "-c", "import sys; from dhrta.system.run_mission import main; sys.exit(main())",
                 "--mission", mission, "--out", out, "--run-timeout", "%g" % timeout_s,
                 "--fresh"] + pace     # a run cut short is run again whole
-        t0 = time.monotonic()
-        err_path = os.path.join(out, "run_mission.stderr")
-        with open(os.path.join(out, "run_mission.log"), "wb") as log, open(err_path, "wb") as err:
-            p = subprocess.Popen(argv, stdout=log, stderr=err, stdin=subprocess.DEVNULL, start_new_session=True)
+
+        def track(p, add=True):
             with self.lock:
-                self.procs.add(p)
-            try:
-                try:
-                    p.wait(timeout=timeout_s + 30.0)
-                except subprocess.TimeoutExpired:
-                    stop_groups([p], ((signal.SIGTERM, 30.0), (signal.SIGKILL, 10.0)))
-                    return cli.EXIT_TIMEOUT, time.monotonic() - t0, "killed after %g s wall" % (timeout_s + 30.0)
-            finally:
-                with self.lock:
-                    self.procs.discard(p)
-        with open(err_path, encoding="utf-8", errors="replace") as fh:
-            lines = [ln for ln in fh.read().splitlines() if ln.strip()]
-        if not lines:
-            os.remove(err_path)
-        return p.returncode, time.monotonic() - t0, lines[-1] if lines else ""
+                (self.procs.add if add else self.procs.discard)(p)
+
+        code, wall, last = run_logged(argv, os.path.join(out, "run_mission.log"),
+                                      os.path.join(out, "run_mission.stderr"), timeout_s + 30.0,
+                                      ((signal.SIGTERM, 30.0), (signal.SIGKILL, 10.0)),
+                                      started=track, ended=lambda p: track(p, add=False))
+        if code is None:
+            return cli.EXIT_TIMEOUT, wall, "killed after %g s wall" % (timeout_s + 30.0)
+        return code, wall, last
 
     def stop_active(self, sig: int = signal.SIGTERM) -> None:
         with self.lock:

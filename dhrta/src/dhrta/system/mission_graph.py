@@ -25,7 +25,7 @@ from dhrta.coordinator.config import EXIT_BAD_MISSION, EXIT_INCOMPLETE, EXIT_OK
 from dhrta.system.run_mission import (EXIT_BAD_INPUT, EXIT_TIMEOUT, Children, free_port, launch_argv,
                                       master_argv, ros_env, wait_for_master)
 from dhrta.util import paths
-from dhrta.util.process import STOP_STEPS, stop_groups
+from dhrta.util.process import STOP_STEPS, run_logged, stop_groups
 
 __all__ = ["MissionGraph", "GraphError"]
 
@@ -120,21 +120,12 @@ class MissionGraph:
                 "_speed_factor:=1.0", "_wait_timeout:=%g" % wait_timeout, "_plots:=%s" % str(bool(plots)).lower()]
         if self.planner:
             argv.append("_planner:=%s" % self.planner)
-        t0 = time.monotonic()
-        err_path = os.path.join(out, "coordinator.stderr")
-        with open(os.path.join(out, "coordinator.log"), "wb") as log, open(err_path, "wb") as err:
-            p = subprocess.Popen(argv, env=self.env, stdout=log, stderr=err, stdin=subprocess.DEVNULL,
-                                 start_new_session=True)
-            self.coordinator = p
-            try:
-                code = p.wait(timeout=timeout)
-            except subprocess.TimeoutExpired:
-                stop_groups([p], STOP_STEPS)
-                return EXIT_TIMEOUT, time.monotonic() - t0, "wall-clock timeout (%g s)" % timeout
-            finally:
-                self.coordinator = None
+        code, wall, last = run_logged(argv, os.path.join(out, "coordinator.log"),
+                                      os.path.join(out, "coordinator.stderr"), timeout, STOP_STEPS, self.env,
+                                      started=lambda p: setattr(self, "coordinator", p),
+                                      ended=lambda p: setattr(self, "coordinator", None))
+        if code is None:
+            return EXIT_TIMEOUT, wall, "wall-clock timeout (%g s)" % timeout
         self.missions += 1
-        with open(err_path, encoding="utf-8", errors="replace") as fh:
-            lines = [ln for ln in fh.read().splitlines() if ln.strip()]
         # killed by a signal (negative): passed on as is, so the caller sees an interruption
-        return code if code < 0 else _EXIT.get(code, 1), time.monotonic() - t0, lines[-1] if lines else ""
+        return code if code < 0 else _EXIT.get(code, 1), wall, last

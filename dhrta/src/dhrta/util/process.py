@@ -12,7 +12,8 @@ PR_SET_PDEATHSIG): no planner outlives the process that started it.
 :func:`stop_groups` stops long-running children started with
 ``start_new_session=True`` (a roscore, a roslaunch, a mission run): a sequence
 of signals to their whole groups, each followed by a bounded wait, and SIGKILL
-for whatever a leader left behind in its group.
+for whatever a leader left behind in its group; :func:`run_logged` runs one such
+child to its end, or stops it that way at a wall-clock limit.
 """
 from __future__ import annotations
 
@@ -23,7 +24,7 @@ import time
 from dataclasses import dataclass
 from typing import Callable, List, Mapping, Optional, Sequence, Tuple
 
-__all__ = ["ChildResult", "run_child", "tail", "stop_groups", "STOP_STEPS"]
+__all__ = ["ChildResult", "run_child", "run_logged", "tail", "stop_groups", "STOP_STEPS"]
 
 #: seconds between SIGTERM and SIGKILL of a timed-out process group
 KILL_GRACE_S = 1.0
@@ -186,3 +187,34 @@ def run_child(argv: Sequence[str], timeout_s: float, out_dir: str, label: str = 
     with open(err_path, "r", encoding="utf-8", errors="replace") as f:
         stderr = f.read()
     return ChildResult(proc.returncode, timed_out, stdout, stderr, elapsed, pid=proc.pid)
+
+
+def run_logged(argv: Sequence[str], log_path: str, err_path: str, timeout_s: float,
+               steps: Sequence[Tuple[int, float]] = STOP_STEPS, env: Optional[Mapping[str, str]] = None,
+               started: Optional[Callable[[subprocess.Popen], None]] = None,
+               ended: Optional[Callable[[subprocess.Popen], None]] = None) -> Tuple[Optional[int], float, str]:
+    """Run a long child (a mission, a coordinator) in its own session, stdout to
+    ``log_path`` and stderr to ``err_path``, for at most ``timeout_s`` wall s; past
+    that its group is stopped with ``steps`` (:func:`stop_groups`). ``started`` and
+    ``ended`` see the process (to stop it from elsewhere meanwhile). Returns (exit
+    status, None when the limit passed; wall s; the last non-blank line of its
+    stderr). An empty stderr file is removed."""
+    t0 = time.monotonic()
+    with open(log_path, "wb") as log, open(err_path, "wb") as err:
+        p = subprocess.Popen(list(argv), env=dict(env) if env is not None else None, stdout=log, stderr=err,
+                             stdin=subprocess.DEVNULL, start_new_session=True)
+        if started is not None:
+            started(p)
+        try:
+            p.wait(timeout=timeout_s)
+        except subprocess.TimeoutExpired:
+            stop_groups([p], steps)
+            return None, time.monotonic() - t0, ""
+        finally:
+            if ended is not None:
+                ended(p)
+    with open(err_path, encoding="utf-8", errors="replace") as fh:
+        lines = [ln for ln in fh.read().splitlines() if ln.strip()]
+    if not lines:
+        os.remove(err_path)
+    return p.returncode, time.monotonic() - t0, lines[-1] if lines else ""
