@@ -57,10 +57,10 @@ class MissionGraph:
         """A ROS master on a free loopback port, then mission.launch without a coordinator."""
         os.makedirs(self.out, exist_ok=True)
         deadline = time.monotonic() + timeout
-        self.env = ros_env(free_port())
+        port = free_port()
+        self.env = ros_env(port)
         core_log = open(os.path.join(self.out, "master.log"), "wb")
-        core = self.children.start(master_argv(int(self.env["ROS_MASTER_URI"].rsplit(":", 1)[1])), self.env,
-                                   core_log)
+        core = self.children.start(master_argv(port), self.env, core_log)
         if not wait_for_master(self.env["ROS_MASTER_URI"], deadline, core):
             self.stop()
             raise GraphError("the ROS master did not come up (see %s)" % core_log.name)
