@@ -38,6 +38,10 @@
        vehicle waits for the wall clock (the executors' own wall-clock bound holds there) -->
   <arg name="action_timeout_factor" default="$(eval 0.0 if arg('fast') else 3.0)"/>
   <arg name="auv_output" default="log"/>
+  <!-- sim Hz of pose_gt, battery, status and TF between events (the simulator publishes them
+       at every event too: a task's end, a node's wake time). Fast mode races through
+       thousands of sim s a wall s, and every Python subscriber pays per message: 0.2 there -->
+  <arg name="state_rate" default="$(eval 0.2 if arg('fast') else 2.0)"/>
   <!-- a subset of the mission's vehicles, comma-separated ("" = all); per-vehicle auv.launch
        args as YAML, e.g. "{auv2: {machine: pc2, machine_address: 10.0.0.12, env_loader: /opt/env.sh}}" -->
   <arg name="vehicles" default=""/>
@@ -52,6 +56,7 @@
     <param name="mission" value="$(arg mission_path)"/>
     <param name="speed_factor" value="$(arg speed_factor)"/>
     <param name="fast" value="$(arg fast)"/>
+    <param name="state_rate" value="$(arg state_rate)"/>
   </node>
   <node pkg="auv_sim" type="navigation_node" name="navigation_node" ns="navigation" required="true">
     <param name="mission" value="$(arg mission_path)"/>
