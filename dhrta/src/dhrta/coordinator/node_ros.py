@@ -72,7 +72,7 @@ HANDSHAKE_S = 0.2
 
 
 class _ConnectionClock(rospy.SubscribeListener):
-    """When a publisher's latest subscriber connected (monotonic s; 0 before any)."""
+    """When a publisher's latest subscriber connected (monotonic s; its creation before any)."""
 
     def __init__(self):
         super().__init__()
