@@ -71,7 +71,7 @@ import yaml
 from dhrta.util.fsutil import atomic_write
 from dhrta.util import paths
 from dhrta.util import cli
-from dhrta.util.process import run_logged, stop_groups
+from dhrta.util.process import run_logged
 
 MODES = ("decentralised", "centralised")
 
@@ -240,14 +240,18 @@ class SubprocessRunner:
                 "--mission", mission, "--out", out, "--run-timeout", "%g" % timeout_s,
                 "--fresh"] + pace     # a run cut short is run again whole
 
-        def track(p, add=True):
+        def track(p):
             with self.lock:
-                (self.procs.add if add else self.procs.discard)(p)
+                self.procs.add(p)
+
+        def untrack(p):
+            with self.lock:
+                self.procs.discard(p)
 
         code, wall, last = run_logged(argv, os.path.join(out, "run_mission.log"),
                                       os.path.join(out, "run_mission.stderr"), timeout_s + 30.0,
                                       ((signal.SIGTERM, 30.0), (signal.SIGKILL, 10.0)),
-                                      started=track, ended=lambda p: track(p, add=False))
+                                      started=track, ended=untrack)
         if code is None:
             return cli.EXIT_TIMEOUT, wall, "killed after %g s wall" % (timeout_s + 30.0)
         return code, wall, last
