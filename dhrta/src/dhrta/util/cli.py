@@ -109,9 +109,22 @@ def version() -> str:
         return "unknown"
 
 
+class _VersionAction(argparse.Action):
+    """``--version`` that looks the version up only when it is asked for: finding
+    package.xml loads rospkg (30 ms), which no other run of a tool needs."""
+
+    def __init__(self, option_strings, dest=argparse.SUPPRESS, default=argparse.SUPPRESS,
+                 help="show program's version number and exit"):
+        super().__init__(option_strings=option_strings, dest=dest, default=default, nargs=0, help=help)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        parser._print_message("%s %s\n" % (parser.prog, version()), sys.stdout)
+        parser.exit()
+
+
 def add_version(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
     """``--version``: print ``PROG VERSION`` and exit 0."""
-    parser.add_argument("--version", action="version", version="%(prog)s " + version())
+    parser.add_argument("--version", action=_VersionAction)
     return parser
 
 
