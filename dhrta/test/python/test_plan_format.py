@@ -112,6 +112,18 @@ def test_format_round_trip():
     assert format_plan([]) == ""
 
 
+def test_format_keeps_a_step_after_the_end_it_follows():
+    """A step that starts where the one before ends (full precision, as an
+    in-process planner gives them) does not start before that end in the text."""
+    fly = TimedAction(18.0429106, "fly", ("plane1", "city4", "city12"), 4.5416666)
+    debark = TimedAction(fly.end, "debark", ("person23", "plane1", "city12"), 0.6)
+    text = format_plan([fly, debark])
+    printed = parse_plan(text)
+    assert printed[1].start >= printed[0].end, text
+    assert printed[0].start == pytest.approx(fly.start, abs=1e-6)
+    assert printed[0].duration == pytest.approx(fly.duration, abs=1e-6)
+
+
 def test_merge_by_start_then_robot_stable():
     a = [TimedAction(0.0, "navigate", ("auv2", "s", "p1"), 5.0), TimedAction(5.0, "img", ("auv2", "p1"), 1.0),
          TimedAction(5.0, "smp", ("auv2", "p1"), 1.0)]

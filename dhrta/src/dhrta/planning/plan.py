@@ -167,10 +167,19 @@ def format_plan(actions: Sequence[TimedAction], decimals: int = PLAN_DECIMALS) -
     """IPC text, one ``start: (name args) [duration]`` line per step.
 
     Numbers carry ``decimals`` decimals (default 6, as Kairos prints them;
-    ``decimals=3`` gives the classic ``%.3f`` look).
+    ``decimals=3`` gives the classic ``%.3f`` look).  The start and the *end* of a
+    step are rounded, and the duration written is their difference: rounding is
+    monotone, so a step that starts when (or after) another one ends still does
+    in the text.  Rounding the start and the duration apart could put a step's
+    printed start a microsecond before the printed end of the step it follows
+    (18.0429105 + 4.5416667: a start at 22.584577 after an end at 22.584578).
     """
     fmt = "%%.%df: %%s [%%.%df]\n" % (decimals, decimals)
-    return "".join(fmt % (a.start, a.pddl(), a.duration) for a in actions)
+    out = []
+    for a in actions:
+        start = round(a.start, decimals)
+        out.append(fmt % (start, a.pddl(), round(a.start + a.duration, decimals) - start))
+    return "".join(out)
 
 
 def merge_plans(plans: Mapping[str, Sequence[TimedAction]]) -> List[TimedAction]:
