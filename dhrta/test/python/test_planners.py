@@ -12,7 +12,7 @@ from dhrta.planning import planners
 from dhrta.planning.plan import TimedAction, parse_plan
 from dhrta.planning.planners import (CommandPlanner, KairosPlanner, LpgPlanner, Planner, PlanJob, PlanResult,
                                      PortfolioPlanner, make_planner, plan_many)
-from dhrta.util.process import run_child
+from dhrta.util.process import run_child, wait_exit
 from dhrta.planning.validate import validate_plan
 
 DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "planning")
@@ -81,6 +81,23 @@ def test_timeout_escalates_to_sigkill(tmp_path):
     assert res.timed_out and marker.exists()
     assert res.returncode == -9  # SIGTERM was ignored, SIGKILL ended it
     assert not pid_alive(res.pid)
+
+
+def test_wait_exit_returns_the_status_or_times_out():
+    """The pidfd wait behaves as ``Popen.wait``: a status once the child is gone,
+    TimeoutExpired (the child left running) before that."""
+    import subprocess
+    done = subprocess.Popen([sys.executable, "-c", "import sys; sys.exit(3)"])
+    assert wait_exit(done, 30.0) == 3 and done.returncode == 3
+    assert wait_exit(done, 0.0) == 3  # already reaped: the status again
+    slow = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(30)"])
+    try:
+        with pytest.raises(subprocess.TimeoutExpired):
+            wait_exit(slow, 0.2)
+        assert slow.poll() is None
+    finally:
+        slow.kill()
+    assert wait_exit(slow, 30.0) == -9
 
 
 def test_crashing_planner_reports_error_with_stderr_tail(tmp_path):

@@ -17,14 +17,16 @@ child to its end, or stops it that way at a wall-clock limit.
 """
 from __future__ import annotations
 
+import math
 import os
+import select
 import signal
 import subprocess
 import time
 from dataclasses import dataclass
 from typing import Callable, List, Mapping, Optional, Sequence, Tuple
 
-__all__ = ["ChildResult", "run_child", "run_logged", "tail", "stop_groups", "STOP_STEPS"]
+__all__ = ["ChildResult", "run_child", "run_logged", "tail", "stop_groups", "wait_exit", "STOP_STEPS"]
 
 #: seconds between SIGTERM and SIGKILL of a timed-out process group
 KILL_GRACE_S = 1.0
@@ -96,6 +98,32 @@ def _group_alive(pgid: int) -> bool:
 STOP_STEPS: Tuple[Tuple[int, float], ...] = ((signal.SIGINT, 15.0), (signal.SIGTERM, 5.0), (signal.SIGKILL, 5.0))
 
 
+def wait_exit(proc: subprocess.Popen, timeout_s: Optional[float] = None) -> int:
+    """``proc.wait(timeout_s)`` that returns as soon as the child has exited.
+    ``Popen.wait`` with a timeout sleeps in steps that grow to 50 ms, so it saw a
+    child's end up to 50 ms late (a validator or a planner that took 30 ms); here
+    the wait is a poll of the child's pidfd (Linux), ``Popen.wait`` elsewhere.
+    Raises ``subprocess.TimeoutExpired`` as ``Popen.wait`` does."""
+    if proc.returncode is not None or timeout_s is None:
+        return proc.wait()
+    fd = None
+    if hasattr(os, "pidfd_open"):
+        try:
+            fd = os.pidfd_open(proc.pid)
+        except OSError:  # no pidfd here, or the child was reaped already
+            fd = None
+    if fd is None:
+        return proc.wait(timeout=max(0.0, timeout_s))
+    try:
+        poller = select.poll()
+        poller.register(fd, select.POLLIN)
+        if not poller.poll(min(2 ** 31 - 1, max(0, int(math.ceil(timeout_s * 1000.0))))):
+            raise subprocess.TimeoutExpired(proc.args, timeout_s)
+    finally:
+        os.close(fd)
+    return proc.wait()
+
+
 def stop_groups(procs: Sequence[subprocess.Popen], steps: Sequence[Tuple[int, float]] = STOP_STEPS,
                 still_running: Optional[Callable[[List[subprocess.Popen], int], None]] = None) -> None:
     """Stop every child of ``procs`` (each the leader of its own process group,
@@ -157,7 +185,7 @@ def run_child(argv: Sequence[str], timeout_s: float, out_dir: str, label: str = 
         pgid = proc.pid  # start_new_session: the child leads its own group
         timed_out = False
         try:
-            proc.wait(timeout=max(0.0, timeout_s))
+            wait_exit(proc, timeout_s)
         except BaseException as exc:  # timeout, or we are interrupted ourselves
             if not isinstance(exc, subprocess.TimeoutExpired):
                 # KeyboardInterrupt/SystemExit: our own child's group must not outlive us.
@@ -167,7 +195,7 @@ def run_child(argv: Sequence[str], timeout_s: float, out_dir: str, label: str = 
             timed_out = True
             _kill_group(pgid, signal.SIGTERM)
             try:
-                proc.wait(timeout=grace_s)
+                wait_exit(proc, grace_s)
             except subprocess.TimeoutExpired:
                 pass
         finally:
@@ -206,7 +234,7 @@ def run_logged(argv: Sequence[str], log_path: str, err_path: str, timeout_s: flo
         if started is not None:
             started(p)
         try:
-            p.wait(timeout=timeout_s)
+            wait_exit(p, timeout_s)
         except subprocess.TimeoutExpired:
             stop_groups([p], steps)
             return None, time.monotonic() - t0, ""
