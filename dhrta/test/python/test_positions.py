@@ -1,12 +1,16 @@
 """Waypoint positions: CSV reading with file:line errors, MDS from distances."""
 import math
 import os
+import subprocess
+import sys
 
+import numpy as np
 import pytest
 
 from dhrta.pddl import read_domain, read_problem
+from dhrta.alloc import positions
 from dhrta.alloc.positions import (PositionError, classical_mds, distance_matrix,
-                             positions_from_distances, read_waypoints_csv)
+                             positions_from_distances, read_waypoints_csv, symmetric_eigen)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
@@ -45,6 +49,51 @@ def test_mds_recovers_distances_of_a_known_layout():
     for i in range(len(layout)):
         for j in range(len(layout)):
             assert rec[i][j] == pytest.approx(D[i][j], abs=1e-6)
+
+
+@pytest.mark.parametrize("n", [1, 2, 9, 30])
+def test_symmetric_eigen_agrees_with_numpy(n):
+    a = np.random.default_rng(n).normal(size=(n, n))
+    a = a + a.T
+    a[0, :] = a[:, 0] = 0.0  # a zero row: the reduction's zero-scale branch
+    vals, vecs = symmetric_eigen(a.tolist())
+    assert vals == pytest.approx(np.linalg.eigvalsh(a).tolist(), abs=1e-9)
+    v = np.array(vecs)
+    assert np.abs(v.T @ v - np.eye(n)).max() < 1e-12           # orthonormal columns
+    assert np.abs(v @ np.diag(vals) @ v.T - a).max() < 1e-9    # that decompose a
+
+
+def test_mds_is_the_same_in_plain_python_and_over_numpy(monkeypatch):
+    """Small matrices are decomposed in plain Python, large ones by numpy: the
+    points are the same (each axis turned the same way)."""
+    d = np.random.default_rng(7).uniform(1.0, 100.0, size=(12, 12))
+    d = (d + d.T).tolist()  # not Euclidean: negative eigenvalues too
+    for i in range(12):
+        d[i][i] = 0.0
+    plain = classical_mds(d, 3)
+    monkeypatch.setattr(positions, "SMALL_GRAPH", 0)
+    over_numpy = classical_mds(d, 3)
+    assert np.abs(np.array(plain) - np.array(over_numpy)).max() < 1e-9
+    assert all(max(col, key=abs) > 0 for col in zip(*plain))
+
+
+def test_positions_of_a_small_problem_need_no_numpy():
+    code = ("import sys; sys.modules['numpy'] = None\n"
+            "from dhrta.pddl import read_domain, read_problem\n"
+            "from dhrta.alloc.positions import positions_from_distances\n"
+            "d = read_domain(%r); p = read_problem(%r, d)\n"
+            "pos = positions_from_distances(p, p.objects_of_type(d, 'waypoint'))\n"
+            "assert len(pos) == %d, pos\n")
+    d = read_domain(os.path.join(ROOT, "pddl", "dhrta_auv.pddl"))
+    p = read_problem(os.path.join(ROOT, "pddl", "examples", "small.pddl"), d)
+    n = len(p.objects_of_type(d, "waypoint"))
+    assert 2 < n <= positions.SMALL_GRAPH
+    src = os.path.join(ROOT, "dhrta", "src")
+    res = subprocess.run([sys.executable, "-c", code % (os.path.join(ROOT, "pddl", "dhrta_auv.pddl"),
+                                                        os.path.join(ROOT, "pddl", "examples", "small.pddl"), n)],
+                         env=dict(os.environ, PYTHONPATH=src), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                         universal_newlines=True, timeout=60)
+    assert res.returncode == 0, res.stdout
 
 
 def test_positions_from_a_bare_problem_match_its_distances():

@@ -124,25 +124,172 @@ def shortest_paths(d: Sequence[Sequence[float]]) -> List[List[Optional[float]]]:
     return [[None if v == inf else v for v in row] for row in out]
 
 
-def classical_mds(dist: Sequence[Sequence[float]], dims: int = 3):
-    """Points (n x dims numpy array) whose Euclidean distances approximate ``dist``
-    (classical MDS: double centring of the squared distances, top eigenvectors)."""
-    import numpy as np
 
-    D = np.asarray(dist, dtype=float)
-    n = D.shape[0]
+def symmetric_eigen(a: Sequence[Sequence[float]]) -> Tuple[List[float], List[List[float]]]:
+    """Eigenvalues (ascending) and eigenvectors (columns of the returned matrix) of the
+    symmetric matrix ``a``: Householder tridiagonalisation, then the implicit QL
+    method (EISPACK's tred2 and tql2, as in JAMA).  Plain Python, O(n^3): for
+    matrices up to :data:`SMALL_GRAPH` rows, where importing numpy costs more CPU
+    than the decomposition (10 ms at 30 rows, 36 ms at 48)."""
+    n = len(a)
+    V = [list(map(float, row)) for row in a]
+    d = [0.0] * n
+    e = [0.0] * n
     if n == 0:
-        return np.zeros((0, dims))
-    D = 0.5 * (D + D.T)
-    J = np.eye(n) - np.ones((n, n)) / n
-    B = -0.5 * J @ (D ** 2) @ J
-    vals, vecs = np.linalg.eigh(B)
-    order = np.argsort(vals)[::-1][:dims]
-    vals = np.clip(vals[order], 0.0, None)
-    X = vecs[:, order] * np.sqrt(vals)
-    if X.shape[1] < dims:
-        X = np.hstack([X, np.zeros((n, dims - X.shape[1]))])
-    return X
+        return d, V
+    # tred2
+    d[:] = V[n - 1]
+    for i in range(n - 1, 0, -1):
+        scale = sum(abs(x) for x in d[:i])
+        h = 0.0
+        if scale == 0.0:
+            e[i] = d[i - 1]
+            for j in range(i):
+                d[j] = V[i - 1][j]
+                V[i][j] = 0.0
+                V[j][i] = 0.0
+        else:
+            for k in range(i):
+                d[k] /= scale
+                h += d[k] * d[k]
+            f = d[i - 1]
+            g = math.sqrt(h)
+            if f > 0:
+                g = -g
+            e[i] = scale * g
+            h -= f * g
+            d[i - 1] = f - g
+            for j in range(i):
+                e[j] = 0.0
+            for j in range(i):
+                f = d[j]
+                V[j][i] = f
+                g = e[j] + V[j][j] * f
+                for k in range(j + 1, i):
+                    vkj = V[k][j]
+                    g += vkj * d[k]
+                    e[k] += vkj * f
+                e[j] = g
+            f = 0.0
+            for j in range(i):
+                e[j] /= h
+                f += e[j] * d[j]
+            hh = f / (h + h)
+            for j in range(i):
+                e[j] -= hh * d[j]
+            for j in range(i):
+                f = d[j]
+                g = e[j]
+                for k in range(j, i):
+                    V[k][j] -= f * e[k] + g * d[k]
+                d[j] = V[i - 1][j]
+                V[i][j] = 0.0
+        d[i] = h
+    for i in range(n - 1):
+        V[n - 1][i] = V[i][i]
+        V[i][i] = 1.0
+        h = d[i + 1]
+        if h != 0.0:
+            for k in range(i + 1):
+                d[k] = V[k][i + 1] / h
+            for j in range(i + 1):
+                g = 0.0
+                for k in range(i + 1):
+                    g += V[k][i + 1] * V[k][j]
+                for k in range(i + 1):
+                    V[k][j] -= g * d[k]
+        for k in range(i + 1):
+            V[k][i + 1] = 0.0
+    for j in range(n):
+        d[j] = V[n - 1][j]
+        V[n - 1][j] = 0.0
+    V[n - 1][n - 1] = 1.0
+    e[0] = 0.0
+    # tql2
+    for i in range(1, n):
+        e[i - 1] = e[i]
+    e[n - 1] = 0.0
+    f = 0.0
+    tst1 = 0.0
+    eps = 2.0 ** -52
+    for l in range(n):
+        tst1 = max(tst1, abs(d[l]) + abs(e[l]))
+        m = l
+        while m < n - 1 and abs(e[m]) > eps * tst1:
+            m += 1
+        if m > l:
+            while True:
+                g = d[l]
+                p = (d[l + 1] - g) / (2.0 * e[l])
+                r = math.hypot(p, 1.0)
+                if p < 0:
+                    r = -r
+                d[l] = e[l] / (p + r)
+                d[l + 1] = e[l] * (p + r)
+                dl1 = d[l + 1]
+                h = g - d[l]
+                for i in range(l + 2, n):
+                    d[i] -= h
+                f += h
+                p = d[m]
+                c = c2 = c3 = 1.0
+                el1 = e[l + 1]
+                s = s2 = 0.0
+                for i in range(m - 1, l - 1, -1):
+                    c3 = c2
+                    c2 = c
+                    s2 = s
+                    g = c * e[i]
+                    h = c * p
+                    r = math.hypot(p, e[i])
+                    e[i + 1] = s * r
+                    s = e[i] / r
+                    c = p / r
+                    p = c * d[i] - s * g
+                    d[i + 1] = h + s * (c * g + s * d[i])
+                    for row in V:
+                        h = row[i + 1]
+                        row[i + 1] = s * row[i] + c * h
+                        row[i] = c * row[i] - s * h
+                p = -s * s2 * c3 * el1 * e[l] / dl1
+                e[l] = s * p
+                d[l] = c * p
+                if abs(e[l]) <= eps * tst1:
+                    break
+        d[l] += f
+        e[l] = 0.0
+    order = sorted(range(n), key=lambda i: d[i])
+    return [d[i] for i in order], [[row[i] for i in order] for row in V]
+
+
+def classical_mds(dist: Sequence[Sequence[float]], dims: int = 3) -> List[List[float]]:
+    """Points (``n`` rows of ``dims`` coordinates) whose Euclidean distances
+    approximate ``dist`` (classical MDS: double centring of the squared distances,
+    the eigenvectors of the largest eigenvalues).  Each axis is turned so that its
+    largest coordinate (the first of equal ones) is positive: the same points
+    whichever eigensolver found them."""
+    n = len(dist)
+    if n == 0:
+        return []
+    sq = [[(0.5 * (dist[i][j] + dist[j][i])) ** 2 for j in range(n)] for i in range(n)]
+    rows = [sum(r) / n for r in sq]
+    total = sum(rows) / n
+    B = [[-0.5 * (sq[i][j] - rows[i] - rows[j] + total) for j in range(n)] for i in range(n)]
+    if n > SMALL_GRAPH:
+        import numpy as np
+        vals, vecs = np.linalg.eigh(np.array(B))
+        vals, vecs = vals.tolist(), vecs.tolist()
+    else:
+        vals, vecs = symmetric_eigen(B)
+    out = [[0.0] * dims for _ in range(n)]
+    for axis, k in enumerate(sorted(range(n), key=lambda k: -vals[k])[:dims]):
+        scale = math.sqrt(max(vals[k], 0.0))
+        col = [vecs[i][k] for i in range(n)]
+        big = max(range(n), key=lambda i: (abs(col[i]), -i))
+        sign = -1.0 if col[big] < 0 else 1.0
+        for i in range(n):
+            out[i][axis] = sign * scale * col[i]
+    return out
 
 
 def positions_from_distances(problem: Problem, names: Sequence[str],
@@ -158,4 +305,4 @@ def positions_from_distances(problem: Problem, names: Sequence[str],
     far = 2.0 * max(known) if known else 1.0
     full = [[far if v is None else v for v in row] for row in m]
     X = classical_mds(full, 3)
-    return {n: (float(X[i, 0]), float(X[i, 1]), float(X[i, 2])) for i, n in enumerate(names)}
+    return {n: (X[i][0], X[i][1], X[i][2]) for i, n in enumerate(names)}

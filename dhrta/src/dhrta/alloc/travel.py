@@ -113,8 +113,7 @@ class TravelModel:
                 if m[i][j] is None and m[j][i] is not None:
                     full[i][j] = m[j][i]
         X = classical_mds(full, dims)
-        return {name: (float(X[i, 0]), float(X[i, 1]) if dims > 1 else 0.0,
-                       float(X[i, 2]) if dims > 2 else 0.0)
+        return {name: (X[i][0], X[i][1] if dims > 1 else 0.0, X[i][2] if dims > 2 else 0.0)
                 for i, name in enumerate(self.locations)}
 
 
