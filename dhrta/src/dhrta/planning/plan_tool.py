@@ -231,8 +231,8 @@ def _lit(lit) -> str:
 
 
 def _yaml_dump(data) -> str:
-    import yaml
-    return yaml.safe_dump(data, sort_keys=False, default_flow_style=False)
+    from dhrta.util import yaml_text
+    return yaml_text.dump(data)
 
 
 def _load_yaml(path: str):
