@@ -140,12 +140,24 @@ class Domain:
     predicates: Dict[str, Predicate] = field(default_factory=dict)
     functions: Dict[str, Function] = field(default_factory=dict)
     actions: List[Action] = field(default_factory=list)
+    # type -> its ancestors, for as many types as ``types`` had (the parser only adds them)
+    _ancestors: Dict[str, List[str]] = field(default_factory=dict, init=False, repr=False, compare=False)
+    _ancestors_of: int = field(default=-1, init=False, repr=False, compare=False)
 
     def ancestors(self, t: str) -> List[str]:
         """``t`` and its super types, nearest first (always ends in 'object').
 
         An ``(either a b)`` type (of an object, or as a parent) has the ancestors of
-        every alternative: the object may be used as an ``a`` and as a ``b``."""
+        every alternative: the object may be used as an ``a`` and as a ``b``.
+        Kept per type (the capability analysis asks thousands of times)."""
+        if self._ancestors_of != len(self.types):
+            self._ancestors, self._ancestors_of = {}, len(self.types)
+        got = self._ancestors.get(t)
+        if got is None:
+            got = self._ancestors[t] = self._find_ancestors(t)
+        return got
+
+    def _find_ancestors(self, t: str) -> List[str]:
         out, seen = [], set()
         todo = [t]
         while todo:
@@ -360,5 +372,6 @@ def symbols_in(t) -> Iterator[str]:
 def substitute(t, binding: Dict[str, str]):
     """Replace variables of ``t`` by their bindings."""
     if isinstance(t, tuple):
-        return tuple(substitute(x, binding) for x in t)
+        # a list, not a generator: the analysis substitutes tens of thousands of atoms
+        return tuple([substitute(x, binding) if isinstance(x, tuple) else binding.get(x, x) for x in t])
     return binding.get(t, t)
