@@ -206,6 +206,17 @@ def test_portfolio_falls_back_when_fast_fails(tmp_path):
     assert (tmp_path / "plan.txt").exists()
 
 
+def test_portfolio_stops_at_a_proof_of_unsolvability(tmp_path):
+    """The incomplete fast search ends without a plan; the first fallback proves
+    there is none: the next fallback does not run, and the answer is unsolvable."""
+    fast = _Fake("fast", status="error")
+    prover = _Fake("prover", status="unsolvable")
+    never = _Fake("never", 42.0)
+    res = PortfolioPlanner(fast=fast, improvers=[prover, never], validate=False).solve(DOMAIN, ONE,
+                                                                                       str(tmp_path), 8.0)
+    assert res.status == "unsolvable" and prover.calls and not never.calls
+
+
 def test_portfolio_keeps_best_valid_plan(tmp_path):
     fast = _Fake("fast", 30.0)
     better = _Fake("better", 20.0)

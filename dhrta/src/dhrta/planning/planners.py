@@ -435,7 +435,10 @@ class PortfolioPlanner(Planner):
        budget, at least ``min_fast_s``: the goals search is what solves these
        problems (on suite problem p06, 49 goals, it needed 20 s on a loaded
        machine; every fallback found nothing), so it gets most of the
-       budget. A proof of unsolvability ends the run.
+       budget. A proof of unsolvability ends the run.  (Kairos' goals search is
+       not complete: where it ends without a plan it proves nothing, and the
+       improvers below get their turn; the first of them that proves the
+       problem unsolvable ends the run too.)
     2. Then each improver (default Kairos anytime search, then LPG-td runs of
        improving plans) runs in turn with a fair share of the improvement
        window. After a solved fast run that window is
@@ -502,6 +505,8 @@ class PortfolioPlanner(Planner):
             share = remaining / (len(self.improvers) - i)  # split what is left fairly
             res = planner.solve(domain, problem, os.path.join(out_dir, planner.name), share)
             results.append((res, None))
+            if res.status == UNSOLVABLE and not any(r.solved for r, _ in results):
+                break  # a fallback proved what the incomplete fast search could not: no plan
         if sum(1 for r, _ in results if r.solved) > 1:
             # Validation only decides between candidates: a lone plan is returned
             # as it is (the caller validates the final plan anyway).
@@ -519,7 +524,8 @@ class PortfolioPlanner(Planner):
             out = _solved(best.actions, out_dir, elapsed, best.planner, trail + note)
         else:
             statuses = {r.status for r, _ in results}
-            status = TIMEOUT if statuses == {TIMEOUT} or (TIMEOUT in statuses and ERROR not in statuses) else ERROR
+            status = (UNSOLVABLE if UNSOLVABLE in statuses else
+                      TIMEOUT if statuses == {TIMEOUT} or (TIMEOUT in statuses and ERROR not in statuses) else ERROR)
             out = PlanResult(status, time_s=elapsed, planner=self.name,
                              message=trail + "\n" + "\n".join(r.message for r, _ in results if r.message))
         out.profile = [p for r, _ in results for p in call_profile(r)]
