@@ -104,7 +104,7 @@ def wait_exit(proc: subprocess.Popen, timeout_s: Optional[float] = None) -> int:
     child's end up to 50 ms late (a validator or a planner that took 30 ms); here
     the wait is a poll of the child's pidfd (Linux), ``Popen.wait`` elsewhere.
     Raises ``subprocess.TimeoutExpired`` as ``Popen.wait`` does."""
-    if proc.returncode is not None or timeout_s is None:
+    if proc.returncode is not None or timeout_s is None or timeout_s == math.inf:
         return proc.wait()
     fd = None
     if hasattr(os, "pidfd_open"):
