@@ -15,7 +15,11 @@ child process::
 
 The centralised baseline ``C`` (default ``kairos-first``: ``kairos solve
 --no-anytime``) is also dhrta's planner for the goals it plans centrally (not
-decomposable, or left unsolved by the robots).
+decomposable, or left unsolved by the robots). ``kairos-first`` runs Kairos on
+one thread (``--threads 1 --seed 0``, reproducible), while dhrta plans two
+robots at once on a 2-core machine; Kairos on every core is a template, e.g.
+``--central-planner "kairos solve {domain} {problem} --no-anytime --threads 2
+--seed 0 --timeout 57"`` (docs/foreign_domains.md compares both).
 
 whose last stdout line is its JSON summary. A run counts as *solved* only
 when the tool says so and its merged plan ``OUT/plan.txt`` exists and parses;
@@ -367,7 +371,8 @@ def main(argv: Optional[Sequence[str]] = None, runner: Runner = run_plan_tool,
     ap.add_argument("--planner", default="portfolio", help="dhrta's planner (name or template)")
     ap.add_argument("--central-planner", default="kairos-first",
                     help="the centralised baseline's planner, also dhrta's central fallback (default "
-                         "kairos-first: `kairos solve --no-anytime`)")
+                         "kairos-first: `kairos solve --no-anytime`, one thread; Kairos on more cores: "
+                         "a template with --threads N)")
     cli.add_timeout(ap, 60.0, "each run, both modes")
     cli.add_out(ap, required=False, contents="results.json and runs/ (see below)",
                 default_text="a new temporary folder")
