@@ -80,6 +80,7 @@ from typing import TYPE_CHECKING, Dict, List, Optional, Sequence, TextIO, Tuple
 from dhrta.util.cli import (EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, EXIT_PARTIAL, EXIT_USAGE, add_out, add_timeout,
                             exit_codes, make_parser, parse)
 from dhrta.util.fsutil import atomic_write
+from dhrta.util import yaml_text
 
 if TYPE_CHECKING:
     from dhrta.pddl.model import Domain, Problem
@@ -228,11 +229,6 @@ def check_writable(out: str) -> str:
 
 def _lit(lit) -> str:
     return "(" + " ".join(lit) + ")"
-
-
-def _yaml_dump(data) -> str:
-    from dhrta.util import yaml_text
-    return yaml_text.dump(data)
 
 
 def _load_yaml(path: str):
@@ -518,7 +514,7 @@ class Run:
                        for r in caps.robots},
             "unallocated": [{"goal": u["literal"], "reason": u["reason"]} for u in unallocated],
         }
-        atomic_write(os.path.join(self.out, "allocation.yaml"), _yaml_dump(alloc_yaml), sync=False)
+        atomic_write(os.path.join(self.out, "allocation.yaml"), yaml_text.dump(alloc_yaml), sync=False)
         # the weight the allocator used (its answer names it; the default lives in its config);
         # none when there was nothing to allocate (then nothing is reallocated either)
         self.gamma = (alloc.raw.get("settings") or {}).get("gamma", args.gamma)
