@@ -217,6 +217,44 @@ def test_portfolio_stops_at_a_proof_of_unsolvability(tmp_path):
     assert res.status == "unsolvable" and prover.calls and not never.calls
 
 
+class _Stalls(_Fake):
+    """Times out until it is given more than ``needs`` seconds (a goals search that stalls)."""
+    def __init__(self, name, needs, makespan=30.0):
+        super().__init__(name, makespan)
+        self.needs = needs
+
+    def solve(self, domain, problem, out_dir, timeout_s):
+        if timeout_s <= self.needs:
+            self.calls.append(timeout_s)
+            return PlanResult("timeout", planner=self.name, message="no plan", time_s=timeout_s)
+        return super().solve(domain, problem, out_dir, timeout_s)
+
+
+def test_portfolio_probes_the_default_search_when_the_fast_one_stalls(tmp_path):
+    """Past its short leash the fast search gives way to the probe, whose plan ends the
+    run; the fast search does not start again and the improvers get no window."""
+    fast, probe, improver = _Stalls("fast", needs=5.0), _Fake("probe", 40.0), _Fake("improver", 10.0)
+    p = PortfolioPlanner(fast=fast, improvers=[improver], probe=probe, probe_after_s=0.5, validate=False)
+    res = p.solve(DOMAIN, ONE, str(tmp_path), 20.0)
+    assert res.status == "solved" and res.planner == "probe" and res.makespan == 40.0
+    assert fast.calls == [0.5] and probe.calls == [0.5] and not improver.calls
+    assert [c["kind"] for c in res.profile] == ["fast", "probe"]
+
+
+def test_portfolio_resumes_the_fast_search_when_the_probe_finds_nothing(tmp_path):
+    fast, probe = _Stalls("fast", needs=5.0), _Fake("probe", status="timeout")
+    p = PortfolioPlanner(fast=fast, improvers=[], probe=probe, probe_after_s=0.5, validate=False)
+    res = p.solve(DOMAIN, ONE, str(tmp_path), 20.0)
+    assert res.status == "solved" and res.planner == "fast" and res.makespan == 30.0
+    assert len(fast.calls) == 2 and fast.calls[0] == 0.5 and fast.calls[1] > 10.0 and probe.calls == [0.5]
+    assert os.path.isdir(tmp_path / "fast.2")  # the second fast run works in a directory of its own
+    # a budget too short for two leashes and a real run: the fast search alone
+    fast = _Stalls("fast", needs=0.1)
+    res = PortfolioPlanner(fast=fast, improvers=[], probe=_Fake("probe", 40.0), probe_after_s=0.5,
+                           validate=False).solve(DOMAIN, ONE, str(tmp_path / "short"), 1.0)
+    assert res.planner == "fast" and fast.calls == [1.0]
+
+
 def test_portfolio_keeps_best_valid_plan(tmp_path):
     fast = _Fake("fast", 30.0)
     better = _Fake("better", 20.0)

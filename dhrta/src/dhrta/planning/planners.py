@@ -8,7 +8,8 @@ Planner specs accepted by :func:`make_planner`:
 
 ``portfolio`` (default)
     ``kairos-fast`` first with 80% of the budget (never leaves a robot without
-    a plan when the fast strategy can find one), then improvers (Kairos
+    a plan when the fast strategy can find one; past its first 0.5 s,
+    ``kairos-first`` gets 0.5 s before it goes on), then improvers (Kairos
     anytime search, stopping after 2 s without a better plan; LPG-td runs of
     improving plans) for up to 4x the time the fast run took; the valid plan
     with the smallest makespan wins. If the fast strategy fails the others
@@ -439,6 +440,13 @@ class PortfolioPlanner(Planner):
        not complete: where it ends without a plan it proves nothing, and the
        improvers below get their turn; the first of them that proves the
        problem unsolvable ends the run too.)
+       With a ``probe`` (default ``kairos-first``, Kairos' default search) the
+       fast run is first given ``probe_after_s`` only; past that, the probe
+       gets as long, and only if it finds nothing does the fast run start
+       again with the rest of its budget.  The goals search can stall where
+       the default search is immediate: a driver to leave its truck and walk
+       home (DriverLog, 30 s without a plan against 0.04 s).  Where the goals
+       search is the one that works, the cost is two probe windows.
     2. Then each improver (default Kairos anytime search, then LPG-td runs of
        improving plans) runs in turn with a fair share of the improvement
        window. After a solved fast run that window is
@@ -460,9 +468,11 @@ class PortfolioPlanner(Planner):
     def __init__(self, fast: Optional[Planner] = None, improvers: Optional[Sequence[Planner]] = None,
                  fast_share: float = 0.8, min_fast_s: float = 2.0, improve_factor: Optional[float] = 4.0,
                  improve_cap_s: Optional[float] = None, min_improve_s: float = 2.0, validate: bool = True,
-                 name: str = "portfolio"):
+                 name: str = "portfolio", probe: Optional[Planner] = None, probe_after_s: float = 0.5):
         self.name = name
         self.fast = fast or KairosPlanner("kairos-fast", search="goals", anytime=False)
+        self.probe = probe
+        self.probe_after_s = probe_after_s
         self.improvers = list(improvers) if improvers is not None else [
             KairosPlanner("kairos", anytime=True),
             LpgPlanner("lpg-quality", quality=True),
@@ -486,11 +496,25 @@ class PortfolioPlanner(Planner):
         t0 = time.monotonic()
         end = t0 + timeout_s
         fast_budget = min(timeout_s, max(self.min_fast_s, self.fast_share * timeout_s))
-        first = self.fast.solve(domain, problem, os.path.join(out_dir, self.fast.name), fast_budget)
+        fast_dir = os.path.join(out_dir, self.fast.name)
+        results = []
+        if self.probe is not None and fast_budget > 3 * self.probe_after_s:
+            first = self.fast.solve(domain, problem, fast_dir, self.probe_after_s)
+            if first.status == TIMEOUT:
+                results.append((first, None))
+                first = self.probe.solve(domain, problem, os.path.join(out_dir, self.probe.name),
+                                         self.probe_after_s)
+                if not first.solved and first.status != UNSOLVABLE:
+                    results.append((first, None))
+                    first = self.fast.solve(domain, problem, fast_dir + ".2",
+                                            t0 + fast_budget - time.monotonic())
+        else:
+            first = self.fast.solve(domain, problem, fast_dir, fast_budget)
         if first.status == UNSOLVABLE:  # proved: no other strategy can do better
             return PlanResult(UNSOLVABLE, time_s=time.monotonic() - t0, planner=first.planner,
-                              message=first.message, profile=call_profile(first))
-        results = [(first, None)]
+                              message=first.message,
+                              profile=[p for r, _ in results for p in call_profile(r)] + call_profile(first))
+        results.append((first, None))
         if first.solved:
             window = end - time.monotonic()
             if self.improve_factor is not None:
@@ -546,7 +570,8 @@ def make_planner(spec: str = "portfolio", seed: Optional[int] = 0) -> Planner:
             fast=KairosPlanner("kairos-fast", search="goals", anytime=False, threads=threads, seed=seed),
             improvers=[KairosPlanner("kairos", anytime=True, threads=threads, seed=seed, no_improvement_s=2.0),
                        LpgPlanner("lpg-quality", quality=True, seed=seed)],
-            improve_factor=4.0 if spec == "portfolio" else None, name=spec)
+            improve_factor=4.0 if spec == "portfolio" else None, name=spec,
+            probe=KairosPlanner("kairos-first", anytime=False, threads=threads, seed=seed))
     if spec == "kairos":
         return KairosPlanner("kairos", anytime=True, threads=threads, seed=seed)
     if spec == "kairos-first":
