@@ -92,14 +92,66 @@ def test_zenotravel_fuel_with_refuel_everywhere():
     assert person.steps[-1].place == "city1"
 
 
-def test_driverlog_goals_needing_a_driver_are_not_decomposable():
-    d, p, caps = load("driverlog", "instance-1.pddl")
+def _driverlog(tmp_path, edit):
+    """DriverLog instance-1 changed by ``edit`` (text -> text), read with its capabilities."""
+    d = read_domain(os.path.join(DATA, "driverlog", "domain.pddl"))
+    with open(os.path.join(DATA, "driverlog", "instance-1.pddl")) as fh:
+        text = edit(fh.read())
+    path = tmp_path / "instance.pddl"
+    path.write_text(text)
+    p = read_problem(str(path), d)
+    return d, p, infer_capabilities(d, p)
+
+
+# instance-1's goals, the packages to s1 instead of where they are
+MOVED = "(at driver1 s1)\n\t(at truck1 s1)\n\t(at package1 s1)\n\t(at package2 s0)\n\t))"
+
+
+def test_driverlog_a_truck_and_a_driver_are_a_team(tmp_path):
+    """A truck moves only with a driver in it: each driver joins one truck's team, the
+    goals that need a truck to move are that team's, a driver's goal goes to its team."""
+    d, p, caps = _driverlog(tmp_path, lambda t: t.replace(
+        "(at driver1 s1)\n\t(at truck1 s1)\n\t(at package1 s0)\n\t(at package2 s0)\n\t))", MOVED))
+    # both drivers walk 231 s to the trucks; truck1 has a goal of its own, so it is served first
+    assert caps.helpers == {"driver1": "truck1", "driver2": "truck2"}
+    m = infer_model(d, p, caps)
+    assert m.cooperation == []
+    assert caps.goal("g00_at_driver1_s1").robots == ["truck1"]  # driver1's team
+    assert caps.goal("g01_at_truck1_s1").robots == ["truck1"]
+    pkg = caps.goal("g02_at_package1_s1")
+    assert pkg.robots == ["truck1", "truck2"]
+    chain = m.chains[pkg.name]["truck2"]
+    assert [s.action for s in chain.steps] == ["load-truck", "unload-truck"]
+    assert [s.place for s in chain.steps] == ["s0", "s1"]
+    # the unload needs truck1 at s1 while it unloads, not as a goal reached first
+    assert pkg.depends_on == []
+    assert "g01_at_truck1_s1" in m.final_goals() and "g00_at_driver1_s1" in m.final_goals()
+
+
+def test_driverlog_a_truck_without_a_driver_cannot_move(tmp_path):
+    """One driver for two trucks: the truck with a goal of its own gets the driver;
+    the other can do nothing that needs it to move."""
+    d, p, caps = _driverlog(tmp_path, lambda t: t.replace("\tdriver2 - driver\n", "").replace(
+        "\t(at driver2 s2)\n", "").replace(
+        "(at driver1 s1)\n\t(at truck1 s1)\n\t(at package1 s0)\n\t(at package2 s0)\n\t))", MOVED))
+    assert caps.helpers == {"driver1": "truck1"}
+    m = infer_model(d, p, caps)
+    assert caps.goal("g02_at_package1_s1").robots == ["truck1"]
+    assert m.cooperation == []
+
+
+def test_driverlog_without_driver_is_not_decomposable(tmp_path):
+    """No driver at all: every goal that needs a truck to move needs another agent."""
+    d, p, caps = _driverlog(tmp_path, lambda t: t.replace("\tdriver1 - driver\n\tdriver2 - driver\n", "").replace(
+        "\t(at driver1 s2)\n\t(at driver2 s2)\n", "").replace(
+        "(at driver1 s1)\n\t(at truck1 s1)\n\t(at package1 s0)\n\t(at package2 s0)\n\t))",
+        "(at truck1 s1)\n\t(at package1 s1)\n\t))"))
+    assert caps.helpers == {}
     m = infer_model(d, p, caps)
     coop = {c.goal: c for c in m.cooperation}
-    assert "g01_at_truck1_s1" in coop
-    assert coop["g01_at_truck1_s1"].agent_types == ["truck", "driver"]
-    assert caps.goal("g01_at_truck1_s1").robots == []
-    assert caps.goal("g01_at_truck1_s1").reason.startswith("not decomposable")
+    assert coop["g00_at_truck1_s1"].agent_types == ["truck", "driver"]
+    assert caps.goal("g00_at_truck1_s1").robots == []
+    assert caps.goal("g00_at_truck1_s1").reason.startswith("not decomposable")
 
 
 UNMODELLED_DOMAIN = """

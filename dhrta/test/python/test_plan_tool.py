@@ -400,22 +400,30 @@ def test_not_decomposable_problem_is_planned_centrally(tmp_path):
 
 
 @needs_allocator
-def test_problem_whose_every_goal_needs_two_agents_is_planned_centrally(tmp_path):
-    # DriverLog (IPC 2002) instance-1 without its goals that hold already: a truck moves
-    # only with a driver in it, so no goal goes to one agent; nothing is allocated and
-    # the whole problem is planned centrally
+def test_trucks_and_their_drivers_plan_as_teams(tmp_path):
+    # DriverLog (IPC 2002) instance-1 with goals that move things: a truck moves only
+    # with a driver in it, so each truck plans with the driver of its team (and with
+    # no other truck or driver); the merged plan is what VAL and kairos accept
     data = os.path.join(HERE, "data", "ipc2002", "driverlog")
     with open(os.path.join(data, "instance-1.pddl")) as fh:
         text = fh.read()
     problem = str(tmp_path / "instance-1-moves.pddl")
     with open(problem, "w") as fh:
-        fh.write(text.replace("(at package1 s0)\n\t(at package2 s0)\n\t))", "))"))
+        fh.write(text.replace("(at package1 s0)\n\t(at package2 s0)\n\t))",
+                              "(at package1 s1)\n\t(at package2 s2)\n\t(at driver2 s0)\n\t))"))
     out = tmp_path / "o"
     code, summary, err = run("--domain", os.path.join(data, "domain.pddl"), "--problem", problem,
-                             "--out", str(out), "--planner", "kairos-fast", "--timeout", "60", "--json")
+                             "--out", str(out), "--timeout", "60", "--json")
     assert code == 0, err
-    assert summary["valid"] and summary["fallback"]["used"] and summary["fallback"]["valid"]
-    assert summary["not_decomposable"]["goals"] == summary["goals"]
+    assert summary["valid"] and summary["solved"] and not summary["fallback"], summary["fallback"]
+    assert summary["not_decomposable"]["goals"] == 0
+    assert summary["validation"]["val"]["valid"] and summary["validation"]["kairos"]["valid"]
+    robots = summary["robots"]
+    assert {"(at driver1 s1)", "(at truck1 s1)"} <= set(robots["truck1"]["goals"])
+    assert "(at driver2 s0)" in robots["truck2"]["goals"]
+    assert sum(len(r["goals"]) for r in robots.values()) == 5
+    own = (out / "truck1" / "problem.pddl").read_text()
+    assert "driver1" in own and "driver2" not in own and "truck2" not in own
     assert validate_plan(os.path.join(data, "domain.pddl"), problem, str(out / "plan.txt")).valid
 
 

@@ -43,6 +43,7 @@ from typing import Dict, Iterable, List, Optional, Sequence, Set, Tuple
 from dhrta.pddl.model import (ARITHMETIC, COMPARATORS, TIME_SPECS, Action, Domain, Problem, atoms_in,
                          arithmetic, conjuncts, effect_literals, is_number, is_var, strip_time,
                          substitute)
+from dhrta.alloc.teams import form_teams, goal_team, team_members
 
 Tree = object  # str | tuple of Tree (see dhrta.pddl.model)
 
@@ -90,6 +91,8 @@ class Capabilities:
     mover_action: Optional[str] = None
     other_goals: List[Tuple[Tree, str]] = field(default_factory=list)  # non-atomic goals + reason
     notes: List[str] = field(default_factory=list)
+    #: helper agent -> the robot whose team it is in (:mod:`dhrta.alloc.teams`)
+    helpers: Dict[str, str] = field(default_factory=dict)
 
     def goal(self, name: str) -> GoalInfo:
         for g in self.goals:
@@ -548,6 +551,11 @@ def infer_capabilities(domain: Domain, problem: Problem, robot_type: Optional[st
         caps.mover_action, caps.at_predicate = an.mover[0], an.mover[1]
         caps.at_positions = (an.mover[2], an.mover[4])
         caps.location_type = an.mover[5]
+        caps.helpers = form_teams(domain, problem, an, caps)
+        if caps.helpers:
+            caps.notes.append("teams (the robots' movement needs them): " + "; ".join(
+                r + " + " + ", ".join(team_members(caps.helpers, r)) for r in caps.robots
+                if team_members(caps.helpers, r)))
     goal_over = overrides.get("goals") or {}
     robot_over = overrides.get("robots") or {}
     seen = set()
@@ -563,7 +571,10 @@ def infer_capabilities(domain: Domain, problem: Problem, robot_type: Optional[st
     for i, lit in enumerate(literals):
         g = GoalInfo(name=goal_name(i, lit), literal=lit)
         actions = set()
+        team = goal_team(caps.helpers, lit)
         for r in an.robots:
+            if team is not None and r not in team:
+                continue  # the goal names a helper of another team
             best = None
             for a, s in an.options(r, lit, RECURSION_DEPTH):
                 actions.add(a.name)
@@ -586,21 +597,33 @@ def infer_capabilities(domain: Domain, problem: Problem, robot_type: Optional[st
         over = goal_over.get(lit[0]) or {}
         if over:
             _apply_goal_override(g, over, robot_over, an.robots)
+        if not g.robots and team is not None and not team:
+            g.reason = g.reason or ("names helpers of two teams: " + ", ".join(
+                sorted(x for x in lit[1:] if x in caps.helpers)))
         if not g.robots:
             g.reason = g.reason or (
                 f"no action achieves {_lit_text(lit)}" if not g.actions and not list(an._achievers(lit, {}))
                 else f"no robot can achieve {_lit_text(lit)} (capabilities required by "
                      f"{', '.join(sorted({a.name for a, _ in an._achievers(lit, {})}))})")
         caps.goals.append(g)
-    # dependencies: a non-static precondition of an achieving action is another goal
+    # dependencies: a non-static precondition of an achieving action is another goal;
+    # not where an agent stands (an unload needs the truck where the truck must end,
+    # but only while it unloads: the truck's final place is no goal to reach first)
     by_lit = {g.literal: g.name for g in caps.goals}
+    ri, li = caps.at_positions
+    agents = set(an.robots) | set(caps.helpers)
+
+    def _position(at) -> bool:
+        return (at[0] == caps.at_predicate and len(at) > max(ri, li) + 1 and at[1 + ri] in agents)
+
     for g in caps.goals:
         deps = set()
         for r in g.robots:
             for a, s in an.options(r, g.literal, RECURSION_DEPTH):
                 for at in atoms_in(a.condition):
                     gat = substitute(at, s)
-                    if gat in by_lit and by_lit[gat] != g.name and gat not in an.world.facts:
+                    if (gat in by_lit and by_lit[gat] != g.name and gat not in an.world.facts
+                            and not _position(gat)):
                         deps.add(by_lit[gat])
         g.depends_on = sorted(deps)
     # a group is done by one robot: intersect the capable sets

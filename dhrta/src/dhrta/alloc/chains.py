@@ -182,6 +182,9 @@ class ChainFinder:
                 need = set()
                 break
             need |= kinds
+        # what the robot's team brings is not needed from elsewhere
+        team = [self.world.obj_type.get(h) for h, r in self.caps.helpers.items() if r == robot]
+        need = {t for t in need if not any(ht and self.domain.is_subtype(ht, t) for ht in team)}
         self.mover_needs[robot] = need
         return need
 
@@ -372,10 +375,12 @@ def goal_chains(analyzer, caps, travel=None,
         needs_all: Set[str] = set()
         ri, li = caps.at_positions
         position_goal = (g.predicate == caps.at_predicate and len(g.literal) > max(ri, li) + 1
-                         and g.literal[1 + ri] in caps.robots)
+                         and (g.literal[1 + ri] in caps.robots or g.literal[1 + ri] in caps.helpers))
+        # a position goal of a helper is its team's: where that team ends
+        whose = caps.helpers.get(g.literal[1 + ri], g.literal[1 + ri]) if position_goal else None
         for r in caps.robots:
             if position_goal:
-                if g.literal[1 + ri] == r:
+                if whose == r:
                     place = g.literal[1 + li]
                     per[r] = Chain(r, [Step("(position)", (r, place), 0.0, place)], 0.0, 0.0, final=True)
                 continue

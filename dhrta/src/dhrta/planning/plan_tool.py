@@ -107,8 +107,9 @@ EXIT_CODES = exit_codes(
 
 EPILOG = """\
 outputs (DIR):
-  allocation.yaml         the goals of every robot, in visiting order, and the unallocated ones
-  <robot>/problem.pddl    that robot's problem (dhrta mode)
+  allocation.yaml         the goals of every robot, in visiting order, and the unallocated ones;
+                          a robot's team (the drivers of a truck that moves only when driven)
+  <robot>/problem.pddl    that robot's problem (dhrta mode): with its team, without the others
   <robot>/plan.txt        that robot's plan, written as soon as it is found
   plan.txt                the merged plan, IPC format "t: (action args) [d]" (or the
                           central fallback's plan when that was needed)
@@ -437,6 +438,7 @@ class Run:
         from dhrta.alloc.capabilities import robot_speeds
         from dhrta.alloc.model import infer_model
         from dhrta.alloc.positions import distance_function
+        from dhrta.alloc.teams import team_members
         from dhrta.planning.split import location_pruning, owners
         from dhrta.planning import plan_makespan
         caps, prob, dom, args = self.caps, self.problem, self.domain, self.args
@@ -508,9 +510,10 @@ class Run:
                             "points": data.points}),
             "estimated_makespan": round(alloc.estimated_makespan, 3),
             "estimated_makespan_before_improvement": round(alloc.estimated_makespan_before_improvement, 3),
-            "robots": {r: {"capabilities": caps.robot_capabilities.get(r, []),
-                           "start": starts.get(r), "speed": round(speeds.get(r, 1.0), 6),
-                           "goals": [_lit(caps.goal(g).literal) for g in robot_goals[r]]}
+            "robots": {r: dict({"capabilities": caps.robot_capabilities.get(r, []),
+                                "start": starts.get(r), "speed": round(speeds.get(r, 1.0), 6),
+                                "goals": [_lit(caps.goal(g).literal) for g in robot_goals[r]]},
+                               **({"team": team_members(caps.helpers, r)} if caps.helpers else {}))
                        for r in caps.robots},
             "unallocated": [{"goal": u["literal"], "reason": u["reason"]} for u in unallocated],
         }
@@ -525,7 +528,7 @@ class Run:
         self.checks: Dict = {}
         self.owners = None
         t_plan = time.monotonic()
-        self.owners = owners(prob, caps.robots)
+        self.owners = owners(prob, caps.robots, caps.helpers)
         jobs = {r: ([caps.goal(g).literal for g in robot_goals[r]], r) for r in caps.robots if robot_goals[r]}
         # the budget counts from here, as the centralised planner's starts with its call
         self.deadline = time.monotonic() + args.timeout

@@ -5,7 +5,8 @@ Pruned from robot ``r``'s problem:
 
 * every other robot (object of the robot type);
 * the *own objects* of other robots: an object every :init entry of which
-  mentions one same other robot (its sensors, its arm, ...);
+  mentions one same other robot (its sensors, its arm, ...), and the helpers of
+  other robots' teams (their drivers: :mod:`dhrta.alloc.teams`);
 * every :init entry (fact, function value, timed initial literal) that mentions a
   pruned object; the metric if it mentions one.
 
@@ -65,8 +66,10 @@ def _with_syms(problem: Problem, syms: List[frozenset]) -> Problem:
     return problem
 
 
-def owners(problem: Problem, robots: Iterable[str]) -> Dict[str, str]:
-    """``{object: robot}`` for objects that only occur in :init entries with that robot."""
+def owners(problem: Problem, robots: Iterable[str],
+           helpers: Optional[Dict[str, str]] = None) -> Dict[str, str]:
+    """``{object: robot}`` for objects that only occur in :init entries with that robot,
+    and for the ``helpers`` of its team (``Capabilities.helpers``: a truck's drivers)."""
     robots = set(robots)
     mentions: Dict[str, List[Set[str]]] = {}
     for e, syms in zip(problem.init, _entry_syms(problem)):
@@ -79,6 +82,7 @@ def owners(problem: Problem, robots: Iterable[str]) -> Dict[str, str]:
         common = lists[0].intersection(*lists[1:]) if lists else set()
         if len(common) == 1:
             out[o] = next(iter(common))
+    out.update(helpers or {})
     return out
 
 
@@ -263,6 +267,8 @@ class LocationPruning:
     location_type: str
     support_predicates: Set[str]     # static predicates of the non-goal actions (docks, surface points)
     distance_function: Optional[str]
+    #: helper -> robot (``Capabilities.helpers``): a robot's helpers anchor places as it does
+    helpers: Dict[str, str] = field(default_factory=dict)
     #: the known distances, read once from the first problem pruned (they are
     #: static: every robot problem and batch of one run has the same)
     known: Optional[Dict[Tuple[str, str], float]] = field(default=None, repr=False)
@@ -291,7 +297,8 @@ def location_pruning(domain: Domain, caps) -> Optional[LocationPruning]:
         if any(pos and lit[0] in goal_preds for pos, lit in effect_literals(a.effect)):
             continue
         support |= {atom[0] for atom in atoms_in(a.condition) if atom[0] in static}
-    return LocationPruning(caps.location_type, support, distance_function(domain, caps.location_type))
+    return LocationPruning(caps.location_type, support, distance_function(domain, caps.location_type),
+                           dict(caps.helpers))
 
 
 def prune_locations(domain: Domain, problem: Problem, robot: str, info: Optional[LocationPruning]) -> Problem:
@@ -328,7 +335,7 @@ def dropped_locations(domain: Domain, problem: Problem, robot: str, info: Option
     locs = set(problem.objects_of_type(domain, info.location_type))
     goal_syms = {s for g in conjuncts(problem.goal) if isinstance(g, tuple) for s in symbols_in(g)}
     keep = locs & goal_syms
-    anchors = goal_syms | {robot}
+    anchors = goal_syms | {robot} | {h for h, r in info.helpers.items() if r == robot}
     support: Dict[str, Set[str]] = {}
     for f, syms in zip(problem.init, _entry_syms(problem)):
         if not isinstance(f, tuple) or not f or f[0] == "=" or (
