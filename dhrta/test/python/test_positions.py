@@ -136,3 +136,12 @@ def test_shortest_paths_is_the_same_in_python_and_numpy(monkeypatch):
         assert [None if x is None else round(x, 9) for x in a] == [None if y is None else round(y, 9) for y in b]
     # a path never costs more than its direct edge
     assert all(small[i][j] <= d[i][j] for i in range(n) for j in range(n) if d[i][j] != math.inf)
+
+
+def test_distance_function_is_the_one_the_mover_drives_by():
+    """DriverLog has two functions over two locations; its trucks' mover reads
+    time-to-drive, so that is the distance (not the first one declared)."""
+    d = read_domain(os.path.join(os.path.dirname(__file__), "data", "ipc2002", "driverlog", "domain.pddl"))
+    assert positions.distance_function(d, "location") == "time-to-walk"
+    assert positions.distance_function(d, "location", "drive-truck") == "time-to-drive"
+    assert positions.distance_function(d, "location", "walk") == "time-to-walk"

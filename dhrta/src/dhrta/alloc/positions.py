@@ -60,14 +60,32 @@ def read_waypoints_csv(path: str) -> Dict[str, Position]:
     return out
 
 
-def distance_function(domain: Domain, location_type: Optional[str]) -> Optional[str]:
+def distance_function(domain: Domain, location_type: Optional[str],
+                      mover: Optional[str] = None) -> Optional[str]:
     """The function over two locations holding their distance: ``distance`` when it
-    exists, else the first binary function over the location type."""
+    exists, else the binary function over the location type that the ``mover``
+    action's duration reads (DriverLog's trucks drive ``time-to-drive``, its
+    drivers walk ``time-to-walk``), else the first binary function over the
+    location type."""
     if "distance" in domain.functions and domain.functions["distance"].arity == 2:
         return "distance"
+
+    def over_locations(f) -> bool:
+        return f.arity == 2 and bool(location_type) and all(
+            domain.is_subtype(location_type, t) or t == location_type for _, t in f.params)
+
+    a = domain.action(mover) if mover else None
+    if a is not None:
+        stack = [a.duration]
+        while stack:
+            t = stack.pop()
+            if isinstance(t, tuple):
+                f = domain.functions.get(t[0]) if t and isinstance(t[0], str) else None
+                if f is not None and over_locations(f):
+                    return f.name
+                stack.extend(t)
     for f in domain.functions.values():
-        if f.arity == 2 and location_type and all(domain.is_subtype(location_type, t) or t == location_type
-                                                  for _, t in f.params):
+        if over_locations(f):
             return f.name
     return None
 

@@ -305,7 +305,7 @@ class World:
         self.mover = caps.mover_action
         self.goals = [(g.literal, g.waypoint) for g in caps.goals]
         self.positions = read_waypoints_csv(waypoints_csv) if waypoints_csv else {}
-        dfun = distance_function(self.domain, caps.location_type) if caps.location_type else None
+        dfun = distance_function(self.domain, caps.location_type, caps.mover_action) if caps.location_type else None
         self.dists = {(k[1], k[2]): v for k, v in self.problem.fluents().items()
                       if dfun and k[0] == dfun and len(k) == 3}
         self.docks = sorted({f[1] for f in self.problem.facts() if f[0] == "recharge_at" and len(f) == 2})

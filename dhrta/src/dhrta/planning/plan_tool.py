@@ -367,7 +367,7 @@ class Run:
         caps, prob, dom = self.caps, self.problem, self.domain
         loc_type = caps.location_type
         names = prob.objects_of_type(dom, loc_type) if loc_type else []
-        dfun = distance_function(dom, loc_type)
+        dfun = distance_function(dom, loc_type, caps.mover_action)
         needed = {g.waypoint for g in caps.goals if g.waypoint}
         needed |= {w for w in caps.robot_start(prob).values() if w}
         matrix = distance_matrix(prob, names, dfun) if dfun and names else None
@@ -443,7 +443,7 @@ class Run:
         from dhrta.planning import plan_makespan
         caps, prob, dom, args = self.caps, self.problem, self.domain, self.args
         t_alloc = time.monotonic()
-        dfun = distance_function(dom, caps.location_type)
+        dfun = distance_function(dom, caps.location_type, caps.mover_action)
         dists = {}
         if dfun:
             dists = {(k[1], k[2]): v for k, v in prob.fluents().items()

@@ -297,7 +297,7 @@ def location_pruning(domain: Domain, caps) -> Optional[LocationPruning]:
         if any(pos and lit[0] in goal_preds for pos, lit in effect_literals(a.effect)):
             continue
         support |= {atom[0] for atom in atoms_in(a.condition) if atom[0] in static}
-    return LocationPruning(caps.location_type, support, distance_function(domain, caps.location_type),
+    return LocationPruning(caps.location_type, support, distance_function(domain, caps.location_type, caps.mover_action),
                            dict(caps.helpers))
 
 
