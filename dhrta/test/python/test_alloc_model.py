@@ -128,6 +128,38 @@ def test_driverlog_a_truck_and_a_driver_are_a_team(tmp_path):
     assert "g01_at_truck1_s1" in m.final_goals() and "g00_at_driver1_s1" in m.final_goals()
 
 
+def test_driverlog_a_truck_starts_when_its_driver_reaches_it(tmp_path):
+    """Both drivers walk 231 s to the trucks (s2 -> p1-2 -> s1 -> p1-0 -> s0): the
+    allocation sees each truck start from a waypoint of its own, its start's
+    distances later by that walk at the truck's speed."""
+    from dhrta.alloc.allocator import build_mission
+    from dhrta.alloc.positions import distance_function, distance_matrix, positions_from_distances
+    d, p, caps = _driverlog(tmp_path, lambda t: t.replace(
+        "(at driver1 s1)\n\t(at truck1 s1)\n\t(at package1 s0)\n\t(at package2 s0)\n\t))", MOVED))
+    assert caps.ready == {"truck1": 231.0, "truck2": 231.0}
+    names = p.objects_of_type(d, caps.location_type)
+    fn = distance_function(d, caps.location_type, caps.mover_action)
+    assert fn == "time-to-drive"
+    dist = distance_matrix(p, names, fn)
+    m = infer_model(d, p, caps)
+    mission, _, skipped = build_mission(caps, positions_from_distances(p, names, fn), caps.robot_start(p),
+                                        {"truck1": 1.0, "truck2": 2.0}, names, dist, chains=m.chains)
+    assert not skipped
+    t = mission["travel"]
+    ix = {n: i for i, n in enumerate(names)}
+    for r, speed in (("truck1", 1.0), ("truck2", 2.0)):
+        entry = next(e for e in mission["robots"] if e["name"] == r)
+        assert entry["start_waypoint"] == r + "__ready"
+        k = t["waypoints"].index(r + "__ready")
+        assert mission["waypoints"][r + "__ready"] == mission["waypoints"]["s0"]
+        for n in names:
+            base = dist[ix["s0"]][ix[n]]
+            # unreachable stays unreachable (-1); staying at the start does not wait
+            want = -1.0 if base is None else base + (231.0 * speed if n != "s0" else 0.0)
+            assert t["distance"][k][t["waypoints"].index(n)] == pytest.approx(want)
+        assert t["distance"][k][t["waypoints"].index("s1")] == pytest.approx(70.0 + 231.0 * speed)
+
+
 def test_driverlog_a_truck_without_a_driver_cannot_move(tmp_path):
     """One driver for two trucks: the truck with a goal of its own gets the driver;
     the other can do nothing that needs it to move."""

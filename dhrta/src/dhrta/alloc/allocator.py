@@ -103,6 +103,8 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
     allocation goal: one robot makes that trip once for all of them.  A goal that
     is where a robot must end (its position at the end: a parked vehicle, a final
     pointing) is marked ``final``: the core counts it after the robot's other goals.
+    A robot with a wait in ``caps.ready`` (its helper's way to it) starts from a
+    waypoint of its own whose travel times are its start's plus that wait.
     """
     import math
 
@@ -227,6 +229,21 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
                                  "initial": float(max(0.0, (data_initial or {}).get(r["name"], 0.0) or 0.0))}
     waypoints = {n: [float(v) for v in p] for n, p in positions.items()}
     waypoints.update({t: waypoints[final] for t, (_, final) in trip_ends.items()})
+    # a robot that cannot move before a helper reaches it (caps.ready: a truck
+    # waiting for its driver) starts from a waypoint of its own, its start's row of
+    # its travel times later by that wait
+    late: Dict[str, Tuple[str, str, float]] = {}
+    if travel_names is not None and (travel_durations or travel_distance is not None):
+        for entry in robots:
+            wait = float(caps.ready.get(entry["name"], 0.0) or 0.0)
+            s = entry.get("start_waypoint")
+            if wait > 0 and s in idx and (travel_distance is not None or entry["name"] in travel_durations):
+                wp = "%s__ready" % entry["name"]
+                while wp in waypoints:
+                    wp += "_"
+                late[wp] = (entry["name"], s, wait)
+                entry["start_waypoint"] = wp
+                waypoints[wp] = waypoints[s]
     mission = {"robots": robots, "goals": goals, "waypoints": waypoints,
                "settings": {"improve": bool(improve)}}
     if gamma is not None:
@@ -248,20 +265,35 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
         return [[-1.0 if v is None else float(v) for v in row] for row in m]
 
     if travel_names is not None and (travel_distance is not None or travel_durations):
-        names = list(travel_names) + list(trip_ends)
-        # a trip waypoint is its first place as a destination, its last place as an origin
-        to_ix = [idx[n] if n in idx else idx[trip_ends[n][0]] for n in names]
-        from_ix = [idx[n] if n in idx else idx[trip_ends[n][1]] for n in names]
+        names = list(travel_names) + list(trip_ends) + list(late)
+        # a trip waypoint is its first place as a destination, its last place as an origin;
+        # a late start is its robot's start
+        to_ix = [idx[n] if n in idx else idx[trip_ends[n][0]] if n in trip_ends else idx[late[n][1]]
+                 for n in names]
+        from_ix = [idx[n] if n in idx else idx[trip_ends[n][1]] if n in trip_ends else idx[late[n][1]]
+                   for n in names]
 
-        def extend(m):
-            return [[0.0 if i == j else m[from_ix[i]][to_ix[j]] for j in range(len(names))]
-                    for i in range(len(names))] if trip_ends else m
+        def extend(m, robot=None):
+            """``m`` over ``names``; a late start's row is later by its wait wherever it
+            leaves its start: in its robot's durations, or (``robot`` None) in the
+            distances, at its speed."""
+            if len(names) == len(travel_names):
+                return m
+            out = [[0.0 if i == j else m[from_ix[i]][to_ix[j]] for j in range(len(names))]
+                   for i in range(len(names))]
+            for i, n in enumerate(names):
+                if n not in late or (robot is not None and late[n][0] != robot):
+                    continue
+                add = late[n][2] if robot is not None else late[n][2] * float(speeds.get(late[n][0], 1.0) or 1.0)
+                # staying where it starts needs no move: only leaving waits
+                out[i] = [v if v is None or to_ix[j] == from_ix[i] else v + add for j, v in enumerate(out[i])]
+            return out
 
         mission["travel"] = {"waypoints": names}
         if travel_distance is not None:
             mission["travel"]["distance"] = rows(extend(travel_distance))
         if travel_durations:
-            mission["travel"]["durations"] = {r: rows(extend(m)) for r, m in travel_durations.items()}
+            mission["travel"]["durations"] = {r: rows(extend(m, r)) for r, m in travel_durations.items()}
     return mission, groups, skipped
 
 

@@ -93,6 +93,8 @@ class Capabilities:
     notes: List[str] = field(default_factory=list)
     #: helper agent -> the robot whose team it is in (:mod:`dhrta.alloc.teams`)
     helpers: Dict[str, str] = field(default_factory=dict)
+    #: robot -> seconds before a helper reaches it (it cannot move earlier)
+    ready: Dict[str, float] = field(default_factory=dict)
 
     def goal(self, name: str) -> GoalInfo:
         for g in self.goals:
@@ -551,7 +553,7 @@ def infer_capabilities(domain: Domain, problem: Problem, robot_type: Optional[st
         caps.mover_action, caps.at_predicate = an.mover[0], an.mover[1]
         caps.at_positions = (an.mover[2], an.mover[4])
         caps.location_type = an.mover[5]
-        caps.helpers = form_teams(domain, problem, an, caps)
+        caps.helpers, caps.ready = form_teams(domain, problem, an, caps)
         if caps.helpers:
             caps.notes.append("teams (the robots' movement needs them): " + "; ".join(
                 r + " + " + ", ".join(team_members(caps.helpers, r)) for r in caps.robots

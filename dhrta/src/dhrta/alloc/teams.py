@@ -21,6 +21,10 @@ start to the robot's start (its movers' durations, :mod:`dhrta.alloc.travel`):
 
 A robot left without a helper (fewer helpers than robots) keeps the need: goals
 it would have to move for are not decomposable, as without teams.
+
+A robot cannot move before a helper reaches it: its *ready* time is its nearest
+helper's travel time to it, which the allocation counts before its first goal
+(a truck whose driver walks for three minutes starts three minutes late).
 """
 from __future__ import annotations
 
@@ -57,18 +61,20 @@ def _starts(domain: Domain, problem: Problem, helper_type: str, movers) -> Dict[
     return out
 
 
-def form_teams(domain: Domain, problem: Problem, analyzer, caps) -> Dict[str, str]:
-    """``{helper: robot}`` for every object of every helper type (see the module doc);
-    empty when the robots move alone."""
+def form_teams(domain: Domain, problem: Problem, analyzer, caps) -> Tuple[Dict[str, str], Dict[str, float]]:
+    """``({helper: robot}, {robot: ready time})`` for every object of every helper
+    type and every robot with a helper (see the module doc); empty when the robots
+    move alone."""
     from dhrta.alloc.capabilities import Analyzer
     from dhrta.alloc.travel import find_movers, infer_travel
     types = helper_types(analyzer, caps)
     if not types:
-        return {}
+        return {}, {}
     robot_starts = caps.robot_start(problem)
     own_goal = {x for g in conjuncts(problem.goal) if isinstance(g, tuple) for x in g[1:]
                 if x in robot_starts}
     team: Dict[str, str] = {}
+    ready: Dict[str, float] = {}
     for t in sorted(types):
         helpers = analyzer.world.objects_of(t)
         if not helpers:
@@ -103,7 +109,11 @@ def form_teams(domain: Domain, problem: Problem, analyzer, caps) -> Dict[str, st
             best = min(caps.robots, key=lambda r: (cost(h, r), size[r], r))
             team[h] = best
             size[best] += 1
-    return team
+        for r in caps.robots:  # the robot waits for its nearest helper of this type
+            arrive = min((cost(h, r) for h in helpers if team.get(h) == r), default=None)
+            if arrive is not None and math.isfinite(arrive):
+                ready[r] = max(ready.get(r, 0.0), arrive)
+    return team, ready
 
 
 def team_members(helpers: Dict[str, str], robot: str) -> List[str]:
