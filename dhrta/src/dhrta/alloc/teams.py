@@ -46,8 +46,9 @@ def helper_types(analyzer, caps) -> Set[str]:
     return out
 
 
-def _starts(domain: Domain, problem: Problem, helper_type: str, movers) -> Dict[str, str]:
-    """Each helper's start location: the position atom its movers change, in :init."""
+def _starts(domain: Domain, problem: Problem, movers) -> Dict[str, str]:
+    """Where each object the movers' position atoms name starts, from :init (the
+    helpers among them are looked up)."""
     out: Dict[str, str] = {}
     for mv in movers:
         a = domain.action(mv.action)
@@ -80,7 +81,7 @@ def form_teams(domain: Domain, problem: Problem, analyzer, caps) -> Tuple[Dict[s
         if not helpers:
             continue
         movers = find_movers(domain, t)
-        starts = _starts(domain, problem, t, movers)
+        starts = _starts(domain, problem, movers)
         travel = None
         if caps.location_type and movers:
             travel = infer_travel(domain, problem, Analyzer(domain, problem, t), helpers,
