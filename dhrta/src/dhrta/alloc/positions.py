@@ -8,7 +8,7 @@ import csv
 import math
 from typing import Dict, List, Optional, Sequence, Tuple
 
-from dhrta.pddl.model import Domain, Problem
+from dhrta.pddl.model import Domain, Problem, function_terms
 
 Position = Tuple[float, float, float]
 
@@ -76,14 +76,9 @@ def distance_function(domain: Domain, location_type: Optional[str],
 
     a = domain.action(mover) if mover else None
     if a is not None:
-        stack = [a.duration]
-        while stack:
-            t = stack.pop()
-            if isinstance(t, tuple):
-                f = domain.functions.get(t[0]) if t and isinstance(t[0], str) else None
-                if f is not None and over_locations(f):
-                    return f.name
-                stack.extend(t)
+        for term in function_terms(a.duration, domain.functions):
+            if over_locations(domain.functions[term[0]]):
+                return term[0]
     for f in domain.functions.values():
         if over_locations(f):
             return f.name

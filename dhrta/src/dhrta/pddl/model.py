@@ -360,6 +360,19 @@ def atoms_in(f) -> Iterator[Tuple[str, ...]]:
         yield f
 
 
+def function_terms(t, functions, out: Optional[List[tuple]] = None) -> List[tuple]:
+    """The function terms ``(f a b ..)`` of ``functions`` in the tree ``t``, outermost
+    and leftmost first, appended to ``out`` (a new list when None), which is returned."""
+    out = [] if out is None else out
+    if type(t) is not tuple or not t:
+        return out
+    if isinstance(t[0], str) and t[0] in functions:
+        out.append(t)
+    for x in t[1:] if isinstance(t[0], str) else t:
+        function_terms(x, functions, out)
+    return out
+
+
 def symbols_in(t) -> Iterator[str]:
     """Every string leaf of a tree."""
     if isinstance(t, tuple):

@@ -19,7 +19,7 @@ import functools
 from dataclasses import dataclass, field
 from typing import Dict, Iterable, List, Optional, Sequence, Set, Tuple
 
-from dhrta.pddl.model import Domain, Problem, check_name, symbols_in
+from dhrta.pddl.model import Domain, Problem, check_name, function_terms, symbols_in
 from dhrta.pddl.numbers import pddl_number
 from dhrta.pddl.state import EffectError, StateView, apply_changes, effect_changes
 
@@ -374,16 +374,6 @@ def dropped_locations(domain: Domain, problem: Problem, robot: str, info: Option
     return drop
 
 
-def _function_terms(t, functions, out: List[tuple]) -> None:
-    """The function terms ``(f a b ..)`` in the tree ``t``."""
-    if type(t) is not tuple or not t:
-        return
-    if isinstance(t[0], str) and t[0] in functions:
-        out.append(t)
-    for x in t[1:] if isinstance(t[0], str) else t:
-        _function_terms(x, functions, out)
-
-
 def plan_problem(domain: Domain, problem: Problem, actions) -> Problem:
     """``problem`` with only the function values that executing ``actions`` can read
     or change (and those of the goal and the metric): the ground instances of the
@@ -400,7 +390,7 @@ def plan_problem(domain: Domain, problem: Problem, actions) -> Problem:
     for a in domain.actions:
         terms: List[tuple] = []
         for part in (a.duration, a.condition, a.effect):
-            _function_terms(part, functions, terms)
+            function_terms(part, functions, terms)
         params = set(a.param_names)
         for t in terms:
             if any(is_var(x) and x not in params for x in t[1:]) or any(type(x) is tuple for x in t[1:]):
@@ -409,7 +399,7 @@ def plan_problem(domain: Domain, problem: Problem, actions) -> Problem:
     used: Set[tuple] = set()
     for part in (problem.goal, problem.metric):
         terms = []
-        _function_terms(part, functions, terms)
+        function_terms(part, functions, terms)
         for t in terms:
             if any(is_var(x) or type(x) is tuple for x in t[1:]):
                 keep_all.add(t[0])
