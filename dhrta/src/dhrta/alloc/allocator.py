@@ -265,13 +265,13 @@ def build_mission(caps: Capabilities, positions: Mapping[str, Sequence[float]],
         return [[-1.0 if v is None else float(v) for v in row] for row in m]
 
     if travel_names is not None and (travel_distance is not None or travel_durations):
-        names = list(travel_names) + list(trip_ends) + list(late)
-        # a trip waypoint is its first place as a destination, its last place as an origin;
-        # a late start is its robot's start
-        to_ix = [idx[n] if n in idx else idx[trip_ends[n][0]] if n in trip_ends else idx[late[n][1]]
-                 for n in names]
-        from_ix = [idx[n] if n in idx else idx[trip_ends[n][1]] if n in trip_ends else idx[late[n][1]]
-                   for n in names]
+        # a trip waypoint is its first place as a destination, its last place as an
+        # origin; a late start is its robot's start both ways
+        ends = dict(trip_ends)
+        ends.update({wp: (start, start) for wp, (_, start, _) in late.items()})
+        names = list(travel_names) + list(ends)
+        to_ix = [idx[n] if n in idx else idx[ends[n][0]] for n in names]
+        from_ix = [idx[n] if n in idx else idx[ends[n][1]] for n in names]
 
         def extend(m, robot=None):
             """``m`` over ``names``; a late start's row is later by its wait wherever it
