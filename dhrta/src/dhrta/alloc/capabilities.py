@@ -555,9 +555,9 @@ def infer_capabilities(domain: Domain, problem: Problem, robot_type: Optional[st
         caps.location_type = an.mover[5]
         caps.helpers, caps.ready = form_teams(domain, problem, an, caps)
         if caps.helpers:
+            teams = {r: team_members(caps.helpers, r) for r in caps.robots}
             caps.notes.append("teams (the robots' movement needs them): " + "; ".join(
-                r + " + " + ", ".join(team_members(caps.helpers, r)) for r in caps.robots
-                if team_members(caps.helpers, r)))
+                r + " + " + ", ".join(m) for r, m in teams.items() if m))
     goal_over = overrides.get("goals") or {}
     robot_over = overrides.get("robots") or {}
     seen = set()
